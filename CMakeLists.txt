@@ -1,0 +1,75 @@
+cmake_minimum_required(VERSION 3.25)
+project(spheremorph VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Morph any closed genus-0 triangle mesh into any other")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SPHEREMORPH_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SPHEREMORPH_BUILD_BENCH "Build the benchmark programs" ON)
+option(SPHEREMORPH_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+set(SPHEREMORPH_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH
+    "The shared folder with test meshes (../shared beside the checkout)")
+
+if(SPHEREMORPH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(TinyGLTF REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GMP REQUIRED IMPORTED_TARGET gmp gmpxx)
+
+add_library(spheremorph
+  src/errors.cpp
+  src/mesh.cpp
+  src/io.cpp
+  src/io_obj.cpp
+  src/io_off.cpp
+  src/io_ply.cpp
+  src/io_stl.cpp
+  src/io_gltf.cpp
+  src/io_write.cpp
+  src/predicates.cpp
+  src/validate.cpp
+  src/triangulate.cpp
+  src/fill_holes.cpp
+  src/repair.cpp
+  src/report_json.cpp
+)
+add_library(spheremorph::spheremorph ALIAS spheremorph)
+target_include_directories(spheremorph PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(spheremorph
+  PUBLIC Eigen3::Eigen
+  PRIVATE TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json PkgConfig::GMP)
+target_compile_options(spheremorph PRIVATE -Wall -Wextra)
+target_compile_definitions(spheremorph PRIVATE SPHEREMORPH_VERSION="${PROJECT_VERSION}")
+
+add_executable(spheremorph_cli app/main.cpp)
+set_target_properties(spheremorph_cli PROPERTIES OUTPUT_NAME spheremorph)
+target_link_libraries(spheremorph_cli PRIVATE spheremorph CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_options(spheremorph_cli PRIVATE -Wall -Wextra)
+target_compile_definitions(spheremorph_cli PRIVATE SPHEREMORPH_VERSION="${PROJECT_VERSION}")
+
+include(GNUInstallDirs)
+install(TARGETS spheremorph spheremorph_cli)
+install(DIRECTORY include/spheremorph DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+if(SPHEREMORPH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SPHEREMORPH_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,17 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One executable per <concern>_test.cpp, so each builds and runs on its own.
+file(GLOB SPHEREMORPH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+foreach(src ${SPHEREMORPH_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE spheremorph GTest::gtest_main PkgConfig::GMP)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+  target_compile_definitions(${name} PRIVATE
+    SPHEREMORPH_SHARED_DIR="${SPHEREMORPH_SHARED_DIR}"
+    SPHEREMORPH_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/corpus"
+    SPHEREMORPH_CLI="$<TARGET_FILE:spheremorph_cli>")
+  add_dependencies(${name} spheremorph_cli)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endforeach()

@@ -1,0 +1,72 @@
+// Shared test helpers: tiny generated meshes, paths to ../shared and the corpus, temp files.
+#pragma once
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "spheremorph/mesh.h"
+#include "spheremorph/soup.h"
+
+namespace spheremorph::test {
+
+inline std::string shared_dir() { return SPHEREMORPH_SHARED_DIR; }
+inline std::string shared_mesh(const std::string& name) { return shared_dir() + "/meshes/" + name; }
+inline std::string corpus(const std::string& rel) { return std::string(SPHEREMORPH_CORPUS_DIR) + "/" + rel; }
+inline std::string cli_path() { return SPHEREMORPH_CLI; }
+
+/// A fresh empty folder under the system temp dir, removed at the end of the test binary's life.
+inline std::filesystem::path temp_dir() {
+  static const std::filesystem::path dir = [] {
+    auto base = std::filesystem::temp_directory_path() /
+                ("spheremorph-test-" + std::to_string(::getpid()));
+    std::filesystem::remove_all(base);
+    std::filesystem::create_directories(base);
+    return base;
+  }();
+  return dir;
+}
+
+/// Writes bytes to a file in temp_dir() and returns its path.
+inline std::string write_temp(const std::string& name, const std::string& bytes) {
+  const auto path = temp_dir() / name;
+  std::ofstream out(path, std::ios::binary);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  return path.string();
+}
+
+inline PolygonSoup soup_of(const std::vector<std::array<double, 3>>& P,
+                           const std::vector<std::vector<std::int32_t>>& faces) {
+  PolygonSoup s;
+  s.positions = P;
+  for (const auto& f : faces) s.add_face(f.data(), static_cast<std::int64_t>(f.size()));
+  return s;
+}
+
+/// Regular tetrahedron, outward (counter-clockwise seen from outside).
+inline PolygonSoup tetrahedron() {
+  return soup_of({{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}},
+                 {{0, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}});
+}
+
+/// Unit cube [0,1]^3 as 6 outward quads.
+inline PolygonSoup cube_quads() {
+  return soup_of({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}},
+                 {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}});
+}
+
+/// Octahedron, outward.
+inline PolygonSoup octahedron() {
+  return soup_of({{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}},
+                 {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}});
+}
+
+inline Mesh tetrahedron_mesh() { return to_mesh(tetrahedron()); }
+
+}  // namespace spheremorph::test

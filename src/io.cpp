@@ -137,19 +137,22 @@ PolygonSoup parse_soup(std::string_view bytes, Format format, const std::string&
                        const ReadOptions& options, const std::string& base_dir) {
   if (bytes.empty()) throw Error(ErrorCode::Empty, "the file is empty", Location{name, -1, 0});
   if (format == Format::Unknown) format = sniff_format(bytes);
+  PolygonSoup soup;
   switch (format) {
-    case Format::Obj: return detail::parse_obj(bytes, name, options);
-    case Format::Off: return detail::parse_off(bytes, name, options);
-    case Format::Ply: return detail::parse_ply(bytes, name, options);
-    case Format::Stl: return detail::parse_stl(bytes, name, options);
-    case Format::Gltf: return detail::parse_gltf(bytes, false, name, options, base_dir);
-    case Format::Glb: return detail::parse_gltf(bytes, true, name, options, base_dir);
-    case Format::Unknown: break;
-  }
-  throw Error(ErrorCode::UnknownFormat,
+    case Format::Obj: soup = detail::parse_obj(bytes, name, options); break;
+    case Format::Off: soup = detail::parse_off(bytes, name, options); break;
+    case Format::Ply: soup = detail::parse_ply(bytes, name, options); break;
+    case Format::Stl: soup = detail::parse_stl(bytes, name, options); break;
+    case Format::Gltf: soup = detail::parse_gltf(bytes, false, name, options, base_dir); break;
+    case Format::Glb: soup = detail::parse_gltf(bytes, true, name, options, base_dir); break;
+    case Format::Unknown:
+      throw Error(ErrorCode::UnknownFormat,
               "cannot tell the format from the content or the extension (known: obj, off, ply, "
               "stl, gltf, glb)",
-              Location{name});
+                  Location{name});
+  }
+  soup.format = format_name(format);
+  return soup;
 }
 
 PolygonSoup read_soup(const std::string& path, const ReadOptions& options) {

@@ -1,0 +1,32 @@
+// The subcommands of the spheremorph tool. Each parses nothing itself (main.cpp does), calls the
+// library, prints, and returns an exit code from exit_codes.h.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "log.h"
+#include "spheremorph/io.h"
+#include "spheremorph/repair.h"
+
+namespace spheremorph::cli {
+
+struct CheckArgs {
+  std::vector<std::string> files;
+  bool json = false;
+};
+int run_check(const CheckArgs& args, const ReadOptions& read, const Log& log);
+
+struct RepairArgs {
+  std::string input, output, report;
+  RepairOptions options;
+};
+int run_repair(const RepairArgs& args, const ReadOptions& read, const Log& log);
+
+struct ConvertArgs {
+  std::string input, output;
+  bool require_usable = false;
+};
+int run_convert(const ConvertArgs& args, const ReadOptions& read, const Log& log);
+
+}  // namespace spheremorph::cli

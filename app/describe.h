@@ -1,0 +1,27 @@
+// Human and JSON renderings of what the library found, shared by the subcommands.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "spheremorph/repair.h"
+#include "spheremorph/validate.h"
+
+namespace spheremorph::cli {
+
+/// One line: "3301 vertices, 6598 faces (6598 triangles), 1 component, closed, manifold, genus 0".
+std::string describe_counts(const ValidationReport& r);
+
+/// Prints the fixes, warnings and problems of a prepared mesh as indented lines on stderr.
+void print_details(const std::vector<std::string>& reader_warnings, const PrepareResult& p,
+                   bool verbose);
+
+/// The `check --json` object of one readable file (keys documented in README "check --json").
+nlohmann::json check_json(const std::string& file, const std::string& format,
+                          const std::vector<std::string>& reader_warnings, const PrepareResult& p);
+
+/// The `check --json` object of a file that could not be read or prepared.
+nlohmann::json failure_json(const std::string& file, const Error& e, bool readable);
+
+}  // namespace spheremorph::cli

@@ -1,0 +1,36 @@
+// The documented exit codes of the spheremorph command (README "Exit codes").
+#pragma once
+
+#include "spheremorph/errors.h"
+
+namespace spheremorph::cli {
+
+enum Exit : int {
+  kOk = 0,           ///< success: every input usable, output written
+  kNotUsable = 1,    ///< an input was read but is not usable (or a repair could not make it so)
+  kUnreadable = 2,   ///< an input could not be read: missing file, unknown format, parse error
+  kWriteFailed = 3,  ///< an output could not be written
+  kUsage = 4,        ///< bad command line
+  kInternal = 5,     ///< internal error or out of memory (a bug: please report it)
+};
+
+/// The exit code for a library error that stopped a command while reading input.
+inline int exit_code_for(ErrorCode code) {
+  switch (code) {
+    case ErrorCode::Io:
+    case ErrorCode::UnknownFormat:
+    case ErrorCode::Empty:
+    case ErrorCode::Truncated:
+    case ErrorCode::TooLarge:
+    case ErrorCode::BadNumber:
+    case ErrorCode::BadHeader:
+    case ErrorCode::BadIndex:
+    case ErrorCode::IndexOverflow:
+      return kUnreadable;
+    case ErrorCode::InvalidArgument: return kUsage;
+    case ErrorCode::Internal: return kInternal;
+    default: return kNotUsable;
+  }
+}
+
+}  // namespace spheremorph::cli

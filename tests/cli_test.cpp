@@ -1,0 +1,194 @@
+// End-to-end tests of the spheremorph command: exit codes, --help, --json, no partial outputs.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "helpers.h"
+
+namespace fs = std::filesystem;
+using spheremorph::test::cli_path;
+using spheremorph::test::shared_mesh;
+using spheremorph::test::temp_dir;
+using spheremorph::test::write_temp;
+
+namespace {
+
+struct Run {
+  int code = -1;
+  std::string out;
+};
+
+// Runs the tool with arguments (already shell-quoted where needed); stderr goes to stderr_file.
+Run run(const std::string& args, bool merge_stderr = false) {
+  const std::string cmd = "timeout 300 " + cli_path() + " " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
+  Run r;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int status = ::pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return r;
+}
+
+std::string q(const std::string& s) { return "'" + s + "'"; }
+
+}  // namespace
+
+TEST(Cli, VersionAndHelp) {
+  Run v = run("--version");
+  EXPECT_EQ(v.code, 0);
+  EXPECT_NE(v.out.find("spheremorph 0."), std::string::npos) << v.out;
+  Run h = run("--help");
+  EXPECT_EQ(h.code, 0);
+  for (const char* word : {"check", "repair", "convert", "Exit codes"}) {
+    EXPECT_NE(h.out.find(word), std::string::npos) << word;
+  }
+  Run hc = run("check --help");
+  EXPECT_EQ(hc.code, 0);
+  EXPECT_NE(hc.out.find("--json"), std::string::npos);
+  Run hr = run("repair --help");
+  EXPECT_EQ(hr.code, 0);
+  for (const char* flag : {"--fill-holes", "--remove-degenerate", "--largest-component",
+                           "--split-nonmanifold", "--reorient", "--weld"}) {
+    EXPECT_NE(hr.out.find(flag), std::string::npos) << flag;
+  }
+  EXPECT_EQ(run("convert --help").code, 0);
+}
+
+TEST(Cli, UsageErrorsExit4) {
+  EXPECT_EQ(run("").code, 4);
+  EXPECT_EQ(run("frobnicate").code, 4);
+  EXPECT_EQ(run("repair " + q(shared_mesh("bunny.obj"))).code, 4);  // no -o
+  EXPECT_EQ(run("convert " + q(shared_mesh("bunny.obj")) + " " + q((temp_dir() / "x.xyz").string())).code, 4);
+  EXPECT_FALSE(fs::exists(temp_dir() / "x.xyz"));
+}
+
+TEST(Cli, CheckExitCodes) {
+  EXPECT_EQ(run("check " + q(shared_mesh("bunny.obj"))).code, 0);
+  EXPECT_EQ(run("check " + q(shared_mesh("bob.ply"))).code, 1);
+  const std::string bad = write_temp("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 0\n");
+  EXPECT_EQ(run("check " + q(bad)).code, 2);
+  // The worst verdict wins across several files.
+  EXPECT_EQ(run("check " + q(shared_mesh("bunny.obj")) + " " + q(shared_mesh("bob.ply"))).code, 1);
+  EXPECT_EQ(run("check " + q(shared_mesh("bob.ply")) + " " + q(bad)).code, 2);
+}
+
+TEST(Cli, CheckJsonHasTheContractKeys) {
+  const std::string bad = write_temp("bad2.obj", "v 0 0 0\nf 1 2 3\n");
+  Run r = run("check --json " + q(shared_mesh("bunny.obj")) + " " + q(shared_mesh("skull.obj")) + " " + q(bad));
+  EXPECT_EQ(r.code, 2);
+  std::vector<nlohmann::json> objs;
+  std::size_t start = 0;
+  while (start < r.out.size()) {
+    const std::size_t nl = r.out.find('\n', start);
+    objs.push_back(nlohmann::json::parse(r.out.substr(start, nl - start)));
+    start = nl == std::string::npos ? r.out.size() : nl + 1;
+  }
+  ASSERT_EQ(objs.size(), 3u);
+  for (const auto& j : objs) {
+    for (const char* k : {"file", "usable", "vertices", "faces", "components", "boundary_loops",
+                          "nonmanifold_edges", "nonmanifold_vertices", "genus", "errors"}) {
+      EXPECT_TRUE(j.contains(k)) << k;
+    }
+    EXPECT_TRUE(j["usable"].is_boolean());
+    EXPECT_TRUE(j["errors"].is_array());
+  }
+  EXPECT_TRUE(objs[0]["usable"].get<bool>());
+  EXPECT_EQ(objs[0]["vertices"], 3301);
+  EXPECT_EQ(objs[0]["genus"], 0);
+  EXPECT_TRUE(objs[0]["errors"].empty());
+  EXPECT_FALSE(objs[1]["usable"].get<bool>());
+  EXPECT_EQ(objs[1]["genus"], 2);
+  EXPECT_EQ(objs[1]["errors"][0]["code"], "GENUS");
+  EXPECT_FALSE(objs[2]["usable"].get<bool>());
+  EXPECT_TRUE(objs[2]["genus"].is_null());
+  EXPECT_EQ(objs[2]["errors"][0]["code"], "BAD_INDEX");
+  EXPECT_EQ(objs[2]["errors"][0]["line"], 2);
+}
+
+TEST(Cli, RepairFillHolesWritesAUsableMesh) {
+  for (const char* name : {"bunny_holes.obj", "hand_open.obj"}) {
+    const std::string out = (temp_dir() / (std::string("filled_") + name)).string();
+    Run r = run("repair " + q(shared_mesh(name)) + " --fill-holes -o " + q(out));
+    EXPECT_EQ(r.code, 0) << name;
+    ASSERT_TRUE(fs::exists(out)) << name;
+    EXPECT_EQ(run("check " + q(out)).code, 0) << name;
+  }
+}
+
+TEST(Cli, RepairThatFailsWritesNothing) {
+  const std::string out = (temp_dir() / "bob_repaired.obj").string();
+  const std::string report = (temp_dir() / "bob_report.json").string();
+  Run r = run("repair " + q(shared_mesh("bob.ply")) + " --fill-holes -o " + q(out) + " --report " + q(report), true);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("GENUS"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out));
+  ASSERT_TRUE(fs::exists(report));
+  // No temporary files are left behind either.
+  for (const auto& e : fs::directory_iterator(temp_dir())) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+  }
+}
+
+TEST(Cli, RepairWithoutTheNeededFlagFails) {
+  const std::string out = (temp_dir() / "hand_not_filled.obj").string();
+  Run r = run("repair " + q(shared_mesh("hand_open.obj")) + " -o " + q(out), true);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("NOT_CLOSED"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Cli, ConvertToEveryFormatAndBack) {
+  for (const char* ext : {"obj", "off", "ply", "stl", "glb"}) {
+    const std::string out = (temp_dir() / (std::string("spot.") + ext)).string();
+    EXPECT_EQ(run("convert " + q(shared_mesh("spot_quads.obj")) + " " + q(out)).code, 0) << ext;
+    Run c = run("check --json " + q(out));
+    EXPECT_EQ(c.code, 0) << ext;
+    auto j = nlohmann::json::parse(c.out);
+    EXPECT_EQ(j["faces"], 5856) << ext;  // the quads were triangulated
+    EXPECT_EQ(j["vertices"], 2930) << ext;
+  }
+}
+
+TEST(Cli, ConvertMissingInputIsUsageOrUnreadable) {
+  // CLI11 checks that the input exists: a usage error before anything is read.
+  EXPECT_EQ(run("convert /nonexistent/a.obj " + q((temp_dir() / "a.ply").string())).code, 4);
+  EXPECT_FALSE(fs::exists(temp_dir() / "a.ply"));
+}
+
+TEST(Cli, WriteFailureExit3) {
+  EXPECT_EQ(run("convert " + q(shared_mesh("bunny.obj")) + " /proc/spheremorph-cannot-write.obj").code, 3);
+}
+
+#ifdef SPHEREMORPH_ASSIMP_DIR
+// Every OBJ/OFF/PLY/STL file of Debian's assimp test corpus (valid and invalid ones) is read or
+// refused with a clear error: the exit code is 0, 1 or 2, never a crash, a hang or a code > 2.
+TEST(Cli, AssimpCorpusNeverCrashes) {
+  int files = 0, usable = 0, unusable = 0, unreadable = 0;
+  for (const auto& e : fs::recursive_directory_iterator(SPHEREMORPH_ASSIMP_DIR)) {
+    if (!e.is_regular_file()) continue;
+    std::string ext = e.path().extension().string();
+    for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (ext != ".obj" && ext != ".off" && ext != ".ply" && ext != ".stl") continue;
+    ++files;
+    Run r = run("check " + q(e.path().string()), true);
+    EXPECT_TRUE(r.code == 0 || r.code == 1 || r.code == 2) << e.path() << " exit " << r.code << "\n" << r.out;
+    if (r.code == 2) {
+      EXPECT_NE(r.out.find("spheremorph: error: "), std::string::npos) << e.path() << "\n" << r.out;
+    }
+    usable += r.code == 0;
+    unusable += r.code == 1;
+    unreadable += r.code == 2;
+  }
+  EXPECT_GE(files, 40);
+  EXPECT_EQ(files, usable + unusable + unreadable);
+  std::printf("assimp corpus: %d files: %d usable, %d not usable, %d unreadable\n", files, usable,
+              unusable, unreadable);
+}
+#endif

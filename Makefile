@@ -6,7 +6,7 @@ ASAN_BUILD ?= build-asan
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps build test demo sanitize format format-check bench clean
+.PHONY: all deps build test demo sanitize fuzz format format-check bench clean
 
 all: build
 
@@ -44,3 +44,13 @@ format-check:
 
 clean:
 	rm -rf $(BUILD) $(ASAN_BUILD) out
+
+# libFuzzer run of every fuzz target (clang), FUZZ_SECONDS each, seeded with the test corpus.
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 60
+fuzz: deps
+	CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPHEREMORPH_FUZZ=ON -DSPHEREMORPH_BUILD_BENCH=OFF
+	cmake --build $(FUZZ_BUILD) -j $(JOBS)
+	mkdir -p $(FUZZ_BUILD)/corpus-read
+	$(FUZZ_BUILD)/fuzz/fuzz_read -max_total_time=$(FUZZ_SECONDS) -max_len=65536 -rss_limit_mb=2048 -timeout=10 \
+	  -artifact_prefix=$(FUZZ_BUILD)/ $(FUZZ_BUILD)/corpus-read tests/corpus

@@ -1,8 +1,327 @@
-// placeholder: being written
+// io_obj.cpp: the Wavefront OBJ reader (positions and polygon faces; other records are counted
+// and ignored with one warning per keyword).
+//
+// The reader is a single pass over the buffer with a TextCursor: no per-line allocation, every
+// number parsed with a range check, every index resolved against the vertex count at its line.
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <string>
+#include <string_view>
+#include <vector>
+
 #include "detail/readers.h"
+#include "detail/text.h"
 
 namespace spheremorph::detail {
-PolygonSoup parse_obj(std::string_view, const std::string& name, const ReadOptions&) {
-  throw Error(ErrorCode::Internal, "obj reader not written yet", Location{name});
+namespace {
+
+/// The largest index magnitude a face may use (indices are stored as int32).
+constexpr std::int64_t kMaxIndex = std::numeric_limits<std::int32_t>::max();
+
+/// How many distinct ignored keywords get their own warning; the rest are summed in one line.
+constexpr std::size_t kMaxIgnoredKinds = 16;
+
+/// A token for a message: at most 40 bytes, quoted, with non-printable bytes written as \xNN.
+std::string quoted(std::string_view tok) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string s = "'";
+  const std::size_t n = tok.size() < 40 ? tok.size() : 40;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto c = static_cast<unsigned char>(tok[i]);
+    if (c >= 0x20 && c < 0x7f && c != '\\') {
+      s += static_cast<char>(c);
+    } else {
+      s += "\\x";
+      s += kHex[c >> 4];
+      s += kHex[c & 15];
+    }
+  }
+  if (tok.size() > n) s += "...";
+  return s + "'";
 }
+
+/// True when the cursor is at a backslash followed only by blanks up to the end of the line.
+bool at_continuation(std::string_view text, const TextCursor& cur) {
+  if (cur.peek() != '\\') return false;
+  for (std::size_t i = cur.pos() + 1; i < text.size() && text[i] != '\n'; ++i) {
+    if (!is_space(text[i])) return false;
+  }
+  return true;
+}
+
+/// The next token of the current line, or "" at the line end or at a '#' (the rest of the line
+/// is a comment, even when '#' touches the token). With `continued`, a trailing backslash joins
+/// the next line to this one.
+std::string_view next_token(std::string_view text, TextCursor& cur, bool continued) {
+  for (;;) {
+    cur.skip_blanks();
+    if (continued && at_continuation(text, cur)) {
+      cur.next_line();
+      continue;
+    }
+    break;
+  }
+  const std::size_t b = cur.pos();
+  std::size_t e = b;
+  while (e < text.size()) {
+    const char c = text[e];
+    if (is_space(c) || c == '\n' || c == '#') break;
+    ++e;
+  }
+  cur.advance(e - b);
+  return text.substr(b, e - b);
+}
+
+/// Counts the lines that start with "v " and "f " (a cheap guess for reserving).
+void count_records(std::string_view text, std::int64_t& vertices, std::int64_t& faces) {
+  vertices = 0;
+  faces = 0;
+  const char* p = text.data();
+  const char* const end = text.data() + text.size();
+  while (p < end) {
+    if (end - p >= 2 && (p[1] == ' ' || p[1] == '\t')) {
+      if (p[0] == 'v') ++vertices;
+      if (p[0] == 'f') ++faces;
+    }
+    const void* nl = std::memchr(p, '\n', static_cast<std::size_t>(end - p));
+    if (nl == nullptr) break;
+    p = static_cast<const char*>(nl) + 1;
+  }
+}
+
+/// What an ignored keyword holds, for the warning ("" when unknown).
+const char* keyword_meaning(std::string_view key) {
+  if (key == "vt") return "texture coordinates";
+  if (key == "vn") return "normals";
+  if (key == "vp") return "parameter-space vertices";
+  if (key == "l") return "polylines";
+  if (key == "p") return "points";
+  if (key == "o") return "object names";
+  if (key == "g") return "group names";
+  if (key == "s") return "smoothing groups";
+  if (key == "usemtl" || key == "mtllib") return "materials";
+  return "";
+}
+
+/// Per-keyword counts of the lines the reader skipped, reported once each at the end.
+class IgnoredLines {
+ public:
+  /// Counts one line with keyword `key`.
+  void note(std::string_view key) {
+    key = key.substr(0, 32);
+    for (auto& kind : kinds_) {
+      if (kind.key == key) {
+        ++kind.count;
+        return;
+      }
+    }
+    if (kinds_.size() < kMaxIgnoredKinds) {
+      kinds_.push_back({std::string(key), 1});
+    } else {
+      ++others_;
+    }
+  }
+
+  /// Lines counted for `key` so far.
+  std::int64_t count(std::string_view key) const {
+    for (const auto& kind : kinds_) {
+      if (kind.key == key) return kind.count;
+    }
+    return 0;
+  }
+
+  /// Appends one warning per keyword, in order of first appearance.
+  void report(std::vector<std::string>& warnings) const {
+    for (const auto& kind : kinds_) {
+      std::string w = "ignored " + std::to_string(kind.count) + " " + quoted(kind.key) +
+                      (kind.count == 1 ? " line" : " lines");
+      const char* meaning = keyword_meaning(kind.key);
+      w += *meaning ? std::string(" (") + meaning + ")" : std::string(" (unknown keyword)");
+      warnings.push_back(std::move(w));
+    }
+    if (others_ > 0) {
+      warnings.push_back("ignored " + std::to_string(others_) +
+                         " more lines with other unknown keywords");
+    }
+  }
+
+ private:
+  struct Kind {
+    std::string key;
+    std::int64_t count;
+  };
+  std::vector<Kind> kinds_;
+  std::int64_t others_ = 0;
+};
+
+/// The reader's state over one buffer.
+class ObjReader {
+ public:
+  ObjReader(std::string_view text, const std::string& name, const ReadOptions& options)
+      : text_(text), cur_(text, name), options_(options) {
+    soup_.name = name;
+    soup_.source_kind = SourceKind::Line;
+  }
+
+  /// Reads the whole buffer into the soup, or throws the first Error.
+  PolygonSoup run() {
+    reserve();
+    if (text_.substr(0, 3) == "\xEF\xBB\xBF") cur_.advance(3);  // a UTF-8 byte order mark
+    while (!cur_.at_end()) {
+      const std::string_view key = next_token(text_, cur_, false);
+      if (key == "v") {
+        read_vertex();
+      } else if (key == "f") {
+        read_face();
+      } else if (!key.empty()) {
+        ignored_.note(key);
+      }
+      cur_.next_line();
+    }
+    finish();
+    return std::move(soup_);
+  }
+
+ private:
+  // Reserves from a cheap count of "v " and "f " lines (capped at the element limit).
+  void reserve() {
+    std::int64_t nv = 0;
+    std::int64_t nf = 0;
+    count_records(text_, nv, nf);
+    const std::int64_t cap = std::max<std::int64_t>(0, options_.max_elements);
+    nv = std::min(nv, cap);
+    nf = std::min(nf, cap);
+    soup_.positions.reserve(static_cast<std::size_t>(nv));
+    soup_.vertex_source.reserve(static_cast<std::size_t>(nv));
+    soup_.offsets.reserve(static_cast<std::size_t>(nf) + 1);
+    soup_.face_source.reserve(static_cast<std::size_t>(nf));
+    soup_.indices.reserve(static_cast<std::size_t>(std::min(3 * nf, cap)));
+  }
+
+  // "v x y z [w | r g b ...]": the first three numbers; the rest of the line is ignored.
+  void read_vertex() {
+    const std::int64_t line = cur_.line();
+    std::array<double, 3> p;
+    static constexpr const char* kAxis[] = {"x", "y", "z"};
+    for (int k = 0; k < 3; ++k) {
+      const std::string_view tok = next_token(text_, cur_, true);
+      if (tok.empty()) {
+        cur_.fail(ErrorCode::BadNumber,
+                  std::string("missing ") + kAxis[k] + " coordinate: a 'v' line needs 3 numbers");
+      }
+      if (!parse_double(tok, p[k])) {
+        cur_.fail(ErrorCode::BadNumber, std::string("bad ") + kAxis[k] + " coordinate " +
+                                            quoted(tok) + ": not a number, or out of range");
+      }
+    }
+    if (soup_.vertex_count() >= options_.max_elements) {
+      cur_.fail(ErrorCode::TooLarge, "more than " + std::to_string(options_.max_elements) +
+                                         " vertices (the configured limit)");
+    }
+    soup_.positions.push_back(p);
+    soup_.vertex_source.push_back(line);
+    // A continued 'v' line may still hold values on later lines: skip to its logical end.
+    while (!next_token(text_, cur_, true).empty()) {
+    }
+  }
+
+  // "f a a/b a//c a/b/c ...": the vertex index of each corner, 1-based or negative (relative).
+  void read_face() {
+    const std::int64_t line = cur_.line();
+    const std::int64_t nv = soup_.vertex_count();
+    const std::size_t first = soup_.indices.size();
+    for (;;) {
+      const std::string_view tok = next_token(text_, cur_, true);
+      if (tok.empty()) break;
+      const std::string_view digits = tok.substr(0, tok.find('/'));
+      std::int64_t idx = 0;
+      bool overflow = false;
+      if (!parse_int64(digits, idx, overflow)) {
+        if (overflow) {
+          cur_.fail(ErrorCode::IndexOverflow,
+                    "index " + quoted(digits) + " does not fit in a 64-bit integer");
+        }
+        cur_.fail(ErrorCode::BadNumber, "bad vertex index " + quoted(tok) +
+                                            " (expected a, a/b, a//c or a/b/c with integers)");
+      }
+      if (idx == 0) {
+        cur_.fail(ErrorCode::BadIndex, "index 0 is not allowed; OBJ indices start at 1");
+      }
+      if (idx > kMaxIndex || idx < -kMaxIndex) {
+        cur_.fail(
+            ErrorCode::IndexOverflow,
+            "index " + std::to_string(idx) + " is over the limit of " + std::to_string(kMaxIndex));
+      }
+      std::int64_t v = 0;
+      if (idx > 0) {
+        if (idx > nv) {
+          cur_.fail(ErrorCode::BadIndex,
+                    "index " + std::to_string(idx) + " is out of range: " + std::to_string(nv) +
+                        " vertices are defined before this line (forward references are not "
+                        "allowed)");
+        }
+        v = idx - 1;
+      } else {
+        if (-idx > nv) {
+          cur_.fail(ErrorCode::BadIndex,
+                    "relative index " + std::to_string(idx) + " points before the first vertex: " +
+                        std::to_string(nv) + " vertices are defined before this line");
+        }
+        v = nv + idx;
+      }
+      if (static_cast<std::int64_t>(soup_.indices.size()) >= options_.max_elements) {
+        cur_.fail(ErrorCode::TooLarge, "more than " + std::to_string(options_.max_elements) +
+                                           " face corners (the configured limit)");
+      }
+      soup_.indices.push_back(static_cast<std::int32_t>(v));
+    }
+    const std::size_t n = soup_.indices.size() - first;
+    if (n < 3) {
+      cur_.fail(ErrorCode::FewIndices,
+                "a face needs at least 3 corners; this one has " + std::to_string(n));
+    }
+    if (soup_.face_count() >= options_.max_elements) {
+      cur_.fail(ErrorCode::TooLarge, "more than " + std::to_string(options_.max_elements) +
+                                         " faces (the configured limit)");
+    }
+    soup_.offsets.push_back(static_cast<std::int64_t>(soup_.indices.size()));
+    soup_.face_source.push_back(line);
+  }
+
+  // Rejects a file without vertices or faces, and reports the ignored lines.
+  void finish() {
+    const Location where{soup_.name, -1, -1};
+    if (soup_.vertex_count() == 0) {
+      throw Error(ErrorCode::Empty, "no vertices: the file has no 'v' lines", where);
+    }
+    if (soup_.face_count() == 0) {
+      std::string hint;
+      const std::int64_t lines = ignored_.count("l");
+      const std::int64_t points = ignored_.count("p");
+      if (lines > 0) hint += "; it has " + std::to_string(lines) + " 'l' lines (polylines)";
+      if (points > 0) hint += "; it has " + std::to_string(points) + " 'p' lines (points)";
+      throw Error(ErrorCode::Empty,
+                  "no faces: the file has " + std::to_string(soup_.vertex_count()) +
+                      " vertices but no 'f' lines" + hint,
+                  where);
+    }
+    ignored_.report(soup_.warnings);
+  }
+
+  std::string_view text_;
+  TextCursor cur_;
+  const ReadOptions& options_;
+  PolygonSoup soup_;
+  IgnoredLines ignored_;
+};
+
+}  // namespace
+
+PolygonSoup parse_obj(std::string_view bytes, const std::string& name, const ReadOptions& options) {
+  return ObjReader(bytes, name, options).run();
+}
+
 }  // namespace spheremorph::detail

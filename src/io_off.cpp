@@ -1,8 +1,305 @@
-// placeholder: being written
+// io_off.cpp: the OFF reader (OFF, COFF, NOFF, CNOFF, STOFF and their combinations, ascii only).
+//
+// Layout: a header keyword, the counts "nV nF [nE]" (on the header line or the next one), nV
+// vertex lines whose first three numbers are the position (colours, normals and texture
+// coordinates after them are ignored), then nF face lines "n i1 ... in [colour ...]" with 0-based
+// indices. '#' starts a comment anywhere; blank lines are skipped. Counts are checked against the
+// bytes that follow before anything is reserved.
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <string_view>
+
 #include "detail/readers.h"
+#include "detail/text.h"
 
 namespace spheremorph::detail {
-PolygonSoup parse_off(std::string_view, const std::string& name, const ReadOptions&) {
-  throw Error(ErrorCode::Internal, "off reader not written yet", Location{name});
+namespace {
+
+/// A token for a message: at most 40 bytes, quoted, with non-printable bytes written as \xNN.
+std::string quoted(std::string_view tok) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string s = "'";
+  const std::size_t n = tok.size() < 40 ? tok.size() : 40;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto c = static_cast<unsigned char>(tok[i]);
+    if (c >= 0x20 && c < 0x7f && c != '\\') {
+      s += static_cast<char>(c);
+    } else {
+      s += "\\x";
+      s += kHex[c >> 4];
+      s += kHex[c & 15];
+    }
+  }
+  if (tok.size() > n) s += "...";
+  return s + "'";
 }
+
+/// The next token of the current line, or "" at the line end or at a '#' (a comment, even when
+/// it touches the token).
+std::string_view next_token(std::string_view text, TextCursor& cur) {
+  cur.skip_blanks();
+  const std::size_t b = cur.pos();
+  std::size_t e = b;
+  while (e < text.size()) {
+    const char c = text[e];
+    if (is_space(c) || c == '\n' || c == '#') break;
+    ++e;
+  }
+  cur.advance(e - b);
+  return text.substr(b, e - b);
+}
+
+/// The reader's state over one buffer.
+class OffReader {
+ public:
+  OffReader(std::string_view text, const std::string& name, const ReadOptions& options)
+      : text_(text), cur_(text, name), options_(options) {
+    soup_.name = name;
+    soup_.source_kind = SourceKind::Line;
+  }
+
+  /// Reads the whole buffer into the soup, or throws the first Error.
+  PolygonSoup run() {
+    if (text_.substr(0, 3) == "\xEF\xBB\xBF") cur_.advance(3);  // a UTF-8 byte order mark
+    read_header();
+    read_counts();
+    read_vertices();
+    read_faces();
+    check_trailing();
+    return std::move(soup_);
+  }
+
+ private:
+  /// Moves to the first line at or after the cursor that holds data (not blank, not only a
+  /// comment) and remembers it. Returns false at the end of the text.
+  bool next_content_line() {
+    for (;;) {
+      cur_.skip_blanks();
+      if (cur_.at_end()) return false;
+      const char c = cur_.peek();
+      if (c != '\n' && c != '#') {
+        last_data_line_ = cur_.line();
+        return true;
+      }
+      cur_.next_line();
+    }
+  }
+
+  /// Data that ends too early is reported at the last line that held data.
+  [[noreturn]] void fail_truncated(const std::string& message) const {
+    throw Error(ErrorCode::Truncated, message, Location{soup_.name, last_data_line_, -1});
+  }
+
+  // "[ST][C][N]OFF"; 4OFF, nOFF and OFF BINARY are recognised and refused.
+  void read_header() {
+    if (!next_content_line()) {
+      throw Error(ErrorCode::BadHeader, "missing OFF header: the file has no data",
+                  Location{soup_.name, -1, -1});
+    }
+    const std::string_view header = next_token(text_, cur_);
+    const bool ends_off = header.size() >= 3 && header.substr(header.size() - 3) == "OFF";
+    if (!ends_off) {
+      cur_.fail(ErrorCode::BadHeader, "missing OFF header: the file starts with " + quoted(header) +
+                                          " (expected OFF, COFF, NOFF, CNOFF, STOFF, ...)");
+    }
+    std::string_view prefix = header.substr(0, header.size() - 3);
+    if (prefix.find('4') != std::string_view::npos) {
+      cur_.fail(ErrorCode::BadHeader,
+                "header " + quoted(header) + ": 4D OFF (4OFF) is not supported, only 3D");
+    }
+    if (prefix.find('n') != std::string_view::npos) {
+      cur_.fail(ErrorCode::BadHeader, "header " + quoted(header) +
+                                          ": n-dimensional OFF (nOFF) is not supported, only 3D");
+    }
+    if (prefix.substr(0, 2) == "ST") prefix.remove_prefix(2);
+    if (prefix.substr(0, 1) == "C") prefix.remove_prefix(1);
+    if (prefix.substr(0, 1) == "N") prefix.remove_prefix(1);
+    if (!prefix.empty()) {
+      cur_.fail(ErrorCode::BadHeader, "unknown OFF header " + quoted(header) +
+                                          " (expected OFF, COFF, NOFF, CNOFF, STOFF, ...)");
+    }
+  }
+
+  // Parses one count token; `what` names it in messages.
+  std::int64_t parse_count(std::string_view tok, const char* what) const {
+    if (tok.empty()) {
+      cur_.fail(ErrorCode::BadNumber,
+                std::string("missing ") + what + " (expected \"vertices faces [edges]\")");
+    }
+    std::int64_t n = 0;
+    bool overflow = false;
+    if (!parse_int64(tok, n, overflow)) {
+      if (overflow) {
+        cur_.fail(ErrorCode::TooLarge, std::string(what) + " " + quoted(tok) + " is too large");
+      }
+      cur_.fail(ErrorCode::BadNumber, std::string("bad ") + what + " " + quoted(tok));
+    }
+    if (n < 0) cur_.fail(ErrorCode::BadNumber, std::string("negative ") + what + " " + quoted(tok));
+    if (n > options_.max_elements) {
+      cur_.fail(ErrorCode::TooLarge, std::string(what) + " " + std::to_string(n) +
+                                         " is over the limit of " +
+                                         std::to_string(options_.max_elements));
+    }
+    return n;
+  }
+
+  // "nV nF [nE]", on the rest of the header line or on the next data line.
+  void read_counts() {
+    const std::string_view tok = next_token(text_, cur_);
+    if (tok == "BINARY") cur_.fail(ErrorCode::BadHeader, "binary OFF is not supported");
+    std::string_view first = tok;
+    if (first.empty()) {
+      cur_.next_line();
+      if (!next_content_line()) {
+        fail_truncated("the file ends before the vertex and face counts");
+      }
+      first = next_token(text_, cur_);
+    }
+    nv_ = parse_count(first, "vertex count");
+    nf_ = parse_count(next_token(text_, cur_), "face count");
+    const std::string_view edges = next_token(text_, cur_);
+    if (!edges.empty()) parse_count(edges, "edge count");
+    const std::int64_t counts_line = cur_.line();
+    if (nv_ > std::numeric_limits<std::int32_t>::max()) {
+      cur_.fail(ErrorCode::TooLarge,
+                "vertex count " + std::to_string(nv_) + " is over the index limit of 2147483647");
+    }
+    cur_.next_line();
+    // Every vertex or face line takes at least two bytes: reject impossible counts before
+    // reserving anything.
+    const auto remaining = static_cast<std::int64_t>(text_.size() - cur_.pos());
+    if (nv_ > remaining / 2 || nf_ > remaining / 2 || nv_ + nf_ > remaining / 2) {
+      throw Error(ErrorCode::TooLarge,
+                  "the header declares " + std::to_string(nv_) + " vertices and " +
+                      std::to_string(nf_) + " faces, but only " + std::to_string(remaining) +
+                      " bytes follow",
+                  Location{soup_.name, counts_line, -1});
+    }
+    if (nf_ == 0) {
+      throw Error(ErrorCode::Empty, "no faces: the header declares 0 faces",
+                  Location{soup_.name, counts_line, -1});
+    }
+    soup_.positions.reserve(static_cast<std::size_t>(nv_));
+    soup_.vertex_source.reserve(static_cast<std::size_t>(nv_));
+    soup_.offsets.reserve(static_cast<std::size_t>(nf_) + 1);
+    soup_.face_source.reserve(static_cast<std::size_t>(nf_));
+    soup_.indices.reserve(static_cast<std::size_t>(std::min(3 * nf_, options_.max_elements)));
+  }
+
+  // nV lines of "x y z [extra values]".
+  void read_vertices() {
+    static constexpr const char* kAxis[] = {"x", "y", "z"};
+    for (std::int64_t i = 0; i < nv_; ++i) {
+      if (!next_content_line()) {
+        fail_truncated("the data ends after " + std::to_string(i) + " of the " +
+                       std::to_string(nv_) + " vertices");
+      }
+      std::array<double, 3> p;
+      for (int k = 0; k < 3; ++k) {
+        const std::string_view tok = next_token(text_, cur_);
+        if (tok.empty()) {
+          cur_.fail(ErrorCode::Truncated, "vertex " + std::to_string(i) + " has only " +
+                                              std::to_string(k) + " of its 3 coordinates");
+        }
+        if (!parse_double(tok, p[k])) {
+          cur_.fail(ErrorCode::BadNumber, std::string("bad ") + kAxis[k] + " coordinate " +
+                                              quoted(tok) + " of vertex " + std::to_string(i) +
+                                              ": not a number, or out of range");
+        }
+      }
+      soup_.positions.push_back(p);
+      soup_.vertex_source.push_back(cur_.line());
+      cur_.next_line();  // colours, normals, texture coordinates
+    }
+  }
+
+  // nF lines of "n i1 ... in [colour values]".
+  void read_faces() {
+    for (std::int64_t f = 0; f < nf_; ++f) {
+      if (!next_content_line()) {
+        fail_truncated("the data ends after " + std::to_string(f) + " of the " +
+                       std::to_string(nf_) + " faces");
+      }
+      const std::string_view count_tok = next_token(text_, cur_);
+      std::int64_t n = 0;
+      bool overflow = false;
+      if (!parse_int64(count_tok, n, overflow)) {
+        if (overflow) {
+          cur_.fail(ErrorCode::TooLarge, "corner count " + quoted(count_tok) + " of face " +
+                                             std::to_string(f) + " is too large");
+        }
+        cur_.fail(ErrorCode::BadNumber,
+                  "bad corner count " + quoted(count_tok) + " of face " + std::to_string(f) +
+                      " (is the vertex count in the header, " + std::to_string(nv_) + ", right?)");
+      }
+      if (n < 0) {
+        cur_.fail(ErrorCode::BadNumber,
+                  "negative corner count " + std::to_string(n) + " of face " + std::to_string(f));
+      }
+      if (n < 3) {
+        cur_.fail(ErrorCode::FewIndices, "face " + std::to_string(f) + " has " + std::to_string(n) +
+                                             " corners; a face needs at least 3");
+      }
+      if (n > options_.max_elements - static_cast<std::int64_t>(soup_.indices.size())) {
+        cur_.fail(ErrorCode::TooLarge, "face " + std::to_string(f) + " has " + std::to_string(n) +
+                                           " corners: more than " +
+                                           std::to_string(options_.max_elements) +
+                                           " face corners in all (the configured limit)");
+      }
+      for (std::int64_t k = 0; k < n; ++k) {
+        const std::string_view tok = next_token(text_, cur_);
+        if (tok.empty()) {
+          cur_.fail(ErrorCode::Truncated, "face " + std::to_string(f) + " declares " +
+                                              std::to_string(n) + " corners but the line has " +
+                                              std::to_string(k) + " indices");
+        }
+        std::int64_t idx = 0;
+        if (!parse_int64(tok, idx, overflow)) {
+          if (overflow) {
+            cur_.fail(ErrorCode::IndexOverflow, "index " + quoted(tok) + " of face " +
+                                                    std::to_string(f) +
+                                                    " does not fit in a 64-bit integer");
+          }
+          cur_.fail(ErrorCode::BadNumber,
+                    "bad index " + quoted(tok) + " of face " + std::to_string(f));
+        }
+        if (idx < 0 || idx >= nv_) {
+          cur_.fail(ErrorCode::BadIndex, "index " + std::to_string(idx) + " of face " +
+                                             std::to_string(f) + " is out of range [0, " +
+                                             std::to_string(nv_) + ")");
+        }
+        soup_.indices.push_back(static_cast<std::int32_t>(idx));
+      }
+      soup_.offsets.push_back(static_cast<std::int64_t>(soup_.indices.size()));
+      soup_.face_source.push_back(cur_.line());
+      cur_.next_line();  // face colours
+    }
+  }
+
+  // Data after the last face means the counts in the header are wrong.
+  void check_trailing() {
+    if (next_content_line()) {
+      cur_.fail(ErrorCode::BadHeader, "data after the last of the " + std::to_string(nf_) +
+                                          " faces the header declares (is the face count right?)");
+    }
+  }
+
+  std::string_view text_;
+  TextCursor cur_;
+  const ReadOptions& options_;
+  PolygonSoup soup_;
+  std::int64_t nv_ = 0;
+  std::int64_t nf_ = 0;
+  std::int64_t last_data_line_ = 1;
+};
+
+}  // namespace
+
+PolygonSoup parse_off(std::string_view bytes, const std::string& name, const ReadOptions& options) {
+  return OffReader(bytes, name, options).run();
+}
+
 }  // namespace spheremorph::detail

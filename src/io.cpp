@@ -19,13 +19,20 @@ namespace spheremorph {
 
 const char* format_name(Format format) {
   switch (format) {
-    case Format::Obj: return "obj";
-    case Format::Off: return "off";
-    case Format::Ply: return "ply";
-    case Format::Stl: return "stl";
-    case Format::Gltf: return "gltf";
-    case Format::Glb: return "glb";
-    case Format::Unknown: break;
+    case Format::Obj:
+      return "obj";
+    case Format::Off:
+      return "off";
+    case Format::Ply:
+      return "ply";
+    case Format::Stl:
+      return "stl";
+    case Format::Gltf:
+      return "gltf";
+    case Format::Glb:
+      return "glb";
+    case Format::Unknown:
+      break;
   }
   return "unknown";
 }
@@ -37,8 +44,9 @@ Format format_from_extension(std::string_view path) {
     return Format::Unknown;
   }
   std::string ext(path.substr(dot + 1));
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(c >= 'A' && c <= 'Z' ? c + 32 : c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) {
+    return static_cast<char>(c >= 'A' && c <= 'Z' ? c + 32 : c);
+  });
   if (ext == "obj") return Format::Obj;
   if (ext == "off") return Format::Off;
   if (ext == "ply") return Format::Ply;
@@ -86,8 +94,13 @@ Format sniff_format(std::string_view bytes) {
     if (84 + 50 * static_cast<std::uint64_t>(n) == bytes.size()) return Format::Stl;
   }
   const std::string_view head = skip_ws(bytes);
-  if (starts_with(head, "solid") &&
-      (head.size() == 5 || head[5] == ' ' || head[5] == '\t' || head[5] == '\r' || head[5] == '\n')) {
+  const auto lower5 = [](std::string_view h) {
+    std::string l(h.substr(0, 5));
+    for (char& c : l) c = static_cast<char>(c >= 'A' && c <= 'Z' ? c + 32 : c);
+    return l;
+  };
+  if (lower5(head) == "solid" && (head.size() == 5 || head[5] == ' ' || head[5] == '\t' ||
+                                  head[5] == '\r' || head[5] == '\n')) {
     return Format::Stl;
   }
   if (starts_with(head, "{") && bytes.find("\"asset\"") != std::string_view::npos) {
@@ -97,9 +110,10 @@ Format sniff_format(std::string_view bytes) {
   if (!line.empty()) {
     std::string_view tok = line.substr(0, line.find_first_of(" \t\r"));
     // OFF headers: OFF, COFF, NOFF, CNOFF, STOFF, 4OFF, nOFF, ... optionally followed by counts.
-    if (tok.size() >= 3 && tok.substr(tok.size() - 3) == "OFF" && tok.size() <= 8) return Format::Off;
-    static constexpr std::string_view kObjKeys[] = {"v", "vt", "vn", "vp", "f", "o", "g", "s",
-                                                    "l", "p", "mtllib", "usemtl"};
+    if (tok.size() >= 3 && tok.substr(tok.size() - 3) == "OFF" && tok.size() <= 8)
+      return Format::Off;
+    static constexpr std::string_view kObjKeys[] = {"v", "vt", "vn", "vp", "f",      "o",
+                                                    "g", "s",  "l",  "p",  "mtllib", "usemtl"};
     for (auto k : kObjKeys) {
       if (tok == k) return Format::Obj;
     }
@@ -139,16 +153,28 @@ PolygonSoup parse_soup(std::string_view bytes, Format format, const std::string&
   if (format == Format::Unknown) format = sniff_format(bytes);
   PolygonSoup soup;
   switch (format) {
-    case Format::Obj: soup = detail::parse_obj(bytes, name, options); break;
-    case Format::Off: soup = detail::parse_off(bytes, name, options); break;
-    case Format::Ply: soup = detail::parse_ply(bytes, name, options); break;
-    case Format::Stl: soup = detail::parse_stl(bytes, name, options); break;
-    case Format::Gltf: soup = detail::parse_gltf(bytes, false, name, options, base_dir); break;
-    case Format::Glb: soup = detail::parse_gltf(bytes, true, name, options, base_dir); break;
+    case Format::Obj:
+      soup = detail::parse_obj(bytes, name, options);
+      break;
+    case Format::Off:
+      soup = detail::parse_off(bytes, name, options);
+      break;
+    case Format::Ply:
+      soup = detail::parse_ply(bytes, name, options);
+      break;
+    case Format::Stl:
+      soup = detail::parse_stl(bytes, name, options);
+      break;
+    case Format::Gltf:
+      soup = detail::parse_gltf(bytes, false, name, options, base_dir);
+      break;
+    case Format::Glb:
+      soup = detail::parse_gltf(bytes, true, name, options, base_dir);
+      break;
     case Format::Unknown:
       throw Error(ErrorCode::UnknownFormat,
-              "cannot tell the format from the content or the extension (known: obj, off, ply, "
-              "stl, gltf, glb)",
+                  "cannot tell the format from the content or the extension (known: obj, off, ply, "
+                  "stl, gltf, glb)",
                   Location{name});
   }
   soup.format = format_name(format);
@@ -163,7 +189,9 @@ PolygonSoup read_soup(const std::string& path, const ReadOptions& options) {
   if (format == Format::Unknown) format = by_ext;
   // A .gltf whose JSON we did not recognise is still glTF.
   if (format == Format::Glb && by_ext == Format::Gltf) format = Format::Glb;
-  const std::string base_dir = std::filesystem::path(path).parent_path().string();
+  // External glTF buffers resolve beside the file; a bare file name lies in the working folder.
+  std::string base_dir = std::filesystem::path(path).parent_path().string();
+  if (base_dir.empty()) base_dir = ".";
   PolygonSoup soup = parse_soup(data, format, path, options, base_dir);
   if (by_ext != Format::Unknown && by_ext != format &&
       !(by_ext == Format::Gltf && format == Format::Glb)) {
@@ -175,17 +203,23 @@ PolygonSoup read_soup(const std::string& path, const ReadOptions& options) {
 
 std::string encode_mesh(const Mesh& mesh, Format format) {
   switch (format) {
-    case Format::Obj: return detail::encode_obj(mesh);
-    case Format::Off: return detail::encode_off(mesh);
-    case Format::Ply: return detail::encode_ply(mesh);
-    case Format::Stl: return detail::encode_stl(mesh);
-    case Format::Glb: return detail::encode_glb(mesh);
+    case Format::Obj:
+      return detail::encode_obj(mesh);
+    case Format::Off:
+      return detail::encode_off(mesh);
+    case Format::Ply:
+      return detail::encode_ply(mesh);
+    case Format::Stl:
+      return detail::encode_stl(mesh);
+    case Format::Glb:
+      return detail::encode_glb(mesh);
     case Format::Gltf:
-    case Format::Unknown: break;
+    case Format::Unknown:
+      break;
   }
-  throw Error(ErrorCode::InvalidArgument,
-              std::string("cannot write format '") + format_name(format) +
-                  "' (writable: obj, off, ply, stl, glb)");
+  throw Error(ErrorCode::InvalidArgument, std::string("cannot write format '") +
+                                              format_name(format) +
+                                              "' (writable: obj, off, ply, stl, glb)");
 }
 
 void write_mesh(const std::string& path, const Mesh& mesh, Format format) {
@@ -206,7 +240,8 @@ void write_file_atomically(const std::string& path, std::string_view bytes) {
   std::string tmpl = (dir / ("." + target.filename().string() + ".tmp-XXXXXX")).string();
   const int fd = ::mkstemp(tmpl.data());
   if (fd < 0) {
-    throw Error(ErrorCode::Io, std::string("cannot create a temporary file: ") + std::strerror(errno),
+    throw Error(ErrorCode::Io,
+                std::string("cannot create a temporary file: ") + std::strerror(errno),
                 Location{path});
   }
   std::size_t done = 0;
@@ -217,7 +252,8 @@ void write_file_atomically(const std::string& path, std::string_view bytes) {
       const int err = errno;
       ::close(fd);
       ::unlink(tmpl.c_str());
-      throw Error(ErrorCode::Io, std::string("write failed: ") + std::strerror(err), Location{path});
+      throw Error(ErrorCode::Io, std::string("write failed: ") + std::strerror(err),
+                  Location{path});
     }
     done += static_cast<std::size_t>(w);
   }

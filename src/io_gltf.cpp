@@ -1,10 +1,1106 @@
-// placeholder: being written
+// io_gltf.cpp: glTF 2.0 through tinygltf — the reader (.gltf and .glb) and the GLB encoder.
+//
+// Reading: tinygltf parses the JSON and loads the buffers (never decoding images, never touching
+// files outside base_dir); then every accessor, buffer view, node and index this reader uses is
+// checked here before a byte is read, since tinygltf checks almost none of them. The GLB chunk
+// layout is checked here too, before tinygltf sees it.
+//
+// Writing: a tinygltf::Model is built from small blocks (a buffer view, a float VEC3 accessor, an
+// index accessor, a mesh node) that a later exporter (morph targets, animation) can reuse.
+#include <tiny_gltf.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <bit>
+#include <cfloat>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
 #include "detail/readers.h"
 
 namespace spheremorph::detail {
-PolygonSoup parse_gltf(std::string_view, bool, const std::string& name, const ReadOptions&,
-                       const std::string&) {
-  throw Error(ErrorCode::Internal, "gltf reader not written yet", Location{name});
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Small helpers
+// ---------------------------------------------------------------------------------------------
+
+/// Reads a little-endian value of type T at p (p must have sizeof(T) readable bytes).
+template <typename T>
+T get_le(const unsigned char* p) {
+  unsigned char b[sizeof(T)];
+  std::memcpy(b, p, sizeof(T));
+  if constexpr (std::endian::native == std::endian::big) {
+    for (std::size_t i = 0; i < sizeof(T) / 2; ++i) std::swap(b[i], b[sizeof(T) - 1 - i]);
+  }
+  T value;
+  std::memcpy(&value, b, sizeof(T));
+  return value;
 }
-std::string encode_glb(const Mesh&) { throw Error(ErrorCode::Internal, "glb writer not written yet"); }
+
+/// tinygltf's error text on one line and of bounded length (it can quote a whole data URI).
+std::string clip_text(const std::string& text) {
+  constexpr std::size_t kMax = 300;
+  std::string out;
+  for (char c : text) {
+    if (out.size() >= kMax) {
+      out += "...";
+      break;
+    }
+    if (c == '\n' || c == '\r') {
+      if (!out.empty() && out.back() != ' ') out += "; ";
+    } else {
+      out += c;
+    }
+  }
+  while (!out.empty() && (out.back() == ' ' || out.back() == ';')) out.pop_back();
+  return out;
+}
+
+/// The size in bytes of a glTF component type, or 0 for an unknown one.
+std::size_t component_size(int component_type) {
+  switch (component_type) {
+    case TINYGLTF_COMPONENT_TYPE_BYTE:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+      return 1;
+    case TINYGLTF_COMPONENT_TYPE_SHORT:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+      return 2;
+    case TINYGLTF_COMPONENT_TYPE_INT:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+    case TINYGLTF_COMPONENT_TYPE_FLOAT:
+      return 4;
+    case TINYGLTF_COMPONENT_TYPE_DOUBLE:
+      return 8;
+    default:
+      return 0;
+  }
+}
+
+/// The number of components of a glTF accessor type, or 0 for an unknown one.
+std::size_t component_count(int type) {
+  switch (type) {
+    case TINYGLTF_TYPE_SCALAR:
+      return 1;
+    case TINYGLTF_TYPE_VEC2:
+      return 2;
+    case TINYGLTF_TYPE_VEC3:
+      return 3;
+    case TINYGLTF_TYPE_VEC4:
+    case TINYGLTF_TYPE_MAT2:
+      return 4;
+    case TINYGLTF_TYPE_MAT3:
+      return 9;
+    case TINYGLTF_TYPE_MAT4:
+      return 16;
+    default:
+      return 0;
+  }
+}
+
+/// The glTF name of an accessor type ("VEC3", ...).
+std::string type_name(int type) {
+  switch (type) {
+    case TINYGLTF_TYPE_SCALAR:
+      return "SCALAR";
+    case TINYGLTF_TYPE_VEC2:
+      return "VEC2";
+    case TINYGLTF_TYPE_VEC3:
+      return "VEC3";
+    case TINYGLTF_TYPE_VEC4:
+      return "VEC4";
+    case TINYGLTF_TYPE_MAT2:
+      return "MAT2";
+    case TINYGLTF_TYPE_MAT3:
+      return "MAT3";
+    case TINYGLTF_TYPE_MAT4:
+      return "MAT4";
+    default:
+      return std::to_string(type);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Reader: the GLB container
+// ---------------------------------------------------------------------------------------------
+
+/// Where the parts of a GLB file lie, after its chunk layout was checked.
+struct GlbLayout {
+  std::size_t length = 0;      ///< the total length the header declares (<= the file size)
+  std::size_t json_begin = 0;  ///< first byte of the JSON chunk's data
+  std::size_t json_size = 0;
+  std::size_t bin_begin = 0;  ///< first byte of the BIN chunk's data (0: no BIN chunk)
+  std::size_t bin_size = 0;
+};
+
+/// Checks the 12-byte header and the chunk headers of a GLB file, which tinygltf trusts too far.
+/// \throw Error(Truncated) or Error(BadHeader) at the byte offset of the offending field.
+GlbLayout check_glb_layout(std::string_view bytes, const std::string& name) {
+  const auto* b = reinterpret_cast<const unsigned char*>(bytes.data());
+  const std::size_t size = bytes.size();
+  auto fail = [&](ErrorCode code, const std::string& message, std::size_t at) -> Error {
+    return Error(code, "GLB: " + message, Location{name, -1, static_cast<std::int64_t>(at)});
+  };
+  if (size < 20) {
+    throw fail(ErrorCode::Truncated,
+               "the file has " + std::to_string(size) + " bytes, fewer than the 20 of a header",
+               size);
+  }
+  if (std::memcmp(b, "glTF", 4) != 0) throw fail(ErrorCode::BadHeader, "no 'glTF' magic", 0);
+  const std::uint32_t version = get_le<std::uint32_t>(b + 4);
+  if (version != 2) {
+    throw fail(ErrorCode::BadHeader, "version " + std::to_string(version) + ", only 2 is supported",
+               4);
+  }
+  GlbLayout g;
+  g.length = get_le<std::uint32_t>(b + 8);
+  if (g.length > size) {
+    throw fail(ErrorCode::Truncated,
+               "the header declares " + std::to_string(g.length) + " bytes, the file has " +
+                   std::to_string(size),
+               8);
+  }
+  const std::uint64_t json_size = get_le<std::uint32_t>(b + 12);
+  if (get_le<std::uint32_t>(b + 16) != 0x4E4F534Au) {
+    throw fail(ErrorCode::BadHeader, "the first chunk is not of type JSON", 16);
+  }
+  if (json_size == 0) throw fail(ErrorCode::BadHeader, "the JSON chunk is empty", 12);
+  if (20 + json_size > g.length) {
+    throw fail(ErrorCode::Truncated,
+               "the JSON chunk declares " + std::to_string(json_size) + " bytes, only " +
+                   std::to_string(g.length - 20) + " follow",
+               12);
+  }
+  g.json_begin = 20;
+  g.json_size = static_cast<std::size_t>(json_size);
+  const std::size_t next = g.json_begin + g.json_size;
+  if (next == g.length) return g;
+  if (next + 8 > g.length) {
+    throw fail(ErrorCode::Truncated, "a chunk header is cut off by the end of the data", next);
+  }
+  const std::uint64_t bin_size = get_le<std::uint32_t>(b + next);
+  if (get_le<std::uint32_t>(b + next + 4) != 0x004E4942u) {
+    throw fail(ErrorCode::BadHeader, "the second chunk is not of type BIN", next + 4);
+  }
+  if (next + 8 + bin_size > g.length) {
+    throw fail(ErrorCode::Truncated,
+               "the BIN chunk declares " + std::to_string(bin_size) + " bytes, only " +
+                   std::to_string(g.length - next - 8) + " follow",
+               next);
+  }
+  g.bin_begin = next + 8;
+  g.bin_size = static_cast<std::size_t>(bin_size);
+  return g;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Reader: file access and images for tinygltf
+// ---------------------------------------------------------------------------------------------
+
+/// What the filesystem callbacks may touch.
+struct FsContext {
+  std::string base_dir;     ///< "" when external files are not allowed
+  std::uint64_t max_bytes;  ///< the largest external file to read
+};
+
+/// tinygltf looks a file up as "<base_dir>/<uri>" and then "./<uri>": only the first counts.
+bool fs_file_exists(const std::string& path, void* user) {
+  const auto* ctx = static_cast<const FsContext*>(user);
+  if (ctx->base_dir.empty()) return false;
+  std::string prefix = ctx->base_dir;
+  if (prefix.back() != '/') prefix += '/';
+  if (path.compare(0, prefix.size(), prefix) != 0) return false;
+  std::error_code ec;
+  return std::filesystem::is_regular_file(path, ec);
+}
+
+/// Paths are used as they are (tinygltf's default would expand "~" and variables).
+std::string fs_expand_path(const std::string& path, void*) { return path; }
+
+/// Reads an external buffer (or image) file, within the size limit.
+bool fs_read_file(std::vector<unsigned char>* out, std::string* err, const std::string& path,
+                  void* user) {
+  const auto* ctx = static_cast<const FsContext*>(user);
+  try {
+    const std::string data = read_file(path, ctx->max_bytes);
+    out->assign(data.begin(), data.end());
+    return true;
+  } catch (const std::exception& e) {
+    if (err) *err += e.what();
+    return false;
+  }
+}
+
+/// The reader never writes.
+bool fs_write_file(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+  if (err) *err += "writing is not allowed";
+  return false;
+}
+
+/// Accepts any image without decoding it: only geometry is read.
+bool ignore_image(tinygltf::Image*, const int, std::string*, std::string*, int, int,
+                  const unsigned char*, int, void*) {
+  return true;
+}
+
+/// The number of bytes a base64 text decodes to (ignoring whitespace is not needed: data URIs
+/// have none).
+std::size_t base64_decoded_size(std::string_view text) {
+  std::size_t n = text.size();
+  std::size_t pad = 0;
+  while (n > 0 && text[n - 1] == '=' && pad < 2) {
+    --n;
+    ++pad;
+  }
+  return n / 4 * 3 + (n % 4 == 3 ? 2 : n % 4 == 2 ? 1 : 0);
+}
+
+/// A URI with its %XX escapes decoded (as tinygltf does before it opens a file).
+std::string percent_decode(const std::string& uri) {
+  std::string out;
+  for (std::size_t i = 0; i < uri.size(); ++i) {
+    int value = 0;
+    if (uri[i] == '%' && i + 2 < uri.size() &&
+        std::from_chars(uri.data() + i + 1, uri.data() + i + 3, value, 16).ptr ==
+            uri.data() + i + 3) {
+      out += static_cast<char>(value);
+      i += 2;
+    } else {
+      out += uri[i];
+    }
+  }
+  return out;
+}
+
+/// After tinygltf failed: looks at the buffers in the JSON to turn the failure into the precise
+/// error (a short buffer is Truncated, a missing file is Io); otherwise BadHeader with its text.
+[[noreturn]] void throw_load_failure(std::string_view json_text, bool binary, std::size_t bin_size,
+                                     const std::string& base_dir, const std::string& name,
+                                     const std::string& err) {
+  const Location where{name};
+  const std::string kind = binary ? "GLB" : "glTF";
+  const nlohmann::json doc = nlohmann::json::parse(json_text, nullptr, false);
+  if (doc.is_object() && doc.contains("buffers") && doc["buffers"].is_array()) {
+    const auto& buffers = doc["buffers"];
+    for (std::size_t i = 0; i < buffers.size(); ++i) {
+      const auto& buf = buffers[i];
+      if (!buf.is_object() || !buf.contains("byteLength") ||
+          !buf["byteLength"].is_number_unsigned()) {
+        continue;
+      }
+      const std::uint64_t want = buf["byteLength"].get<std::uint64_t>();
+      const std::string label = kind + ": buffer " + std::to_string(i);
+      if (!buf.contains("uri") || !buf["uri"].is_string()) {
+        if (binary && want > bin_size) {
+          throw Error(ErrorCode::Truncated,
+                      label + " has byteLength " + std::to_string(want) + ", but the BIN chunk " +
+                          "holds " + std::to_string(bin_size) + " bytes",
+                      where);
+        }
+        continue;
+      }
+      const std::string uri = buf["uri"].get<std::string>();
+      if (uri.compare(0, 5, "data:") == 0) {
+        const auto comma = uri.find(',');
+        if (comma == std::string::npos ||
+            uri.compare(comma >= 7 ? comma - 7 : 0, 7, ";base64") != 0) {
+          throw Error(ErrorCode::BadHeader, label + ": the data URI is not base64", where);
+        }
+        const std::size_t have = base64_decoded_size(std::string_view(uri).substr(comma + 1));
+        if (have < want) {
+          throw Error(ErrorCode::Truncated,
+                      label + " has byteLength " + std::to_string(want) +
+                          ", but its data URI holds " + std::to_string(have) + " bytes",
+                      where);
+        }
+        if (have > want) {
+          throw Error(ErrorCode::BadHeader,
+                      label + " has byteLength " + std::to_string(want) +
+                          ", but its data URI holds " + std::to_string(have) + " bytes",
+                      where);
+        }
+        continue;
+      }
+      if (base_dir.empty()) {
+        throw Error(ErrorCode::Io,
+                    label + " refers to the external file '" + uri +
+                        "', but the data was parsed from memory without a base folder",
+                    where);
+      }
+      const std::filesystem::path path = std::filesystem::path(base_dir) / percent_decode(uri);
+      std::error_code ec;
+      if (!std::filesystem::is_regular_file(path, ec)) {
+        throw Error(ErrorCode::Io,
+                    label + ": cannot open the external file '" + path.string() + "'", where);
+      }
+      const std::uint64_t have = std::filesystem::file_size(path, ec);
+      if (!ec && have < want) {
+        throw Error(ErrorCode::Truncated,
+                    label + " has byteLength " + std::to_string(want) + ", but '" + path.string() +
+                        "' has " + std::to_string(have) + " bytes",
+                    where);
+      }
+      if (!ec && have > want) {
+        throw Error(ErrorCode::BadHeader,
+                    label + " has byteLength " + std::to_string(want) + ", but '" + path.string() +
+                        "' has " + std::to_string(have) + " bytes",
+                    where);
+      }
+    }
+  }
+  throw Error(ErrorCode::BadHeader,
+              kind + ": " + clip_text(err.empty() ? "cannot parse the file" : err), where);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Reader: accessors
+// ---------------------------------------------------------------------------------------------
+
+/// A checked view of an accessor's elements: element i starts at data + i * stride, or the
+/// accessor has no buffer view (data == nullptr: all zeros, unless sparse values replace some).
+struct AccessorView {
+  const unsigned char* data = nullptr;
+  std::size_t stride = 0;
+  std::size_t count = 0;
+  int component_type = 0;
+  std::size_t components = 0;
+  std::int64_t file_offset = -1;  ///< byte offset of element 0 in the GLB file, or -1
+};
+
+/// Everything needed to check accessors and to say where they are.
+struct ReadContext {
+  const tinygltf::Model& model;
+  const std::string& name;
+  const ReadOptions& options;
+  std::size_t glb_bin_begin = 0;  ///< file offset of the GLB BIN chunk data (0: none)
+  std::size_t input_bytes = 0;    ///< size of the parsed data, bounds what costs no bytes
+
+  [[noreturn]] void fail(ErrorCode code, const std::string& message) const {
+    throw Error(code, message, Location{name});
+  }
+};
+
+/// Checks that `count` elements of `element_size` bytes at `offset` with `stride` fit in buffer
+/// view `view_index`, and that the view fits in its buffer; returns a pointer to the first one.
+const unsigned char* checked_range(const ReadContext& ctx, const std::string& what, int view_index,
+                                   std::size_t offset, std::size_t stride, std::size_t count,
+                                   std::size_t element_size, std::int64_t* file_offset) {
+  const auto& m = ctx.model;
+  if (view_index < 0 || static_cast<std::size_t>(view_index) >= m.bufferViews.size()) {
+    ctx.fail(ErrorCode::BadHeader, what + " refers to bufferView " + std::to_string(view_index) +
+                                       ", which does not exist (" +
+                                       std::to_string(m.bufferViews.size()) + " bufferViews)");
+  }
+  const tinygltf::BufferView& view = m.bufferViews[static_cast<std::size_t>(view_index)];
+  const std::string view_label = "bufferView " + std::to_string(view_index);
+  if (view.buffer < 0 || static_cast<std::size_t>(view.buffer) >= m.buffers.size()) {
+    ctx.fail(ErrorCode::BadHeader, view_label + " refers to buffer " + std::to_string(view.buffer) +
+                                       ", which does not exist (" +
+                                       std::to_string(m.buffers.size()) + " buffers)");
+  }
+  const tinygltf::Buffer& buffer = m.buffers[static_cast<std::size_t>(view.buffer)];
+  if (view.byteOffset > buffer.data.size() ||
+      view.byteLength > buffer.data.size() - view.byteOffset) {
+    ctx.fail(ErrorCode::Truncated, view_label + " spans bytes [" + std::to_string(view.byteOffset) +
+                                       ", " + std::to_string(view.byteOffset + view.byteLength) +
+                                       ") of buffer " + std::to_string(view.buffer) +
+                                       ", which has only " + std::to_string(buffer.data.size()) +
+                                       " bytes");
+  }
+  if (count > 0) {
+    // The last element ends at offset + stride * (count - 1) + element_size; computed without
+    // overflow since each step is checked against the view's length first.
+    const std::size_t length = view.byteLength;
+    const bool fits = offset <= length && element_size <= length - offset &&
+                      (count - 1) <= (length - offset - element_size) / stride;
+    if (!fits) {
+      ctx.fail(ErrorCode::Truncated, what + " needs " + std::to_string(count) + " elements of " +
+                                         std::to_string(element_size) + " bytes (stride " +
+                                         std::to_string(stride) + ") from byte " +
+                                         std::to_string(offset) + " of " + view_label +
+                                         ", which has " + std::to_string(length) + " bytes");
+    }
+  }
+  *file_offset = -1;
+  if (ctx.glb_bin_begin > 0 && buffer.uri.empty()) {
+    *file_offset = static_cast<std::int64_t>(ctx.glb_bin_begin + view.byteOffset + offset);
+  }
+  return buffer.data.data() + view.byteOffset + offset;
+}
+
+/// Checks accessor `index` for use as `what` (type, component types, counts, ranges).
+AccessorView checked_accessor(const ReadContext& ctx, const std::string& what, int index, int type,
+                              std::initializer_list<int> component_types) {
+  const auto& m = ctx.model;
+  if (index < 0 || static_cast<std::size_t>(index) >= m.accessors.size()) {
+    ctx.fail(ErrorCode::BadHeader, what + " refers to accessor " + std::to_string(index) +
+                                       ", which does not exist (" +
+                                       std::to_string(m.accessors.size()) + " accessors)");
+  }
+  const tinygltf::Accessor& acc = m.accessors[static_cast<std::size_t>(index)];
+  const std::string label = what + " (accessor " + std::to_string(index) + ")";
+  if (acc.type != type) {
+    ctx.fail(ErrorCode::BadHeader,
+             label + " has type " + type_name(acc.type) + ", expected " + type_name(type));
+  }
+  if (std::find(component_types.begin(), component_types.end(), acc.componentType) ==
+      component_types.end()) {
+    ctx.fail(ErrorCode::BadHeader, label + " has componentType " +
+                                       std::to_string(acc.componentType) +
+                                       ", which is not supported here");
+  }
+  if (acc.count > static_cast<std::uint64_t>(ctx.options.max_elements)) {
+    ctx.fail(ErrorCode::TooLarge, label + " has " + std::to_string(acc.count) +
+                                      " elements, over the limit of " +
+                                      std::to_string(ctx.options.max_elements));
+  }
+  AccessorView v;
+  v.count = acc.count;
+  v.component_type = acc.componentType;
+  v.components = component_count(type);
+  const std::size_t element = v.components * component_size(acc.componentType);
+  if (acc.bufferView >= 0) {
+    if (static_cast<std::size_t>(acc.bufferView) >= m.bufferViews.size()) {
+      ctx.fail(ErrorCode::BadHeader, label + " refers to bufferView " +
+                                         std::to_string(acc.bufferView) +
+                                         ", which does not exist (" +
+                                         std::to_string(m.bufferViews.size()) + " bufferViews)");
+    }
+    const tinygltf::BufferView& view = m.bufferViews[static_cast<std::size_t>(acc.bufferView)];
+    v.stride = view.byteStride != 0 ? view.byteStride : element;
+    if (v.stride < element) {
+      ctx.fail(ErrorCode::BadHeader, label + ": bufferView " + std::to_string(acc.bufferView) +
+                                         " has byteStride " + std::to_string(view.byteStride) +
+                                         ", less than the element size " + std::to_string(element));
+    }
+    v.data = checked_range(ctx, label, acc.bufferView, acc.byteOffset, v.stride, v.count, element,
+                           &v.file_offset);
+  } else if (!acc.sparse.isSparse) {
+    ctx.fail(ErrorCode::BadHeader, label + " has no bufferView and is not sparse");
+  } else if (acc.count > ctx.input_bytes) {
+    // Zeros cost no bytes in the file: bound them by its size before allocating.
+    ctx.fail(ErrorCode::TooLarge, label + " has no bufferView and " + std::to_string(acc.count) +
+                                      " elements, more than the " +
+                                      std::to_string(ctx.input_bytes) + " bytes of the file");
+  }
+  return v;
+}
+
+/// Reads component k of element i of a checked view as a double.
+double read_component(const AccessorView& v, std::size_t i, std::size_t k) {
+  if (v.data == nullptr) return 0.0;
+  const unsigned char* p = v.data + i * v.stride + k * component_size(v.component_type);
+  switch (v.component_type) {
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+      return *p;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+      return get_le<std::uint16_t>(p);
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+      return get_le<std::uint32_t>(p);
+    case TINYGLTF_COMPONENT_TYPE_FLOAT:
+      return get_le<float>(p);
+    default:
+      return 0.0;  // not reached: component types are checked
+  }
+}
+
+/// The element values of accessor `index` (count × components, as T: every value of the allowed
+/// component types must fit T exactly), sparse substitution applied. `source`, when given,
+/// receives each element's byte offset in the file (or is left empty).
+template <typename T>
+std::vector<T> read_accessor(const ReadContext& ctx, const std::string& what, int index, int type,
+                             std::initializer_list<int> component_types,
+                             std::vector<std::int64_t>* source) {
+  const AccessorView v = checked_accessor(ctx, what, index, type, component_types);
+  std::vector<T> out(v.count * v.components);
+  for (std::size_t i = 0; i < v.count; ++i) {
+    for (std::size_t k = 0; k < v.components; ++k) {
+      out[i * v.components + k] = static_cast<T>(read_component(v, i, k));
+    }
+  }
+  if (source) {
+    source->clear();
+    if (v.file_offset >= 0) {
+      source->resize(v.count);
+      for (std::size_t i = 0; i < v.count; ++i) {
+        (*source)[i] = v.file_offset + static_cast<std::int64_t>(i * v.stride);
+      }
+    }
+  }
+  const tinygltf::Accessor& acc = ctx.model.accessors[static_cast<std::size_t>(index)];
+  if (!acc.sparse.isSparse) return out;
+
+  // Sparse: `count` indices (strictly increasing, < v.count) and as many replacement values.
+  if (source) source->clear();  // replaced values live elsewhere: no per-element offsets
+  const std::string label = what + " (sparse accessor " + std::to_string(index) + ")";
+  const auto& sp = acc.sparse;
+  if (sp.count < 1 || static_cast<std::size_t>(sp.count) > v.count) {
+    ctx.fail(ErrorCode::BadHeader, label + " has sparse count " + std::to_string(sp.count) +
+                                       ", outside [1, " + std::to_string(v.count) + "]");
+  }
+  if (sp.indices.byteOffset < 0 || sp.values.byteOffset < 0) {
+    ctx.fail(ErrorCode::BadHeader, label + " has a negative sparse byteOffset");
+  }
+  const std::size_t isize = component_size(sp.indices.componentType);
+  if (sp.indices.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+      sp.indices.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+      sp.indices.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) {
+    ctx.fail(ErrorCode::BadHeader,
+             label + " has sparse index componentType " + std::to_string(sp.indices.componentType));
+  }
+  const std::size_t n = static_cast<std::size_t>(sp.count);
+  std::int64_t unused = 0;
+  const unsigned char* ip =
+      checked_range(ctx, label + " indices", sp.indices.bufferView,
+                    static_cast<std::size_t>(sp.indices.byteOffset), isize, n, isize, &unused);
+  const std::size_t element = v.components * component_size(v.component_type);
+  AccessorView values = v;
+  values.stride = element;
+  values.count = n;
+  values.data =
+      checked_range(ctx, label + " values", sp.values.bufferView,
+                    static_cast<std::size_t>(sp.values.byteOffset), element, n, element, &unused);
+  std::uint64_t previous = 0;
+  for (std::size_t j = 0; j < n; ++j) {
+    const unsigned char* p = ip + j * isize;
+    const std::uint64_t target = isize == 1   ? *p
+                                 : isize == 2 ? get_le<std::uint16_t>(p)
+                                              : get_le<std::uint32_t>(p);
+    if (target >= v.count || (j > 0 && target <= previous)) {
+      throw Error(ErrorCode::BadIndex,
+                  label + ": sparse index " + std::to_string(j) + " is " + std::to_string(target) +
+                      (target >= v.count ? ", not below the count " + std::to_string(v.count)
+                                         : ", not above the previous one"),
+                  Location{ctx.name});
+    }
+    previous = target;
+    for (std::size_t k = 0; k < v.components; ++k) {
+      out[target * v.components + k] = static_cast<T>(read_component(values, j, k));
+    }
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Reader: nodes and primitives
+// ---------------------------------------------------------------------------------------------
+
+/// The local transform of a node (matrix, or T·R·S), checked.
+Eigen::Matrix4d local_transform(const ReadContext& ctx, const tinygltf::Node& node, int index) {
+  const std::string label = "node " + std::to_string(index);
+  auto check = [&](const std::vector<double>& values, std::size_t size, const char* field) {
+    if (!values.empty() && values.size() != size) {
+      ctx.fail(ErrorCode::BadHeader, label + ": '" + field + "' has " +
+                                         std::to_string(values.size()) + " numbers, not " +
+                                         std::to_string(size));
+    }
+    for (double x : values) {
+      if (!std::isfinite(x))
+        ctx.fail(ErrorCode::BadHeader, label + ": '" + field + "' is not finite");
+    }
+  };
+  check(node.matrix, 16, "matrix");
+  check(node.translation, 3, "translation");
+  check(node.rotation, 4, "rotation");
+  check(node.scale, 3, "scale");
+  Eigen::Matrix4d M = Eigen::Matrix4d::Identity();
+  // (tinygltf drops translation/rotation/scale when a node also has a matrix.)
+  if (!node.matrix.empty()) {
+    for (int c = 0; c < 4; ++c) {
+      for (int r = 0; r < 4; ++r) M(r, c) = node.matrix[static_cast<std::size_t>(c * 4 + r)];
+    }
+    return M;
+  }
+  if (!node.scale.empty()) {
+    M = Eigen::Vector4d(node.scale[0], node.scale[1], node.scale[2], 1.0).asDiagonal();
+  }
+  if (!node.rotation.empty()) {
+    // glTF stores (x, y, z, w); Eigen's constructor takes (w, x, y, z).
+    Eigen::Quaterniond q(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]);
+    if (q.norm() == 0)
+      ctx.fail(ErrorCode::BadHeader, label + ": 'rotation' is the zero quaternion");
+    q.normalize();
+    Eigen::Matrix4d R = Eigen::Matrix4d::Identity();
+    R.topLeftCorner<3, 3>() = q.toRotationMatrix();
+    M = R * M;
+  }
+  if (!node.translation.empty()) {
+    Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+    T.topRightCorner<3, 1>() =
+        Eigen::Vector3d(node.translation[0], node.translation[1], node.translation[2]);
+    M = T * M;
+  }
+  return M;
+}
+
+/// Reserves room for `size` elements, at least doubling (so that many primitives stay linear).
+template <typename T>
+void grow(std::vector<T>& v, std::size_t size) {
+  if (v.capacity() < size) v.reserve(std::max(size, 2 * v.capacity()));
+}
+
+/// One primitive, with its world transform, appended to the soup.
+struct PrimitiveReader {
+  const ReadContext& ctx;
+  PolygonSoup& soup;
+  bool sources = true;          ///< false once an element has no file offset
+  std::int64_t skipped = 0;     ///< point and line primitives
+  std::int64_t degenerate = 0;  ///< strip/fan primitives with fewer than 3 vertices
+
+  void add(int mesh_index, int primitive_index, const Eigen::Matrix4d& world, bool identity) {
+    const tinygltf::Primitive& prim = ctx.model.meshes[static_cast<std::size_t>(mesh_index)]
+                                          .primitives[static_cast<std::size_t>(primitive_index)];
+    const std::string label =
+        "mesh " + std::to_string(mesh_index) + " primitive " + std::to_string(primitive_index);
+    const int mode = prim.mode;
+    if (mode >= TINYGLTF_MODE_POINTS && mode <= TINYGLTF_MODE_LINE_STRIP) {
+      ++skipped;
+      return;
+    }
+    if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
+        mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+      ctx.fail(ErrorCode::BadHeader, label + " has mode " + std::to_string(mode) +
+                                         ", which is not a glTF primitive mode");
+    }
+    const auto pos_it = prim.attributes.find("POSITION");
+    if (pos_it == prim.attributes.end()) {
+      ctx.fail(ErrorCode::BadHeader, label + " has no POSITION attribute");
+    }
+    std::vector<std::int64_t> vsource;
+    const std::vector<double> P =
+        read_accessor<double>(ctx, label + " POSITION", pos_it->second, TINYGLTF_TYPE_VEC3,
+                              {TINYGLTF_COMPONENT_TYPE_FLOAT}, sources ? &vsource : nullptr);
+    const std::size_t nv = P.size() / 3;
+
+    // The corner list: the indices, or 0..nv-1.
+    std::vector<std::uint32_t> corners;
+    std::vector<std::int64_t> csource;
+    if (prim.indices >= 0) {
+      const std::string what = label + " indices";
+      corners = read_accessor<std::uint32_t>(
+          ctx, what, prim.indices, TINYGLTF_TYPE_SCALAR,
+          {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
+           TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT},
+          sources ? &csource : nullptr);
+      for (std::size_t i = 0; i < corners.size(); ++i) {
+        if (corners[i] >= nv) {
+          throw Error(ErrorCode::BadIndex,
+                      what + " (accessor " + std::to_string(prim.indices) + "): index " +
+                          std::to_string(i) + " is " + std::to_string(corners[i]) +
+                          ", but POSITION has " + std::to_string(nv) + " vertices",
+                      Location{ctx.name, -1, csource.empty() ? -1 : csource[i]});
+        }
+      }
+    } else {
+      corners.resize(nv);
+      for (std::size_t i = 0; i < nv; ++i) corners[i] = static_cast<std::uint32_t>(i);
+      csource = vsource;
+    }
+    if (sources && (vsource.size() != nv || csource.size() != corners.size())) sources = false;
+
+    // The number of triangles, from the mode.
+    const std::size_t n = corners.size();
+    std::size_t triangles = 0;
+    if (mode == TINYGLTF_MODE_TRIANGLES) {
+      if (n % 3 != 0) {
+        ctx.fail(ErrorCode::BadHeader, label + " has " + std::to_string(n) +
+                                           " corners, not a multiple of 3 for TRIANGLES");
+      }
+      triangles = n / 3;
+    } else if (n < 3) {
+      ++degenerate;
+    } else {
+      triangles = n - 2;
+    }
+
+    const std::int64_t base = soup.vertex_count();
+    const std::int64_t total_v = base + static_cast<std::int64_t>(nv);
+    const std::int64_t total_f = soup.face_count() + static_cast<std::int64_t>(triangles);
+    const std::int64_t limit = std::min<std::int64_t>(ctx.options.max_elements, INT32_MAX);
+    if (total_v > limit || total_f > limit || 3 * total_f > ctx.options.max_elements) {
+      ctx.fail(ErrorCode::TooLarge, "the scene has over " + std::to_string(limit) +
+                                        " vertices or faces (at " + label + ")");
+    }
+    // A mirroring transform turns the winding around: flip it back so outward stays outward.
+    const bool flip = !identity && world.topLeftCorner<3, 3>().determinant() < 0;
+    grow(soup.positions, static_cast<std::size_t>(total_v));
+    for (std::size_t v = 0; v < nv; ++v) {
+      const Eigen::Vector3d p(P[3 * v], P[3 * v + 1], P[3 * v + 2]);
+      if (identity) {
+        soup.positions.push_back({p.x(), p.y(), p.z()});
+      } else {
+        const Eigen::Vector3d q = world.topLeftCorner<3, 3>() * p + world.topRightCorner<3, 1>();
+        soup.positions.push_back({q.x(), q.y(), q.z()});
+      }
+    }
+    grow(soup.indices, soup.indices.size() + 3 * triangles);
+    grow(soup.offsets, soup.offsets.size() + triangles);
+    if (sources) grow(soup.face_source, soup.face_source.size() + triangles);
+    // Triangle t as positions (a, b, c) in `corners`; glTF 2.0 §3.7.2.1 defines strips as
+    // (v_t, v_{t+1+t%2}, v_{t+2-t%2}) and fans as (v_{t+1}, v_{t+2}, v_0).
+    for (std::size_t t = 0; t < triangles; ++t) {
+      std::size_t a = 3 * t, b = 3 * t + 1, c = 3 * t + 2;
+      if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+        a = t, b = t + 1 + t % 2, c = t + 2 - t % 2;
+      } else if (mode == TINYGLTF_MODE_TRIANGLE_FAN) {
+        a = t + 1, b = t + 2, c = 0;
+      }
+      std::int32_t face[3] = {static_cast<std::int32_t>(base + corners[a]),
+                              static_cast<std::int32_t>(base + corners[b]),
+                              static_cast<std::int32_t>(base + corners[c])};
+      if (flip) std::swap(face[1], face[2]);
+      soup.add_face(face, 3);
+      if (sources) soup.face_source.push_back(csource[a]);
+    }
+    if (sources)
+      soup.vertex_source.insert(soup.vertex_source.end(), vsource.begin(), vsource.end());
+  }
+};
+
+}  // namespace
+
+PolygonSoup parse_gltf(std::string_view bytes, bool binary, const std::string& name,
+                       const ReadOptions& options, const std::string& base_dir) {
+  if (bytes.size() > options.max_file_bytes || bytes.size() >= (std::uint64_t{1} << 32)) {
+    throw Error(ErrorCode::TooLarge,
+                "glTF data of " + std::to_string(bytes.size()) +
+                    " bytes is over the limit (and tinygltf takes at most 4 GiB)",
+                Location{name});
+  }
+  GlbLayout glb;
+  if (binary) glb = check_glb_layout(bytes, name);
+
+  FsContext fs_ctx{base_dir, options.max_file_bytes};
+  tinygltf::TinyGLTF loader;
+  loader.SetImageLoader(&ignore_image, nullptr);
+  loader.SetFsCallbacks(tinygltf::FsCallbacks{&fs_file_exists, &fs_expand_path, &fs_read_file,
+                                              &fs_write_file, &fs_ctx});
+  tinygltf::Model model;
+  std::string err;
+  std::string warn;
+  const bool ok =
+      binary ? loader.LoadBinaryFromMemory(&model, &err, &warn,
+                                           reinterpret_cast<const unsigned char*>(bytes.data()),
+                                           static_cast<unsigned int>(glb.length), base_dir)
+             : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(),
+                                          static_cast<unsigned int>(bytes.size()), base_dir);
+  if (!ok) {
+    const std::string_view json = binary ? bytes.substr(glb.json_begin, glb.json_size) : bytes;
+    throw_load_failure(json, binary, glb.bin_size, base_dir, name, err);
+  }
+
+  for (const std::string& ext : model.extensionsRequired) {
+    if (ext == "KHR_draco_mesh_compression" || ext == "EXT_meshopt_compression" ||
+        ext == "KHR_mesh_quantization") {
+      throw Error(ErrorCode::BadHeader,
+                  "glTF: the file requires the extension " + ext + ", which is not supported",
+                  Location{name});
+    }
+  }
+
+  PolygonSoup soup;
+  soup.name = name;
+  const ReadContext ctx{model, name, options, binary ? glb.bin_begin : 0, bytes.size()};
+  PrimitiveReader reader{ctx, soup};
+
+  // The root nodes: of the default scene, else scene 0, else every node that is nobody's child.
+  std::vector<int> roots;
+  const std::size_t node_count = model.nodes.size();
+  if (!model.scenes.empty()) {
+    int scene = model.defaultScene;
+    if (scene >= static_cast<int>(model.scenes.size())) {
+      throw Error(ErrorCode::BadHeader,
+                  "glTF: the default scene " + std::to_string(scene) + " does not exist (" +
+                      std::to_string(model.scenes.size()) + " scenes)",
+                  Location{name});
+    }
+    if (scene < 0) scene = 0;
+    roots = model.scenes[static_cast<std::size_t>(scene)].nodes;
+  } else {
+    std::vector<char> is_child(node_count, 0);
+    for (const auto& node : model.nodes) {
+      for (int c : node.children) {
+        if (c >= 0 && static_cast<std::size_t>(c) < node_count)
+          is_child[static_cast<std::size_t>(c)] = 1;
+      }
+    }
+    for (std::size_t i = 0; i < node_count; ++i) {
+      if (!is_child[i]) roots.push_back(static_cast<int>(i));
+    }
+  }
+
+  // Depth-first over the node tree with an explicit stack; a node reached twice means a cycle
+  // or a shared child, which glTF forbids (and which would otherwise loop forever).
+  struct Item {
+    int node;
+    Eigen::Matrix4d parent;
+    bool parent_identity;
+  };
+  std::vector<char> visited(node_count, 0);
+  std::vector<Item> stack;
+  for (auto it = roots.rbegin(); it != roots.rend(); ++it) {
+    stack.push_back({*it, Eigen::Matrix4d::Identity(), true});
+  }
+  while (!stack.empty()) {
+    const Item item = stack.back();
+    stack.pop_back();
+    if (item.node < 0 || static_cast<std::size_t>(item.node) >= node_count) {
+      throw Error(ErrorCode::BadHeader,
+                  "glTF: node " + std::to_string(item.node) + " does not exist (" +
+                      std::to_string(node_count) + " nodes)",
+                  Location{name});
+    }
+    if (visited[static_cast<std::size_t>(item.node)]) {
+      throw Error(ErrorCode::BadHeader,
+                  "glTF: node " + std::to_string(item.node) +
+                      " is reached twice (a cycle, or a node with two parents)",
+                  Location{name});
+    }
+    visited[static_cast<std::size_t>(item.node)] = 1;
+    const tinygltf::Node& node = model.nodes[static_cast<std::size_t>(item.node)];
+    const Eigen::Matrix4d local = local_transform(ctx, node, item.node);
+    const bool local_identity = local == Eigen::Matrix4d::Identity();
+    const Eigen::Matrix4d world =
+        item.parent_identity ? local : Eigen::Matrix4d(item.parent * local);
+    const bool identity = item.parent_identity && local_identity;
+    if (node.mesh >= 0) {
+      if (static_cast<std::size_t>(node.mesh) >= model.meshes.size()) {
+        throw Error(ErrorCode::BadHeader,
+                    "glTF: node " + std::to_string(item.node) + " refers to mesh " +
+                        std::to_string(node.mesh) + ", which does not exist (" +
+                        std::to_string(model.meshes.size()) + " meshes)",
+                    Location{name});
+      }
+      const auto& mesh = model.meshes[static_cast<std::size_t>(node.mesh)];
+      for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
+        reader.add(node.mesh, static_cast<int>(p), world, identity);
+      }
+    }
+    for (auto it = node.children.rbegin(); it != node.children.rend(); ++it) {
+      stack.push_back({*it, world, identity});
+    }
+  }
+
+  if (soup.face_count() == 0) {
+    throw Error(ErrorCode::Empty,
+                "glTF: no triangles in the scene (" + std::to_string(model.meshes.size()) +
+                    " meshes, " + std::to_string(reader.skipped) + " point/line primitives)",
+                Location{name});
+  }
+  if (reader.sources && soup.vertex_source.size() == soup.positions.size()) {
+    soup.source_kind = SourceKind::ByteOffset;
+  } else {
+    soup.vertex_source.clear();
+    soup.face_source.clear();
+  }
+  if (reader.skipped > 0) {
+    soup.warnings.push_back("glTF: skipped " + std::to_string(reader.skipped) +
+                            " point/line primitive(s)");
+  }
+  if (reader.degenerate > 0) {
+    soup.warnings.push_back("glTF: skipped " + std::to_string(reader.degenerate) +
+                            " strip/fan primitive(s) with fewer than 3 vertices");
+  }
+  if (!warn.empty()) soup.warnings.push_back("glTF: " + clip_text(warn));
+  return soup;
+}
+
+// ---------------------------------------------------------------------------------------------
+// GLB writer building blocks
+// ---------------------------------------------------------------------------------------------
+namespace {
+
+/// A model with the asset block and one (empty) buffer, the one a GLB stores in its BIN chunk;
+/// `reserve` bytes are set aside for it (growing a large buffer costs copies).
+tinygltf::Model new_glb_model(std::size_t reserve) {
+  tinygltf::Model model;
+  model.asset.version = "2.0";
+  model.asset.generator = "spheremorph";
+  model.buffers.emplace_back();
+  model.buffers[0].data.reserve(reserve);
+  return model;
+}
+
+/// Appends bytes to buffer 0 at a 4-byte aligned offset as a new buffer view; returns its index.
+/// `target` is TINYGLTF_TARGET_ARRAY_BUFFER, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER, or 0.
+int add_buffer_view(tinygltf::Model& model, const void* data, std::size_t size, int target) {
+  std::vector<unsigned char>& buf = model.buffers[0].data;
+  buf.resize((buf.size() + 3) / 4 * 4, 0);
+  tinygltf::BufferView view;
+  view.buffer = 0;
+  view.byteOffset = buf.size();
+  view.byteLength = size;
+  view.target = target;
+  const auto* bytes = static_cast<const unsigned char*>(data);
+  buf.insert(buf.end(), bytes, bytes + size);
+  model.bufferViews.push_back(view);
+  return static_cast<int>(model.bufferViews.size()) - 1;
+}
+
+/// Adds a float32 VEC3 accessor over xyz (3·n floats) with its own view; min/max are set (glTF
+/// requires them for POSITION and morph-target positions). Returns the accessor index.
+int add_vec3_accessor(tinygltf::Model& model, const std::vector<float>& xyz, int target) {
+  tinygltf::Accessor acc;
+  acc.bufferView = add_buffer_view(model, xyz.data(), xyz.size() * sizeof(float), target);
+  acc.byteOffset = 0;
+  acc.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+  acc.type = TINYGLTF_TYPE_VEC3;
+  acc.count = xyz.size() / 3;
+  acc.minValues.assign(3, 0.0);
+  acc.maxValues.assign(3, 0.0);
+  for (std::size_t i = 0; i < acc.count; ++i) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      const double x = xyz[i * 3 + k];
+      if (i == 0 || x < acc.minValues[k]) acc.minValues[k] = x;
+      if (i == 0 || x > acc.maxValues[k]) acc.maxValues[k] = x;
+    }
+  }
+  model.accessors.push_back(acc);
+  return static_cast<int>(model.accessors.size()) - 1;
+}
+
+/// Adds the faces as a uint32 SCALAR index accessor (ELEMENT_ARRAY_BUFFER); returns its index.
+int add_index_accessor(tinygltf::Model& model, const Eigen::MatrixX3i& F) {
+  std::vector<std::uint32_t> indices(static_cast<std::size_t>(F.rows()) * 3);
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    for (int k = 0; k < 3; ++k)
+      indices[static_cast<std::size_t>(f) * 3 + k] = static_cast<std::uint32_t>(F(f, k));
+  }
+  tinygltf::Accessor acc;
+  acc.bufferView = add_buffer_view(model, indices.data(), indices.size() * sizeof(std::uint32_t),
+                                   TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+  acc.byteOffset = 0;
+  acc.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+  acc.type = TINYGLTF_TYPE_SCALAR;
+  acc.count = indices.size();
+  model.accessors.push_back(acc);
+  return static_cast<int>(model.accessors.size()) - 1;
+}
+
+/// The float32 positions of a mesh. \throw Error(NonFinite) for a coordinate that is not a
+/// finite float32; Error(InvalidArgument) for a face index outside the vertices.
+std::vector<float> glb_positions(const Mesh& mesh) {
+  const Eigen::Index nv = mesh.V.rows();
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      if (mesh.F(f, k) < 0 || mesh.F(f, k) >= nv) {
+        throw Error(ErrorCode::InvalidArgument,
+                    "cannot write GLB: face " + std::to_string(f) + " corner " + std::to_string(k) +
+                        " has vertex index " + std::to_string(mesh.F(f, k)) + ", outside [0, " +
+                        std::to_string(nv) + ")");
+      }
+    }
+  }
+  std::vector<float> out(static_cast<std::size_t>(nv) * 3);
+  for (Eigen::Index v = 0; v < nv; ++v) {
+    for (int k = 0; k < 3; ++k) {
+      const double x = mesh.V(v, k);
+      if (!(std::fabs(x) <= static_cast<double>(FLT_MAX))) {
+        char buf[32];
+        const std::string text(buf, std::to_chars(buf, buf + sizeof buf, x).ptr);
+        throw Error(ErrorCode::NonFinite, "cannot write GLB: vertex " + std::to_string(v) +
+                                              " has coordinate " + text +
+                                              ", which is not a finite float32");
+      }
+      out[static_cast<std::size_t>(v) * 3 + k] = static_cast<float>(x);
+    }
+  }
+  return out;
+}
+
+/// Area-weighted unit vertex normals (float32 xyz). A vertex whose faces' normals cancel (or that
+/// has no face) gets +z, since glTF requires unit normals.
+std::vector<float> vertex_normals(const Mesh& mesh) {
+  std::vector<Eigen::Vector3d> N(static_cast<std::size_t>(mesh.V.rows()), Eigen::Vector3d::Zero());
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
+    const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0));
+    const Eigen::Vector3d b = mesh.V.row(mesh.F(f, 1));
+    const Eigen::Vector3d c = mesh.V.row(mesh.F(f, 2));
+    const Eigen::Vector3d n = (b - a).cross(c - a);  // length = twice the area
+    for (int k = 0; k < 3; ++k) N[static_cast<std::size_t>(mesh.F(f, k))] += n;
+  }
+  std::vector<float> out(static_cast<std::size_t>(mesh.V.rows()) * 3);
+  for (Eigen::Index v = 0; v < mesh.V.rows(); ++v) {
+    Eigen::Vector3d n = N[static_cast<std::size_t>(v)];
+    // Rescale first so that tiny or huge sums normalise without underflow or overflow.
+    const double m = n.cwiseAbs().maxCoeff();
+    if (m > 0 && std::isfinite(m)) {
+      n /= m;
+      n.normalize();
+    } else {
+      n = Eigen::Vector3d::UnitZ();
+    }
+    for (int k = 0; k < 3; ++k) out[static_cast<std::size_t>(v) * 3 + k] = static_cast<float>(n(k));
+  }
+  return out;
+}
+
+/// Adds a mesh with one TRIANGLES primitive, a node showing it and a default scene holding the
+/// node. Returns the mesh index (a later exporter adds morph targets to its primitive).
+int add_mesh_node(tinygltf::Model& model, int position, int normal, int indices) {
+  tinygltf::Primitive prim;
+  prim.attributes["POSITION"] = position;
+  if (normal >= 0) prim.attributes["NORMAL"] = normal;
+  prim.indices = indices;
+  prim.mode = TINYGLTF_MODE_TRIANGLES;
+  tinygltf::Mesh mesh;
+  mesh.primitives.push_back(prim);
+  model.meshes.push_back(mesh);
+  tinygltf::Node node;
+  node.mesh = static_cast<int>(model.meshes.size()) - 1;
+  model.nodes.push_back(node);
+  tinygltf::Scene scene;
+  scene.nodes.push_back(static_cast<int>(model.nodes.size()) - 1);
+  model.scenes.push_back(scene);
+  model.defaultScene = static_cast<int>(model.scenes.size()) - 1;
+  return node.mesh;
+}
+
+/// Serialises a model as GLB (buffer 0 becomes the BIN chunk).
+/// \throw Error(InvalidArgument) when the result would exceed the 4 GiB a GLB can hold.
+std::string serialize_glb(const tinygltf::Model& model) {
+  std::size_t total = 0;
+  for (const auto& b : model.buffers) total += b.data.size();
+  if (total > (std::uint64_t{1} << 32) - (std::uint64_t{1} << 20)) {
+    throw Error(ErrorCode::InvalidArgument,
+                "cannot write GLB: " + std::to_string(total) + " bytes of data, over 4 GiB");
+  }
+  tinygltf::TinyGLTF writer;
+  // The stream writes into a string reserved for the whole file, so it never regrows.
+  std::string storage;
+  storage.reserve(total + (std::size_t{1} << 16));
+  std::ostringstream out(std::move(storage));
+  if (!writer.WriteGltfSceneToStream(&model, out, false, true)) {
+    throw Error(ErrorCode::Internal, "tinygltf could not serialise the GLB");
+  }
+  return std::move(out).str();
+}
+
+}  // namespace
+
+std::string encode_glb(const Mesh& mesh) {
+  if (mesh.V.rows() == 0 || mesh.F.rows() == 0) {
+    throw Error(ErrorCode::Empty, "cannot write GLB: the mesh has " +
+                                      std::to_string(mesh.V.rows()) + " vertices and " +
+                                      std::to_string(mesh.F.rows()) + " faces");
+  }
+  const std::vector<float> positions = glb_positions(mesh);
+  tinygltf::Model model = new_glb_model(static_cast<std::size_t>(mesh.V.rows()) * 24 +
+                                        static_cast<std::size_t>(mesh.F.rows()) * 12 + 16);
+  const int position = add_vec3_accessor(model, positions, TINYGLTF_TARGET_ARRAY_BUFFER);
+  const int normal = add_vec3_accessor(model, vertex_normals(mesh), TINYGLTF_TARGET_ARRAY_BUFFER);
+  // NORMAL needs no min/max; they are harmless and keep the block reusable as it is.
+  const int indices = add_index_accessor(model, mesh.F);
+  add_mesh_node(model, position, normal, indices);
+  return serialize_glb(model);
+}
+
 }  // namespace spheremorph::detail

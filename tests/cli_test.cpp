@@ -17,15 +17,15 @@ using spheremorph::test::write_temp;
 
 namespace {
 
-struct Run {
+struct CliRun {
   int code = -1;
   std::string out;
 };
 
 // Runs the tool with arguments (already shell-quoted where needed); stderr goes to stderr_file.
-Run run(const std::string& args, bool merge_stderr = false) {
+CliRun run_cli(const std::string& args, bool merge_stderr = false) {
   const std::string cmd = "timeout 300 " + cli_path() + " " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
-  Run r;
+  CliRun r;
   FILE* p = ::popen(cmd.c_str(), "r");
   if (!p) return r;
   char buf[4096];
@@ -41,47 +41,47 @@ std::string q(const std::string& s) { return "'" + s + "'"; }
 }  // namespace
 
 TEST(Cli, VersionAndHelp) {
-  Run v = run("--version");
+  CliRun v = run_cli("--version");
   EXPECT_EQ(v.code, 0);
   EXPECT_NE(v.out.find("spheremorph 0."), std::string::npos) << v.out;
-  Run h = run("--help");
+  CliRun h = run_cli("--help");
   EXPECT_EQ(h.code, 0);
   for (const char* word : {"check", "repair", "convert", "Exit codes"}) {
     EXPECT_NE(h.out.find(word), std::string::npos) << word;
   }
-  Run hc = run("check --help");
+  CliRun hc = run_cli("check --help");
   EXPECT_EQ(hc.code, 0);
   EXPECT_NE(hc.out.find("--json"), std::string::npos);
-  Run hr = run("repair --help");
+  CliRun hr = run_cli("repair --help");
   EXPECT_EQ(hr.code, 0);
   for (const char* flag : {"--fill-holes", "--remove-degenerate", "--largest-component",
                            "--split-nonmanifold", "--reorient", "--weld"}) {
     EXPECT_NE(hr.out.find(flag), std::string::npos) << flag;
   }
-  EXPECT_EQ(run("convert --help").code, 0);
+  EXPECT_EQ(run_cli("convert --help").code, 0);
 }
 
 TEST(Cli, UsageErrorsExit4) {
-  EXPECT_EQ(run("").code, 4);
-  EXPECT_EQ(run("frobnicate").code, 4);
-  EXPECT_EQ(run("repair " + q(shared_mesh("bunny.obj"))).code, 4);  // no -o
-  EXPECT_EQ(run("convert " + q(shared_mesh("bunny.obj")) + " " + q((temp_dir() / "x.xyz").string())).code, 4);
+  EXPECT_EQ(run_cli("").code, 4);
+  EXPECT_EQ(run_cli("frobnicate").code, 4);
+  EXPECT_EQ(run_cli("repair " + q(shared_mesh("bunny.obj"))).code, 4);  // no -o
+  EXPECT_EQ(run_cli("convert " + q(shared_mesh("bunny.obj")) + " " + q((temp_dir() / "x.xyz").string())).code, 4);
   EXPECT_FALSE(fs::exists(temp_dir() / "x.xyz"));
 }
 
 TEST(Cli, CheckExitCodes) {
-  EXPECT_EQ(run("check " + q(shared_mesh("bunny.obj"))).code, 0);
-  EXPECT_EQ(run("check " + q(shared_mesh("bob.ply"))).code, 1);
+  EXPECT_EQ(run_cli("check " + q(shared_mesh("bunny.obj"))).code, 0);
+  EXPECT_EQ(run_cli("check " + q(shared_mesh("bob.ply"))).code, 1);
   const std::string bad = write_temp("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 0\n");
-  EXPECT_EQ(run("check " + q(bad)).code, 2);
+  EXPECT_EQ(run_cli("check " + q(bad)).code, 2);
   // The worst verdict wins across several files.
-  EXPECT_EQ(run("check " + q(shared_mesh("bunny.obj")) + " " + q(shared_mesh("bob.ply"))).code, 1);
-  EXPECT_EQ(run("check " + q(shared_mesh("bob.ply")) + " " + q(bad)).code, 2);
+  EXPECT_EQ(run_cli("check " + q(shared_mesh("bunny.obj")) + " " + q(shared_mesh("bob.ply"))).code, 1);
+  EXPECT_EQ(run_cli("check " + q(shared_mesh("bob.ply")) + " " + q(bad)).code, 2);
 }
 
 TEST(Cli, CheckJsonHasTheContractKeys) {
   const std::string bad = write_temp("bad2.obj", "v 0 0 0\nf 1 2 3\n");
-  Run r = run("check --json " + q(shared_mesh("bunny.obj")) + " " + q(shared_mesh("skull.obj")) + " " + q(bad));
+  CliRun r = run_cli("check --json " + q(shared_mesh("bunny.obj")) + " " + q(shared_mesh("skull.obj")) + " " + q(bad));
   EXPECT_EQ(r.code, 2);
   std::vector<nlohmann::json> objs;
   std::size_t start = 0;
@@ -115,17 +115,17 @@ TEST(Cli, CheckJsonHasTheContractKeys) {
 TEST(Cli, RepairFillHolesWritesAUsableMesh) {
   for (const char* name : {"bunny_holes.obj", "hand_open.obj"}) {
     const std::string out = (temp_dir() / (std::string("filled_") + name)).string();
-    Run r = run("repair " + q(shared_mesh(name)) + " --fill-holes -o " + q(out));
+    CliRun r = run_cli("repair " + q(shared_mesh(name)) + " --fill-holes -o " + q(out));
     EXPECT_EQ(r.code, 0) << name;
     ASSERT_TRUE(fs::exists(out)) << name;
-    EXPECT_EQ(run("check " + q(out)).code, 0) << name;
+    EXPECT_EQ(run_cli("check " + q(out)).code, 0) << name;
   }
 }
 
 TEST(Cli, RepairThatFailsWritesNothing) {
   const std::string out = (temp_dir() / "bob_repaired.obj").string();
   const std::string report = (temp_dir() / "bob_report.json").string();
-  Run r = run("repair " + q(shared_mesh("bob.ply")) + " --fill-holes -o " + q(out) + " --report " + q(report), true);
+  CliRun r = run_cli("repair " + q(shared_mesh("bob.ply")) + " --fill-holes -o " + q(out) + " --report " + q(report), true);
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.out.find("GENUS"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(out));
@@ -138,7 +138,7 @@ TEST(Cli, RepairThatFailsWritesNothing) {
 
 TEST(Cli, RepairWithoutTheNeededFlagFails) {
   const std::string out = (temp_dir() / "hand_not_filled.obj").string();
-  Run r = run("repair " + q(shared_mesh("hand_open.obj")) + " -o " + q(out), true);
+  CliRun r = run_cli("repair " + q(shared_mesh("hand_open.obj")) + " -o " + q(out), true);
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.out.find("NOT_CLOSED"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(out));
@@ -147,8 +147,8 @@ TEST(Cli, RepairWithoutTheNeededFlagFails) {
 TEST(Cli, ConvertToEveryFormatAndBack) {
   for (const char* ext : {"obj", "off", "ply", "stl", "glb"}) {
     const std::string out = (temp_dir() / (std::string("spot.") + ext)).string();
-    EXPECT_EQ(run("convert " + q(shared_mesh("spot_quads.obj")) + " " + q(out)).code, 0) << ext;
-    Run c = run("check --json " + q(out));
+    EXPECT_EQ(run_cli("convert " + q(shared_mesh("spot_quads.obj")) + " " + q(out)).code, 0) << ext;
+    CliRun c = run_cli("check --json " + q(out));
     EXPECT_EQ(c.code, 0) << ext;
     auto j = nlohmann::json::parse(c.out);
     EXPECT_EQ(j["faces"], 5856) << ext;  // the quads were triangulated
@@ -158,12 +158,12 @@ TEST(Cli, ConvertToEveryFormatAndBack) {
 
 TEST(Cli, ConvertMissingInputIsUsageOrUnreadable) {
   // CLI11 checks that the input exists: a usage error before anything is read.
-  EXPECT_EQ(run("convert /nonexistent/a.obj " + q((temp_dir() / "a.ply").string())).code, 4);
+  EXPECT_EQ(run_cli("convert /nonexistent/a.obj " + q((temp_dir() / "a.ply").string())).code, 4);
   EXPECT_FALSE(fs::exists(temp_dir() / "a.ply"));
 }
 
 TEST(Cli, WriteFailureExit3) {
-  EXPECT_EQ(run("convert " + q(shared_mesh("bunny.obj")) + " /proc/spheremorph-cannot-write.obj").code, 3);
+  EXPECT_EQ(run_cli("convert " + q(shared_mesh("bunny.obj")) + " /proc/spheremorph-cannot-write.obj").code, 3);
 }
 
 #ifdef SPHEREMORPH_ASSIMP_DIR
@@ -177,7 +177,7 @@ TEST(Cli, AssimpCorpusNeverCrashes) {
     for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     if (ext != ".obj" && ext != ".off" && ext != ".ply" && ext != ".stl") continue;
     ++files;
-    Run r = run("check " + q(e.path().string()), true);
+    CliRun r = run_cli("check " + q(e.path().string()), true);
     EXPECT_TRUE(r.code == 0 || r.code == 1 || r.code == 2) << e.path() << " exit " << r.code << "\n" << r.out;
     if (r.code == 2) {
       EXPECT_NE(r.out.find("spheremorph: error: "), std::string::npos) << e.path() << "\n" << r.out;

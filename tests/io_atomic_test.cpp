@@ -1,0 +1,205 @@
+// Tests of io.cpp's plumbing: atomic writes (no partial or temporary file survives a failure),
+// write_mesh's format choice, format_from_extension and sniff_format.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "helpers.h"
+#include "spheremorph/errors.h"
+#include "spheremorph/io.h"
+
+namespace spheremorph {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A fresh empty folder under the test binary's temp dir.
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = test::temp_dir() / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+/// The names in a folder.
+std::vector<std::string> names_in(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+/// Runs f, expects Error with `code`, and returns its message.
+template <typename F>
+std::string expect_error(ErrorCode code, F&& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), code) << e.what();
+    return e.what();
+  }
+  ADD_FAILURE() << "no error thrown";
+  return "";
+}
+
+TEST(WriteFileAtomically, CreatesTheFileWithTheBytes) {
+  const fs::path dir = fresh_dir("create");
+  const std::string bytes("a\0b\nc", 5);
+  write_file_atomically((dir / "x.bin").string(), bytes);
+  EXPECT_EQ(read_file((dir / "x.bin").string()), bytes);
+  EXPECT_EQ(names_in(dir), std::vector<std::string>{"x.bin"});
+}
+
+TEST(WriteFileAtomically, ReplacesAnExistingFile) {
+  const fs::path dir = fresh_dir("replace");
+  const std::string path = (dir / "mesh.obj").string();
+  write_file_atomically(path, "old contents, longer than the new ones\n");
+  write_file_atomically(path, "new\n");
+  EXPECT_EQ(read_file(path), "new\n");
+  EXPECT_EQ(names_in(dir), std::vector<std::string>{"mesh.obj"});
+}
+
+TEST(WriteFileAtomically, GivesTheUsualPermissions) {
+  const fs::path dir = fresh_dir("perms");
+  const std::string path = (dir / "p.obj").string();
+  const mode_t old = ::umask(022);
+  write_file_atomically(path, "x");
+  ::umask(old);
+  struct stat st {};
+  ASSERT_EQ(::stat(path.c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 0777, 0644u);  // not mkstemp's 0600
+}
+
+TEST(WriteFileAtomically, MissingFolderIsIoAndLeavesNothing) {
+  const fs::path dir = fresh_dir("missing");
+  const std::string path = (dir / "no_such_folder" / "x.obj").string();
+  const std::string what = expect_error(ErrorCode::Io, [&] { write_file_atomically(path, "x"); });
+  EXPECT_NE(what.find(path), std::string::npos) << what;
+  EXPECT_FALSE(fs::exists(path));
+  EXPECT_TRUE(names_in(dir).empty());
+}
+
+TEST(WriteFileAtomically, UnwritableFolderIsIo) {
+  // /proc refuses new files even for root.
+  const std::string path = "/proc/spheremorph-atomic-test.obj";
+  expect_error(ErrorCode::Io, [&] { write_file_atomically(path, "x"); });
+  EXPECT_FALSE(fs::exists(path));
+}
+
+TEST(WriteFileAtomically, FailedRenameRemovesTheTemporaryFile) {
+  // The target is a non-empty folder: the temporary file is written, the rename fails.
+  const fs::path dir = fresh_dir("rename");
+  const fs::path target = dir / "taken";
+  fs::create_directories(target / "inside");
+  expect_error(ErrorCode::Io, [&] { write_file_atomically(target.string(), "data"); });
+  EXPECT_EQ(names_in(dir), std::vector<std::string>{"taken"});
+  EXPECT_EQ(names_in(target), std::vector<std::string>{"inside"});
+}
+
+TEST(WriteMesh, FormatFromTheExtension) {
+  const fs::path dir = fresh_dir("write_mesh");
+  const Mesh m = test::tetrahedron_mesh();
+  for (const char* ext : {"obj", "OFF", "ply", "Stl", "glb"}) {
+    const std::string path = (dir / (std::string("t.") + ext)).string();
+    write_mesh(path, m);
+    EXPECT_EQ(read_file(path), encode_mesh(m, format_from_extension(path))) << ext;
+  }
+  EXPECT_EQ(names_in(dir).size(), 5u);
+}
+
+TEST(WriteMesh, UnknownOrTextGltfExtensionIsUnknownFormatAndWritesNothing) {
+  const fs::path dir = fresh_dir("write_mesh_unknown");
+  for (const char* name : {"t.xyz", "t.gltf", "noext"}) {
+    expect_error(ErrorCode::UnknownFormat,
+                 [&] { write_mesh((dir / name).string(), test::tetrahedron_mesh()); });
+  }
+  EXPECT_TRUE(names_in(dir).empty());
+}
+
+TEST(WriteMesh, EncoderFailureWritesNothing) {
+  const fs::path dir = fresh_dir("write_mesh_bad");
+  Mesh m = test::tetrahedron_mesh();
+  m.F(0, 0) = -1;
+  expect_error(ErrorCode::InvalidArgument, [&] { write_mesh((dir / "bad.obj").string(), m); });
+  EXPECT_TRUE(names_in(dir).empty());
+}
+
+TEST(FormatFromExtension, CaseInsensitiveAndOnlyTheLastComponent) {
+  EXPECT_EQ(format_from_extension("a.obj"), Format::Obj);
+  EXPECT_EQ(format_from_extension("dir/A.OBJ"), Format::Obj);
+  EXPECT_EQ(format_from_extension("x.Off"), Format::Off);
+  EXPECT_EQ(format_from_extension("x.tar.ply"), Format::Ply);
+  EXPECT_EQ(format_from_extension("x.STL"), Format::Stl);
+  EXPECT_EQ(format_from_extension("scene.gltf"), Format::Gltf);
+  EXPECT_EQ(format_from_extension("scene.GlB"), Format::Glb);
+  EXPECT_EQ(format_from_extension("my.obj/mesh"), Format::Unknown);
+  EXPECT_EQ(format_from_extension("my.obj\\mesh"), Format::Unknown);
+  EXPECT_EQ(format_from_extension("mesh"), Format::Unknown);
+  EXPECT_EQ(format_from_extension("mesh.objx"), Format::Unknown);
+  EXPECT_EQ(format_from_extension("mesh."), Format::Unknown);
+  EXPECT_EQ(format_from_extension(""), Format::Unknown);
+}
+
+TEST(SniffFormat, MagicNumbersAndHeaders) {
+  EXPECT_EQ(sniff_format("glTF\x02\0\0\0"), Format::Glb);
+  EXPECT_EQ(sniff_format("ply\nformat ascii 1.0\n"), Format::Ply);
+  EXPECT_EQ(sniff_format("ply\r\nformat ascii 1.0\r\n"), Format::Ply);
+  EXPECT_EQ(sniff_format("plywood"), Format::Unknown);
+  EXPECT_EQ(sniff_format("solid cube\nfacet normal 0 0 1\n"), Format::Stl);
+  EXPECT_EQ(sniff_format("  solid\n"), Format::Stl);
+  EXPECT_EQ(sniff_format("solidify 1 2 3\n"), Format::Unknown);
+  EXPECT_EQ(sniff_format("{\n  \"asset\": {\"version\": \"2.0\"}\n}"), Format::Gltf);
+  EXPECT_EQ(sniff_format("{\"meshes\": []}"), Format::Unknown);
+  EXPECT_EQ(sniff_format("OFF\n4 4 0\n"), Format::Off);
+  EXPECT_EQ(sniff_format("# comment\n\nCOFF 4 4 0\n"), Format::Off);
+  EXPECT_EQ(sniff_format("NOFF\n"), Format::Off);
+  EXPECT_EQ(sniff_format("# exported\nv 1 2 3\n"), Format::Obj);
+  EXPECT_EQ(sniff_format("mtllib a.mtl\nv 1 2 3\n"), Format::Obj);
+  EXPECT_EQ(sniff_format("o thing\n"), Format::Obj);
+  EXPECT_EQ(sniff_format("hello world\n"), Format::Unknown);
+  EXPECT_EQ(sniff_format(""), Format::Unknown);
+}
+
+TEST(SniffFormat, BinaryStlBySizeEvenWhenTheHeaderSaysSolid) {
+  std::string stl(84 + 2 * 50, '\0');
+  std::memcpy(stl.data(), "solid but binary", 16);
+  const std::uint32_t n = 2;
+  std::memcpy(stl.data() + 80, &n, 4);
+  EXPECT_EQ(sniff_format(stl), Format::Stl);
+  // One byte more breaks the size rule; then "solid" decides (ascii STL).
+  EXPECT_EQ(sniff_format(stl + "x"), Format::Stl);
+  // Without "solid" and with the wrong size, the content does not decide.
+  std::string other(84 + 50 + 1, '\0');
+  std::memcpy(other.data() + 80, &n, 4);
+  EXPECT_EQ(sniff_format(other), Format::Unknown);
+}
+
+TEST(SniffFormat, OurEncodersAreRecognised) {
+  const Mesh m = test::tetrahedron_mesh();
+  EXPECT_EQ(sniff_format(encode_mesh(m, Format::Obj)), Format::Obj);
+  EXPECT_EQ(sniff_format(encode_mesh(m, Format::Off)), Format::Off);
+  EXPECT_EQ(sniff_format(encode_mesh(m, Format::Ply)), Format::Ply);
+  EXPECT_EQ(sniff_format(encode_mesh(m, Format::Stl)), Format::Stl);
+  EXPECT_EQ(sniff_format(encode_mesh(m, Format::Glb)), Format::Glb);
+}
+
+TEST(ReadFile, MissingFileAndFolderAreIo) {
+  const fs::path dir = fresh_dir("read_file");
+  expect_error(ErrorCode::Io, [&] { read_file((dir / "nope.obj").string()); });
+  expect_error(ErrorCode::Io, [&] { read_file(dir.string()); });
+}
+
+TEST(ReadFile, OverTheLimitIsTooLarge) {
+  const fs::path dir = fresh_dir("read_file_limit");
+  write_file_atomically((dir / "big.obj").string(), std::string(101, 'x'));
+  expect_error(ErrorCode::TooLarge, [&] { read_file((dir / "big.obj").string(), 100); });
+  EXPECT_EQ(read_file((dir / "big.obj").string(), 101).size(), 101u);
+}
+
+}  // namespace
+}  // namespace spheremorph

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -233,17 +234,42 @@ void write_mesh(const std::string& path, const Mesh& mesh, Format format) {
   write_file_atomically(path, encode_mesh(mesh, format));
 }
 
+namespace {
+
+// Creates a new file beside `target` with open(O_CREAT | O_EXCL, 0666), so that the process umask
+// applies as for any new file (mkstemp would force 0600, and reading the umask races with other
+// threads). The name is short and hidden: ".<stem>.tmp-<pid>-<n>", with the stem cut to keep the
+// whole name well under NAME_MAX.
+int create_temp_beside(const std::filesystem::path& target, std::string& tmp_path) {
+  static std::atomic<unsigned> counter{0};
+  const std::filesystem::path dir =
+      target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
+  const std::string stem = target.filename().string().substr(0, 64);
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    tmp_path = (dir / ("." + stem + ".tmp-" + std::to_string(::getpid()) + "-" +
+                       std::to_string(counter.fetch_add(1))))
+                   .string();
+    const int fd = ::open(tmp_path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd >= 0 || errno != EEXIST) return fd;
+  }
+  errno = EEXIST;
+  return -1;
+}
+
+}  // namespace
+
 void write_file_atomically(const std::string& path, std::string_view bytes) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  std::string tmpl = (dir / ("." + target.filename().string() + ".tmp-XXXXXX")).string();
-  const int fd = ::mkstemp(tmpl.data());
+  std::string tmp;
+  const int fd = create_temp_beside(std::filesystem::path(path), tmp);
   if (fd < 0) {
     throw Error(ErrorCode::Io,
                 std::string("cannot create a temporary file: ") + std::strerror(errno),
                 Location{path});
   }
+  const auto fail = [&](const char* what, int err) {
+    ::unlink(tmp.c_str());
+    throw Error(ErrorCode::Io, std::string(what) + ": " + std::strerror(err), Location{path});
+  };
   std::size_t done = 0;
   while (done < bytes.size()) {
     const ssize_t w = ::write(fd, bytes.data() + done, bytes.size() - done);
@@ -251,27 +277,12 @@ void write_file_atomically(const std::string& path, std::string_view bytes) {
       if (errno == EINTR) continue;
       const int err = errno;
       ::close(fd);
-      ::unlink(tmpl.c_str());
-      throw Error(ErrorCode::Io, std::string("write failed: ") + std::strerror(err),
-                  Location{path});
+      fail("write failed", err);
     }
     done += static_cast<std::size_t>(w);
   }
-  // Files are created 0600 by mkstemp; give them the usual permissions (umask applies).
-  const mode_t mask = ::umask(0);
-  ::umask(mask);
-  ::fchmod(fd, 0666 & ~mask);
-  if (::close(fd) != 0) {
-    const int err = errno;
-    ::unlink(tmpl.c_str());
-    throw Error(ErrorCode::Io, std::string("close failed: ") + std::strerror(err), Location{path});
-  }
-  if (std::rename(tmpl.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmpl.c_str());
-    throw Error(ErrorCode::Io, std::string("cannot rename into place: ") + std::strerror(err),
-                Location{path});
-  }
+  if (::close(fd) != 0) fail("close failed", errno);
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) fail("cannot rename into place", errno);
 }
 
 }  // namespace spheremorph

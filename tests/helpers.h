@@ -18,19 +18,28 @@ namespace spheremorph::test {
 
 inline std::string shared_dir() { return SPHEREMORPH_SHARED_DIR; }
 inline std::string shared_mesh(const std::string& name) { return shared_dir() + "/meshes/" + name; }
-inline std::string corpus(const std::string& rel) { return std::string(SPHEREMORPH_CORPUS_DIR) + "/" + rel; }
+inline std::string corpus(const std::string& rel) {
+  return std::string(SPHEREMORPH_CORPUS_DIR) + "/" + rel;
+}
 inline std::string cli_path() { return SPHEREMORPH_CLI; }
 
-/// A fresh empty folder under the system temp dir, removed at the end of the test binary's life.
+/// A fresh empty folder under the system temp dir, removed when the test binary exits.
 inline std::filesystem::path temp_dir() {
-  static const std::filesystem::path dir = [] {
-    auto base = std::filesystem::temp_directory_path() /
-                ("spheremorph-test-" + std::to_string(::getpid()));
-    std::filesystem::remove_all(base);
-    std::filesystem::create_directories(base);
-    return base;
-  }();
-  return dir;
+  struct Folder {
+    std::filesystem::path path;
+    Folder() {
+      path = std::filesystem::temp_directory_path() /
+             ("spheremorph-test-" + std::to_string(::getpid()));
+      std::filesystem::remove_all(path);
+      std::filesystem::create_directories(path);
+    }
+    ~Folder() {
+      std::error_code ec;
+      std::filesystem::remove_all(path, ec);
+    }
+  };
+  static const Folder folder;
+  return folder.path;
 }
 
 /// Writes bytes to a file in temp_dir() and returns its path.
@@ -57,14 +66,16 @@ inline PolygonSoup tetrahedron() {
 
 /// Unit cube [0,1]^3 as 6 outward quads.
 inline PolygonSoup cube_quads() {
-  return soup_of({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}},
-                 {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}});
+  return soup_of(
+      {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}},
+      {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}});
 }
 
 /// Octahedron, outward.
 inline PolygonSoup octahedron() {
-  return soup_of({{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}},
-                 {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}});
+  return soup_of(
+      {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}},
+      {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}});
 }
 
 inline Mesh tetrahedron_mesh() { return to_mesh(tetrahedron()); }

@@ -203,3 +203,10 @@ TEST(ReadFile, OverTheLimitIsTooLarge) {
 
 }  // namespace
 }  // namespace spheremorph
+
+TEST(WriteFileAtomically, NamesNearTheLimitStillWrite) {
+  const std::string name(250, 'n');
+  const std::string path = (spheremorph::test::temp_dir() / name).string();
+  spheremorph::write_file_atomically(path, "abc");
+  EXPECT_EQ(std::filesystem::file_size(path), 3u);
+}

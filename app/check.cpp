@@ -36,11 +36,11 @@ int run_check(const CheckArgs& args, const ReadOptions& read, const Log& log) {
       }
       continue;
     }
-    if (!prepared.usable()) worst = std::max(worst, static_cast<int>(kNotUsable));
+    if (!file_usable(prepared)) worst = std::max(worst, static_cast<int>(kNotUsable));
     if (args.json) {
       std::printf("%s\n", check_json(file, soup.format, soup.warnings, prepared).dump().c_str());
     } else {
-      std::printf("%s: %s\n  %s\n", file.c_str(), prepared.usable() ? "usable" : "NOT usable",
+      std::printf("%s: %s\n  %s\n", file.c_str(), file_usable(prepared) ? "usable" : "NOT usable",
                   describe_counts(prepared.before).c_str());
       std::fflush(stdout);
       if (!log.quiet) print_details(soup.warnings, prepared, log.verbose);

@@ -10,7 +10,9 @@ namespace spheremorph::cli {
 int run_convert(const ConvertArgs& args, const ReadOptions& read, const Log& log) {
   const Format out_format = format_from_extension(args.output);
   if (out_format == Format::Unknown || out_format == Format::Gltf) {
-    log.error(args.output + ": cannot tell the output format from the extension (use .obj, .off, .ply, .stl or .glb)");
+    log.error(
+        args.output +
+        ": cannot tell the output format from the extension (use .obj, .off, .ply, .stl or .glb)");
     return kUsage;
   }
   PolygonSoup soup;
@@ -25,7 +27,8 @@ int run_convert(const ConvertArgs& args, const ReadOptions& read, const Log& log
   if (!log.quiet) print_details(soup.warnings, prepared, log.verbose);
   if (!prepared.usable()) {
     if (args.require_usable) {
-      log.error(args.input + ": not usable; " + args.output + " not written (drop --require-usable to convert anyway)");
+      log.error(args.input + ": not usable; " + args.output +
+                " not written (drop --require-usable to convert anyway)");
       return kNotUsable;
     }
     log.info("note: " + args.input + " is not usable for morphing; converting it anyway");

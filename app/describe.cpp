@@ -13,12 +13,15 @@ std::string plural(std::int64_t n, const char* one, const char* many) {
 }  // namespace
 
 std::string describe_counts(const ValidationReport& r) {
-  std::string s = plural(r.vertices, "vertex", "vertices") + ", " + plural(r.faces, "face", "faces");
+  std::string s =
+      plural(r.vertices, "vertex", "vertices") + ", " + plural(r.faces, "face", "faces");
   if (!r.faces_by_size.empty()) {
     std::string sizes;
     for (const auto& [n, c] : r.faces_by_size) {
       if (!sizes.empty()) sizes += ", ";
-      sizes += std::to_string(c) + (n == 3 ? " triangles" : n == 4 ? " quads" : " " + std::to_string(n) + "-gons");
+      sizes += std::to_string(c) + (n == 3   ? " triangles"
+                                    : n == 4 ? " quads"
+                                             : " " + std::to_string(n) + "-gons");
     }
     s += " (" + sizes + ")";
   }
@@ -31,6 +34,8 @@ std::string describe_counts(const ValidationReport& r) {
   return s;
 }
 
+bool file_usable(const PrepareResult& p) { return p.before.usable() && p.after.usable(); }
+
 void print_details(const std::vector<std::string>& reader_warnings, const PrepareResult& p,
                    bool verbose) {
   for (const auto& w : reader_warnings) std::fprintf(stderr, "  note: %s\n", w.c_str());
@@ -42,8 +47,15 @@ void print_details(const std::vector<std::string>& reader_warnings, const Prepar
   }
   for (const auto& f : p.fixes) std::fprintf(stderr, "  fixed: %s\n", f.message.c_str());
   for (const auto& w : p.after.warnings) std::fprintf(stderr, "  warning: %s\n", w.c_str());
-  for (const auto& d : p.after.problems) {
+  // The file's own problems; when the lossless fixes leave some, those are the ones that matter.
+  const auto& problems = p.after.usable() ? p.before.problems : p.after.problems;
+  for (const auto& d : problems) {
     std::fprintf(stderr, "  %s: %s\n", error_code_name(d.code), d.message.c_str());
+  }
+  if (!p.before.usable() && p.after.usable()) {
+    std::fprintf(stderr,
+                 "  the lossless fixes above make it usable: 'spheremorph repair IN -o OUT' writes "
+                 "the fixed mesh\n");
   }
 }
 
@@ -62,7 +74,8 @@ nlohmann::json check_json(const std::string& file, const std::string& format,
   j["file"] = file;
   j["format"] = format;
   j["readable"] = true;
-  j["usable"] = p.usable();
+  j["usable"] = file_usable(p);
+  j["usable_after_fixes"] = p.usable();
   j["vertices"] = r.vertices;
   j["faces"] = r.faces;
   j["components"] = r.components;
@@ -72,12 +85,13 @@ nlohmann::json check_json(const std::string& file, const std::string& format,
   j["nonmanifold_edges"] = r.nonmanifold_edges;
   j["nonmanifold_vertices"] = r.nonmanifold_vertices.count;
   j["genus"] = r.genus ? nlohmann::json(*r.genus) : nlohmann::json(nullptr);
-  j["errors"] = diagnostics_json(p.after.problems);
+  j["errors"] = diagnostics_json(p.before.usable() ? p.after.problems : p.before.problems);
   nlohmann::json warnings = reader_warnings;
   for (const auto& w : p.after.warnings) warnings.push_back(w);
   j["warnings"] = warnings;
   nlohmann::json fixes = nlohmann::json::array();
-  for (const auto& f : p.fixes) fixes.push_back({{"step", f.step}, {"count", f.count}, {"message", f.message}});
+  for (const auto& f : p.fixes)
+    fixes.push_back({{"step", f.step}, {"count", f.count}, {"message", f.message}});
   j["fixes"] = fixes;
   j["as_read"] = nlohmann::json::parse(to_json(p.before));
   j["after_fixes"] = nlohmann::json::parse(to_json(p.after));

@@ -13,6 +13,12 @@ namespace spheremorph::cli {
 /// One line: "3301 vertices, 6598 faces (6598 triangles), 1 component, closed, manifold, genus 0".
 std::string describe_counts(const ValidationReport& r);
 
+/// The verdict of `check` on a file: usable as read and after the lossless fixes. (A file that only
+/// the fixes make usable — e.g. faces that repeat an index once duplicates are welded — is reported
+/// as not usable, with `usable_after_fixes` true: it agrees with meshcheck.py and the file's own
+/// state, and `repair` with no flags writes the fixed mesh.)
+bool file_usable(const PrepareResult& p);
+
 /// Prints the fixes, warnings and problems of a prepared mesh as indented lines on stderr.
 void print_details(const std::vector<std::string>& reader_warnings, const PrepareResult& p,
                    bool verbose);

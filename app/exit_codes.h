@@ -27,9 +27,12 @@ inline int exit_code_for(ErrorCode code) {
     case ErrorCode::BadIndex:
     case ErrorCode::IndexOverflow:
       return kUnreadable;
-    case ErrorCode::InvalidArgument: return kUsage;
-    case ErrorCode::Internal: return kInternal;
-    default: return kNotUsable;
+    case ErrorCode::InvalidArgument:
+      return kUsage;
+    case ErrorCode::Internal:
+      return kInternal;
+    default:
+      return kNotUsable;
   }
 }
 

@@ -18,7 +18,9 @@ struct Log {
     if (verbose && !quiet) std::fprintf(stderr, "%s\n", s.c_str());
   }
   /// Errors, always shown.
-  void error(const std::string& s) const { std::fprintf(stderr, "spheremorph: error: %s\n", s.c_str()); }
+  void error(const std::string& s) const {
+    std::fprintf(stderr, "spheremorph: error: %s\n", s.c_str());
+  }
 };
 
 }  // namespace spheremorph::cli

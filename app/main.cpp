@@ -27,7 +27,8 @@ void add_repair_flags(CLI::App* cmd, RepairOptions& o) {
                 "Keep only the largest edge-connected piece (by faces)");
   cmd->add_flag("--split-nonmanifold", o.split_nonmanifold,
                 "Give every fan of a pinched vertex or non-manifold edge its own vertices");
-  cmd->add_flag("--reorient", o.reorient, "Flip faces so that neighbours agree, then point outward");
+  cmd->add_flag("--reorient", o.reorient,
+                "Flip faces so that neighbours agree, then point outward");
   cmd->add_option("--weld", o.weld_epsilon, "Merge vertices closer than EPS (in the file's units)")
       ->check(CLI::NonNegativeNumber)
       ->type_name("EPS");
@@ -45,7 +46,8 @@ int main(int argc, char** argv) {
   Log log;
   ReadOptions read;
   app.add_flag("-q,--quiet", log.quiet, "Print only results and errors");
-  app.add_flag("-v,--verbose", log.verbose, "Print details (the input's own problems before fixes)");
+  app.add_flag("-v,--verbose", log.verbose,
+               "Print details (the input's own problems before fixes)");
   app.add_option("--max-faces", read.max_elements,
                  "Refuse inputs with more vertices, faces or corners than this (TOO_LARGE)")
       ->check(CLI::PositiveNumber);
@@ -56,7 +58,8 @@ int main(int argc, char** argv) {
   CLI::App* check_cmd = app.add_subcommand(
       "check",
       "Read each file and report whether it is usable: one component, closed, edge- and "
-      "vertex-manifold, consistently oriented, genus 0, no zero-area faces. Counts are those of the "
+      "vertex-manifold, consistently oriented, genus 0, no zero-area faces. Counts are those of "
+      "the "
       "file as read; the verdict is after the lossless fixes (welding exact duplicates, dropping "
       "unreferenced vertices and faces that repeat an index, triangulating polygons, flipping an "
       "inward mesh). Exit 0 when all are usable, 1 when some are not, 2 when some are unreadable.");
@@ -72,7 +75,8 @@ int main(int argc, char** argv) {
   repair_cmd->add_option("IN", repair.input, "Input mesh")->required()->check(CLI::ExistingPath);
   repair_cmd->add_option("-o,--output", repair.output, "Output mesh (.obj .off .ply .stl .glb)")
       ->required();
-  repair_cmd->add_option("--report", repair.report, "Write a JSON report of the repair to this file");
+  repair_cmd->add_option("--report", repair.report,
+                         "Write a JSON report of the repair to this file");
   add_repair_flags(repair_cmd, repair.options);
   repair_cmd->footer(kFooter);
 
@@ -82,7 +86,8 @@ int main(int argc, char** argv) {
       "Read IN with any reader and write OUT with any writer (format from the extension), after "
       "the lossless fixes.");
   convert_cmd->add_option("IN", convert.input, "Input mesh")->required()->check(CLI::ExistingPath);
-  convert_cmd->add_option("OUT", convert.output, "Output mesh (.obj .off .ply .stl .glb)")->required();
+  convert_cmd->add_option("OUT", convert.output, "Output mesh (.obj .off .ply .stl .glb)")
+      ->required();
   convert_cmd->add_flag("--require-usable", convert.require_usable,
                         "Refuse (exit 1) to convert a mesh that is not usable");
   convert_cmd->footer(kFooter);

@@ -11,7 +11,9 @@ namespace spheremorph::cli {
 int run_repair(const RepairArgs& args, const ReadOptions& read, const Log& log) {
   const Format out_format = format_from_extension(args.output);
   if (out_format == Format::Unknown || out_format == Format::Gltf) {
-    log.error(args.output + ": cannot tell the output format from the extension (use .obj, .off, .ply, .stl or .glb)");
+    log.error(
+        args.output +
+        ": cannot tell the output format from the extension (use .obj, .off, .ply, .stl or .glb)");
     return kUsage;
   }
   PolygonSoup soup;

@@ -13,7 +13,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   using namespace spheremorph;
   if (size == 0) return 0;
   // The first byte picks the reader (or content sniffing), the rest is the file.
-  static constexpr Format kFormats[] = {Format::Unknown, Format::Obj, Format::Off, Format::Ply,
+  static constexpr Format kFormats[] = {Format::Unknown, Format::Obj,  Format::Off, Format::Ply,
                                         Format::Stl,     Format::Gltf, Format::Glb};
   const Format format = kFormats[data[0] % 7];
   const std::string_view bytes(reinterpret_cast<const char*>(data + 1), size - 1);

@@ -33,7 +33,8 @@ int main(int argc, char** argv) {
     const std::filesystem::path root(argv[i]);
     if (std::filesystem::is_directory(root)) {
       for (const auto& e : std::filesystem::recursive_directory_iterator(root)) {
-        if (e.is_regular_file() && e.file_size() <= (std::uintmax_t{8} << 20)) run_file(e.path(), count);
+        if (e.is_regular_file() && e.file_size() <= (std::uintmax_t{8} << 20))
+          run_file(e.path(), count);
       }
     } else if (std::filesystem::is_regular_file(root)) {
       run_file(root, count);

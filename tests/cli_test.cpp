@@ -24,7 +24,8 @@ struct CliRun {
 
 // Runs the tool with arguments (already shell-quoted where needed); stderr goes to stderr_file.
 CliRun run_cli(const std::string& args, bool merge_stderr = false) {
-  const std::string cmd = "timeout 300 " + cli_path() + " " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
+  const std::string cmd =
+      "timeout 300 " + cli_path() + " " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
   CliRun r;
   FILE* p = ::popen(cmd.c_str(), "r");
   if (!p) return r;
@@ -65,7 +66,10 @@ TEST(Cli, UsageErrorsExit4) {
   EXPECT_EQ(run_cli("").code, 4);
   EXPECT_EQ(run_cli("frobnicate").code, 4);
   EXPECT_EQ(run_cli("repair " + q(shared_mesh("bunny.obj"))).code, 4);  // no -o
-  EXPECT_EQ(run_cli("convert " + q(shared_mesh("bunny.obj")) + " " + q((temp_dir() / "x.xyz").string())).code, 4);
+  EXPECT_EQ(
+      run_cli("convert " + q(shared_mesh("bunny.obj")) + " " + q((temp_dir() / "x.xyz").string()))
+          .code,
+      4);
   EXPECT_FALSE(fs::exists(temp_dir() / "x.xyz"));
 }
 
@@ -75,13 +79,15 @@ TEST(Cli, CheckExitCodes) {
   const std::string bad = write_temp("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 0\n");
   EXPECT_EQ(run_cli("check " + q(bad)).code, 2);
   // The worst verdict wins across several files.
-  EXPECT_EQ(run_cli("check " + q(shared_mesh("bunny.obj")) + " " + q(shared_mesh("bob.ply"))).code, 1);
+  EXPECT_EQ(run_cli("check " + q(shared_mesh("bunny.obj")) + " " + q(shared_mesh("bob.ply"))).code,
+            1);
   EXPECT_EQ(run_cli("check " + q(shared_mesh("bob.ply")) + " " + q(bad)).code, 2);
 }
 
 TEST(Cli, CheckJsonHasTheContractKeys) {
   const std::string bad = write_temp("bad2.obj", "v 0 0 0\nf 1 2 3\n");
-  CliRun r = run_cli("check --json " + q(shared_mesh("bunny.obj")) + " " + q(shared_mesh("skull.obj")) + " " + q(bad));
+  CliRun r = run_cli("check --json " + q(shared_mesh("bunny.obj")) + " " +
+                     q(shared_mesh("skull.obj")) + " " + q(bad));
   EXPECT_EQ(r.code, 2);
   std::vector<nlohmann::json> objs;
   std::size_t start = 0;
@@ -125,7 +131,9 @@ TEST(Cli, RepairFillHolesWritesAUsableMesh) {
 TEST(Cli, RepairThatFailsWritesNothing) {
   const std::string out = (temp_dir() / "bob_repaired.obj").string();
   const std::string report = (temp_dir() / "bob_report.json").string();
-  CliRun r = run_cli("repair " + q(shared_mesh("bob.ply")) + " --fill-holes -o " + q(out) + " --report " + q(report), true);
+  CliRun r = run_cli("repair " + q(shared_mesh("bob.ply")) + " --fill-holes -o " + q(out) +
+                         " --report " + q(report),
+                     true);
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.out.find("GENUS"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(out));
@@ -163,7 +171,10 @@ TEST(Cli, ConvertMissingInputIsUsageOrUnreadable) {
 }
 
 TEST(Cli, WriteFailureExit3) {
-  EXPECT_EQ(run_cli("convert " + q(shared_mesh("bunny.obj")) + " /proc/spheremorph-cannot-write.obj").code, 3);
+  EXPECT_EQ(
+      run_cli("convert " + q(shared_mesh("bunny.obj")) + " /proc/spheremorph-cannot-write.obj")
+          .code,
+      3);
 }
 
 #ifdef SPHEREMORPH_ASSIMP_DIR
@@ -178,7 +189,8 @@ TEST(Cli, AssimpCorpusNeverCrashes) {
     if (ext != ".obj" && ext != ".off" && ext != ".ply" && ext != ".stl") continue;
     ++files;
     CliRun r = run_cli("check " + q(e.path().string()), true);
-    EXPECT_TRUE(r.code == 0 || r.code == 1 || r.code == 2) << e.path() << " exit " << r.code << "\n" << r.out;
+    EXPECT_TRUE(r.code == 0 || r.code == 1 || r.code == 2) << e.path() << " exit " << r.code << "\n"
+                                                           << r.out;
     if (r.code == 2) {
       EXPECT_NE(r.out.find("spheremorph: error: "), std::string::npos) << e.path() << "\n" << r.out;
     }
@@ -192,3 +204,18 @@ TEST(Cli, AssimpCorpusNeverCrashes) {
               unusable, unreadable);
 }
 #endif
+
+// capsule.obj is not usable as read (zero-area faces, open seam) but the lossless fixes alone make
+// it usable: welding closes the seam and turns the slivers into faces that repeat an index, which
+// are dropped. check says both; repair with no flags writes the fixed mesh.
+TEST(Cli, UsableOnlyAfterTheLosslessFixes) {
+  CliRun c = run_cli("check --json " + q(shared_mesh("capsule.obj")));
+  EXPECT_EQ(c.code, 1);
+  auto j = nlohmann::json::parse(c.out);
+  EXPECT_FALSE(j["usable"].get<bool>());
+  EXPECT_TRUE(j["usable_after_fixes"].get<bool>());
+  EXPECT_FALSE(j["errors"].empty());
+  const std::string out = (temp_dir() / "capsule_fixed.ply").string();
+  EXPECT_EQ(run_cli("repair " + q(shared_mesh("capsule.obj")) + " -o " + q(out)).code, 0);
+  EXPECT_EQ(run_cli("check " + q(out)).code, 0);
+}

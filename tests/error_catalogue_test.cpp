@@ -66,7 +66,8 @@ TEST(ErrorCatalogue, NonManifoldEdge) {
 
 TEST(ErrorCatalogue, PinchedVertex) {
   PrepareResult p = prepare_file("pinched_vertex.obj");
-  ASSERT_NE(find(p.after.problems, ErrorCode::NonManifoldVertex), nullptr) << codes(p.after.problems);
+  ASSERT_NE(find(p.after.problems, ErrorCode::NonManifoldVertex), nullptr)
+      << codes(p.after.problems);
   EXPECT_EQ(p.after.nonmanifold_vertices.count, 1);
   EXPECT_EQ(p.after.nonmanifold_vertices.first, (std::vector<std::int64_t>{0}));
   EXPECT_EQ(p.after.components, 1);
@@ -123,7 +124,8 @@ TEST(ErrorCatalogue, ZeroAreaFace) {
   EXPECT_NE(d->message.find("line 12"), std::string::npos) << d->message;
   EXPECT_EQ(p.after.problems.size(), 1u) << codes(p.after.problems);
   // The opt-in repair removes it (leaving a hole that it reports).
-  PrepareResult r = prepare(read_soup(corpus("topology/zero_area.obj")), {.remove_degenerate = true});
+  PrepareResult r =
+      prepare(read_soup(corpus("topology/zero_area.obj")), {.remove_degenerate = true});
   EXPECT_EQ(find(r.after.problems, ErrorCode::ZeroArea), nullptr) << codes(r.after.problems);
 }
 
@@ -158,7 +160,8 @@ TEST(ErrorCatalogue, FaceRepeatingAnIndex) {
   EXPECT_NE(d->message.find("line 15"), std::string::npos) << d->message;
   // The lossless fix drops it and says so; what is left has a hole.
   bool dropped = false;
-  for (const auto& f : p.fixes) dropped |= f.count == 1 && f.step.find("repeat") != std::string::npos;
+  for (const auto& f : p.fixes)
+    dropped |= f.count == 1 && f.step.find("repeat") != std::string::npos;
   EXPECT_TRUE(dropped);
   EXPECT_EQ(find(p.after.problems, ErrorCode::FewIndices), nullptr);
   ASSERT_NE(find(p.after.problems, ErrorCode::NotClosed), nullptr) << codes(p.after.problems);

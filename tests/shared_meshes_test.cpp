@@ -53,7 +53,8 @@ std::map<std::string, ReadmeRow> readme_rows() {
       const auto e = cell.find_last_not_of(' ');
       cells.push_back(b == std::string::npos ? "" : cell.substr(b, e - b + 1));
     }
-    if (cells.size() < 10 || cells[0] == "file" || cells[3].empty() || !std::isdigit(cells[3][0])) continue;
+    if (cells.size() < 10 || cells[0] == "file" || cells[3].empty() || !std::isdigit(cells[3][0]))
+      continue;
     ReadmeRow r;
     r.vertices = std::stol(cells[3]);
     r.faces = std::stol(cells[4]);
@@ -110,9 +111,10 @@ TEST_P(SharedMesh, CheckAgreesWithReadmeAndMeshcheck) {
   const std::string ours_text = capture(cli_path() + " check --json '" + path + "' 2>/dev/null");
   ASSERT_FALSE(ours_text.empty()) << "spheremorph printed nothing for " << name;
   const auto ours = nlohmann::json::parse(ours_text);
-  const std::string ref_text =
-      capture("/usr/bin/python3 '" + shared_dir() + "/tools/meshcheck.py' --json '" + path + "' 2>/dev/null");
-  ASSERT_FALSE(ref_text.empty()) << "meshcheck.py printed nothing for " << name << " (is /usr/bin/python3 there?)";
+  const std::string ref_text = capture("/usr/bin/python3 '" + shared_dir() +
+                                       "/tools/meshcheck.py' --json '" + path + "' 2>/dev/null");
+  ASSERT_FALSE(ref_text.empty()) << "meshcheck.py printed nothing for " << name
+                                 << " (is /usr/bin/python3 there?)";
   const auto ref = nlohmann::json::parse(ref_text);
 
   // Against the README table.
@@ -131,13 +133,17 @@ TEST_P(SharedMesh, CheckAgreesWithReadmeAndMeshcheck) {
       EXPECT_EQ(ours["boundary_loops"].get<long>(), std::stol(m[1])) << name;
     }
   }
-  EXPECT_EQ(ours["nonmanifold_edges"].get<long>(), note_count(row.notes, "non-manifold edges")) << name;
-  EXPECT_EQ(ours["nonmanifold_vertices"].get<long>(), note_count(row.notes, "non-manifold vertices")) << name;
+  EXPECT_EQ(ours["nonmanifold_edges"].get<long>(), note_count(row.notes, "non-manifold edges"))
+      << name;
+  EXPECT_EQ(ours["nonmanifold_vertices"].get<long>(),
+            note_count(row.notes, "non-manifold vertices"))
+      << name;
   std::smatch pm;
   if (std::regex_match(row.genus, pm, std::regex("(\\d+) patches: (\\d+)"))) {
     EXPECT_EQ(ours["patches"].get<long>(), std::stol(pm[1])) << name;
     EXPECT_TRUE(ours["genus"].is_null()) << name;
-    for (const auto& p : ours["as_read"]["patches"]) EXPECT_EQ(p["genus"], std::stol(pm[2])) << name;
+    for (const auto& p : ours["as_read"]["patches"])
+      EXPECT_EQ(p["genus"], std::stol(pm[2])) << name;
   } else if (row.genus == "None") {
     EXPECT_TRUE(ours["genus"].is_null()) << name;
   } else {
@@ -161,13 +167,15 @@ TEST_P(SharedMesh, CheckAgreesWithReadmeAndMeshcheck) {
   }
   EXPECT_EQ(ours["as_read"]["misoriented_edges"], ref["misoriented_edges"]) << name;
   EXPECT_EQ(ours["as_read"]["duplicate_faces"]["count"], ref["duplicate_faces"]) << name;
-  EXPECT_EQ(ours["as_read"]["unreferenced_vertices"]["count"], ref["unreferenced_vertices"]) << name;
+  EXPECT_EQ(ours["as_read"]["unreferenced_vertices"]["count"], ref["unreferenced_vertices"])
+      << name;
   EXPECT_EQ(ours["as_read"]["duplicate_positions"]["count"], ref["duplicate_vertices"]) << name;
 }
 
 INSTANTIATE_TEST_SUITE_P(All, SharedMesh, ::testing::ValuesIn(mesh_files()),
                          [](const ::testing::TestParamInfo<std::string>& info) {
                            std::string s = info.param;
-                           for (auto& c : s) if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           for (auto& c : s)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
                            return s;
                          });

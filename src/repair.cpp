@@ -1,9 +1,812 @@
-// placeholder: being written
+// repair.cpp: prepare() — the opt-in repairs and the lossless fixes, in order, each reported.
+//
+// The work happens on a copy of the soup whose vertex_original / face_original are explicit, so
+// every step can drop, merge, split or replace elements and the result still names the file's
+// own ids (and, through vertex_source / face_source, its lines or byte offsets). Each step is a
+// pass over flat arrays (sorting, union-find, breadth-first search with an explicit queue): no
+// recursion, no per-face allocation.
 #include "spheremorph/repair.h"
 
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <limits>
+
+#include "detail/fill_holes.h"
+#include "detail/prepare.h"
+#include "detail/soup_topology.h"
+#include "detail/triangulate.h"
+#include "spheremorph/predicates.h"
+
 namespace spheremorph {
-PrepareResult prepare(const PolygonSoup&, const RepairOptions&) { throw Error(ErrorCode::Internal, "not written yet"); }
-Mesh prepare_usable_mesh(const PolygonSoup&, const RepairOptions&, std::vector<FixNote>*) {
-  throw Error(ErrorCode::Internal, "not written yet");
+
+namespace {
+
+using detail::build_edges;
+using detail::DisjointSets;
+using detail::SoupEdges;
+using Point = std::array<double, 3>;
+
+bool finite(const Point& p) {
+  return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
 }
+
+// "1 face", "2 faces": a count and its noun, singular or plural ("s" appended by default).
+std::string count_of(std::int64_t n, const std::string& one, const std::string& many = "") {
+  return std::to_string(n) + " " + (n == 1 ? one : many.empty() ? one + "s" : many);
+}
+
+// The shortest text that reads back as x.
+std::string shortest(double x) {
+  char buf[32];
+  const auto res = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, res.ptr);
+}
+
+// "face 12 (line 20)": an element of the working soup by its original id and source.
+std::string face_name(const PolygonSoup& s, std::int64_t f) {
+  return "face " + std::to_string(s.original_face(f)) + source_suffix(s, false, f);
+}
+
+// Fills vertex_original / face_original with the identity where they are empty.
+void make_ids_explicit(PolygonSoup& s) {
+  if (s.vertex_original.empty()) {
+    s.vertex_original.resize(s.positions.size());
+    for (std::size_t v = 0; v < s.positions.size(); ++v) {
+      s.vertex_original[v] = static_cast<std::int64_t>(v);
+    }
+  }
+  if (s.face_original.empty()) {
+    s.face_original.resize(static_cast<std::size_t>(s.face_count()));
+    for (std::int64_t f = 0; f < s.face_count(); ++f) s.face_original[f] = f;
+  }
+}
+
+// Per vertex: 1 when some face uses it.
+std::vector<std::uint8_t> referenced(const PolygonSoup& s) {
+  std::vector<std::uint8_t> used(s.positions.size(), 0);
+  for (std::int32_t v : s.indices) used[v] = 1;
+  return used;
+}
+
+// Keeps the vertices v with rep[v] == v, in order, and points every index at the kept vertex
+// rep[index] (rep[v] <= v and rep[rep[v]] == rep[v]; rep[v] == -1 drops an unused vertex).
+void renumber_vertices(PolygonSoup& s, const std::vector<std::int32_t>& rep) {
+  const auto nv = static_cast<std::int32_t>(s.positions.size());
+  std::vector<std::int32_t> new_id(static_cast<std::size_t>(nv), -1);
+  std::int32_t kept = 0;
+  for (std::int32_t v = 0; v < nv; ++v) {
+    if (rep[v] != v) continue;
+    new_id[v] = kept;
+    s.positions[kept] = s.positions[v];
+    s.vertex_original[kept] = s.vertex_original[v];
+    if (!s.vertex_source.empty()) s.vertex_source[kept] = s.vertex_source[v];
+    ++kept;
+  }
+  s.positions.resize(kept);
+  s.vertex_original.resize(kept);
+  if (!s.vertex_source.empty()) s.vertex_source.resize(kept);
+  for (std::int32_t& i : s.indices) i = new_id[rep[i]];
+}
+
+// Keeps the faces f with keep[f] != 0, in order.
+void keep_faces(PolygonSoup& s, const std::vector<std::uint8_t>& keep) {
+  std::int64_t out_face = 0;
+  std::int64_t out_corner = 0;
+  const std::int64_t nf = s.face_count();
+  std::int64_t e = 0;  // offsets[f + 1] as read, before the compaction overwrites it
+  for (std::int64_t f = 0; f < nf; ++f) {
+    const std::int64_t b = e;
+    e = s.offsets[f + 1];
+    if (!keep[f]) continue;
+    for (std::int64_t c = b; c < e; ++c) s.indices[out_corner++] = s.indices[c];
+    s.face_original[out_face] = s.face_original[f];
+    if (!s.face_source.empty()) s.face_source[out_face] = s.face_source[f];
+    ++out_face;
+    s.offsets[out_face] = out_corner;
+  }
+  s.indices.resize(out_corner);
+  s.offsets.resize(out_face + 1);
+  s.face_original.resize(out_face);
+  if (!s.face_source.empty()) s.face_source.resize(out_face);
+}
+
+// Reverses face f, keeping its first corner: (a, b, c, d) becomes (a, d, c, b).
+void reverse_face(PolygonSoup& s, std::int64_t f) {
+  std::reverse(s.indices.begin() + s.offsets[f] + 1, s.indices.begin() + s.offsets[f + 1]);
+}
+
+// ---- opt-in: weld within a distance ----------------------------------------------------------
+
+// A grid cell: the floor of each coordinate over the cell size. Doubles, so that no coordinate
+// overflows an integer; far from the origin a neighbouring cell may be the same cell, which only
+// repeats work.
+struct Cell {
+  double x, y, z;
+  bool operator==(const Cell& o) const { return x == o.x && y == o.y && z == o.z; }
+};
+
+std::uint64_t hash_cell(const Cell& c) {
+  const auto bits = [](double d) {
+    std::uint64_t u = 0;
+    d += 0.0;  // -0.0 and 0.0 hash alike
+    std::memcpy(&u, &d, sizeof u);
+    return u;
+  };
+  std::uint64_t h = bits(c.x) * 0x9E3779B97F4A7C15ull;
+  h = (h ^ (h >> 29) ^ bits(c.y)) * 0xBF58476D1CE4E5B9ull;
+  h = (h ^ (h >> 32) ^ bits(c.z)) * 0x94D049BB133111EBull;
+  return h ^ (h >> 31);
+}
+
+// The vertices of each occupied cell: an open-addressing table of cells, each with a chain of
+// vertices through `next` (flat arrays, no allocation per vertex).
+class CellGrid {
+ public:
+  explicit CellGrid(std::size_t vertices) : next_(vertices, -1) {
+    std::size_t capacity = 16;
+    while (capacity < 2 * vertices) capacity *= 2;
+    cells_.resize(capacity);
+    heads_.assign(capacity, -1);
+    mask_ = capacity - 1;
+  }
+  // Adds vertex v to cell c.
+  void add(const Cell& c, std::int32_t v) {
+    std::size_t i = find_slot(c);
+    if (heads_[i] < 0) cells_[i] = c;
+    next_[v] = heads_[i];
+    heads_[i] = v;
+  }
+  // The first vertex of cell c (-1 when empty); next(v) walks the rest.
+  std::int32_t first(const Cell& c) const { return heads_[find_slot(c)]; }
+  std::int32_t next(std::int32_t v) const { return next_[v]; }
+
+ private:
+  std::size_t find_slot(const Cell& c) const {
+    for (std::size_t i = hash_cell(c) & mask_;; i = (i + 1) & mask_) {
+      if (heads_[i] < 0 || cells_[i] == c) return i;
+    }
+  }
+  std::vector<Cell> cells_;
+  std::vector<std::int32_t> heads_;
+  std::vector<std::int32_t> next_;
+  std::size_t mask_ = 0;
+};
+
+// Merges referenced, finite vertices closer than eps (transitively), each class into its
+// smallest id. Cells are 2 eps wide, so every point within eps of a vertex lies in the 2x2x2
+// block of cells on the vertex's nearer sides. Returns the number of vertices merged away.
+std::int64_t weld_within(PolygonSoup& s, double eps) {
+  const auto nv = static_cast<std::int32_t>(s.positions.size());
+  const std::vector<std::uint8_t> used = referenced(s);
+  const double h = 2 * eps;
+  std::vector<std::uint8_t> in_grid(static_cast<std::size_t>(nv), 0);
+  CellGrid grid(static_cast<std::size_t>(nv));
+  for (std::int32_t v = 0; v < nv; ++v) {
+    const Point& p = s.positions[v];
+    if (!used[v] || !finite(p)) continue;
+    in_grid[v] = 1;
+    grid.add({std::floor(p[0] / h), std::floor(p[1] / h), std::floor(p[2] / h)}, v);
+  }
+  DisjointSets sets(nv);
+  const double eps2 = eps * eps;
+  Cell block[8];
+  for (std::int32_t v = 0; v < nv; ++v) {
+    if (!in_grid[v]) continue;
+    const Point& p = s.positions[v];
+    double base[3], side[3];
+    for (int k = 0; k < 3; ++k) {
+      const double t = p[k] / h;
+      base[k] = std::floor(t);
+      side[k] = t - base[k] < 0.5 ? -1 : 1;
+    }
+    int cells = 0;
+    for (int m = 0; m < 8; ++m) {
+      const Cell c{base[0] + ((m & 1) ? side[0] : 0), base[1] + ((m & 2) ? side[1] : 0),
+                   base[2] + ((m & 4) ? side[2] : 0)};
+      bool seen = false;  // far from the origin, base + 1 may equal base
+      for (int i = 0; i < cells && !seen; ++i) seen = block[i] == c;
+      if (!seen) block[cells++] = c;
+    }
+    for (int i = 0; i < cells; ++i) {
+      for (std::int32_t w = grid.first(block[i]); w >= 0; w = grid.next(w)) {
+        if (w <= v) continue;
+        const Point& q = s.positions[w];
+        const double d[3] = {p[0] - q[0], p[1] - q[1], p[2] - q[2]};
+        if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < eps2) sets.unite(v, w);
+      }
+    }
+  }
+  std::vector<std::int32_t> rep = std::move(sets).take_roots();
+  std::int64_t merged = 0;
+  for (std::int32_t v = 0; v < nv; ++v) merged += rep[v] != v;
+  if (merged) renumber_vertices(s, rep);
+  return merged;
+}
+
+// ---- lossless: weld exactly equal positions -------------------------------------------------
+
+// Merges referenced vertices at exactly equal positions (-0.0 == 0.0, NaN equal to nothing) into
+// the smallest id. Returns the number of vertices merged away.
+std::int64_t weld_exact(PolygonSoup& s) {
+  const auto nv = static_cast<std::int32_t>(s.positions.size());
+  const std::vector<std::uint8_t> used = referenced(s);
+  std::vector<std::int32_t> order;
+  order.reserve(s.positions.size());
+  for (std::int32_t v = 0; v < nv; ++v) {
+    const Point& p = s.positions[v];
+    if (used[v] && !std::isnan(p[0]) && !std::isnan(p[1]) && !std::isnan(p[2])) order.push_back(v);
+  }
+  const auto& P = s.positions;
+  std::sort(order.begin(), order.end(), [&P](std::int32_t a, std::int32_t b) {
+    for (int k = 0; k < 3; ++k) {
+      if (P[a][k] != P[b][k]) return P[a][k] < P[b][k];  // == treats -0.0 as 0.0
+    }
+    return a < b;
+  });
+  std::vector<std::int32_t> rep(static_cast<std::size_t>(nv));
+  for (std::int32_t v = 0; v < nv; ++v) rep[v] = v;
+  std::int64_t merged = 0;
+  for (std::size_t i = 1; i < order.size(); ++i) {
+    const Point& a = P[order[i - 1]];
+    const Point& b = P[order[i]];
+    if (a[0] == b[0] && a[1] == b[1] && a[2] == b[2]) {
+      rep[order[i]] = rep[order[i - 1]];
+      ++merged;
+    }
+  }
+  if (merged) renumber_vertices(s, rep);
+  return merged;
+}
+
+// ---- lossless: faces that repeat an index ---------------------------------------------------
+
+struct RepeatCounts {
+  std::int64_t collapsed = 0;  // faces that lost consecutive repeats and were kept
+  std::int64_t dropped = 0;    // faces with < 3 distinct corners or a non-consecutive repeat
+};
+
+// Removes cyclically consecutive repeated corners; drops a face left with fewer than 3 corners
+// or with a repeat that is not consecutive (and any face that had fewer than 3 corners).
+RepeatCounts fix_repeats(PolygonSoup& s) {
+  RepeatCounts counts;
+  const std::int64_t nf = s.face_count();
+  std::vector<std::int32_t> ring, sorted;
+  std::int64_t out_face = 0;
+  std::int64_t out_corner = 0;
+  std::int64_t e = 0;  // offsets[f + 1] as read, before the compaction overwrites it
+  for (std::int64_t f = 0; f < nf; ++f) {
+    const std::int64_t b = e;
+    e = s.offsets[f + 1];
+    ring.clear();
+    for (std::int64_t c = b; c < e; ++c) {
+      if (ring.empty() || ring.back() != s.indices[c]) ring.push_back(s.indices[c]);
+    }
+    while (ring.size() > 1 && ring.back() == ring.front()) ring.pop_back();
+    bool keep = ring.size() >= 3;
+    if (keep && ring.size() <= 16) {
+      for (std::size_t i = 0; i < ring.size() && keep; ++i) {
+        for (std::size_t j = i + 1; j < ring.size() && keep; ++j) keep = ring[i] != ring[j];
+      }
+    } else if (keep) {
+      sorted = ring;
+      std::sort(sorted.begin(), sorted.end());
+      keep = std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end();
+    }
+    if (!keep) {
+      ++counts.dropped;
+      continue;
+    }
+    if (static_cast<std::int64_t>(ring.size()) != e - b) ++counts.collapsed;
+    for (std::int32_t v : ring) s.indices[out_corner++] = v;
+    s.face_original[out_face] = s.face_original[f];
+    if (!s.face_source.empty()) s.face_source[out_face] = s.face_source[f];
+    ++out_face;
+    s.offsets[out_face] = out_corner;
+  }
+  s.indices.resize(out_corner);
+  s.offsets.resize(out_face + 1);
+  s.face_original.resize(out_face);
+  if (!s.face_source.empty()) s.face_source.resize(out_face);
+  return counts;
+}
+
+// ---- opt-in: split non-manifold vertices and edges ------------------------------------------
+
+struct SplitCounts {
+  std::int64_t vertices = 0;  // vertices with more than one fan
+  std::int64_t copies = 0;    // vertices added
+  std::int64_t nonmanifold_edges = 0;
+};
+
+// Gives every fan (corners joined across edges with exactly two faces) but the first of each
+// vertex a copy of the vertex. Since no corner is joined across an edge with three or more
+// faces, afterwards no edge has more than two faces.
+SplitCounts split_nonmanifold(PolygonSoup& s) {
+  SplitCounts counts;
+  const SoupEdges edges = build_edges(s);
+  for (std::int64_t e = 0; e < edges.edge_count(); ++e)
+    counts.nonmanifold_edges += edges.edge_size(e) > 2;
+  const std::vector<detail::Id> fan = detail::corner_fans(s, edges);
+  const auto nc = static_cast<detail::Id>(s.indices.size());
+  std::vector<std::uint8_t> has_fan(s.positions.size(), 0);
+  std::vector<std::uint8_t> was_split(s.positions.size(), 0);
+  std::vector<std::int32_t> fan_vertex(static_cast<std::size_t>(nc), -1);
+  for (detail::Id c = 0; c < nc; ++c) {
+    if (fan[c] != c) {  // the fan's smallest corner came first
+      s.indices[c] = fan_vertex[fan[c]];
+      continue;
+    }
+    const std::int32_t v = s.indices[c];
+    if (!has_fan[v]) {
+      has_fan[v] = 1;
+      fan_vertex[c] = v;
+      continue;
+    }
+    const auto copy = static_cast<std::int32_t>(s.positions.size());
+    s.positions.push_back(s.positions[v]);
+    s.vertex_original.push_back(s.vertex_original[v]);
+    if (!s.vertex_source.empty()) s.vertex_source.push_back(s.vertex_source[v]);
+    fan_vertex[c] = copy;
+    s.indices[c] = copy;
+    ++counts.copies;
+    if (!was_split[v]) {
+      was_split[v] = 1;
+      ++counts.vertices;
+    }
+  }
+  return counts;
+}
+
+// ---- opt-in: remove zero-area faces ---------------------------------------------------------
+
+// True when every corner of face f is exactly collinear with its first two distinct positions
+// (a face with a non-finite corner is left to validation).
+bool zero_area(const PolygonSoup& s, std::int64_t f) {
+  const std::int32_t* c = s.face_begin(f);
+  const std::int64_t n = s.face_size(f);
+  for (std::int64_t k = 0; k < n; ++k) {
+    if (!finite(s.positions[c[k]])) return false;
+  }
+  const Point& p0 = s.positions[c[0]];
+  std::int64_t j = 1;
+  while (j < n && s.positions[c[j]] == p0) ++j;
+  for (std::int64_t k = j + 1; k < n; ++k) {
+    if (!collinear(p0, s.positions[c[j]], s.positions[c[k]])) return false;
+  }
+  return true;
+}
+
+std::int64_t remove_degenerate(PolygonSoup& s) {
+  const std::int64_t nf = s.face_count();
+  std::vector<std::uint8_t> keep(static_cast<std::size_t>(nf), 1);
+  std::int64_t dropped = 0;
+  for (std::int64_t f = 0; f < nf; ++f) {
+    if (zero_area(s, f)) {
+      keep[f] = 0;
+      ++dropped;
+    }
+  }
+  if (dropped) keep_faces(s, keep);
+  return dropped;
+}
+
+// ---- opt-in: keep the largest patch ---------------------------------------------------------
+
+struct PatchCounts {
+  std::int64_t patches = 0;
+  std::int64_t kept = 0;
+  std::int64_t dropped = 0;
+};
+
+// Keeps the edge-connected patch with the most faces (ties: the one with the smallest face).
+PatchCounts keep_largest_patch(PolygonSoup& s) {
+  PatchCounts counts;
+  const SoupEdges edges = build_edges(s);
+  const std::vector<detail::Id> patch = detail::face_patches(s, edges);
+  const std::int64_t nf = s.face_count();
+  std::vector<std::int64_t> size(static_cast<std::size_t>(nf), 0);
+  std::int64_t best = -1;
+  for (std::int64_t f = 0; f < nf; ++f) {
+    counts.patches += patch[f] == f;
+    ++size[patch[f]];
+  }
+  for (std::int64_t f = 0; f < nf; ++f) {
+    if (patch[f] == f && (best < 0 || size[f] > size[best])) best = f;
+  }
+  if (counts.patches <= 1) return counts;
+  std::vector<std::uint8_t> keep(static_cast<std::size_t>(nf), 0);
+  for (std::int64_t f = 0; f < nf; ++f) keep[f] = patch[f] == best;
+  counts.kept = size[best];
+  counts.dropped = nf - size[best];
+  keep_faces(s, keep);
+  return counts;
+}
+
+// ---- opt-in: consistent orientation ---------------------------------------------------------
+
+struct ReorientCounts {
+  std::int64_t flipped = 0;
+  std::int64_t nonorientable = 0;  // patches left as they were
+  std::int64_t first_bad_face = -1;
+};
+
+// Breadth-first search over edges with exactly two faces; every face of a patch is turned to
+// agree with the patch's first face. A non-orientable patch is left unchanged.
+ReorientCounts reorient(PolygonSoup& s) {
+  ReorientCounts counts;
+  const SoupEdges edges = build_edges(s);
+  const std::int64_t nf = s.face_count();
+  std::vector<std::int8_t> flip(static_cast<std::size_t>(nf), -1);
+  std::vector<detail::Id> queue;
+  queue.reserve(static_cast<std::size_t>(nf));
+  for (detail::Id seed = 0; seed < nf; ++seed) {
+    if (flip[seed] >= 0) continue;
+    const std::size_t begin = queue.size();
+    bool orientable = true;
+    flip[seed] = 0;
+    queue.push_back(seed);
+    for (std::size_t head = begin; head < queue.size(); ++head) {
+      const detail::Id f = queue[head];
+      for (auto c = static_cast<detail::Id>(s.offsets[f]); c < s.offsets[f + 1]; ++c) {
+        const detail::Id e = edges.corner_edge[c];
+        if (edges.edge_size(e) != 2) continue;
+        const detail::Id other =
+            edges.edge_corner(e, 0) == c ? edges.edge_corner(e, 1) : edges.edge_corner(e, 0);
+        const detail::Id g = edges.corner_face[other];
+        const bool same_way = s.indices[other] == s.indices[c];
+        const std::int8_t want = static_cast<std::int8_t>(flip[f] ^ (same_way ? 1 : 0));
+        if (flip[g] < 0) {
+          flip[g] = want;
+          queue.push_back(g);
+        } else if (flip[g] != want) {
+          orientable = false;
+        }
+      }
+    }
+    if (!orientable) {
+      for (std::size_t k = begin; k < queue.size(); ++k) flip[queue[k]] = 0;
+      if (counts.nonorientable++ == 0) counts.first_bad_face = seed;
+    }
+  }
+  for (std::int64_t f = 0; f < nf; ++f) {
+    if (flip[f] == 1) {
+      reverse_face(s, f);
+      ++counts.flipped;
+    }
+  }
+  return counts;
+}
+
+// ---- lossless: unreferenced vertices --------------------------------------------------------
+
+std::int64_t drop_unreferenced(PolygonSoup& s) {
+  const std::vector<std::uint8_t> used = referenced(s);
+  const auto nv = static_cast<std::int32_t>(s.positions.size());
+  std::vector<std::int32_t> rep(static_cast<std::size_t>(nv));
+  std::int64_t dropped = 0;
+  for (std::int32_t v = 0; v < nv; ++v) {
+    rep[v] = used[v] ? v : -1;
+    dropped += !used[v];
+  }
+  if (dropped) renumber_vertices(s, rep);
+  return dropped;
+}
+
+// ---- lossless: triangulate polygons ---------------------------------------------------------
+
+struct TriangulateCounts {
+  std::int64_t polygons = 0;
+  std::int64_t triangles = 0;
+};
+
+// Replaces every face of more than 3 corners by its triangles, which keep the face's original
+// id and source. Diagonals that are already edges of the mesh, or of an earlier polygon's
+// triangles, are avoided where possible, so that no edge gets more than two faces (two quads
+// folded onto each other across two sides, as in suzanne_open.obj, would otherwise both take
+// the diagonal they share). \throw Error(BadPolygon) for a polygon without a valid
+// triangulation.
+TriangulateCounts triangulate_all(PolygonSoup& s) {
+  TriangulateCounts counts;
+  const std::int64_t nf = s.face_count();
+  std::int64_t extra = 0;
+  for (std::int64_t f = 0; f < nf; ++f) {
+    if (s.face_size(f) > 3) {
+      ++counts.polygons;
+      extra += s.face_size(f) - 3;
+    }
+  }
+  if (counts.polygons == 0) return counts;
+  PolygonSoup out;
+  out.indices.reserve(static_cast<std::size_t>(3 * (nf + extra)));
+  out.offsets.reserve(static_cast<std::size_t>(nf + extra + 1));
+  out.face_original.reserve(static_cast<std::size_t>(nf + extra));
+  if (!s.face_source.empty()) out.face_source.reserve(static_cast<std::size_t>(nf + extra));
+  detail::PolygonScratch scratch;
+  std::vector<std::array<std::int32_t, 3>> tris;
+  const SoupEdges edges = build_edges(s);
+  detail::EdgeKeySet diagonals(static_cast<std::size_t>(extra));
+  const std::function<bool(std::int32_t, std::int32_t)> diagonal_ok = [&](std::int32_t a,
+                                                                          std::int32_t b) {
+    return !edges.has_edge(a, b) && !diagonals.contains(detail::edge_key(a, b));
+  };
+  for (std::int64_t f = 0; f < nf; ++f) {
+    const auto n = static_cast<std::int32_t>(s.face_size(f));
+    tris.clear();
+    if (n == 3) {
+      const std::int32_t* c = s.face_begin(f);
+      tris.push_back({c[0], c[1], c[2]});
+    } else {
+      const detail::PolygonFailure why =
+          detail::triangulate_polygon(s.positions, s.face_begin(f), n, tris, scratch, diagonal_ok);
+      if (why != detail::PolygonFailure::None) {
+        Location where{s.name};
+        if (!s.face_source.empty() && s.face_source[f] >= 0) {
+          if (s.source_kind == SourceKind::Line) where.line = s.face_source[f];
+          if (s.source_kind == SourceKind::ByteOffset) where.byte = s.face_source[f];
+        }
+        throw Error(ErrorCode::BadPolygon,
+                    face_name(s, f) + ", a polygon of " + std::to_string(n) +
+                        " corners, cannot be split into triangles of non-zero area: " +
+                        (why == detail::PolygonFailure::NoPlane
+                             ? "its corners are collinear or its shape cancels out (no plane)"
+                             : "its corners overlap in its plane"),
+                    where);
+      }
+      counts.triangles += n - 2;
+      for (const auto& t : tris) {
+        for (int k = 0; k < 3; ++k) {
+          const std::int32_t a = t[k];
+          const std::int32_t b = t[(k + 1) % 3];
+          if (!edges.has_edge(a, b)) diagonals.insert(detail::edge_key(a, b));
+        }
+      }
+    }
+    for (const auto& t : tris) {
+      out.add_face(t.data(), 3);
+      out.face_original.push_back(s.face_original[f]);
+      if (!s.face_source.empty()) out.face_source.push_back(s.face_source[f]);
+    }
+  }
+  s.indices = std::move(out.indices);
+  s.offsets = std::move(out.offsets);
+  s.face_original = std::move(out.face_original);
+  s.face_source = std::move(out.face_source);
+  return counts;
+}
+
+// ---- lossless: outward orientation ----------------------------------------------------------
+
+// True when the triangle soup is closed, edge- and vertex-manifold, consistently oriented, and
+// encloses a negative signed volume (computed about the centroid).
+bool oriented_inward(const PolygonSoup& s) {
+  if (s.face_count() == 0) return false;
+  const SoupEdges edges = build_edges(s);
+  for (std::int64_t e = 0; e < edges.edge_count(); ++e) {
+    if (edges.edge_size(e) != 2) return false;
+    if (s.indices[edges.edge_corner(e, 0)] == s.indices[edges.edge_corner(e, 1)]) return false;
+  }
+  const std::vector<detail::Id> fan = detail::corner_fans(s, edges);
+  std::vector<std::uint8_t> has_fan(s.positions.size(), 0);
+  for (std::size_t c = 0; c < fan.size(); ++c) {
+    if (fan[c] != static_cast<detail::Id>(c)) continue;
+    if (has_fan[s.indices[c]]++) return false;  // a second fan: pinched
+  }
+  Point centre{0, 0, 0};
+  for (const Point& p : s.positions) {
+    if (!finite(p)) return false;
+    for (int k = 0; k < 3; ++k) centre[k] += p[k];
+  }
+  for (int k = 0; k < 3; ++k) centre[k] /= static_cast<double>(s.positions.size());
+  double volume = 0;
+  for (std::int64_t f = 0; f < s.face_count(); ++f) {
+    const std::int32_t* c = s.face_begin(f);
+    double a[3], b[3], d[3];
+    for (int k = 0; k < 3; ++k) {
+      a[k] = s.positions[c[0]][k] - centre[k];
+      b[k] = s.positions[c[1]][k] - centre[k];
+      d[k] = s.positions[c[2]][k] - centre[k];
+    }
+    volume += a[0] * (b[1] * d[2] - b[2] * d[1]) + a[1] * (b[2] * d[0] - b[0] * d[2]) +
+              a[2] * (b[0] * d[1] - b[1] * d[0]);
+  }
+  return volume < 0;
+}
+
+// A hint naming the repair that may fix a problem, when it was not asked for.
+std::string repair_hint(ErrorCode code, const RepairOptions& o) {
+  switch (code) {
+    case ErrorCode::NotClosed:
+      return o.fill_holes ? "" : " (the repair --fill-holes may close it)";
+    case ErrorCode::NonManifoldEdge:
+    case ErrorCode::NonManifoldVertex:
+      return o.split_nonmanifold ? "" : " (the repair --split-nonmanifold may fix it)";
+    case ErrorCode::Components:
+      return o.largest_component ? "" : " (the repair --largest-component keeps the largest piece)";
+    case ErrorCode::InconsistentOrientation:
+      return o.reorient ? "" : " (the repair --reorient may fix it)";
+    case ErrorCode::ZeroArea:
+      return o.remove_degenerate ? "" : " (the repair --remove-degenerate drops such faces)";
+    default:
+      break;
+  }
+  return "";
+}
+
+}  // namespace
+
+namespace detail {
+
+PolygonSoup apply_fixes(const PolygonSoup& soup, const RepairOptions& options,
+                        std::vector<FixNote>& fixes) {
+  if (std::isnan(options.weld_epsilon) || options.weld_epsilon < 0 ||
+      std::isinf(options.weld_epsilon)) {
+    throw Error(ErrorCode::InvalidArgument, "the weld distance must be a finite number >= 0, not " +
+                                                shortest(options.weld_epsilon));
+  }
+  if (soup.offsets.empty() || soup.offsets.front() != 0 ||
+      soup.offsets.back() != static_cast<std::int64_t>(soup.indices.size()) ||
+      !std::is_sorted(soup.offsets.begin(), soup.offsets.end())) {
+    throw Error(ErrorCode::InvalidArgument, "prepare: the soup's face offsets are inconsistent",
+                Location{soup.name});
+  }
+  const auto sized = [](std::size_t got, std::size_t want) { return got == 0 || got == want; };
+  const auto nf = static_cast<std::size_t>(soup.face_count());
+  if (!sized(soup.vertex_source.size(), soup.positions.size()) ||
+      !sized(soup.vertex_original.size(), soup.positions.size()) ||
+      !sized(soup.face_source.size(), nf) || !sized(soup.face_original.size(), nf)) {
+    throw Error(ErrorCode::InvalidArgument,
+                "prepare: the soup's per-vertex or per-face source or original-id arrays do not "
+                "match its " +
+                    std::to_string(soup.positions.size()) + " vertices and " + std::to_string(nf) +
+                    " faces",
+                Location{soup.name});
+  }
+  for (std::size_t c = 0; c < soup.indices.size(); ++c) {
+    if (soup.indices[c] < 0 || soup.indices[c] >= soup.vertex_count()) {
+      throw Error(ErrorCode::BadIndex,
+                  "prepare: corner " + std::to_string(c) + " has vertex index " +
+                      std::to_string(soup.indices[c]) + ", out of range [0, " +
+                      std::to_string(soup.vertex_count()) + ")",
+                  Location{soup.name});
+    }
+  }
+  // The topology arrays use 32-bit ids; splitting may add up to one vertex per corner.
+  constexpr std::size_t kMaxIds = std::numeric_limits<std::int32_t>::max() / 2;
+  if (soup.indices.size() > kMaxIds || soup.positions.size() > kMaxIds ||
+      soup.offsets.size() > kMaxIds) {
+    throw Error(ErrorCode::TooLarge,
+                "prepare: " + std::to_string(soup.indices.size()) + " corners and " +
+                    std::to_string(soup.positions.size()) + " vertices are more than " +
+                    std::to_string(kMaxIds) + " (the most the repairs handle)",
+                Location{soup.name});
+  }
+  PolygonSoup s = soup;
+  make_ids_explicit(s);
+  const auto note = [&fixes](const char* step, std::int64_t count, std::string message) {
+    fixes.push_back(FixNote{step, count, std::move(message)});
+  };
+
+  // Welding first, so that the topological repairs see the connectivity the positions mean.
+  if (options.weld_epsilon > 0) {
+    if (const std::int64_t n = weld_within(s, options.weld_epsilon)) {
+      note("weld_epsilon", n,
+           "welded " + count_of(n, "vertex", "vertices") + " closer than " +
+               shortest(options.weld_epsilon) + " to another");
+    }
+  }
+  if (const std::int64_t n = weld_exact(s)) {
+    note("weld", n, "welded " + std::to_string(n) + " exactly equal positions");
+  }
+  {
+    const RepeatCounts r = fix_repeats(s);
+    if (r.collapsed) {
+      note("collapse_repeating", r.collapsed,
+           "removed consecutive repeated corners from " + count_of(r.collapsed, "face"));
+    }
+    if (r.dropped) {
+      note("drop_repeating", r.dropped,
+           "dropped " + count_of(r.dropped, "face") +
+               " with fewer than 3 distinct corners or a repeated corner");
+    }
+  }
+  if (options.split_nonmanifold) {
+    const SplitCounts r = split_nonmanifold(s);
+    if (r.copies) {
+      std::string m =
+          "split " + count_of(r.vertices, "non-manifold vertex", "non-manifold vertices");
+      if (r.nonmanifold_edges) {
+        m += " (" + count_of(r.nonmanifold_edges, "non-manifold edge") + ")";
+      }
+      note("split_nonmanifold", r.copies,
+           m + " into fans of their own: " + count_of(r.copies, "new vertex", "new vertices"));
+    }
+  }
+  if (options.remove_degenerate) {
+    if (const std::int64_t n = remove_degenerate(s)) {
+      note("remove_degenerate", n, "dropped " + count_of(n, "zero-area face"));
+    }
+  }
+  if (options.largest_component) {
+    const PatchCounts r = keep_largest_patch(s);
+    if (r.dropped) {
+      note("largest_component", r.dropped,
+           "kept the largest of " + std::to_string(r.patches) + " edge-connected patches (" +
+               count_of(r.kept, "face") + "); dropped " + count_of(r.dropped, "face"));
+    }
+  }
+  if (options.reorient) {
+    const ReorientCounts r = reorient(s);
+    if (r.flipped) {
+      note("reorient", r.flipped,
+           "flipped " + count_of(r.flipped, "face") + " to agree with their neighbours");
+    }
+    if (r.nonorientable) {
+      note("reorient", 0,
+           "could not reorient " +
+               count_of(r.nonorientable, "non-orientable patch", "non-orientable patches") +
+               " (the first has " + face_name(s, r.first_bad_face) + ")");
+    }
+  }
+  if (options.fill_holes) {
+    const detail::HoleFillReport r = detail::fill_holes(s);
+    if (r.filled) {
+      std::string m = "filled " + count_of(r.filled, "hole") + " (" +
+                      count_of(r.filled_edges, "boundary edge") + ") with " +
+                      count_of(r.triangles, "triangle");
+      if (r.centroids) m += " and " + count_of(r.centroids, "centroid vertex", "centroid vertices");
+      note("fill_holes", r.triangles, m);
+    }
+    if (r.failed) {
+      std::string m = "left " + count_of(r.failed, "hole") + " open: " + r.failures.front();
+      if (r.failed > 1) m += "; ...";
+      note("fill_holes", 0, m);
+    }
+  }
+
+  if (const std::int64_t n = drop_unreferenced(s)) {
+    note("drop_unreferenced", n,
+         "dropped " + count_of(n, "unreferenced vertex", "unreferenced vertices"));
+  }
+  {
+    const TriangulateCounts r = triangulate_all(s);
+    if (r.polygons) {
+      note("triangulate", r.polygons,
+           "triangulated " + count_of(r.polygons, "polygon") + " into " +
+               count_of(r.triangles, "triangle"));
+    }
+  }
+  if (oriented_inward(s)) {
+    for (std::int64_t f = 0; f < s.face_count(); ++f) reverse_face(s, f);
+    note("flip", s.face_count(),
+         "flipped all " + std::to_string(s.face_count()) + " faces: the mesh was oriented inward");
+  }
+  return s;
+}
+
+}  // namespace detail
+
+PrepareResult prepare(const PolygonSoup& soup, const RepairOptions& options) {
+  PrepareResult result;
+  result.soup = detail::apply_fixes(soup, options, result.fixes);
+  result.before = validate(soup);
+  result.after = validate(result.soup);
+  return result;
+}
+
+Mesh prepare_usable_mesh(const PolygonSoup& soup, const RepairOptions& options,
+                         std::vector<FixNote>* fixes) {
+  PrepareResult result = prepare(soup, options);
+  if (fixes) *fixes = result.fixes;
+  if (!result.usable()) {
+    const Diagnostic& first = result.after.problems.front();
+    throw Error(first.code,
+                "not usable after the fixes: " + first.message + repair_hint(first.code, options),
+                Location{soup.name});
+  }
+  return to_mesh(result.soup);
+}
+
 }  // namespace spheremorph

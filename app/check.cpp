@@ -43,7 +43,7 @@ int run_check(const CheckArgs& args, const ReadOptions& read, const Log& log) {
       std::printf("%s: %s\n  %s\n", file.c_str(), file_usable(prepared) ? "usable" : "NOT usable",
                   describe_counts(prepared.before).c_str());
       std::fflush(stdout);
-      if (!log.quiet) print_details(soup.warnings, prepared, log.verbose);
+      if (!log.quiet) print_details(soup.warnings, prepared, Subject::File, log.verbose);
     }
   }
   return worst;

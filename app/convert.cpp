@@ -24,7 +24,7 @@ int run_convert(const ConvertArgs& args, const ReadOptions& read, const Log& log
     log.error(e.what());
     return exit_code_for(e.code());
   }
-  if (!log.quiet) print_details(soup.warnings, prepared, log.verbose);
+  if (!log.quiet) print_details(soup.warnings, prepared, Subject::Result, log.verbose);
   if (!prepared.usable()) {
     if (args.require_usable) {
       log.error(args.input + ": not usable; " + args.output +

@@ -37,7 +37,7 @@ std::string describe_counts(const ValidationReport& r) {
 bool file_usable(const PrepareResult& p) { return p.before.usable() && p.after.usable(); }
 
 void print_details(const std::vector<std::string>& reader_warnings, const PrepareResult& p,
-                   bool verbose) {
+                   Subject subject, bool verbose) {
   for (const auto& w : reader_warnings) std::fprintf(stderr, "  note: %s\n", w.c_str());
   if (verbose) {
     std::fprintf(stderr, "  as read: %s\n", describe_counts(p.before).c_str());
@@ -47,12 +47,13 @@ void print_details(const std::vector<std::string>& reader_warnings, const Prepar
   }
   for (const auto& f : p.fixes) std::fprintf(stderr, "  fixed: %s\n", f.message.c_str());
   for (const auto& w : p.after.warnings) std::fprintf(stderr, "  warning: %s\n", w.c_str());
-  // The file's own problems; when the lossless fixes leave some, those are the ones that matter.
-  const auto& problems = p.after.usable() ? p.before.problems : p.after.problems;
-  for (const auto& d : problems) {
+  // For a file, its own problems (or, if the fixes leave others, those); for a result, what is
+  // left.
+  const bool file_view = subject == Subject::File && !p.before.usable();
+  for (const auto& d : file_view&& p.after.usable() ? p.before.problems : p.after.problems) {
     std::fprintf(stderr, "  %s: %s\n", error_code_name(d.code), d.message.c_str());
   }
-  if (!p.before.usable() && p.after.usable()) {
+  if (file_view && p.after.usable()) {
     std::fprintf(stderr,
                  "  the lossless fixes above make it usable: 'spheremorph repair IN -o OUT' writes "
                  "the fixed mesh\n");
@@ -60,17 +61,18 @@ void print_details(const std::vector<std::string>& reader_warnings, const Prepar
 }
 
 namespace {
-nlohmann::json diagnostics_json(const std::vector<Diagnostic>& ds) {
-  nlohmann::json a = nlohmann::json::array();
+nlohmann::ordered_json diagnostics_json(const std::vector<Diagnostic>& ds) {
+  nlohmann::ordered_json a = nlohmann::ordered_json::array();
   for (const auto& d : ds) a.push_back({{"code", error_code_name(d.code)}, {"message", d.message}});
   return a;
 }
 }  // namespace
 
-nlohmann::json check_json(const std::string& file, const std::string& format,
-                          const std::vector<std::string>& reader_warnings, const PrepareResult& p) {
+nlohmann::ordered_json check_json(const std::string& file, const std::string& format,
+                                  const std::vector<std::string>& reader_warnings,
+                                  const PrepareResult& p) {
   const ValidationReport& r = p.before;  // the file as read: comparable with meshcheck.py
-  nlohmann::json j;
+  nlohmann::ordered_json j;
   j["file"] = file;
   j["format"] = format;
   j["readable"] = true;
@@ -84,22 +86,22 @@ nlohmann::json check_json(const std::string& file, const std::string& format,
   j["boundary_loops"] = r.boundary_loop_lengths.size();
   j["nonmanifold_edges"] = r.nonmanifold_edges;
   j["nonmanifold_vertices"] = r.nonmanifold_vertices.count;
-  j["genus"] = r.genus ? nlohmann::json(*r.genus) : nlohmann::json(nullptr);
+  j["genus"] = r.genus ? nlohmann::ordered_json(*r.genus) : nlohmann::ordered_json(nullptr);
   j["errors"] = diagnostics_json(p.before.usable() ? p.after.problems : p.before.problems);
-  nlohmann::json warnings = reader_warnings;
+  nlohmann::ordered_json warnings = reader_warnings;
   for (const auto& w : p.after.warnings) warnings.push_back(w);
   j["warnings"] = warnings;
-  nlohmann::json fixes = nlohmann::json::array();
+  nlohmann::ordered_json fixes = nlohmann::ordered_json::array();
   for (const auto& f : p.fixes)
     fixes.push_back({{"step", f.step}, {"count", f.count}, {"message", f.message}});
   j["fixes"] = fixes;
-  j["as_read"] = nlohmann::json::parse(to_json(p.before));
-  j["after_fixes"] = nlohmann::json::parse(to_json(p.after));
+  j["as_read"] = nlohmann::ordered_json::parse(to_json(p.before));
+  j["after_fixes"] = nlohmann::ordered_json::parse(to_json(p.after));
   return j;
 }
 
-nlohmann::json failure_json(const std::string& file, const Error& e, bool readable) {
-  nlohmann::json j;
+nlohmann::ordered_json failure_json(const std::string& file, const Error& e, bool readable) {
+  nlohmann::ordered_json j;
   j["file"] = file;
   j["readable"] = readable;
   j["usable"] = false;
@@ -107,12 +109,12 @@ nlohmann::json failure_json(const std::string& file, const Error& e, bool readab
                         "nonmanifold_vertices", "genus"}) {
     j[k] = nullptr;
   }
-  nlohmann::json err = {{"code", error_code_name(e.code())}, {"message", e.message()}};
+  nlohmann::ordered_json err = {{"code", error_code_name(e.code())}, {"message", e.message()}};
   if (e.where().line >= 0) err["line"] = e.where().line;
   if (e.where().byte >= 0) err["byte"] = e.where().byte;
-  j["errors"] = nlohmann::json::array({err});
-  j["warnings"] = nlohmann::json::array();
-  j["fixes"] = nlohmann::json::array();
+  j["errors"] = nlohmann::ordered_json::array({err});
+  j["warnings"] = nlohmann::ordered_json::array();
+  j["fixes"] = nlohmann::ordered_json::array();
   return j;
 }
 

@@ -19,15 +19,21 @@ std::string describe_counts(const ValidationReport& r);
 /// state, and `repair` with no flags writes the fixed mesh.)
 bool file_usable(const PrepareResult& p);
 
-/// Prints the fixes, warnings and problems of a prepared mesh as indented lines on stderr.
+/// What print_details is describing: a file (check: its own problems) or a result (repair,
+/// convert: the problems left after the fixes and repairs).
+enum class Subject { File, Result };
+
+/// Prints the reader's notes, the fixes, warnings and problems of a prepared mesh as indented
+/// lines on stderr; with `verbose` also the problems of the file as read.
 void print_details(const std::vector<std::string>& reader_warnings, const PrepareResult& p,
-                   bool verbose);
+                   Subject subject, bool verbose);
 
 /// The `check --json` object of one readable file (keys documented in README "check --json").
-nlohmann::json check_json(const std::string& file, const std::string& format,
-                          const std::vector<std::string>& reader_warnings, const PrepareResult& p);
+nlohmann::ordered_json check_json(const std::string& file, const std::string& format,
+                                  const std::vector<std::string>& reader_warnings,
+                                  const PrepareResult& p);
 
 /// The `check --json` object of a file that could not be read or prepared.
-nlohmann::json failure_json(const std::string& file, const Error& e, bool readable);
+nlohmann::ordered_json failure_json(const std::string& file, const Error& e, bool readable);
 
 }  // namespace spheremorph::cli

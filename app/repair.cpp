@@ -31,10 +31,11 @@ int run_repair(const RepairArgs& args, const ReadOptions& read, const Log& log) 
     return exit_code_for(e.code());
   }
   log.info(args.input + ": " + describe_counts(prepared.before));
-  if (!log.quiet) print_details(soup.warnings, prepared, log.verbose);
+  if (!log.quiet) print_details(soup.warnings, prepared, Subject::Result, log.verbose);
   if (!args.report.empty()) {
-    nlohmann::json j = check_json(args.input, soup.format, soup.warnings, prepared);
-    j["output"] = prepared.usable() ? nlohmann::json(args.output) : nlohmann::json(nullptr);
+    nlohmann::ordered_json j = check_json(args.input, soup.format, soup.warnings, prepared);
+    j["output"] =
+        prepared.usable() ? nlohmann::ordered_json(args.output) : nlohmann::ordered_json(nullptr);
     try {
       write_file_atomically(args.report, j.dump(2) + "\n");
     } catch (const Error& e) {

@@ -17,32 +17,32 @@ namespace spheremorph {
 
 /// Stable error codes. Never renumber; append new codes at the end.
 enum class ErrorCode : int {
-  Io = 1,                    ///< IO: a file cannot be opened, read, written or renamed
-  UnknownFormat = 2,         ///< UNKNOWN_FORMAT: neither the content nor the extension names a format
-  Empty = 3,                 ///< EMPTY: empty file, or no vertices / no faces
-  Truncated = 4,             ///< TRUNCATED: the data ends before a record does
-  TooLarge = 5,              ///< TOO_LARGE: a count larger than the file, or over a configured limit
-  BadNumber = 6,             ///< BAD_NUMBER: a malformed or out-of-range number
-  BadHeader = 7,             ///< BAD_HEADER: a malformed, missing or unsupported header item
-  NonFinite = 8,             ///< NONFINITE: a NaN or infinite coordinate
-  BadIndex = 9,              ///< BAD_INDEX: index 0 (OBJ), out of range, or before the first vertex
-  IndexOverflow = 10,        ///< INDEX_OVERFLOW: an index too large for any integer type we use
-  FewIndices = 11,           ///< FEW_INDICES: a polygon with fewer than 3 distinct indices
-  BadPolygon = 12,           ///< BAD_POLYGON: a polygon that cannot be triangulated validly
-  TooFew = 13,               ///< TOO_FEW: fewer than 4 vertices or 4 faces
-  NotClosed = 14,            ///< NOT_CLOSED: boundary edges (holes)
-  NonManifoldEdge = 15,      ///< NONMANIFOLD_EDGE: an edge with more than two faces
-  NonManifoldVertex = 16,    ///< NONMANIFOLD_VERTEX: a vertex with more than one fan of faces
-  Components = 17,           ///< COMPONENTS: more than one connected component
-  Genus = 18,                ///< GENUS: genus other than 0
-  NonOrientable = 19,        ///< NON_ORIENTABLE: the surface cannot be oriented
+  Io = 1,                  ///< IO: a file cannot be opened, read, written or renamed
+  UnknownFormat = 2,       ///< UNKNOWN_FORMAT: neither the content nor the extension names a format
+  Empty = 3,               ///< EMPTY: empty file, or no vertices / no faces
+  Truncated = 4,           ///< TRUNCATED: the data ends before a record does
+  TooLarge = 5,            ///< TOO_LARGE: a count larger than the file, or over a configured limit
+  BadNumber = 6,           ///< BAD_NUMBER: a malformed or out-of-range number
+  BadHeader = 7,           ///< BAD_HEADER: a malformed, missing or unsupported header item
+  NonFinite = 8,           ///< NONFINITE: a NaN or infinite coordinate
+  BadIndex = 9,            ///< BAD_INDEX: index 0 (OBJ), out of range, or before the first vertex
+  IndexOverflow = 10,      ///< INDEX_OVERFLOW: an index too large for any integer type we use
+  FewIndices = 11,         ///< FEW_INDICES: a polygon with fewer than 3 distinct indices
+  BadPolygon = 12,         ///< BAD_POLYGON: a polygon that cannot be triangulated validly
+  TooFew = 13,             ///< TOO_FEW: fewer than 4 vertices or 4 faces
+  NotClosed = 14,          ///< NOT_CLOSED: boundary edges (holes)
+  NonManifoldEdge = 15,    ///< NONMANIFOLD_EDGE: an edge with more than two faces
+  NonManifoldVertex = 16,  ///< NONMANIFOLD_VERTEX: a vertex with more than one fan of faces
+  Components = 17,         ///< COMPONENTS: more than one connected component
+  Genus = 18,              ///< GENUS: genus other than 0
+  NonOrientable = 19,      ///< NON_ORIENTABLE: the surface cannot be oriented
   InconsistentOrientation = 20,  ///< INCONSISTENT_ORIENTATION: neighbouring faces disagree
-  DuplicateFace = 21,        ///< DUPLICATE_FACE: two faces on the same vertex set
-  ZeroArea = 22,             ///< ZERO_AREA: a face whose corners are exactly collinear
-  ZeroVolume = 23,           ///< ZERO_VOLUME: a closed surface enclosing no volume (a flat sheet)
-  RepairFailed = 24,         ///< REPAIR_FAILED: an opt-in repair could not make the mesh usable
-  InvalidArgument = 25,      ///< INVALID_ARGUMENT: a bad option or parameter
-  Internal = 26,             ///< INTERNAL: a broken internal invariant (a bug: please report it)
+  DuplicateFace = 21,            ///< DUPLICATE_FACE: two faces on the same vertex set
+  ZeroArea = 22,                 ///< ZERO_AREA: a face whose corners are exactly collinear
+  ZeroVolume = 23,       ///< ZERO_VOLUME: a closed surface enclosing no volume (a flat sheet)
+  RepairFailed = 24,     ///< REPAIR_FAILED: an opt-in repair could not make the mesh usable
+  InvalidArgument = 25,  ///< INVALID_ARGUMENT: a bad option or parameter
+  Internal = 26,         ///< INTERNAL: a broken internal invariant (a bug: please report it)
 };
 
 /// The stable upper-case name of a code, e.g. "NOT_CLOSED".
@@ -50,9 +50,9 @@ const char* error_code_name(ErrorCode code);
 
 /// Where something is. Fields that are unknown stay at their defaults.
 struct Location {
-  std::string file;          ///< file name as given by the user ("" when parsing bytes)
-  std::int64_t line = -1;    ///< 1-based line in a text file, or -1
-  std::int64_t byte = -1;    ///< 0-based byte offset in the file, or -1
+  std::string file;        ///< file name as given by the user ("" when parsing bytes)
+  std::int64_t line = -1;  ///< 1-based line in a text file, or -1
+  std::int64_t byte = -1;  ///< 0-based byte offset in the file, or -1
 };
 
 /// "file:12", "file (byte 4096)", "file", or "" — the prefix used in messages.
@@ -61,7 +61,8 @@ std::string format_location(const Location& where);
 /// A problem found in a mesh that was read successfully (validation), or a warning.
 struct Diagnostic {
   ErrorCode code;
-  std::string message;  ///< what and where, e.g. "3 boundary edges in 1 loop; first edges: (1,2) ..."
+  std::string
+      message;  ///< what and where, e.g. "3 boundary edges in 1 loop; first edges: (1,2) ..."
 };
 
 /// The exception every library function throws on failure.
@@ -80,6 +81,7 @@ class Error : public std::runtime_error {
 };
 
 /// Formats up to `limit` ids as "a, b, c, ... (N in all)".
-std::string format_ids(const std::vector<std::int64_t>& ids, std::int64_t total, std::size_t limit = 20);
+std::string format_ids(const std::vector<std::int64_t>& ids, std::int64_t total,
+                       std::size_t limit = 20);
 
 }  // namespace spheremorph

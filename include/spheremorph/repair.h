@@ -10,16 +10,17 @@
 #include <string>
 #include <vector>
 
-#include "spheremorph/mesh.h"
 #include "spheremorph/errors.h"
+#include "spheremorph/mesh.h"
 #include "spheremorph/soup.h"
 #include "spheremorph/validate.h"
 
 namespace spheremorph {
 
 struct RepairOptions {
-  double weld_epsilon = 0;        ///< > 0: merge vertices closer than this (--weld EPS)
-  bool split_nonmanifold = false;  ///< give each fan of a pinched vertex / non-manifold edge its own vertices
+  double weld_epsilon = 0;  ///< > 0: merge vertices closer than this (--weld EPS)
+  bool split_nonmanifold =
+      false;  ///< give each fan of a pinched vertex / non-manifold edge its own vertices
   bool remove_degenerate = false;  ///< drop zero-area faces
   bool largest_component = false;  ///< keep only the component with the most faces
   bool reorient = false;           ///< flip faces so neighbours agree (then outward by volume)
@@ -28,16 +29,16 @@ struct RepairOptions {
 
 /// One thing a fix or repair did, for the log and the JSON report.
 struct FixNote {
-  std::string step;     ///< "weld", "drop_repeating", "drop_unreferenced", "triangulate", "flip", ...
+  std::string step;  ///< "weld", "drop_repeating", "drop_unreferenced", "triangulate", "flip", ...
   std::int64_t count;   ///< how many elements it changed
   std::string message;  ///< one line for people
 };
 
 struct PrepareResult {
-  PolygonSoup soup;             ///< the result: triangles only when `triangulated`
-  ValidationReport before;      ///< the input as read
-  ValidationReport after;       ///< the result after fixes and repairs
-  std::vector<FixNote> fixes;   ///< in the order applied
+  PolygonSoup soup;            ///< the result: triangles only when `triangulated`
+  ValidationReport before;     ///< the input as read
+  ValidationReport after;      ///< the result after fixes and repairs
+  std::vector<FixNote> fixes;  ///< in the order applied
   bool usable() const { return after.usable(); }
 };
 

@@ -22,11 +22,11 @@ enum class SourceKind {
 };
 
 struct PolygonSoup {
-  std::string name;                             ///< file name for messages ("" if none)
+  std::string name;    ///< file name for messages ("" if none)
   std::string format;  ///< the format it was parsed as ("obj", "ply", ...; set by parse_soup)
   std::vector<std::array<double, 3>> positions;  ///< #V positions
-  std::vector<std::int32_t> indices;            ///< all face corners, concatenated
-  std::vector<std::int64_t> offsets{0};         ///< face f = indices[offsets[f], offsets[f+1])
+  std::vector<std::int32_t> indices;             ///< all face corners, concatenated
+  std::vector<std::int64_t> offsets{0};          ///< face f = indices[offsets[f], offsets[f+1])
 
   SourceKind source_kind = SourceKind::None;
   std::vector<std::int64_t> vertex_source;  ///< per vertex: line or byte offset (empty if unknown)

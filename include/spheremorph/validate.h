@@ -46,34 +46,38 @@ struct ValidationReport {
   // Per-element defects (original ids).
   IdSample nonfinite_vertices;
   IdSample unreferenced_vertices;
-  IdSample duplicate_positions;      ///< referenced vertices sharing an exact position with an earlier one
-  IdSample faces_fewer_than_3;       ///< faces with fewer than 3 corners
+  IdSample
+      duplicate_positions;  ///< referenced vertices sharing an exact position with an earlier one
+  IdSample faces_fewer_than_3;  ///< faces with fewer than 3 corners
   IdSample faces_repeating_index;
-  IdSample zero_area_faces;          ///< distinct indices, exactly collinear corners (exact test)
-  IdSample duplicate_faces;          ///< same vertex set as an earlier face
-  IdSample polygons_without_fan;     ///< polygons that no fan splits into triangles facing its way
+  IdSample zero_area_faces;       ///< distinct indices, exactly collinear corners (exact test)
+  IdSample duplicate_faces;       ///< same vertex set as an earlier face
+  IdSample polygons_without_fan;  ///< polygons that no fan splits into triangles facing its way
 
   // Topology.
   std::int64_t boundary_edges = 0;
-  std::vector<std::int64_t> boundary_loop_lengths;   ///< edges per loop (loops on the pinch-split surface)
-  std::vector<std::array<std::int64_t, 2>> boundary_edge_sample;     ///< first 20, original vertex ids
+  std::vector<std::int64_t>
+      boundary_loop_lengths;  ///< edges per loop (loops on the pinch-split surface)
+  std::vector<std::array<std::int64_t, 2>> boundary_edge_sample;  ///< first 20, original vertex ids
   std::int64_t nonmanifold_edges = 0;
   std::vector<std::array<std::int64_t, 2>> nonmanifold_edge_sample;  ///< first 20
   IdSample nonmanifold_vertices;
-  std::int64_t misoriented_edges = 0;                ///< manifold edges traversed twice the same way
+  std::int64_t misoriented_edges = 0;  ///< manifold edges traversed twice the same way
   std::vector<std::array<std::int64_t, 2>> misoriented_edge_sample;  ///< first 20
-  std::int64_t components = 0;                       ///< joined through shared vertices
-  std::vector<std::int64_t> component_faces;         ///< faces per component, largest first
-  std::vector<PatchInfo> patches;                    ///< edge-connected patches, largest first
-  std::int64_t euler_characteristic = 0;             ///< V(referenced) - E + F
+  std::int64_t components = 0;                ///< joined through shared vertices
+  std::vector<std::int64_t> component_faces;  ///< faces per component, largest first
+  std::vector<PatchInfo> patches;             ///< edge-connected patches, largest first
+  std::int64_t euler_characteristic = 0;      ///< V(referenced) - E + F
   bool orientable = true;
   bool consistently_oriented = true;
-  std::optional<std::int64_t> genus;  ///< the genus of the single patch; empty if undefined or several
+  std::optional<std::int64_t>
+      genus;  ///< the genus of the single patch; empty if undefined or several
 
   // Geometry.
   double surface_area = 0, signed_volume = 0;
   std::array<double, 3> bbox_min{0, 0, 0}, bbox_max{0, 0, 0};
-  Orientation orientation = Orientation::Undefined;  ///< by the sign of the volume, when closed and oriented
+  Orientation orientation =
+      Orientation::Undefined;  ///< by the sign of the volume, when closed and oriented
 
   /// Why the soup is not usable (empty when it is), in a fixed order, with ids and locations.
   std::vector<Diagnostic> problems;

@@ -13,7 +13,9 @@
 
 namespace spheremorph::detail {
 
-inline bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+inline bool is_space(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v';
+}
 
 /// A cursor over one buffer that knows its line number. Never reads outside [begin, end).
 class TextCursor {

@@ -43,6 +43,7 @@ add_library(spheremorph
   src/io_ply.cpp
   src/io_stl.cpp
   src/io_gltf.cpp
+  src/glb_write.cpp
   src/io_write.cpp
   src/predicates.cpp
   src/validate.cpp

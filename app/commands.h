@@ -11,6 +11,18 @@
 
 namespace spheremorph::cli {
 
+/// The writable format named by an output path's extension, or Unknown after logging why not.
+inline Format writable_format(const std::string& path, const Log& log) {
+  const Format f = format_from_extension(path);
+  if (f == Format::Unknown || f == Format::Gltf) {
+    log.error(path +
+              ": cannot tell the output format from the extension (use .obj, .off, .ply, "
+              ".stl or .glb)");
+    return Format::Unknown;
+  }
+  return f;
+}
+
 struct CheckArgs {
   std::vector<std::string> files;
   bool json = false;

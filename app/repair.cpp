@@ -9,13 +9,8 @@
 namespace spheremorph::cli {
 
 int run_repair(const RepairArgs& args, const ReadOptions& read, const Log& log) {
-  const Format out_format = format_from_extension(args.output);
-  if (out_format == Format::Unknown || out_format == Format::Gltf) {
-    log.error(
-        args.output +
-        ": cannot tell the output format from the extension (use .obj, .off, .ply, .stl or .glb)");
-    return kUsage;
-  }
+  const Format out_format = writable_format(args.output, log);
+  if (out_format == Format::Unknown) return kUsage;
   PolygonSoup soup;
   try {
     soup = read_soup(args.input, read);

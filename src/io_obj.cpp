@@ -24,25 +24,6 @@ constexpr std::int64_t kMaxIndex = std::numeric_limits<std::int32_t>::max();
 /// How many distinct ignored keywords get their own warning; the rest are summed in one line.
 constexpr std::size_t kMaxIgnoredKinds = 16;
 
-/// A token for a message: at most 40 bytes, quoted, with non-printable bytes written as \xNN.
-std::string quoted(std::string_view tok) {
-  static constexpr char kHex[] = "0123456789abcdef";
-  std::string s = "'";
-  const std::size_t n = tok.size() < 40 ? tok.size() : 40;
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto c = static_cast<unsigned char>(tok[i]);
-    if (c >= 0x20 && c < 0x7f && c != '\\') {
-      s += static_cast<char>(c);
-    } else {
-      s += "\\x";
-      s += kHex[c >> 4];
-      s += kHex[c & 15];
-    }
-  }
-  if (tok.size() > n) s += "...";
-  return s + "'";
-}
-
 /// True when the cursor is at a backslash followed only by blanks up to the end of the line.
 bool at_continuation(std::string_view text, const TextCursor& cur) {
   if (cur.peek() != '\\') return false;
@@ -136,7 +117,7 @@ class IgnoredLines {
   /// Appends one warning per keyword, in order of first appearance.
   void report(std::vector<std::string>& warnings) const {
     for (const auto& kind : kinds_) {
-      std::string w = "ignored " + std::to_string(kind.count) + " " + quoted(kind.key) +
+      std::string w = "ignored " + std::to_string(kind.count) + " " + quote_token(kind.key) +
                       (kind.count == 1 ? " line" : " lines");
       const char* meaning = keyword_meaning(kind.key);
       w += *meaning ? std::string(" (") + meaning + ")" : std::string(" (unknown keyword)");
@@ -214,7 +195,7 @@ class ObjReader {
       }
       if (!parse_double(tok, p[k])) {
         cur_.fail(ErrorCode::BadNumber, std::string("bad ") + kAxis[k] + " coordinate " +
-                                            quoted(tok) + ": not a number, or out of range");
+                                            quote_token(tok) + ": not a number, or out of range");
       }
     }
     if (soup_.vertex_count() >= options_.max_elements) {
@@ -242,9 +223,9 @@ class ObjReader {
       if (!parse_int64(digits, idx, overflow)) {
         if (overflow) {
           cur_.fail(ErrorCode::IndexOverflow,
-                    "index " + quoted(digits) + " does not fit in a 64-bit integer");
+                    "index " + quote_token(digits) + " does not fit in a 64-bit integer");
         }
-        cur_.fail(ErrorCode::BadNumber, "bad vertex index " + quoted(tok) +
+        cur_.fail(ErrorCode::BadNumber, "bad vertex index " + quote_token(tok) +
                                             " (expected a, a/b, a//c or a/b/c with integers)");
       }
       if (idx == 0) {

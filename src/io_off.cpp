@@ -18,25 +18,6 @@
 namespace spheremorph::detail {
 namespace {
 
-/// A token for a message: at most 40 bytes, quoted, with non-printable bytes written as \xNN.
-std::string quoted(std::string_view tok) {
-  static constexpr char kHex[] = "0123456789abcdef";
-  std::string s = "'";
-  const std::size_t n = tok.size() < 40 ? tok.size() : 40;
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto c = static_cast<unsigned char>(tok[i]);
-    if (c >= 0x20 && c < 0x7f && c != '\\') {
-      s += static_cast<char>(c);
-    } else {
-      s += "\\x";
-      s += kHex[c >> 4];
-      s += kHex[c & 15];
-    }
-  }
-  if (tok.size() > n) s += "...";
-  return s + "'";
-}
-
 /// The next token of the current line, or "" at the line end or at a '#' (a comment, even when
 /// it touches the token).
 std::string_view next_token(std::string_view text, TextCursor& cur) {
@@ -102,23 +83,24 @@ class OffReader {
     const std::string_view header = next_token(text_, cur_);
     const bool ends_off = header.size() >= 3 && header.substr(header.size() - 3) == "OFF";
     if (!ends_off) {
-      cur_.fail(ErrorCode::BadHeader, "missing OFF header: the file starts with " + quoted(header) +
+      cur_.fail(ErrorCode::BadHeader, "missing OFF header: the file starts with " +
+                                          quote_token(header) +
                                           " (expected OFF, COFF, NOFF, CNOFF, STOFF, ...)");
     }
     std::string_view prefix = header.substr(0, header.size() - 3);
     if (prefix.find('4') != std::string_view::npos) {
       cur_.fail(ErrorCode::BadHeader,
-                "header " + quoted(header) + ": 4D OFF (4OFF) is not supported, only 3D");
+                "header " + quote_token(header) + ": 4D OFF (4OFF) is not supported, only 3D");
     }
     if (prefix.find('n') != std::string_view::npos) {
-      cur_.fail(ErrorCode::BadHeader, "header " + quoted(header) +
+      cur_.fail(ErrorCode::BadHeader, "header " + quote_token(header) +
                                           ": n-dimensional OFF (nOFF) is not supported, only 3D");
     }
     if (prefix.substr(0, 2) == "ST") prefix.remove_prefix(2);
     if (prefix.substr(0, 1) == "C") prefix.remove_prefix(1);
     if (prefix.substr(0, 1) == "N") prefix.remove_prefix(1);
     if (!prefix.empty()) {
-      cur_.fail(ErrorCode::BadHeader, "unknown OFF header " + quoted(header) +
+      cur_.fail(ErrorCode::BadHeader, "unknown OFF header " + quote_token(header) +
                                           " (expected OFF, COFF, NOFF, CNOFF, STOFF, ...)");
     }
   }
@@ -133,11 +115,13 @@ class OffReader {
     bool overflow = false;
     if (!parse_int64(tok, n, overflow)) {
       if (overflow) {
-        cur_.fail(ErrorCode::TooLarge, std::string(what) + " " + quoted(tok) + " is too large");
+        cur_.fail(ErrorCode::TooLarge,
+                  std::string(what) + " " + quote_token(tok) + " is too large");
       }
-      cur_.fail(ErrorCode::BadNumber, std::string("bad ") + what + " " + quoted(tok));
+      cur_.fail(ErrorCode::BadNumber, std::string("bad ") + what + " " + quote_token(tok));
     }
-    if (n < 0) cur_.fail(ErrorCode::BadNumber, std::string("negative ") + what + " " + quoted(tok));
+    if (n < 0)
+      cur_.fail(ErrorCode::BadNumber, std::string("negative ") + what + " " + quote_token(tok));
     if (n > options_.max_elements) {
       cur_.fail(ErrorCode::TooLarge, std::string(what) + " " + std::to_string(n) +
                                          " is over the limit of " +
@@ -206,7 +190,7 @@ class OffReader {
         }
         if (!parse_double(tok, p[k])) {
           cur_.fail(ErrorCode::BadNumber, std::string("bad ") + kAxis[k] + " coordinate " +
-                                              quoted(tok) + " of vertex " + std::to_string(i) +
+                                              quote_token(tok) + " of vertex " + std::to_string(i) +
                                               ": not a number, or out of range");
         }
       }
@@ -228,11 +212,11 @@ class OffReader {
       bool overflow = false;
       if (!parse_int64(count_tok, n, overflow)) {
         if (overflow) {
-          cur_.fail(ErrorCode::TooLarge, "corner count " + quoted(count_tok) + " of face " +
+          cur_.fail(ErrorCode::TooLarge, "corner count " + quote_token(count_tok) + " of face " +
                                              std::to_string(f) + " is too large");
         }
         cur_.fail(ErrorCode::BadNumber,
-                  "bad corner count " + quoted(count_tok) + " of face " + std::to_string(f) +
+                  "bad corner count " + quote_token(count_tok) + " of face " + std::to_string(f) +
                       " (is the vertex count in the header, " + std::to_string(nv_) + ", right?)");
       }
       if (n < 0) {
@@ -259,12 +243,12 @@ class OffReader {
         std::int64_t idx = 0;
         if (!parse_int64(tok, idx, overflow)) {
           if (overflow) {
-            cur_.fail(ErrorCode::IndexOverflow, "index " + quoted(tok) + " of face " +
+            cur_.fail(ErrorCode::IndexOverflow, "index " + quote_token(tok) + " of face " +
                                                     std::to_string(f) +
                                                     " does not fit in a 64-bit integer");
           }
           cur_.fail(ErrorCode::BadNumber,
-                    "bad index " + quoted(tok) + " of face " + std::to_string(f));
+                    "bad index " + quote_token(tok) + " of face " + std::to_string(f));
         }
         if (idx < 0 || idx >= nv_) {
           cur_.fail(ErrorCode::BadIndex, "index " + std::to_string(idx) + " of face " +

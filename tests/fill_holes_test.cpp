@@ -15,6 +15,7 @@ namespace {
 
 using Tris = std::vector<std::array<std::int32_t, 3>>;
 using Points = std::vector<std::array<double, 3>>;
+using test::six_volume;
 using test::soup_of;
 
 const auto kAnyDiagonal = [](std::int32_t, std::int32_t) { return true; };
@@ -27,19 +28,6 @@ bool closed_and_oriented(const PolygonSoup& s) {
     if (s.indices[edges.edge_corner(e, 0)] == s.indices[edges.edge_corner(e, 1)]) return false;
   }
   return true;
-}
-
-// Signed volume of a triangle soup (6 times, about the origin).
-double six_volume(const PolygonSoup& s) {
-  double v = 0;
-  for (std::int64_t f = 0; f < s.face_count(); ++f) {
-    const auto& a = s.positions[s.face_begin(f)[0]];
-    const auto& b = s.positions[s.face_begin(f)[1]];
-    const auto& c = s.positions[s.face_begin(f)[2]];
-    v += a[0] * (b[1] * c[2] - b[2] * c[1]) + a[1] * (b[2] * c[0] - b[0] * c[2]) +
-         a[2] * (b[0] * c[1] - b[1] * c[0]);
-  }
-  return v;
 }
 
 // An open tube of `n` segments around the z axis, z in [0, 1], both ends open; outward.

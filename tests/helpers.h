@@ -78,6 +78,24 @@ inline PolygonSoup octahedron() {
       {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}});
 }
 
+/// The corners of face f of a soup.
+inline std::vector<std::int32_t> face(const PolygonSoup& s, std::int64_t f) {
+  return std::vector<std::int32_t>(s.face_begin(f), s.face_begin(f) + s.face_size(f));
+}
+
+/// Six times the signed volume of a triangle soup, about the origin.
+inline double six_volume(const PolygonSoup& s) {
+  double v = 0;
+  for (std::int64_t f = 0; f < s.face_count(); ++f) {
+    const auto& a = s.positions[s.face_begin(f)[0]];
+    const auto& b = s.positions[s.face_begin(f)[1]];
+    const auto& c = s.positions[s.face_begin(f)[2]];
+    v += a[0] * (b[1] * c[2] - b[2] * c[1]) + a[1] * (b[2] * c[0] - b[0] * c[2]) +
+         a[2] * (b[0] * c[1] - b[1] * c[0]);
+  }
+  return v;
+}
+
 inline Mesh tetrahedron_mesh() { return to_mesh(tetrahedron()); }
 
 }  // namespace spheremorph::test

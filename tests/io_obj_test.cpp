@@ -17,15 +17,11 @@ namespace spheremorph {
 namespace {
 
 using test::corpus;
+using test::face;
 using test::shared_mesh;
 
 PolygonSoup parse(const std::string& text, const ReadOptions& options = {}) {
   return parse_soup(text, Format::Obj, "case.obj", options);
-}
-
-// The corners of face f, as a vector.
-std::vector<std::int32_t> face(const PolygonSoup& s, std::int64_t f) {
-  return std::vector<std::int32_t>(s.face_begin(f), s.face_begin(f) + s.face_size(f));
 }
 
 // Parses `text`, expecting an Error with `code` at `line` of "case.obj"; returns the message.

@@ -17,6 +17,7 @@
 namespace spheremorph {
 namespace {
 
+using test::six_volume;
 using test::soup_of;
 using Faces = std::vector<std::vector<std::int32_t>>;
 using Points = std::vector<std::array<double, 3>>;
@@ -28,19 +29,6 @@ Faces faces_of(const PolygonSoup& s) {
     out.emplace_back(s.face_begin(f), s.face_begin(f) + s.face_size(f));
   }
   return out;
-}
-
-// Six times the signed volume of a triangle soup.
-double six_volume(const PolygonSoup& s) {
-  double v = 0;
-  for (std::int64_t f = 0; f < s.face_count(); ++f) {
-    const auto& a = s.positions[s.face_begin(f)[0]];
-    const auto& b = s.positions[s.face_begin(f)[1]];
-    const auto& c = s.positions[s.face_begin(f)[2]];
-    v += a[0] * (b[1] * c[2] - b[2] * c[1]) + a[1] * (b[2] * c[0] - b[0] * c[2]) +
-         a[2] * (b[0] * c[1] - b[1] * c[0]);
-  }
-  return v;
 }
 
 // The steps of the notes, in order.

@@ -71,6 +71,25 @@ class TextCursor {
   std::int64_t line_ = 1;
 };
 
+/// A token for a message: at most 40 bytes, quoted, with non-printable bytes written as \xNN.
+inline std::string quote_token(std::string_view tok) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string s = "'";
+  const std::size_t n = tok.size() < 40 ? tok.size() : 40;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto c = static_cast<unsigned char>(tok[i]);
+    if (c >= 0x20 && c < 0x7f && c != '\\') {
+      s += static_cast<char>(c);
+    } else {
+      s += "\\x";
+      s += kHex[c >> 4];
+      s += kHex[c & 15];
+    }
+  }
+  if (tok.size() > n) s += "...";
+  return s + "'";
+}
+
 /// Parses a whole token as a double (accepts "nan", "inf", "-inf"; rejects "1.2.3", "1e99999",
 /// "1,5", empty). Returns false on failure.
 inline bool parse_double(std::string_view tok, double& out) {

@@ -456,6 +456,7 @@ void analyse(const PolygonSoup& soup, ValidationReport& r, Details& d) {
     HalfEdge<Id>* first = half_edges.data() + bucket[v];
     HalfEdge<Id>* last = half_edges.data() + bucket[v + 1];
     auto less = [](const HalfEdge<Id>& x, const HalfEdge<Id>& y) { return x.other() < y.other(); };
+    if (last - first < 2) continue;  // also keeps first + 1 off a null data() when empty
     if (last - first <= 32) {
       for (HalfEdge<Id>* i = first + 1; i < last; ++i) {
         const HalfEdge<Id> x = *i;

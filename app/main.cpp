@@ -57,21 +57,24 @@ int main(int argc, char** argv) {
   CheckArgs check;
   CLI::App* check_cmd = app.add_subcommand(
       "check",
-      "Read each file and report whether it is usable: one component, closed, edge- and "
-      "vertex-manifold, consistently oriented, genus 0, no zero-area faces. Counts are those of "
-      "the "
-      "file as read; the verdict is after the lossless fixes (welding exact duplicates, dropping "
-      "unreferenced vertices and faces that repeat an index, triangulating polygons, flipping an "
-      "inward mesh). Exit 0 when all are usable, 1 when some are not, 2 when some are unreadable.");
+      "Say whether each file is usable for morphing (exit 0: all, 1: some not, 2: some "
+      "unreadable)");
   check_cmd->add_option("FILE", check.files, "Mesh files")->required()->check(CLI::ExistingPath);
   check_cmd->add_flag("--json", check.json, "Print one JSON object per file, one per line");
-  check_cmd->footer(kFooter);
+  check_cmd->footer(std::string(R"(
+A mesh is usable when it is one component, closed, edge- and vertex-manifold, consistently
+oriented, genus 0, with no zero-area, repeated-index or duplicate faces, at least 4 vertices,
+finite coordinates and a non-zero volume, and stays so after the lossless fixes (welding exactly
+equal positions, dropping unreferenced vertices and faces that repeat an index, triangulating
+polygons, flipping an inward mesh). Counts are those of the file as read. When only the fixes make
+a file usable, check says so; 'spheremorph repair IN -o OUT' then writes the fixed mesh.
+)") + kFooter);
 
   RepairArgs repair;
   CLI::App* repair_cmd = app.add_subcommand(
       "repair",
-      "Apply the requested repairs and the lossless fixes, and write OUT only if the result is "
-      "usable (exit 0); otherwise print the reasons, write nothing and exit 1.");
+      "Repair a mesh; write OUT only if the result is usable (exit 0), else exit 1 and write "
+      "nothing");
   repair_cmd->add_option("IN", repair.input, "Input mesh")->required()->check(CLI::ExistingPath);
   repair_cmd->add_option("-o,--output", repair.output, "Output mesh (.obj .off .ply .stl .glb)")
       ->required();
@@ -82,9 +85,7 @@ int main(int argc, char** argv) {
 
   ConvertArgs convert;
   CLI::App* convert_cmd = app.add_subcommand(
-      "convert",
-      "Read IN with any reader and write OUT with any writer (format from the extension), after "
-      "the lossless fixes.");
+      "convert", "Convert IN to OUT (format from the extension), after the lossless fixes");
   convert_cmd->add_option("IN", convert.input, "Input mesh")->required()->check(CLI::ExistingPath);
   convert_cmd->add_option("OUT", convert.output, "Output mesh (.obj .off .ply .stl .glb)")
       ->required();

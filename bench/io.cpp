@@ -139,12 +139,12 @@ struct Row {
 
 void print_table(const char* title, const std::vector<Row>& rows) {
   std::printf("\n%s\n", title);
-  std::printf("%-22s %9s %10s %9s %9s %12s %9s %12s\n", "format", "MB", "faces", "seconds", "MB/s",
+  std::printf("%-26s %9s %10s %9s %9s %12s %9s %12s\n", "format", "MB", "faces", "seconds", "MB/s",
               "faces/s", "ratio", "target < 1 s");
   for (const Row& r : rows) {
     char ratio[32] = "-";
     if (r.baseline > 0) std::snprintf(ratio, sizeof ratio, "%.2f", r.seconds / r.baseline);
-    std::printf("%-22s %9.1f %10lld %9.3f %9.1f %12.3g %9s %12s\n", r.what.c_str(), r.mb,
+    std::printf("%-26s %9.1f %10lld %9.3f %9.1f %12.3g %9s %12s\n", r.what.c_str(), r.mb,
                 static_cast<long long>(r.faces), r.seconds, r.mb / r.seconds,
                 static_cast<double>(r.faces) / r.seconds, ratio, r.seconds < 1.0 ? "yes" : "no");
   }

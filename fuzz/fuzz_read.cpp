@@ -18,7 +18,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const Format format = kFormats[data[0] % 7];
   const std::string_view bytes(reinterpret_cast<const char*>(data + 1), size - 1);
   ReadOptions options;
-  options.max_elements = 100000;  // keeps out-of-memory reports meaningful under the fuzzer
+  // Small limits keep out-of-memory reports meaningful under the fuzzer.
+  options.max_vertices = options.max_faces = 100000;
+  options.max_corners = 400000;
+  options.max_face_corners = 1000;
   try {
     PolygonSoup soup = parse_soup(bytes, format, "fuzz", options);
     if (soup.face_count() <= 20000) {

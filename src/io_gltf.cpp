@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "detail/readers.h"
+#include "detail/text.h"
 
 namespace spheremorph::detail {
 namespace {
@@ -44,19 +45,26 @@ T get_le(const unsigned char* p) {
   return value;
 }
 
-/// tinygltf's error text on one line and of bounded length (it can quote a whole data URI).
+/// tinygltf's error text on one line and of bounded length (it can quote a whole data URI), with
+/// every byte that is not printable ASCII written as \xNN (the text quotes the file's strings).
 std::string clip_text(const std::string& text) {
+  static constexpr char kHex[] = "0123456789abcdef";
   constexpr std::size_t kMax = 300;
   std::string out;
-  for (char c : text) {
+  for (char ch : text) {
     if (out.size() >= kMax) {
       out += "...";
       break;
     }
+    const auto c = static_cast<unsigned char>(ch);
     if (c == '\n' || c == '\r') {
       if (!out.empty() && out.back() != ' ') out += "; ";
+    } else if (c >= 0x20 && c < 0x7f && c != '\\') {
+      out += ch;
     } else {
-      out += c;
+      out += "\\x";
+      out += kHex[c >> 4];
+      out += kHex[c & 15];
     }
   }
   while (!out.empty() && (out.back() == ' ' || out.back() == ';')) out.pop_back();
@@ -154,6 +162,9 @@ GlbLayout check_glb_layout(std::string_view bytes, const std::string& name) {
   }
   if (std::memcmp(b, "glTF", 4) != 0) throw fail(ErrorCode::BadHeader, "no 'glTF' magic", 0);
   const std::uint32_t version = get_le<std::uint32_t>(b + 4);
+  if (version == 1) {
+    throw fail(ErrorCode::BadHeader, "glTF 1.0 is not supported; convert it to glTF 2.0", 4);
+  }
   if (version != 2) {
     throw fail(ErrorCode::BadHeader, "version " + std::to_string(version) + ", only 2 is supported",
                4);
@@ -200,6 +211,60 @@ GlbLayout check_glb_layout(std::string_view bytes, const std::string& name) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Reader: checks on the JSON before tinygltf sees it
+// ---------------------------------------------------------------------------------------------
+
+/// The deepest nesting of JSON arrays and objects accepted: tinygltf parses nested values
+/// recursively, so a deep file would overflow the stack. Real files stay far below.
+constexpr int kMaxJsonDepth = 64;
+
+/// Throws BadHeader at the byte where arrays and objects nest deeper than kMaxJsonDepth
+/// (brackets inside strings do not count). `offset` is where the JSON starts in the file.
+void check_json_depth(std::string_view json, std::size_t offset, const std::string& kind,
+                      const std::string& name) {
+  int depth = 0;
+  bool in_string = false;
+  for (std::size_t i = 0; i < json.size(); ++i) {
+    const char c = json[i];
+    if (in_string) {
+      if (c == '\\') {
+        ++i;  // the escaped character, '"' included
+      } else if (c == '"') {
+        in_string = false;
+      }
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxJsonDepth) {
+        const std::size_t at = offset + i;
+        throw Error(ErrorCode::BadHeader,
+                    kind + ": the JSON nests arrays and objects more than " +
+                        std::to_string(kMaxJsonDepth) + " levels deep at byte " +
+                        std::to_string(at),
+                    Location{name, -1, static_cast<std::int64_t>(at)});
+      }
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+}
+
+/// Throws BadHeader unless `version` (asset.version) is 2.x: tinygltf reads glTF 1.0 files as
+/// scenes without meshes, which would show as a misleading EMPTY.
+void check_asset_version(const std::string& version, const std::string& kind,
+                         const std::string& name) {
+  if (version == "2" || version.compare(0, 2, "2.") == 0) return;
+  if (version == "1" || version.compare(0, 2, "1.") == 0) {
+    throw Error(ErrorCode::BadHeader, kind + ": glTF 1.0 is not supported; convert it to glTF 2.0",
+                Location{name});
+  }
+  throw Error(
+      ErrorCode::BadHeader,
+      kind + ": asset.version " + quote_token(version) + " is not supported (only glTF 2.x is)",
+      Location{name});
+}
+
+// ---------------------------------------------------------------------------------------------
 // Reader: file access and images for tinygltf
 // ---------------------------------------------------------------------------------------------
 
@@ -209,13 +274,36 @@ struct FsContext {
   std::uint64_t max_bytes;  ///< the largest external file to read
 };
 
-/// tinygltf looks a file up as "<base_dir>/<uri>" and then "./<uri>": only the first counts.
+/// The non-empty components of a path made absolute and free of "." and ".." (symbolic links
+/// that exist are followed), or false when that fails.
+bool resolved_components(const std::filesystem::path& path, std::vector<std::string>& out) {
+  std::error_code ec;
+  const std::filesystem::path abs = std::filesystem::weakly_canonical(path, ec);
+  if (ec) return false;
+  out.clear();
+  for (const auto& part : abs) {
+    if (!part.empty()) out.push_back(part.string());
+  }
+  return true;
+}
+
+/// True when `path` lies inside the folder `base`: both resolved, then compared component by
+/// component (a string prefix would take "/a/bc" for a file in "/a/b").
+bool path_within(const std::filesystem::path& base, const std::filesystem::path& path) {
+  std::vector<std::string> b, p;
+  if (!resolved_components(base, b) || !resolved_components(path, p)) return false;
+  return p.size() > b.size() && std::equal(b.begin(), b.end(), p.begin());
+}
+
+/// tinygltf looks a file up as "<base_dir>/<uri>" and then "./<uri>": only the first counts, and
+/// only when it resolves inside base_dir.
 bool fs_file_exists(const std::string& path, void* user) {
   const auto* ctx = static_cast<const FsContext*>(user);
   if (ctx->base_dir.empty()) return false;
   std::string prefix = ctx->base_dir;
   if (prefix.back() != '/') prefix += '/';
   if (path.compare(0, prefix.size(), prefix) != 0) return false;
+  if (!path_within(ctx->base_dir, path)) return false;
   std::error_code ec;
   return std::filesystem::is_regular_file(path, ec);
 }
@@ -227,6 +315,10 @@ std::string fs_expand_path(const std::string& path, void*) { return path; }
 bool fs_read_file(std::vector<unsigned char>* out, std::string* err, const std::string& path,
                   void* user) {
   const auto* ctx = static_cast<const FsContext*>(user);
+  if (ctx->base_dir.empty() || !path_within(ctx->base_dir, path)) {
+    if (err) *err += "the file is outside the folder of the glTF file";
+    return false;
+  }
   try {
     const std::string data = read_file(path, ctx->max_bytes);
     out->assign(data.begin(), data.end());
@@ -278,6 +370,46 @@ std::string percent_decode(const std::string& uri) {
   return out;
 }
 
+/// True when a URI starts with a scheme ("file:", "http:", ...): letters, digits, '+', '-' or
+/// '.' after a first letter, then ':', before any '/'.
+bool has_scheme(std::string_view uri) {
+  const auto colon = uri.find(':');
+  if (colon == std::string_view::npos || colon == 0) return false;
+  const auto alpha = [](char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); };
+  if (!alpha(uri[0])) return false;
+  for (std::size_t i = 1; i < colon; ++i) {
+    const char c = uri[i];
+    if (!alpha(c) && !(c >= '0' && c <= '9') && c != '+' && c != '-' && c != '.') return false;
+  }
+  return true;
+}
+
+/// Refuses the URI of an external file (not a data URI) that is absolute, names a scheme, or
+/// resolves outside base_dir, with Error(Io) naming it; `label` says whose URI it is.
+void check_external_uri(const std::string& uri, const std::string& base_dir,
+                        const std::string& label, const Location& where) {
+  const std::string decoded = percent_decode(uri);
+  const std::filesystem::path rel(decoded);
+  if (rel.has_root_path() || decoded.compare(0, 1, "\\") == 0 || has_scheme(decoded)) {
+    throw Error(ErrorCode::Io,
+                label + ": the external file " + quote_token(uri) +
+                    " is an absolute path or URL; only paths relative to the glTF file are read",
+                where);
+  }
+  if (base_dir.empty()) {
+    throw Error(ErrorCode::Io,
+                label + " refers to the external file " + quote_token(uri) +
+                    ", but the data was parsed from memory without a base folder",
+                where);
+  }
+  if (!path_within(base_dir, std::filesystem::path(base_dir) / rel)) {
+    throw Error(ErrorCode::Io,
+                label + ": the external file " + quote_token(uri) +
+                    " lies outside the folder of the glTF file, which is all that is read",
+                where);
+  }
+}
+
 /// After tinygltf failed: looks at the buffers in the JSON to turn the failure into the precise
 /// error (a short buffer is Truncated, a missing file is Io); otherwise BadHeader with its text.
 [[noreturn]] void throw_load_failure(std::string_view json_text, bool binary, std::size_t bin_size,
@@ -286,6 +418,13 @@ std::string percent_decode(const std::string& uri) {
   const Location where{name};
   const std::string kind = binary ? "GLB" : "glTF";
   const nlohmann::json doc = nlohmann::json::parse(json_text, nullptr, false);
+  if (doc.is_object() && doc.contains("asset") && doc["asset"].is_object() &&
+      doc["asset"].contains("version")) {
+    // glTF 1.0 exporters also wrote the version as a number.
+    const auto& version = doc["asset"]["version"];
+    if (version.is_string()) check_asset_version(version.get<std::string>(), kind, name);
+    if (version.is_number()) check_asset_version(version.dump(), kind, name);
+  }
   if (doc.is_object() && doc.contains("buffers") && doc["buffers"].is_array()) {
     const auto& buffers = doc["buffers"];
     for (std::size_t i = 0; i < buffers.size(); ++i) {
@@ -327,29 +466,20 @@ std::string percent_decode(const std::string& uri) {
         }
         continue;
       }
-      if (base_dir.empty()) {
-        throw Error(ErrorCode::Io,
-                    label + " refers to the external file '" + uri +
-                        "', but the data was parsed from memory without a base folder",
-                    where);
-      }
+      check_external_uri(uri, base_dir, label, where);
       const std::filesystem::path path = std::filesystem::path(base_dir) / percent_decode(uri);
       std::error_code ec;
       if (!std::filesystem::is_regular_file(path, ec)) {
         throw Error(ErrorCode::Io,
-                    label + ": cannot open the external file '" + path.string() + "'", where);
-      }
-      const std::uint64_t have = std::filesystem::file_size(path, ec);
-      if (!ec && have < want) {
-        throw Error(ErrorCode::Truncated,
-                    label + " has byteLength " + std::to_string(want) + ", but '" + path.string() +
-                        "' has " + std::to_string(have) + " bytes",
+                    label + ": cannot open the external file " + quote_token(uri) + " in '" +
+                        base_dir + "'",
                     where);
       }
-      if (!ec && have > want) {
-        throw Error(ErrorCode::BadHeader,
-                    label + " has byteLength " + std::to_string(want) + ", but '" + path.string() +
-                        "' has " + std::to_string(have) + " bytes",
+      const std::uint64_t have = std::filesystem::file_size(path, ec);
+      if (!ec && have != want) {
+        throw Error(have < want ? ErrorCode::Truncated : ErrorCode::BadHeader,
+                    label + " has byteLength " + std::to_string(want) + ", but the external file " +
+                        quote_token(uri) + " has " + std::to_string(have) + " bytes",
                     where);
       }
     }
@@ -434,9 +564,11 @@ const unsigned char* checked_range(const ReadContext& ctx, const std::string& wh
   return buffer.data.data() + view.byteOffset + offset;
 }
 
-/// Checks accessor `index` for use as `what` (type, component types, counts, ranges).
+/// Checks accessor `index` for use as `what` (type, component types, counts, ranges); its count
+/// may be at most `limit` (`limit_name` names that limit).
 AccessorView checked_accessor(const ReadContext& ctx, const std::string& what, int index, int type,
-                              std::initializer_list<int> component_types) {
+                              std::initializer_list<int> component_types, std::int64_t limit,
+                              const char* limit_name) {
   const auto& m = ctx.model;
   if (index < 0 || static_cast<std::size_t>(index) >= m.accessors.size()) {
     ctx.fail(ErrorCode::BadHeader, what + " refers to accessor " + std::to_string(index) +
@@ -455,10 +587,10 @@ AccessorView checked_accessor(const ReadContext& ctx, const std::string& what, i
                                        std::to_string(acc.componentType) +
                                        ", which is not supported here");
   }
-  if (acc.count > static_cast<std::uint64_t>(ctx.options.max_elements)) {
+  if (acc.count > static_cast<std::uint64_t>(std::max<std::int64_t>(0, limit))) {
     ctx.fail(ErrorCode::TooLarge, label + " has " + std::to_string(acc.count) +
-                                      " elements, over the limit of " +
-                                      std::to_string(ctx.options.max_elements));
+                                      " elements, over the limit of " + std::to_string(limit) +
+                                      " " + limit_name);
   }
   AccessorView v;
   v.count = acc.count;
@@ -515,9 +647,10 @@ double read_component(const AccessorView& v, std::size_t i, std::size_t k) {
 /// receives each element's byte offset in the file (or is left empty).
 template <typename T>
 std::vector<T> read_accessor(const ReadContext& ctx, const std::string& what, int index, int type,
-                             std::initializer_list<int> component_types,
-                             std::vector<std::int64_t>* source) {
-  const AccessorView v = checked_accessor(ctx, what, index, type, component_types);
+                             std::initializer_list<int> component_types, std::int64_t limit,
+                             const char* limit_name, std::vector<std::int64_t>* source) {
+  const AccessorView v =
+      checked_accessor(ctx, what, index, type, component_types, limit, limit_name);
   std::vector<T> out(v.count * v.components);
   for (std::size_t i = 0; i < v.count; ++i) {
     for (std::size_t k = 0; k < v.components; ++k) {
@@ -675,7 +808,8 @@ struct PrimitiveReader {
     std::vector<std::int64_t> vsource;
     const std::vector<double> P =
         read_accessor<double>(ctx, label + " POSITION", pos_it->second, TINYGLTF_TYPE_VEC3,
-                              {TINYGLTF_COMPONENT_TYPE_FLOAT}, sources ? &vsource : nullptr);
+                              {TINYGLTF_COMPONENT_TYPE_FLOAT}, ctx.options.max_vertices, "vertices",
+                              sources ? &vsource : nullptr);
     const std::size_t nv = P.size() / 3;
 
     // The corner list: the indices, or 0..nv-1.
@@ -687,7 +821,7 @@ struct PrimitiveReader {
           ctx, what, prim.indices, TINYGLTF_TYPE_SCALAR,
           {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
            TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT},
-          sources ? &csource : nullptr);
+          ctx.options.max_corners, "face corners", sources ? &csource : nullptr);
       for (std::size_t i = 0; i < corners.size(); ++i) {
         if (corners[i] >= nv) {
           throw Error(ErrorCode::BadIndex,
@@ -722,10 +856,24 @@ struct PrimitiveReader {
     const std::int64_t base = soup.vertex_count();
     const std::int64_t total_v = base + static_cast<std::int64_t>(nv);
     const std::int64_t total_f = soup.face_count() + static_cast<std::int64_t>(triangles);
-    const std::int64_t limit = std::min<std::int64_t>(ctx.options.max_elements, INT32_MAX);
-    if (total_v > limit || total_f > limit || 3 * total_f > ctx.options.max_elements) {
-      ctx.fail(ErrorCode::TooLarge, "the scene has over " + std::to_string(limit) +
-                                        " vertices or faces (at " + label + ")");
+    const std::int64_t max_v = std::min<std::int64_t>(ctx.options.max_vertices, INT32_MAX);
+    if (total_v > max_v) {
+      ctx.fail(ErrorCode::TooLarge, "the scene has over " + std::to_string(max_v) +
+                                        " vertices (the limit), at " + label);
+    }
+    if (total_f > ctx.options.max_faces) {
+      ctx.fail(ErrorCode::TooLarge, "the scene has over " + std::to_string(ctx.options.max_faces) +
+                                        " faces (the limit), at " + label);
+    }
+    if (3 * total_f > ctx.options.max_corners) {
+      ctx.fail(ErrorCode::TooLarge, "the scene has over " +
+                                        std::to_string(ctx.options.max_corners) +
+                                        " face corners (the limit), at " + label);
+    }
+    if (triangles > 0 && ctx.options.max_face_corners < 3) {
+      ctx.fail(ErrorCode::TooLarge, "glTF faces are triangles, over the limit of " +
+                                        std::to_string(ctx.options.max_face_corners) +
+                                        " corners for one polygon");
     }
     // A mirroring transform turns the winding around: flip it back so outward stays outward.
     const bool flip = !identity && world.topLeftCorner<3, 3>().determinant() < 0;
@@ -775,6 +923,9 @@ PolygonSoup parse_gltf(std::string_view bytes, bool binary, const std::string& n
   }
   GlbLayout glb;
   if (binary) glb = check_glb_layout(bytes, name);
+  const std::string kind = binary ? "GLB" : "glTF";
+  const std::string_view json = binary ? bytes.substr(glb.json_begin, glb.json_size) : bytes;
+  check_json_depth(json, binary ? glb.json_begin : 0, kind, name);
 
   FsContext fs_ctx{base_dir, options.max_file_bytes};
   tinygltf::TinyGLTF loader;
@@ -790,9 +941,15 @@ PolygonSoup parse_gltf(std::string_view bytes, bool binary, const std::string& n
                                            static_cast<unsigned int>(glb.length), base_dir)
              : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(),
                                           static_cast<unsigned int>(bytes.size()), base_dir);
-  if (!ok) {
-    const std::string_view json = binary ? bytes.substr(glb.json_begin, glb.json_size) : bytes;
-    throw_load_failure(json, binary, glb.bin_size, base_dir, name, err);
+  if (!ok) throw_load_failure(json, binary, glb.bin_size, base_dir, name, err);
+  check_asset_version(model.asset.version, kind, name);
+  // The file callbacks kept every read inside base_dir; an absolute URI is refused even when the
+  // file it names from there exists.
+  for (std::size_t i = 0; i < model.buffers.size(); ++i) {
+    const std::string& uri = model.buffers[i].uri;
+    if (!uri.empty() && uri.compare(0, 5, "data:") != 0) {
+      check_external_uri(uri, base_dir, kind + ": buffer " + std::to_string(i), Location{name});
+    }
   }
 
   for (const std::string& ext : model.extensionsRequired) {

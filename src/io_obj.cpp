@@ -24,37 +24,10 @@ constexpr std::int64_t kMaxIndex = std::numeric_limits<std::int32_t>::max();
 /// How many distinct ignored keywords get their own warning; the rest are summed in one line.
 constexpr std::size_t kMaxIgnoredKinds = 16;
 
-/// True when the cursor is at a backslash followed only by blanks up to the end of the line.
-bool at_continuation(std::string_view text, const TextCursor& cur) {
-  if (cur.peek() != '\\') return false;
-  for (std::size_t i = cur.pos() + 1; i < text.size() && text[i] != '\n'; ++i) {
-    if (!is_space(text[i])) return false;
-  }
-  return true;
-}
-
-/// The next token of the current line, or "" at the line end or at a '#' (the rest of the line
-/// is a comment, even when '#' touches the token). With `continued`, a trailing backslash joins
-/// the next line to this one.
-std::string_view next_token(std::string_view text, TextCursor& cur, bool continued) {
-  for (;;) {
-    cur.skip_blanks();
-    if (continued && at_continuation(text, cur)) {
-      cur.next_line();
-      continue;
-    }
-    break;
-  }
-  const std::size_t b = cur.pos();
-  std::size_t e = b;
-  while (e < text.size()) {
-    const char c = text[e];
-    if (is_space(c) || c == '\n' || c == '#') break;
-    ++e;
-  }
-  cur.advance(e - b);
-  return text.substr(b, e - b);
-}
+/// Tokens of a keyword: '#' starts a comment, even when it touches the token.
+constexpr TokenRules kKeyRules{.hash_comments = true};
+/// Tokens of a 'v' or 'f' record, which a trailing backslash continues on the next line.
+constexpr TokenRules kRecordRules{.hash_comments = true, .continuation = true};
 
 /// Counts the lines that start with "v " and "f " (a cheap guess for reserving).
 void count_records(std::string_view text, std::int64_t& vertices, std::int64_t& faces) {
@@ -149,10 +122,10 @@ class ObjReader {
 
   /// Reads the whole buffer into the soup, or throws the first Error.
   PolygonSoup run() {
+    skip_byte_order_mark(cur_, text_);
     reserve();
-    if (text_.substr(0, 3) == "\xEF\xBB\xBF") cur_.advance(3);  // a UTF-8 byte order mark
     while (!cur_.at_end()) {
-      const std::string_view key = next_token(text_, cur_, false);
+      const std::string_view key = cur_.next_token(kKeyRules);
       if (key == "v") {
         read_vertex();
       } else if (key == "f") {
@@ -167,19 +140,19 @@ class ObjReader {
   }
 
  private:
-  // Reserves from a cheap count of "v " and "f " lines (capped at the element limit).
+  // Reserves from a cheap count of "v " and "f " lines (capped at the limits).
   void reserve() {
     std::int64_t nv = 0;
     std::int64_t nf = 0;
     count_records(text_, nv, nf);
-    const std::int64_t cap = std::max<std::int64_t>(0, options_.max_elements);
-    nv = std::min(nv, cap);
-    nf = std::min(nf, cap);
+    nv = std::clamp<std::int64_t>(nv, 0, std::max<std::int64_t>(0, options_.max_vertices));
+    nf = std::clamp<std::int64_t>(nf, 0, std::max<std::int64_t>(0, options_.max_faces));
+    const std::int64_t corners = std::min(3 * nf, std::max<std::int64_t>(0, options_.max_corners));
     soup_.positions.reserve(static_cast<std::size_t>(nv));
     soup_.vertex_source.reserve(static_cast<std::size_t>(nv));
     soup_.offsets.reserve(static_cast<std::size_t>(nf) + 1);
     soup_.face_source.reserve(static_cast<std::size_t>(nf));
-    soup_.indices.reserve(static_cast<std::size_t>(std::min(3 * nf, cap)));
+    soup_.indices.reserve(static_cast<std::size_t>(corners));
   }
 
   // "v x y z [w | r g b ...]": the first three numbers; the rest of the line is ignored.
@@ -188,7 +161,7 @@ class ObjReader {
     std::array<double, 3> p;
     static constexpr const char* kAxis[] = {"x", "y", "z"};
     for (int k = 0; k < 3; ++k) {
-      const std::string_view tok = next_token(text_, cur_, true);
+      const std::string_view tok = cur_.next_token(kRecordRules);
       if (tok.empty()) {
         cur_.fail(ErrorCode::BadNumber,
                   std::string("missing ") + kAxis[k] + " coordinate: a 'v' line needs 3 numbers");
@@ -198,64 +171,41 @@ class ObjReader {
                                             quote_token(tok) + ": not a number, or out of range");
       }
     }
-    if (soup_.vertex_count() >= options_.max_elements) {
-      cur_.fail(ErrorCode::TooLarge, "more than " + std::to_string(options_.max_elements) +
+    if (soup_.vertex_count() >= options_.max_vertices) {
+      cur_.fail(ErrorCode::TooLarge, "more than " + std::to_string(options_.max_vertices) +
                                          " vertices (the configured limit)");
     }
     soup_.positions.push_back(p);
     soup_.vertex_source.push_back(line);
     // A continued 'v' line may still hold values on later lines: skip to its logical end.
-    while (!next_token(text_, cur_, true).empty()) {
+    while (!cur_.next_token(kRecordRules).empty()) {
     }
   }
 
   // "f a a/b a//c a/b/c ...": the vertex index of each corner, 1-based or negative (relative).
+  // The texture and normal parts must be empty or integers; their values are not checked, since
+  // 'vt' and 'vn' lines are ignored.
   void read_face() {
     const std::int64_t line = cur_.line();
     const std::int64_t nv = soup_.vertex_count();
+    if (soup_.face_count() >= options_.max_faces) {
+      cur_.fail(ErrorCode::TooLarge, "more than " + std::to_string(options_.max_faces) +
+                                         " faces (the configured limit)");
+    }
     const std::size_t first = soup_.indices.size();
     for (;;) {
-      const std::string_view tok = next_token(text_, cur_, true);
+      const std::string_view tok = cur_.next_token(kRecordRules);
       if (tok.empty()) break;
-      const std::string_view digits = tok.substr(0, tok.find('/'));
-      std::int64_t idx = 0;
-      bool overflow = false;
-      if (!parse_int64(digits, idx, overflow)) {
-        if (overflow) {
-          cur_.fail(ErrorCode::IndexOverflow,
-                    "index " + quote_token(digits) + " does not fit in a 64-bit integer");
-        }
-        cur_.fail(ErrorCode::BadNumber, "bad vertex index " + quote_token(tok) +
-                                            " (expected a, a/b, a//c or a/b/c with integers)");
+      const std::int64_t v = corner_vertex(tok, nv);
+      const auto n = static_cast<std::int64_t>(soup_.indices.size() - first);
+      if (n >= options_.max_face_corners) {
+        cur_.fail(ErrorCode::TooLarge, "a face with more than " +
+                                           std::to_string(options_.max_face_corners) +
+                                           " corners (the configured limit for one polygon)");
       }
-      if (idx == 0) {
-        cur_.fail(ErrorCode::BadIndex, "index 0 is not allowed; OBJ indices start at 1");
-      }
-      if (idx > kMaxIndex || idx < -kMaxIndex) {
-        cur_.fail(
-            ErrorCode::IndexOverflow,
-            "index " + std::to_string(idx) + " is over the limit of " + std::to_string(kMaxIndex));
-      }
-      std::int64_t v = 0;
-      if (idx > 0) {
-        if (idx > nv) {
-          cur_.fail(ErrorCode::BadIndex,
-                    "index " + std::to_string(idx) + " is out of range: " + std::to_string(nv) +
-                        " vertices are defined before this line (forward references are not "
-                        "allowed)");
-        }
-        v = idx - 1;
-      } else {
-        if (-idx > nv) {
-          cur_.fail(ErrorCode::BadIndex,
-                    "relative index " + std::to_string(idx) + " points before the first vertex: " +
-                        std::to_string(nv) + " vertices are defined before this line");
-        }
-        v = nv + idx;
-      }
-      if (static_cast<std::int64_t>(soup_.indices.size()) >= options_.max_elements) {
-        cur_.fail(ErrorCode::TooLarge, "more than " + std::to_string(options_.max_elements) +
-                                           " face corners (the configured limit)");
+      if (static_cast<std::int64_t>(soup_.indices.size()) >= options_.max_corners) {
+        cur_.fail(ErrorCode::TooLarge, "more than " + std::to_string(options_.max_corners) +
+                                           " face corners in all (the configured limit)");
       }
       soup_.indices.push_back(static_cast<std::int32_t>(v));
     }
@@ -264,12 +214,66 @@ class ObjReader {
       cur_.fail(ErrorCode::FewIndices,
                 "a face needs at least 3 corners; this one has " + std::to_string(n));
     }
-    if (soup_.face_count() >= options_.max_elements) {
-      cur_.fail(ErrorCode::TooLarge, "more than " + std::to_string(options_.max_elements) +
-                                         " faces (the configured limit)");
-    }
     soup_.offsets.push_back(static_cast<std::int64_t>(soup_.indices.size()));
     soup_.face_source.push_back(line);
+  }
+
+  // The 0-based vertex of one face corner "a", "a/b", "a//c" or "a/b/c", with `nv` vertices
+  // defined so far.
+  std::int64_t corner_vertex(std::string_view tok, std::int64_t nv) const {
+    const std::size_t slash = tok.find('/');
+    const std::string_view digits = tok.substr(0, slash);
+    std::int64_t idx = 0;
+    bool overflow = false;
+    if (!parse_int64(digits, idx, overflow)) {
+      if (overflow) {
+        cur_.fail(ErrorCode::IndexOverflow,
+                  "index " + quote_token(digits) + " does not fit in a 64-bit integer");
+      }
+      bad_corner(tok);
+    }
+    if (slash != std::string_view::npos) {
+      // At most two more parts, each empty or an integer (an overflowing one is still ignored).
+      std::string_view rest = tok.substr(slash + 1);
+      for (int part = 0; part < 2; ++part) {
+        const std::size_t next = rest.find('/');
+        const std::string_view value = rest.substr(0, next);
+        std::int64_t ignored = 0;
+        if (!value.empty() && !parse_int64(value, ignored, overflow) && !overflow) {
+          bad_corner(tok);
+        }
+        if (next == std::string_view::npos) break;
+        if (part == 1) bad_corner(tok);  // a fourth part
+        rest = rest.substr(next + 1);
+      }
+    }
+    if (idx == 0) {
+      cur_.fail(ErrorCode::BadIndex, "index 0 is not allowed; OBJ indices start at 1");
+    }
+    if (idx > kMaxIndex || idx < -kMaxIndex) {
+      cur_.fail(ErrorCode::IndexOverflow, "index " + std::to_string(idx) +
+                                              " is over the limit of " + std::to_string(kMaxIndex));
+    }
+    if (idx > 0) {
+      if (idx > nv) {
+        cur_.fail(ErrorCode::BadIndex,
+                  "index " + std::to_string(idx) + " is out of range: " + std::to_string(nv) +
+                      " vertices are defined before this line (forward references are not "
+                      "allowed)");
+      }
+      return idx - 1;
+    }
+    if (-idx > nv) {
+      cur_.fail(ErrorCode::BadIndex, "relative index " + std::to_string(idx) +
+                                         " points before the first vertex: " + std::to_string(nv) +
+                                         " vertices are defined before this line");
+    }
+    return nv + idx;
+  }
+
+  [[noreturn]] void bad_corner(std::string_view tok) const {
+    cur_.fail(ErrorCode::BadNumber, "bad face corner " + quote_token(tok) +
+                                        " (expected a, a/b, a//c or a/b/c with integers)");
   }
 
   // Rejects a file without vertices or faces, and reports the ignored lines.

@@ -18,20 +18,11 @@
 namespace spheremorph::detail {
 namespace {
 
-/// The next token of the current line, or "" at the line end or at a '#' (a comment, even when
-/// it touches the token).
-std::string_view next_token(std::string_view text, TextCursor& cur) {
-  cur.skip_blanks();
-  const std::size_t b = cur.pos();
-  std::size_t e = b;
-  while (e < text.size()) {
-    const char c = text[e];
-    if (is_space(c) || c == '\n' || c == '#') break;
-    ++e;
-  }
-  cur.advance(e - b);
-  return text.substr(b, e - b);
-}
+/// Tokens of an OFF line: '#' starts a comment, even when it touches the token.
+constexpr TokenRules kRules{.hash_comments = true};
+
+/// The fewest bytes of a vertex line ("0 0 0\n") or a face line (a valid one has at least 8).
+constexpr std::int64_t kMinLineBytes = 6;
 
 /// The reader's state over one buffer.
 class OffReader {
@@ -44,7 +35,7 @@ class OffReader {
 
   /// Reads the whole buffer into the soup, or throws the first Error.
   PolygonSoup run() {
-    if (text_.substr(0, 3) == "\xEF\xBB\xBF") cur_.advance(3);  // a UTF-8 byte order mark
+    skip_byte_order_mark(cur_, text_);
     read_header();
     read_counts();
     read_vertices();
@@ -80,7 +71,7 @@ class OffReader {
       throw Error(ErrorCode::BadHeader, "missing OFF header: the file has no data",
                   Location{soup_.name, -1, -1});
     }
-    const std::string_view header = next_token(text_, cur_);
+    const std::string_view header = cur_.next_token(kRules);
     const bool ends_off = header.size() >= 3 && header.substr(header.size() - 3) == "OFF";
     if (!ends_off) {
       cur_.fail(ErrorCode::BadHeader, "missing OFF header: the file starts with " +
@@ -105,8 +96,8 @@ class OffReader {
     }
   }
 
-  // Parses one count token; `what` names it in messages.
-  std::int64_t parse_count(std::string_view tok, const char* what) const {
+  // Parses one count token; `what` names it in messages and `limit` is its configured limit.
+  std::int64_t parse_count(std::string_view tok, const char* what, std::int64_t limit) const {
     if (tok.empty()) {
       cur_.fail(ErrorCode::BadNumber,
                 std::string("missing ") + what + " (expected \"vertices faces [edges]\")");
@@ -122,17 +113,16 @@ class OffReader {
     }
     if (n < 0)
       cur_.fail(ErrorCode::BadNumber, std::string("negative ") + what + " " + quote_token(tok));
-    if (n > options_.max_elements) {
+    if (n > limit) {
       cur_.fail(ErrorCode::TooLarge, std::string(what) + " " + std::to_string(n) +
-                                         " is over the limit of " +
-                                         std::to_string(options_.max_elements));
+                                         " is over the limit of " + std::to_string(limit));
     }
     return n;
   }
 
   // "nV nF [nE]", on the rest of the header line or on the next data line.
   void read_counts() {
-    const std::string_view tok = next_token(text_, cur_);
+    const std::string_view tok = cur_.next_token(kRules);
     if (tok == "BINARY") cur_.fail(ErrorCode::BadHeader, "binary OFF is not supported");
     std::string_view first = tok;
     if (first.empty()) {
@@ -140,26 +130,30 @@ class OffReader {
       if (!next_content_line()) {
         fail_truncated("the file ends before the vertex and face counts");
       }
-      first = next_token(text_, cur_);
+      first = cur_.next_token(kRules);
     }
-    nv_ = parse_count(first, "vertex count");
-    nf_ = parse_count(next_token(text_, cur_), "face count");
-    const std::string_view edges = next_token(text_, cur_);
-    if (!edges.empty()) parse_count(edges, "edge count");
+    nv_ = parse_count(first, "vertex count", options_.max_vertices);
+    nf_ = parse_count(cur_.next_token(kRules), "face count", options_.max_faces);
+    const std::string_view edges = cur_.next_token(kRules);
+    // The edge count is not used: any non-negative number will do.
+    if (!edges.empty()) parse_count(edges, "edge count", std::numeric_limits<std::int64_t>::max());
     const std::int64_t counts_line = cur_.line();
     if (nv_ > std::numeric_limits<std::int32_t>::max()) {
       cur_.fail(ErrorCode::TooLarge,
                 "vertex count " + std::to_string(nv_) + " is over the index limit of 2147483647");
     }
     cur_.next_line();
-    // Every vertex or face line takes at least two bytes: reject impossible counts before
-    // reserving anything.
+    // Every vertex or face line takes at least kMinLineBytes bytes (the last one without its
+    // newline): reject impossible counts before reserving anything.
     const auto remaining = static_cast<std::int64_t>(text_.size() - cur_.pos());
-    if (nv_ > remaining / 2 || nf_ > remaining / 2 || nv_ + nf_ > remaining / 2) {
+    const std::int64_t lines = (remaining + 1) / kMinLineBytes;
+    if (nv_ > lines || nf_ > lines || nv_ + nf_ > lines) {
       throw Error(ErrorCode::TooLarge,
                   "the header declares " + std::to_string(nv_) + " vertices and " +
                       std::to_string(nf_) + " faces, but only " + std::to_string(remaining) +
-                      " bytes follow",
+                      " bytes follow, too few for that many lines of at least " +
+                      std::to_string(kMinLineBytes) +
+                      " bytes (is the file truncated, or the header wrong?)",
                   Location{soup_.name, counts_line, -1});
     }
     if (nf_ == 0) {
@@ -170,7 +164,8 @@ class OffReader {
     soup_.vertex_source.reserve(static_cast<std::size_t>(nv_));
     soup_.offsets.reserve(static_cast<std::size_t>(nf_) + 1);
     soup_.face_source.reserve(static_cast<std::size_t>(nf_));
-    soup_.indices.reserve(static_cast<std::size_t>(std::min(3 * nf_, options_.max_elements)));
+    soup_.indices.reserve(
+        static_cast<std::size_t>(std::clamp<std::int64_t>(3 * nf_, 0, options_.max_corners)));
   }
 
   // nV lines of "x y z [extra values]".
@@ -183,7 +178,7 @@ class OffReader {
       }
       std::array<double, 3> p;
       for (int k = 0; k < 3; ++k) {
-        const std::string_view tok = next_token(text_, cur_);
+        const std::string_view tok = cur_.next_token(kRules);
         if (tok.empty()) {
           cur_.fail(ErrorCode::Truncated, "vertex " + std::to_string(i) + " has only " +
                                               std::to_string(k) + " of its 3 coordinates");
@@ -207,7 +202,7 @@ class OffReader {
         fail_truncated("the data ends after " + std::to_string(f) + " of the " +
                        std::to_string(nf_) + " faces");
       }
-      const std::string_view count_tok = next_token(text_, cur_);
+      const std::string_view count_tok = cur_.next_token(kRules);
       std::int64_t n = 0;
       bool overflow = false;
       if (!parse_int64(count_tok, n, overflow)) {
@@ -227,14 +222,20 @@ class OffReader {
         cur_.fail(ErrorCode::FewIndices, "face " + std::to_string(f) + " has " + std::to_string(n) +
                                              " corners; a face needs at least 3");
       }
-      if (n > options_.max_elements - static_cast<std::int64_t>(soup_.indices.size())) {
+      if (n > options_.max_face_corners) {
+        cur_.fail(ErrorCode::TooLarge, "face " + std::to_string(f) + " has " + std::to_string(n) +
+                                           " corners, over the limit of " +
+                                           std::to_string(options_.max_face_corners) +
+                                           " for one polygon");
+      }
+      if (n > options_.max_corners - static_cast<std::int64_t>(soup_.indices.size())) {
         cur_.fail(ErrorCode::TooLarge, "face " + std::to_string(f) + " has " + std::to_string(n) +
                                            " corners: more than " +
-                                           std::to_string(options_.max_elements) +
+                                           std::to_string(options_.max_corners) +
                                            " face corners in all (the configured limit)");
       }
       for (std::int64_t k = 0; k < n; ++k) {
-        const std::string_view tok = next_token(text_, cur_);
+        const std::string_view tok = cur_.next_token(kRules);
         if (tok.empty()) {
           cur_.fail(ErrorCode::Truncated, "face " + std::to_string(f) + " declares " +
                                               std::to_string(n) + " corners but the line has " +

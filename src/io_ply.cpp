@@ -24,8 +24,8 @@
 namespace spheremorph::detail {
 namespace {
 
-/// The most corners one PLY face (or strip) may have.
-constexpr std::int64_t kMaxListCount = 1000000;
+/// The most indices one tristrips list may have (faces have ReadOptions::max_face_corners).
+constexpr std::int64_t kMaxStripListCount = 1000000;
 
 /// The scalar types of PLY 1.0.
 enum class Scalar : std::uint8_t { I8, U8, I16, U16, I32, U32, F32, F64 };
@@ -219,12 +219,20 @@ struct Element {
     }
     return true;
   }
-  /// The smallest possible binary record (lists with no items).
+  /// The smallest possible binary record: lists with no items, except the index list of a face,
+  /// which needs at least 3.
   std::size_t min_bytes() const {
     std::size_t n = 0;
-    for (const auto& p : props) n += scalar_size(p.is_list ? p.count_type : p.type);
+    for (std::size_t k = 0; k < props.size(); ++k) {
+      const Property& p = props[k];
+      n += scalar_size(p.is_list ? p.count_type : p.type);
+      if (role == Role::Face && static_cast<int>(k) == list) n += 3 * scalar_size(p.type);
+    }
     return n;
   }
+  /// The smallest possible ascii record: one character and a separator per value, with the 3
+  /// indices of a face.
+  std::size_t min_text_bytes() const { return 2 * (props.size() + (role == Role::Face ? 3 : 0)); }
 };
 
 /// The parsed header.
@@ -248,8 +256,8 @@ Scalar header_type(std::string_view tok, const std::string& name, std::int64_t l
   if (tok.empty()) header_error(name, line, "a property line ends before its type");
   if (!scalar_from_name(tok, t)) {
     header_error(name, line,
-                 "unknown property type '" + std::string(tok) +
-                     "' (known: char, uchar, short, ushort, int, uint, float, double, int8, uint8, "
+                 "unknown property type " + quote_token(tok) +
+                     " (known: char, uchar, short, ushort, int, uint, float, double, int8, uint8, "
                      "int16, uint16, int32, uint32, float32, float64)");
   }
   return t;
@@ -261,8 +269,8 @@ int find_scalar(const Element& e, std::string_view prop, const std::string& name
     if (e.props[i].name == prop) {
       if (e.props[i].is_list) {
         header_error(name, e.line,
-                     "property '" + std::string(prop) + "' of element '" + e.name +
-                         "' is a list; it must be a scalar");
+                     "property " + quote_token(prop) + " of element " + quote_token(e.name) +
+                         " is a list; it must be a scalar");
       }
       return static_cast<int>(i);
     }
@@ -276,22 +284,22 @@ int find_index_list(const Element& e, const std::string& name) {
     const auto& p = e.props[i];
     if (p.name == "vertex_indices" || p.name == "vertex_index") {
       if (!p.is_list) {
-        header_error(
-            name, e.line,
-            "property '" + p.name + "' of element '" + e.name + "' is a scalar; it must be a list");
+        header_error(name, e.line,
+                     "property " + quote_token(p.name) + " of element " + quote_token(e.name) +
+                         " is a scalar; it must be a list");
       }
       return static_cast<int>(i);
     }
   }
-  header_error(
-      name, e.line,
-      "element '" + e.name + "' has no list property 'vertex_indices' (or 'vertex_index')");
+  header_error(name, e.line,
+               "element " + quote_token(e.name) +
+                   " has no list property 'vertex_indices' (or 'vertex_index')");
 }
 
 /// Reads the header lines up to and including end_header, leaving `c` at the first data line.
 Header parse_header(TextCursor& c, std::string_view bytes, const std::string& name) {
   Header h;
-  if (bytes.substr(0, 3) == "\xEF\xBB\xBF") c.advance(3);  // a UTF-8 byte order mark
+  skip_byte_order_mark(c, bytes);
   if (c.token() != "ply" || !c.at_line_end()) {
     header_error(name, 1, "the file does not start with the PLY magic line 'ply'");
   }
@@ -319,14 +327,14 @@ Header parse_header(TextCursor& c, std::string_view bytes, const std::string& na
         h.encoding = Encoding::BinaryBig;
       } else {
         header_error(name, line,
-                     "bad format '" + std::string(enc) +
-                         "' (expected ascii, binary_little_endian or binary_big_endian)");
+                     "bad format " + quote_token(enc) +
+                         " (expected ascii, binary_little_endian or binary_big_endian)");
       }
       const std::string_view version = c.token();
       double v = 0;
       if (!parse_double(version, v) || v != 1.0) {
         header_error(name, line,
-                     "unsupported PLY version '" + std::string(version) + "' (only 1.0 is known)");
+                     "unsupported PLY version " + quote_token(version) + " (only 1.0 is known)");
       }
       have_format = true;
       h.format_line = line;
@@ -341,18 +349,18 @@ Header parse_header(TextCursor& c, std::string_view bytes, const std::string& na
       bool overflow = false;
       if (!parse_int64(count, e.count, overflow) || e.count < 0) {
         if (overflow) {
-          throw Error(
-              ErrorCode::TooLarge,
-              "element '" + e.name + "' has a count too large for any file: " + std::string(count),
-              Location{name, line, -1});
+          throw Error(ErrorCode::TooLarge,
+                      "element " + quote_token(e.name) +
+                          " has a count too large for any file: " + quote_token(count),
+                      Location{name, line, -1});
         }
         header_error(name, line,
-                     "bad count '" + std::string(count) + "' of element '" + e.name + "'");
+                     "bad count " + quote_token(count) + " of element " + quote_token(e.name));
       }
       for (const auto& other : h.elements) {
         if (other.name == e.name) {
           header_error(name, line,
-                       "a second element '" + e.name + "' (the first is at line " +
+                       "a second element " + quote_token(e.name) + " (the first is at line " +
                            std::to_string(other.line) + ")");
         }
       }
@@ -414,7 +422,7 @@ struct Ctx {
       case Role::Skip:
         break;
     }
-    return "'" + e.name + "' record " + std::to_string(id);
+    return quote_token(e.name) + " record " + std::to_string(id);
   }
 
   /// A hint for an out-of-range binary index that would be in range with the other byte order.
@@ -427,42 +435,48 @@ struct Ctx {
            std::to_string(header.format_line) + ") wrong?";
   }
 
-  /// Checks the total number of corners before `n` more are added.
-  void check_corners(std::int64_t n, const char* kind, std::int64_t id, std::int64_t where) const {
-    if (static_cast<std::int64_t>(soup.indices.size()) + n > options.max_elements) {
+  /// Checks the totals before one more face of `n` corners is added.
+  void check_totals(std::int64_t n, const char* kind, std::int64_t id, std::int64_t where) const {
+    if (soup.face_count() >= options.max_faces) {
+      fail(ErrorCode::TooLarge,
+           std::string("at ") + kind + " " + std::to_string(id) +
+               " the faces exceed the limit of " + std::to_string(options.max_faces),
+           where);
+    }
+    if (static_cast<std::int64_t>(soup.indices.size()) + n > options.max_corners) {
       too_many_corners(kind, id, where);
     }
   }
   [[noreturn]] void too_many_corners(const char* kind, std::int64_t id, std::int64_t where) const {
     fail(ErrorCode::TooLarge,
          std::string("at ") + kind + " " + std::to_string(id) +
-             " the face corners exceed the limit of " + std::to_string(options.max_elements),
+             " the face corners exceed the limit of " + std::to_string(options.max_corners),
          where);
   }
 
-  /// Checks a list count against the polygon cap (before reading the items).
+  /// Checks a list count against the limit of one polygon (faces: max_face_corners) or of one
+  /// strip list, before the items are read.
   void check_list_count(std::int64_t n, Scalar count_type, const Element& e, std::int64_t r,
                         std::int64_t where) const {
-    if (n >= 0 && n <= kMaxListCount) return;
+    const std::int64_t limit = e.role == Role::Face ? options.max_face_corners : kMaxStripListCount;
+    if (n >= 0 && n <= limit) return;
     const std::string what = record_name(e, r);
     if (n < 0) {
       fail(ErrorCode::BadNumber, what + " has a negative list count " + std::to_string(n), where);
     }
-    if (n > kMaxListCount) {
-      std::string hint;
-      if (binary && scalar_size(count_type) >= 2) {
-        const std::int64_t s = byte_swapped(n, count_type);
-        if (s >= 0 && s <= 64) {
-          hint = "; read with the other byte order it would be " + std::to_string(s) +
-                 ": is the byte order on the 'format' line (line " +
-                 std::to_string(header.format_line) + ") wrong?";
-        }
+    std::string hint;
+    if (binary && scalar_size(count_type) >= 2) {
+      const std::int64_t s = byte_swapped(n, count_type);
+      if (s >= 0 && s <= 64) {
+        hint = "; read with the other byte order it would be " + std::to_string(s) +
+               ": is the byte order on the 'format' line (line " +
+               std::to_string(header.format_line) + ") wrong?";
       }
-      fail(ErrorCode::TooLarge,
-           what + " has " + std::to_string(n) + " indices, over the limit of " +
-               std::to_string(kMaxListCount) + hint,
-           where);
     }
+    fail(ErrorCode::TooLarge,
+         what + " has " + std::to_string(n) + " indices, over the limit of " +
+             std::to_string(limit) + hint,
+         where);
   }
 
   /// Validates `items` as one polygon and appends it.
@@ -474,7 +488,7 @@ struct Ctx {
                (n == 1 ? " index" : " indices") + "; a face needs at least 3",
            where);
     }
-    check_corners(n, "face", id, where);
+    check_totals(n, "face", id, where);
     for (const std::int64_t v : items) {
       if (v < 0 || v >= vertex_count) bad_index("face " + std::to_string(id), v, type, where);
     }
@@ -510,7 +524,7 @@ struct Ctx {
         const std::int64_t c = items[begin + k + 2];
         if (k % 2 == 1) std::swap(a, b);
         if (a == b || b == c || a == c) continue;  // a degenerate joint between strips
-        check_corners(3, "tristrips record", id, where);
+        check_totals(3, "tristrips record", id, where);
         const std::int32_t tri[3] = {static_cast<std::int32_t>(a), static_cast<std::int32_t>(b),
                                      static_cast<std::int32_t>(c)};
         soup.add_face(tri, 3);
@@ -541,7 +555,7 @@ void parse_ascii(TextCursor& c, std::string_view bytes, Ctx& ctx) {
       if (!next_content_line(c)) {
         ctx.fail(ErrorCode::Truncated,
                  "the file ends after " + std::to_string(r) + " of " + std::to_string(e.count) +
-                     " '" + e.name + "' records",
+                     " " + quote_token(e.name) + " records",
                  c.line());
       }
       const std::int64_t line = c.line();
@@ -552,7 +566,8 @@ void parse_ascii(TextCursor& c, std::string_view bytes, Ctx& ctx) {
         std::string_view tok = c.token();
         if (tok.empty()) {
           ctx.fail(ErrorCode::Truncated,
-                   "the line ends before property '" + p.name + "' of " + Ctx::record_name(e, r),
+                   "the line ends before property " + quote_token(p.name) + " of " +
+                       Ctx::record_name(e, r),
                    line);
         }
         if (!p.is_list) {
@@ -561,8 +576,11 @@ void parse_ascii(TextCursor& c, std::string_view bytes, Ctx& ctx) {
             double v;
             if (!parse_double(tok, v)) {
               ctx.fail(ErrorCode::BadNumber,
-                       "bad " + p.name + " coordinate '" + std::string(tok) + "' of vertex " +
-                           std::to_string(r),
+                       std::string("bad ") +
+                           (kk == e.x   ? "x"
+                            : kk == e.y ? "y"
+                                        : "z") +
+                           " coordinate " + quote_token(tok) + " of vertex " + std::to_string(r),
                        line);
             }
             xyz[kk == e.x ? 0 : kk == e.y ? 1 : 2] = v;
@@ -573,8 +591,8 @@ void parse_ascii(TextCursor& c, std::string_view bytes, Ctx& ctx) {
         bool overflow = false;
         if (!parse_int64(tok, n, overflow)) {
           ctx.fail(overflow ? ErrorCode::TooLarge : ErrorCode::BadNumber,
-                   "bad list count '" + std::string(tok) + "' of property '" + p.name + "' in " +
-                       Ctx::record_name(e, r),
+                   "bad list count " + quote_token(tok) + " of property " + quote_token(p.name) +
+                       " in " + Ctx::record_name(e, r),
                    line);
         }
         const bool wanted = static_cast<int>(k) == e.list && e.role != Role::Skip;
@@ -596,7 +614,7 @@ void parse_ascii(TextCursor& c, std::string_view bytes, Ctx& ctx) {
           if (tok.empty()) {
             ctx.fail(ErrorCode::Truncated,
                      "the line ends after " + std::to_string(j) + " of " + std::to_string(n) +
-                         " values of '" + p.name + "' in " + Ctx::record_name(e, r),
+                         " values of " + quote_token(p.name) + " in " + Ctx::record_name(e, r),
                      line);
           }
           if (!wanted) continue;
@@ -607,7 +625,7 @@ void parse_ascii(TextCursor& c, std::string_view bytes, Ctx& ctx) {
               // an index written as "12.0"
             } else {
               ctx.fail(overflow ? ErrorCode::IndexOverflow : ErrorCode::BadNumber,
-                       "bad index '" + std::string(tok) + "' in " + Ctx::record_name(e, r), line);
+                       "bad index " + quote_token(tok) + " in " + Ctx::record_name(e, r), line);
             }
           }
           ctx.items.push_back(v);
@@ -728,58 +746,41 @@ class BinaryReader {
     pos_ += n * rec;
   }
 
-  /// The most common face layout: `property list uchar int|uint vertex_indices` alone.
+  /// The most common face layout: `property list uchar int|uint vertex_indices` alone. The output
+  /// grows as faces are read: a count that the data does not hold allocates nothing.
   void uchar_int_faces(const Element& e) {
     const Scalar type = e.props[0].type;
     const std::uint32_t V = static_cast<std::uint32_t>(ctx_.vertex_count);
     auto& soup = ctx_.soup;
-    const auto max_corners = static_cast<std::size_t>(ctx_.options.max_elements);
     const auto count = static_cast<std::size_t>(e.count);
-    // Sized once (the count was checked against the file size); indices assume triangles and
-    // grow when polygons are larger.
     std::vector<std::int32_t>& idx = soup.indices;
-    std::size_t used = idx.size();
-    const std::size_t off_base = soup.offsets.size();
-    const std::size_t src_base = soup.face_source.size();
-    soup.offsets.resize(off_base + count);
-    soup.face_source.resize(src_base + count);
-    idx.resize(std::max(used, std::min(used + 3 * count, max_corners)));
-    std::int64_t* offsets = soup.offsets.data() + off_base;
-    std::int64_t* sources = soup.face_source.data() + src_base;
     for (std::size_t f = 0; f < count; ++f) {
       const std::size_t start = pos_;
       if (start >= size_) truncated(e, static_cast<std::int64_t>(f), start);
       const std::size_t n = data_[start];
       if (size_ - start - 1 < 4 * n) truncated(e, static_cast<std::int64_t>(f), start);
-      if (n < 3) {
+      const auto id = static_cast<std::int64_t>(f);
+      const auto where = static_cast<std::int64_t>(start);
+      if (n < 3 || static_cast<std::int64_t>(n) > ctx_.options.max_face_corners) {
+        ctx_.check_list_count(static_cast<std::int64_t>(n), Scalar::U8, e, id, where);
         ctx_.items.assign(n, 0);
         for (std::size_t j = 0; j < n; ++j) ctx_.items[j] = index_at(start + 1 + 4 * j, type);
-        ctx_.add_face(static_cast<std::int64_t>(f), type,
-                      static_cast<std::int64_t>(start));  // throws FewIndices
+        ctx_.add_face(id, type, where);  // throws FewIndices
       }
-      if (used + n > idx.size()) {
-        if (used + n > max_corners) {
-          ctx_.too_many_corners("face", static_cast<std::int64_t>(f),
-                                static_cast<std::int64_t>(start));
-        }
-        idx.resize(std::min(std::max(2 * idx.size(), used + n), max_corners));
-      }
+      ctx_.check_totals(static_cast<std::int64_t>(n), "face", id, where);
       const unsigned char* p = data_ + start + 1;
-      std::int32_t* out = idx.data() + used;
       for (std::size_t j = 0; j < n; ++j) {
         const std::uint32_t v = load<Swap, std::uint32_t>(p + 4 * j);
         if (v >= V) {
           ctx_.bad_index("face " + std::to_string(f), index_at(start + 1 + 4 * j, type), type,
-                         static_cast<std::int64_t>(start));
+                         where);
         }
-        out[j] = static_cast<std::int32_t>(v);
+        idx.push_back(static_cast<std::int32_t>(v));
       }
-      used += n;
-      offsets[f] = static_cast<std::int64_t>(used);
-      sources[f] = static_cast<std::int64_t>(start);
+      soup.offsets.push_back(static_cast<std::int64_t>(idx.size()));
+      soup.face_source.push_back(where);
       pos_ = start + 1 + 4 * n;
     }
-    idx.resize(used);
   }
 
   /// The index at `at` as a signed value of its type.
@@ -896,26 +897,32 @@ void check_header(Header& h, std::size_t size, const std::string& name,
   if (face_records == 0) throw Error(ErrorCode::Empty, "the file has no faces", Location{name});
 
   // Every record needs at least min_bytes() bytes (binary) or one character per value and a
-  // separator between values (ascii): counts beyond that cannot be real.
+  // separator between values (ascii), and a face at least 3 indices: counts beyond that cannot
+  // be real.
   const std::uint64_t left = size - h.data_begin;
   std::uint64_t used = 0;
   for (const Element& e : h.elements) {
     if (e.props.empty()) continue;
-    const std::uint64_t per = h.encoding == Encoding::Ascii ? 2 * e.props.size() : e.min_bytes();
+    const std::uint64_t per = h.encoding == Encoding::Ascii ? e.min_text_bytes() : e.min_bytes();
     const std::uint64_t room = left + (h.encoding == Encoding::Ascii ? 1 : 0) - used;
     if (static_cast<std::uint64_t>(e.count) > room / per) {
       throw Error(ErrorCode::TooLarge,
-                  "element '" + e.name + "' declares " + std::to_string(e.count) +
+                  "element " + quote_token(e.name) + " declares " + std::to_string(e.count) +
                       " records of at least " + std::to_string(per) + " bytes each, but only " +
                       std::to_string(left - std::min(left, used)) +
-                      " bytes are left after the header",
+                      " bytes are left after the header (is the file truncated?)",
                   Location{name, e.line, -1});
     }
     used += static_cast<std::uint64_t>(e.count) * per;
-    if (e.role != Role::Skip && e.count > options.max_elements) {
+    // Strip records are not faces: their triangles are counted as they are read.
+    const std::int64_t limit = e.role == Role::Vertex ? options.max_vertices
+                               : e.role == Role::Face ? options.max_faces
+                                                      : std::numeric_limits<std::int64_t>::max();
+    if (e.count > limit) {
       throw Error(ErrorCode::TooLarge,
-                  "element '" + e.name + "' declares " + std::to_string(e.count) +
-                      " records, over the limit of " + std::to_string(options.max_elements),
+                  "element " + quote_token(e.name) + " declares " + std::to_string(e.count) +
+                      " records, over the limit of " + std::to_string(limit) +
+                      (e.role == Role::Vertex ? " vertices" : " faces"),
                   Location{name, e.line, -1});
     }
   }
@@ -942,7 +949,8 @@ PolygonSoup parse_ply(std::string_view bytes, const std::string& name, const Rea
   for (const Element& e : header.elements) {
     if (e.role == Role::Vertex) ctx.vertex_count = e.count;
   }
-  // The counts were checked against the file size, so these reservations are bounded by it.
+  // The counts were checked against the file size and the limits, so these reservations are
+  // bounded by both; they are reserved, not filled, so only what is read is touched.
   soup.positions.reserve(static_cast<std::size_t>(ctx.vertex_count));
   soup.vertex_source.reserve(static_cast<std::size_t>(ctx.vertex_count));
   for (const Element& e : header.elements) {
@@ -950,7 +958,7 @@ PolygonSoup parse_ply(std::string_view bytes, const std::string& name, const Rea
       soup.offsets.reserve(static_cast<std::size_t>(e.count) + 1);
       soup.face_source.reserve(static_cast<std::size_t>(e.count));
       soup.indices.reserve(
-          static_cast<std::size_t>(std::min<std::int64_t>(3 * e.count, options.max_elements)));
+          static_cast<std::size_t>(std::clamp<std::int64_t>(3 * e.count, 0, options.max_corners)));
     }
   }
 

@@ -6,6 +6,7 @@
 // facet corner separately, so corners are merged into shared vertices when their three coordinates
 // are exactly equal (-0.0 and 0.0 count as equal); each vertex keeps the location of the first
 // corner that created it.
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cstdint>
@@ -49,7 +50,9 @@ inline std::uint64_t position_hash(const std::array<std::uint64_t, 3>& k) {
 }
 
 /// Merges corners with exactly equal positions into vertices and builds the soup.
-PolygonSoup weld(const Corners& corners, const std::string& name, SourceKind kind) {
+/// \throw Error(TooLarge) at the first corner that would make more than max_vertices vertices.
+PolygonSoup weld(const Corners& corners, const std::string& name, SourceKind kind,
+                 const ReadOptions& options) {
   PolygonSoup soup;
   soup.name = name;
   soup.source_kind = kind;
@@ -68,6 +71,14 @@ PolygonSoup weld(const Corners& corners, const std::string& name, SourceKind kin
     std::size_t slot = position_hash(key) & (capacity - 1);
     while (table[slot] >= 0 && keys[table[slot]] != key) slot = (slot + 1) & (capacity - 1);
     if (table[slot] < 0) {
+      if (soup.vertex_count() >= options.max_vertices) {
+        const std::int64_t at = corners.source[i];
+        throw Error(ErrorCode::TooLarge,
+                    "more than " + std::to_string(options.max_vertices) +
+                        " distinct vertices after welding (the configured limit), at facet " +
+                        std::to_string(i / 3),
+                    kind == SourceKind::Line ? Location{name, at, -1} : Location{name, -1, at});
+      }
       table[slot] = static_cast<std::int32_t>(soup.positions.size());
       keys.push_back(key);
       soup.positions.push_back(p);
@@ -84,12 +95,25 @@ PolygonSoup weld(const Corners& corners, const std::string& name, SourceKind kin
   return soup;
 }
 
-/// Checks the facet count against ReadOptions before anything is allocated.
+/// Checks a facet count against ReadOptions (max_faces; max_corners for 3 corners a facet)
+/// before anything is allocated for them.
 void check_facet_count(std::uint64_t facets, const ReadOptions& options, Location where) {
-  if (facets > static_cast<std::uint64_t>(options.max_elements) / 3) {
+  if (facets > static_cast<std::uint64_t>(std::max<std::int64_t>(0, options.max_faces))) {
     throw Error(ErrorCode::TooLarge,
-                std::to_string(facets) + " facets (" + std::to_string(3 * facets) +
-                    " corners) are over the limit of " + std::to_string(options.max_elements),
+                std::to_string(facets) + " facets are over the limit of " +
+                    std::to_string(options.max_faces) + " faces",
+                std::move(where));
+  }
+  if (facets > 0 && options.max_face_corners < 3) {
+    throw Error(ErrorCode::TooLarge,
+                "STL facets have 3 corners, over the limit of " +
+                    std::to_string(options.max_face_corners) + " for one polygon",
+                where);
+  }
+  if (3 * facets > static_cast<std::uint64_t>(std::max<std::int64_t>(0, options.max_corners))) {
+    throw Error(ErrorCode::TooLarge,
+                std::to_string(facets) + " facets have " + std::to_string(3 * facets) +
+                    " corners, over the limit of " + std::to_string(options.max_corners),
                 std::move(where));
   }
 }
@@ -134,7 +158,7 @@ PolygonSoup parse_binary(std::string_view bytes, std::uint32_t n, const std::str
       corners.source[3 * f + j] = static_cast<std::int64_t>(at);
     }
   }
-  return weld(corners, name, SourceKind::ByteOffset);
+  return weld(corners, name, SourceKind::ByteOffset, options);
 }
 
 /// True when `a` equals the lower-case keyword `k`, ignoring ASCII case.
@@ -151,7 +175,7 @@ bool keyword_is(std::string_view a, std::string_view k) {
 /// True when the text starts with the word "solid" (after white space) and holds no control
 /// bytes other than white space: the signs of an ascii STL.
 bool looks_ascii(std::string_view bytes) {
-  std::size_t i = 0;
+  std::size_t i = bytes.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;  // a UTF-8 byte order mark
   while (i < bytes.size() && (is_space(bytes[i]) || bytes[i] == '\n')) ++i;
   if (bytes.size() - i < 5 || !keyword_is(bytes.substr(i, 5), "solid")) return false;
   if (bytes.size() - i > 5 && !is_space(bytes[i + 5]) && bytes[i + 5] != '\n') return false;
@@ -162,26 +186,20 @@ bool looks_ascii(std::string_view bytes) {
   return true;
 }
 
-/// The next token, crossing line ends; "" at the end of the text.
-std::string_view next_token(TextCursor& c) {
-  while (true) {
-    const std::string_view t = c.token();
-    if (!t.empty()) return t;
-    if (c.at_end()) return {};
-    c.next_line();
-  }
-}
+/// Tokens of an ascii STL: line ends separate them like blanks.
+constexpr TokenRules kRules{.cross_lines = true};
 
 /// Parses an ascii STL (one or more solids).
 PolygonSoup parse_ascii(std::string_view bytes, const std::string& name,
                         const ReadOptions& options) {
   TextCursor c(bytes, name);
+  skip_byte_order_mark(c, bytes);
   Corners corners;
   bool missing_endsolid = false;
 
   // Reads the next token, which must be the keyword `k`.
   auto expect = [&](std::string_view k, std::int64_t facet_line) {
-    const std::string_view t = next_token(c);
+    const std::string_view t = c.next_token(kRules);
     if (t.empty()) {
       c.fail(ErrorCode::Truncated, "the file ends inside the facet that starts at line " +
                                        std::to_string(facet_line) + " (expected '" +
@@ -189,8 +207,7 @@ PolygonSoup parse_ascii(std::string_view bytes, const std::string& name,
     }
     if (!keyword_is(t, k)) {
       c.fail(ErrorCode::BadHeader, "expected '" + std::string(k) + "' in the facet at line " +
-                                       std::to_string(facet_line) + ", found '" + std::string(t) +
-                                       "'");
+                                       std::to_string(facet_line) + ", found " + quote_token(t));
     }
   };
   // Reads three numbers of a 'normal' or 'vertex' item.
@@ -198,28 +215,28 @@ PolygonSoup parse_ascii(std::string_view bytes, const std::string& name,
     std::array<double, 3> v{};
     static constexpr const char* kAxis[] = {"x", "y", "z"};
     for (int i = 0; i < 3; ++i) {
-      const std::string_view t = next_token(c);
+      const std::string_view t = c.next_token(kRules);
       if (t.empty()) {
         c.fail(ErrorCode::Truncated,
                "the file ends inside the facet that starts at line " + std::to_string(facet_line));
       }
       if (!parse_double(t, v[i])) {
-        c.fail(ErrorCode::BadNumber, std::string("bad ") + what + " " + kAxis[i] + " value '" +
-                                         std::string(t) + "' in the facet at line " +
+        c.fail(ErrorCode::BadNumber, std::string("bad ") + what + " " + kAxis[i] + " value " +
+                                         quote_token(t) + " in the facet at line " +
                                          std::to_string(facet_line));
       }
     }
     return v;
   };
 
-  std::string_view tok = next_token(c);
+  std::string_view tok = c.next_token(kRules);
   while (!tok.empty()) {
     if (!keyword_is(tok, "solid")) {
-      c.fail(ErrorCode::BadHeader, "expected 'solid', found '" + std::string(tok) + "'");
+      c.fail(ErrorCode::BadHeader, "expected 'solid', found " + quote_token(tok));
     }
     c.next_line();  // the rest of the line is the solid's name
     while (true) {
-      tok = next_token(c);
+      tok = c.next_token(kRules);
       const std::int64_t facet_line = c.line();
       if (tok.empty()) {
         missing_endsolid = true;
@@ -227,17 +244,17 @@ PolygonSoup parse_ascii(std::string_view bytes, const std::string& name,
       }
       if (keyword_is(tok, "endsolid")) {
         c.next_line();  // the name again
-        tok = next_token(c);
+        tok = c.next_token(kRules);
         break;
       }
       if (!keyword_is(tok, "facet")) {
-        c.fail(ErrorCode::BadHeader,
-               "expected 'facet' or 'endsolid', found '" + std::string(tok) + "'");
+        c.fail(ErrorCode::BadHeader, "expected 'facet' or 'endsolid', found " + quote_token(tok));
       }
-      tok = next_token(c);
+      check_facet_count(corners.facet_source.size() + 1, options, Location{name, facet_line, -1});
+      tok = c.next_token(kRules);
       if (keyword_is(tok, "normal")) {
         numbers("normal", facet_line);
-        tok = next_token(c);
+        tok = c.next_token(kRules);
       }
       if (tok.empty()) {
         c.fail(ErrorCode::Truncated,
@@ -245,13 +262,13 @@ PolygonSoup parse_ascii(std::string_view bytes, const std::string& name,
       }
       if (!keyword_is(tok, "outer")) {
         c.fail(ErrorCode::BadHeader, "expected 'outer loop' in the facet at line " +
-                                         std::to_string(facet_line) + ", found '" +
-                                         std::string(tok) + "'");
+                                         std::to_string(facet_line) + ", found " +
+                                         quote_token(tok));
       }
       expect("loop", facet_line);
       int count = 0;
       while (true) {
-        tok = next_token(c);
+        tok = c.next_token(kRules);
         if (!keyword_is(tok, "vertex")) break;
         const std::int64_t vertex_line = c.line();
         const auto p = numbers("vertex", facet_line);
@@ -260,6 +277,11 @@ PolygonSoup parse_ascii(std::string_view bytes, const std::string& name,
           corners.source.push_back(vertex_line);
         }
         ++count;
+      }
+      // The end of the file inside the vertex list is a truncation, whatever the count.
+      if (tok.empty()) {
+        c.fail(ErrorCode::Truncated,
+               "the file ends inside the facet that starts at line " + std::to_string(facet_line));
       }
       if (count < 3) {
         throw Error(ErrorCode::FewIndices,
@@ -273,25 +295,20 @@ PolygonSoup parse_ascii(std::string_view bytes, const std::string& name,
                         std::to_string(count) + " vertices; STL facets are triangles",
                     Location{name, facet_line, -1});
       }
-      if (tok.empty()) {
-        c.fail(ErrorCode::Truncated,
-               "the file ends inside the facet that starts at line " + std::to_string(facet_line));
-      }
       if (!keyword_is(tok, "endloop")) {
         c.fail(ErrorCode::BadHeader, "expected 'endloop' in the facet at line " +
-                                         std::to_string(facet_line) + ", found '" +
-                                         std::string(tok) + "'");
+                                         std::to_string(facet_line) + ", found " +
+                                         quote_token(tok));
       }
       expect("endfacet", facet_line);
       corners.facet_source.push_back(facet_line);
-      check_facet_count(corners.facet_source.size(), options, Location{name, facet_line, -1});
     }
     if (missing_endsolid) break;
   }
   if (corners.facet_source.empty()) {
     throw Error(ErrorCode::Empty, "the ascii STL has no facets", Location{name, c.line(), -1});
   }
-  PolygonSoup soup = weld(corners, name, SourceKind::Line);
+  PolygonSoup soup = weld(corners, name, SourceKind::Line, options);
   if (missing_endsolid) {
     soup.warnings.push_back("the file ends without 'endsolid' (line " + std::to_string(c.line()) +
                             ")");
@@ -308,6 +325,11 @@ PolygonSoup parse_stl(std::string_view bytes, const std::string& name, const Rea
     if (kHeaderBytes + kFacetBytes * static_cast<std::uint64_t>(n) == size) {
       return parse_binary(bytes, n, name, options);
     }
+  }
+  {
+    // Text in UTF-16 or UTF-32 is refused by name rather than taken for a broken binary file.
+    TextCursor start(bytes, name);
+    skip_byte_order_mark(start, bytes);
   }
   if (looks_ascii(bytes)) return parse_ascii(bytes, name, options);
   if (size < kHeaderBytes) {

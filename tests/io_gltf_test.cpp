@@ -379,7 +379,8 @@ TEST(GlbRead, HeaderProblemsAtTheirByteOffsets) {
   EXPECT_EQ(e.where().byte, 8);
   std::string v1 = glb;
   v1[4] = 1;
-  e = expect_error(ErrorCode::BadHeader, "version 1", [&] { parse(v1); });
+  e = expect_error(ErrorCode::BadHeader, "glTF 1.0 is not supported; convert it to glTF 2.0",
+                   [&] { parse(v1); });
   EXPECT_EQ(e.where().byte, 4);
   e = expect_error(ErrorCode::Truncated, "fewer than the 20", [&] { parse(glb.substr(0, 10)); });
   // A BIN chunk that claims more than the file holds (tinygltf would read past the end).
@@ -512,14 +513,136 @@ TEST(GltfErrors, TinygltfFailuresAreBadHeaderWithItsText) {
                [&] { parse_text(b.gltf()); });
 }
 
+TEST(GltfErrors, TinygltfTextIsEscaped) {
+  // A syntax error that makes the JSON parser quote the bytes it read.
+  const Error e = expect_error(ErrorCode::BadHeader, "glTF: ", [&] {
+    parse_text(std::string("{\"asset\": {\"version\": \"2.0\"}, \"x\": \xC3\xA9\x01") +
+               std::string(1000, '\xFF') + "}");
+  });
+  for (const char c : e.message()) EXPECT_TRUE(c >= 0x20 && c < 0x7f) << e.message();
+  EXPECT_LT(e.message().size(), 400u);
+  EXPECT_NE(e.message().find("\\x"), std::string::npos) << e.message();
+}
+
+TEST(GltfErrors, DeepJsonNestingIsRefusedBeforeTinygltf) {
+  // 20000 nested arrays in "extras" would overflow tinygltf's recursive parser.
+  const std::string head = "{\"asset\": {\"version\": \"2.0\"}, \"extras\": ";
+  const std::string deep = head + std::string(20000, '[') + std::string(20000, ']') + "}";
+  // The outer object is level 1, so the 64th '[' is level 65.
+  Error e = expect_error(ErrorCode::BadHeader,
+                         "more than 64 levels deep at byte " + std::to_string(head.size() + 63),
+                         [&] { parse_text(deep); });
+  EXPECT_EQ(e.where().byte, static_cast<std::int64_t>(head.size() + 63));
+  // Brackets inside strings, escaped quotes included, do not count; 64 levels are fine.
+  Builder b;
+  const int pos = b.positions(kTriangle);
+  b.mesh(json::array({Builder::primitive(pos)}));
+  b.doc["extras"] = {{"s", std::string(100, '[') + "\"{{{" + std::string(100, '{')}};
+  json nest = json::array();
+  for (int i = 0; i < 61; ++i) nest = json::array({nest});  // 62 arrays
+  b.doc["extras"]["n"] = nest;  // in the object "extras", in the root object: 64 levels
+  EXPECT_EQ(parse_text(b.gltf()).face_count(), 1);
+  b.doc["extras"]["n"] = json::array({nest});
+  expect_error(ErrorCode::BadHeader, "more than 64 levels", [&] { parse_text(b.gltf()); });
+  // In a GLB, the offset counts from the start of the file.
+  Builder g;
+  const int gpos = g.positions(kTriangle);
+  g.mesh(json::array({Builder::primitive(gpos)}));
+  g.doc["extras"] = json::array({json::array({nest})});  // 65 levels
+  const std::string glb = g.glb();
+  e = expect_error(ErrorCode::BadHeader, "more than 64 levels",
+                   [&] { parse_soup(glb, Format::Glb, "t.glb"); });
+  const auto at = static_cast<std::size_t>(e.where().byte);
+  ASSERT_LT(at, glb.size());
+  EXPECT_EQ(glb[at], '[');
+  EXPECT_GE(at, 20u);
+}
+
+TEST(GltfErrors, CorpusFilesOfTheseProblems) {
+  Error e = expect_error(ErrorCode::BadHeader, "more than 64 levels deep at byte 103",
+                         [&] { read_soup(test::corpus("gltf/deep_extras.gltf")); });
+  EXPECT_EQ(e.where().byte, 103);  // the 64th '[', from byte 40: level 65
+  expect_error(ErrorCode::BadHeader, "glTF 1.0 is not supported",
+               [&] { read_soup(test::corpus("gltf/version_1.gltf")); });
+  expect_error(ErrorCode::Io,
+               "buffer 0: the external file '../../../../../../tmp/x/secret.bin' lies outside",
+               [&] { read_soup(test::corpus("gltf/escape_uri.gltf")); });
+}
+
+TEST(GltfErrors, Gltf1IsRefusedByName) {
+  const std::string v1 =
+      "{\"asset\": {\"version\": \"1.0\"}, \"meshes\": {\"m\": {\"primitives\": []}}, "
+      "\"nodes\": {}, \"scene\": \"s\", \"scenes\": {\"s\": {\"nodes\": []}}}";
+  expect_error(ErrorCode::BadHeader, "glTF 1.0 is not supported; convert it to glTF 2.0",
+               [&] { parse_text(v1); });
+  Builder b;
+  const int pos = b.positions(kTriangle);
+  b.mesh(json::array({Builder::primitive(pos)}));
+  b.doc["asset"]["version"] = "3.0";
+  expect_error(ErrorCode::BadHeader, "asset.version '3.0' is not supported",
+               [&] { parse_text(b.gltf()); });
+  b.doc["asset"]["version"] = "2.1";
+  EXPECT_EQ(parse_text(b.gltf()).face_count(), 1);
+}
+
+#ifdef SPHEREMORPH_ASSIMP_DIR  // defined where Debian's assimp-testmodels is installed
+TEST(GltfErrors, AssimpGltf1SamplesAreRefusedByName) {
+  namespace fs = std::filesystem;
+  int seen = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(SPHEREMORPH_ASSIMP_DIR "/glTF")) {
+    const std::string ext = entry.path().extension().string();
+    if (ext != ".gltf" && ext != ".glb") continue;
+    SCOPED_TRACE(entry.path().string());
+    ++seen;
+    expect_error(ErrorCode::BadHeader, "glTF 1.0 is not supported",
+                 [&] { read_soup(entry.path().string()); });
+  }
+  EXPECT_EQ(seen, 7);  // TwoBoxes.gltf, BoxTextured (4 variants), CesiumMilkTruck, Cube_v1
+}
+#endif
+
 TEST(GltfErrors, TooManyElementsIsTooLarge) {
   Builder b;
   const int pos = b.positions(kTriangle);
   b.mesh(json::array({Builder::primitive(pos)}));
   ReadOptions small;
-  small.max_elements = 2;
-  expect_error(ErrorCode::TooLarge, "has 3 elements, over the limit of 2",
+  small.max_vertices = 2;
+  expect_error(ErrorCode::TooLarge, "POSITION (accessor 0) has 3 elements, over the limit of 2",
                [&] { parse_soup(b.gltf(), Format::Gltf, "t.gltf", small); });
+}
+
+TEST(GltfErrors, EachLimitPerAccessorAndInTotal) {
+  // Two primitives of 3 vertices and one indexed triangle each.
+  Builder b;
+  const int pos = b.positions(kTriangle);
+  const int idx = b.indices(std::vector<std::uint16_t>{0, 1, 2}, kShort);
+  b.mesh(json::array({Builder::primitive(pos, idx), Builder::primitive(pos, idx)}));
+  const std::string text = b.gltf();
+  auto parse_with = [&](const ReadOptions& o) { return parse_soup(text, Format::Gltf, "t", o); };
+  ReadOptions none;
+  const PolygonSoup s = parse_with(none);
+  EXPECT_EQ(s.vertex_count(), 6);
+  EXPECT_EQ(s.face_count(), 2);
+  ReadOptions corners;
+  corners.max_corners = 2;  // the indices accessor alone
+  expect_error(ErrorCode::TooLarge, "indices (accessor 1) has 3 elements, over the limit of 2",
+               [&] { parse_with(corners); });
+  corners.max_corners = 5;  // both primitives together
+  expect_error(ErrorCode::TooLarge, "over 5 face corners (the limit), at mesh 0 primitive 1",
+               [&] { parse_with(corners); });
+  ReadOptions vertices;
+  vertices.max_vertices = 5;
+  expect_error(ErrorCode::TooLarge, "over 5 vertices (the limit), at mesh 0 primitive 1",
+               [&] { parse_with(vertices); });
+  ReadOptions faces;
+  faces.max_faces = 1;
+  expect_error(ErrorCode::TooLarge, "over 1 faces (the limit), at mesh 0 primitive 1",
+               [&] { parse_with(faces); });
+  ReadOptions polygon;
+  polygon.max_face_corners = 3;
+  EXPECT_EQ(parse_with(polygon).face_count(), 2);
+  polygon.max_face_corners = 2;
+  expect_error(ErrorCode::TooLarge, "over the limit of 2 corners", [&] { parse_with(polygon); });
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -557,6 +680,57 @@ TEST(GltfExternal, ResolvedRelativeToTheFile) {
   test::write_temp("external/data/short one.bin", b.bin.substr(0, 20));
   expect_error(ErrorCode::Truncated, "buffer 0 has byteLength 36, but",
                [&] { parse_text(external_gltf(b, "data/short%20one.bin"), dir.string()); });
+}
+
+TEST(GltfExternal, UrisOutsideTheFolderAreRefused) {
+  Builder b;
+  const int pos = b.positions(kTriangle);
+  b.mesh(json::array({Builder::primitive(pos)}));
+  const auto root = test::temp_dir() / "escape";
+  std::filesystem::create_directories(root / "inner");
+  std::filesystem::create_directories(root / "inner2");
+  const std::string secret = test::write_temp("escape/secret.bin", b.bin);
+  test::write_temp("escape/inner2/tri.bin", b.bin);
+  test::write_temp("escape/inner/tri.bin", b.bin);
+  const std::string inner = (root / "inner").string();
+  auto read_with = [&](const std::string& uri) {
+    return read_soup(test::write_temp("escape/inner/t.gltf", external_gltf(b, uri)));
+  };
+  EXPECT_EQ(read_with("tri.bin").face_count(), 1);
+  EXPECT_EQ(read_with("./../inner/tri.bin").face_count(), 1);
+  // Up and out, however it is spelled: each file exists, none is read.
+  std::string up;
+  for (auto p = root; p.has_relative_path(); p = p.parent_path()) up += "../";
+  const std::string deep = "../" + up + secret.substr(1);  // from root/inner up to "/"
+  ASSERT_TRUE(std::filesystem::equivalent(root / "inner" / deep, secret));
+  for (const std::string uri : {std::string("../secret.bin"), std::string("%2e%2e/secret.bin"),
+                                std::string("../inner2/tri.bin"), deep}) {
+    SCOPED_TRACE(uri);
+    const Error e = expect_error(ErrorCode::Io, "lies outside the folder of the glTF file",
+                                 [&] { read_with(uri); });
+    EXPECT_NE(e.message().find("buffer 0: the external file '" + uri.substr(0, 40)),
+              std::string::npos)
+        << e.message();
+  }
+  // Absolute paths and URLs, even to a file that exists.
+  for (const std::string uri : {secret, "file://" + secret, inner + "/tri.bin"}) {
+    SCOPED_TRACE(uri);
+    expect_error(ErrorCode::Io, "is an absolute path or URL", [&] { read_with(uri); });
+  }
+  // The same through a GLB whose buffer is external.
+  json d = b.doc;
+  d["buffers"] = json::array({{{"byteLength", b.bin.size()}, {"uri", "../secret.bin"}}});
+  std::string text = d.dump();
+  while (text.size() % 4) text += ' ';
+  std::string glb = "glTF";
+  auto put = [&](std::uint32_t v) { glb.append(reinterpret_cast<const char*>(&v), 4); };
+  put(2);
+  put(static_cast<std::uint32_t>(20 + text.size()));
+  put(static_cast<std::uint32_t>(text.size()));
+  put(0x4E4F534A);
+  glb += text;
+  expect_error(ErrorCode::Io, "lies outside the folder",
+               [&] { read_soup(test::write_temp("escape/inner/t.glb", glb)); });
 }
 
 TEST(GltfExternal, BareFileNameResolvesInTheWorkingFolder) {

@@ -331,14 +331,87 @@ TEST(ObjErrors, GarbageIndex) {
   expect_error(kTriangle + "f 1 2 3 \\ 4\n", ErrorCode::BadNumber, 4);
 }
 
-TEST(ObjErrors, OverTheElementLimits) {
-  ReadOptions options;
-  options.max_elements = 3;
-  EXPECT_EQ(parse(kTriangle + "f 1 2 3\n", options).face_count(), 1);
-  expect_error(kTriangle + "v 1 1 0\nf 1 2 3\n", ErrorCode::TooLarge, 4, options);
-  expect_error(kTriangle + "f 1 2 3\nf 1 2 3\n", ErrorCode::TooLarge, 5, options);
-  options.max_elements = 4;
-  expect_error(kTriangle + "f 1 2 3 1 2\n", ErrorCode::TooLarge, 4, options);
+TEST(ObjErrors, OverEachConfiguredLimit) {
+  ReadOptions vertices;
+  vertices.max_vertices = 3;
+  EXPECT_EQ(parse(kTriangle + "f 1 2 3\n", vertices).face_count(), 1);
+  std::string msg =
+      expect_error(kTriangle + "v 1 1 0\nf 1 2 3\n", ErrorCode::TooLarge, 4, vertices);
+  EXPECT_NE(msg.find("3 vertices"), std::string::npos) << msg;
+
+  ReadOptions faces;
+  faces.max_faces = 2;
+  EXPECT_EQ(parse(kTriangle + "f 1 2 3\nf 3 2 1\n", faces).face_count(), 2);
+  msg = expect_error(kTriangle + "f 1 2 3\nf 1 2 3\n\nf 1 2 3\n", ErrorCode::TooLarge, 7, faces);
+  EXPECT_NE(msg.find("2 faces"), std::string::npos) << msg;
+
+  ReadOptions corners;
+  corners.max_corners = 7;
+  EXPECT_EQ(parse(kTriangle + "f 1 2 3\nf 1 2 3 1\n", corners).indices.size(), 7u);
+  msg = expect_error(kTriangle + "f 1 2 3\nf 1 2 3\nf 1 2 3\n", ErrorCode::TooLarge, 6, corners);
+  EXPECT_NE(msg.find("7 face corners"), std::string::npos) << msg;
+
+  ReadOptions polygon;
+  polygon.max_face_corners = 4;
+  EXPECT_EQ(parse(kTriangle + "f 1 2 3 1\nf 1 2 3 1\n", polygon).face_count(), 2);
+  msg = expect_error(kTriangle + "f 1 2 3\nf 1 2 3 1 2\n", ErrorCode::TooLarge, 5, polygon);
+  EXPECT_NE(msg.find("more than 4 corners"), std::string::npos) << msg;
+  // The default allows 10000 corners in one polygon.
+  std::string big = kTriangle + "f";
+  for (int i = 0; i < 10000; ++i) big += " 1";
+  EXPECT_EQ(parse(big + "\n").face_size(0), 10000);
+  expect_error(big + " 1\n", ErrorCode::TooLarge, 4);
+}
+
+TEST(ObjErrors, CornerTextureAndNormalPartsMustBeIntegers) {
+  std::string msg = expect_error(kTriangle + "f 1 2 3\nf 2/a/b 3/x 1\n", ErrorCode::BadNumber, 5);
+  EXPECT_NE(msg.find("'2/a/b'"), std::string::npos) << msg;
+  msg = expect_error(kTriangle + "f 1 2/x 3\n", ErrorCode::BadNumber, 4);
+  EXPECT_NE(msg.find("'2/x'"), std::string::npos) << msg;
+  expect_error(kTriangle + "f 1 2//1.5 3\n", ErrorCode::BadNumber, 4);
+  expect_error(kTriangle + "f 1 2/1/2/3 3\n", ErrorCode::BadNumber, 4);  // a fourth part
+  expect_error(kTriangle + "f 1 2/1x 3\n", ErrorCode::BadNumber, 4);
+  // Empty parts, signs, and values out of any range are fine: 'vt' and 'vn' are ignored.
+  const PolygonSoup s =
+      parse(kTriangle + "f 1/ 2// 3/+4/-5\nf 1/99999999999999999999 2/0/0 3//7\n");
+  ASSERT_EQ(s.face_count(), 2);
+  EXPECT_EQ(face(s, 1), (std::vector<std::int32_t>{0, 1, 2}));
+}
+
+TEST(ObjErrors, Utf16And32TextIsRefusedByName) {
+  struct Case {
+    std::string bom;
+    const char* encoding;
+  };
+  const Case cases[] = {{"\xFE\xFF", "UTF-16"},
+                        {"\xFF\xFE", "UTF-16"},
+                        {std::string("\xFF\xFE\0\0", 4), "UTF-32"},
+                        {std::string("\0\0\xFE\xFF", 4), "UTF-32"}};
+  for (const Case& c : cases) {
+    // "v 0 0 0" ... in the encoding, roughly: the bytes after the mark do not matter.
+    std::string text = c.bom;
+    for (const char ch : kTriangle + "f 1 2 3\n") text += std::string{'\0', ch};
+    const std::string msg = expect_error(text, ErrorCode::BadHeader, 1);
+    EXPECT_EQ(msg, std::string("the file is ") + c.encoding + " encoded; save it as ASCII/UTF-8");
+  }
+  // Read from a file, the extension picks the reader (the content names no format).
+  const std::string path = test::write_temp("utf16.obj", std::string("\xFF\xFEv\0 \0", 6));
+  try {
+    read_soup(path);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::BadHeader) << e.what();
+    EXPECT_EQ(e.where().line, 1);
+    EXPECT_EQ(e.where().byte, 0);
+  }
+}
+
+TEST(ObjErrors, MessagesShowFileBytesEscapedAndCut) {
+  const std::string msg = expect_error(
+      kTriangle + "v 0 0 \xC3\xA9\x01" + std::string(500, 'z') + "\n", ErrorCode::BadNumber, 4);
+  EXPECT_NE(msg.find("'\\xc3\\xa9\\x01zzz"), std::string::npos) << msg;
+  EXPECT_LT(msg.size(), 200u);
+  for (const char c : msg) EXPECT_TRUE(c >= 0x20 && c < 0x7f) << msg;
 }
 
 TEST(ObjErrors, EmptyFiles) {
@@ -372,6 +445,7 @@ TEST(ObjErrors, CorpusFiles) {
       {"obj/garbage_index.obj", ErrorCode::BadNumber, 5},
       {"obj/no_vertices.obj", ErrorCode::Empty, -1},
       {"obj/no_faces.obj", ErrorCode::Empty, -1},
+      {"obj/utf16le.obj", ErrorCode::BadHeader, 1},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.file);
@@ -452,7 +526,7 @@ TEST(ObjRead, AssimpSamples) {
   const std::map<std::string, Expected> expected = {
       {"OBJ/WusonOBJ.obj", {true, 2117, 3732, ErrorCode::Internal}},
       {"OBJ/box.obj", {true, 8, 6, ErrorCode::Internal}},
-      {"OBJ/box_UTF16BE.obj", {false, -1, 0, ErrorCode::Empty}},
+      {"OBJ/box_UTF16BE.obj", {false, 1, 0, ErrorCode::BadHeader}},  // UTF-16 encoded
       {"OBJ/box_longline.obj", {true, 8, 6, ErrorCode::Internal}},
       {"OBJ/box_mat_with_spaces.obj", {true, 8, 6, ErrorCode::Internal}},
       {"OBJ/box_without_lineending.obj", {true, 8, 6, ErrorCode::Internal}},

@@ -192,28 +192,85 @@ TEST(OffErrors, CountsLargerThanTheData) {
   EXPECT_NE(msg.find("limit"), std::string::npos) << msg;
 }
 
-TEST(OffErrors, OverTheElementLimits) {
-  ReadOptions options;
-  options.max_elements = 4;
-  EXPECT_EQ(parse("OFF\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n4 0 1 3 2\n", options).face_count(), 1);
-  expect_error("OFF\n5 1 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n1 1 1\n3 0 1 2\n", ErrorCode::TooLarge, 2,
-               options);
-  expect_error("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n5 0 1 2 0 1\n", ErrorCode::TooLarge, 6, options);
-  expect_error("OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 2 1\n", ErrorCode::TooLarge, 7,
-               options);
+TEST(OffErrors, OverEachConfiguredLimit) {
+  const std::string quad = "OFF\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n4 0 1 3 2\n";
+  ReadOptions vertices;
+  vertices.max_vertices = 4;
+  EXPECT_EQ(parse(quad, vertices).face_count(), 1);
+  std::string msg = expect_error("OFF\n5 1 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n1 1 1\n3 0 1 2\n",
+                                 ErrorCode::TooLarge, 2, vertices);
+  EXPECT_NE(msg.find("vertex count 5 is over the limit of 4"), std::string::npos) << msg;
+
+  ReadOptions faces;
+  faces.max_faces = 1;
+  EXPECT_EQ(parse(quad, faces).face_count(), 1);
+  msg = expect_error("OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 2 1\n", ErrorCode::TooLarge, 2,
+                     faces);
+  EXPECT_NE(msg.find("face count 2 is over the limit of 1"), std::string::npos) << msg;
+
+  ReadOptions corners;
+  corners.max_corners = 5;
+  EXPECT_EQ(parse(quad, corners).face_count(), 1);
+  msg = expect_error("OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 2 1\n", ErrorCode::TooLarge, 7,
+                     corners);
+  EXPECT_NE(msg.find("more than 5 face corners"), std::string::npos) << msg;
+
+  ReadOptions polygon;
+  polygon.max_face_corners = 4;
+  EXPECT_EQ(parse(quad, polygon).face_count(), 1);
+  msg = expect_error("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n5 0 1 2 0 1\n", ErrorCode::TooLarge, 6,
+                     polygon);
+  EXPECT_NE(msg.find("over the limit of 4 for one polygon"), std::string::npos) << msg;
   expect_error("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n99999999999999999999 0 1 2\n", ErrorCode::TooLarge,
                6);
 }
 
+// Vertex lines of the tetrahedron with room to spare: the 8 lines of "4 4 0" need at least 48
+// bytes.
+const std::string kTetraVertices =
+    "1.000000 1.000000 1.000000\n1.000000 -1.000000 -1.000000\n-1.000000 1.000000 -1.000000\n"
+    "-1.000000 -1.000000 1.000000\n";
+
 TEST(OffErrors, TruncatedData) {
-  std::string msg = expect_error("OFF\n4 4 0\n1 1 1\n1 -1 -1\n-1 1 -1\n", ErrorCode::Truncated, 5);
+  const std::string three = kTetraVertices.substr(0, kTetraVertices.rfind("-1.000000 -1"));
+  std::string msg = expect_error("OFF\n4 4 0\n" + three, ErrorCode::Truncated, 5);
   EXPECT_NE(msg.find("3 of the 4 vertices"), std::string::npos) << msg;
-  msg = expect_error("OFF\n4 4 0\n1 1 1\n1 -1 -1\n-1 1 -1\n-1 -1 1\n3 0 1 2\n3 0 3 1\n\n# end\n",
+  msg = expect_error("OFF\n4 4 0\n" + kTetraVertices + "3 0 1 2\n3 0 3 1\n\n# end\n",
                      ErrorCode::Truncated, 8);
   EXPECT_NE(msg.find("2 of the 4 faces"), std::string::npos) << msg;
-  expect_error("OFF\n4 4 0\n1 1 1\n1 -1 -1\n-1 1 -1\n-1 -1 1\n3 0 1 2\n3 0 3 1",
-               ErrorCode::Truncated, 8);
-  expect_error("OFF\n4 4 0\n1 1 1\n1 -1 -1\n-1 1 -1\n-1 -1 1\n", ErrorCode::Truncated, 6);
+  expect_error("OFF\n4 4 0\n" + kTetraVertices + "3 0 1 2\n3 0 3 1", ErrorCode::Truncated, 8);
+  expect_error("OFF\n4 4 0\n" + kTetraVertices, ErrorCode::Truncated, 6);
+}
+
+TEST(OffErrors, CountsNeedSixBytesALine) {
+  // 8 lines of at least 6 bytes (the last without its newline) need 47 bytes: 46 are too few,
+  // before anything is reserved; with 47 the reader goes on (and finds face 0 too short).
+  const std::string head = "OFF\n4 4 0\n";
+  const std::string lines = "1 1 1\n1 1 0\n1 0 1\n0 1 1\n3 0 1\n3 0 1\n3 0 2\n3 1 2";
+  ASSERT_EQ(lines.size(), 47u);
+  std::string msg = expect_error(head + lines.substr(0, 46), ErrorCode::TooLarge, 2);
+  EXPECT_NE(msg.find("only 46 bytes follow"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("truncated"), std::string::npos) << msg;
+  msg = expect_error(head + lines, ErrorCode::Truncated, 7);
+  EXPECT_NE(msg.find("face 0 declares 3 corners but the line has 2"), std::string::npos) << msg;
+}
+
+TEST(OffErrors, Utf16TextIsRefusedByName) {
+  std::string msg = expect_error(std::string("\xFF\xFEO\0F\0F\0\n\0", 10), ErrorCode::BadHeader, 1);
+  EXPECT_EQ(msg, "the file is UTF-16 encoded; save it as ASCII/UTF-8");
+  msg = expect_error(std::string("\0\0\xFE\xFF\0\0\0O", 8), ErrorCode::BadHeader, 1);
+  EXPECT_EQ(msg, "the file is UTF-32 encoded; save it as ASCII/UTF-8");
+  // A UTF-8 mark is skipped.
+  EXPECT_EQ(parse("\xEF\xBB\xBFOFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n").face_count(), 1);
+}
+
+TEST(OffErrors, MessagesShowFileBytesEscapedAndCut) {
+  const std::string msg = expect_error(
+      "OFF\n3 1 0\n0 0 0\n1 0 \xFF\x7F" + std::string(100000, '9') + "\n0 1 0\n3 0 1 2\n",
+      ErrorCode::BadNumber, 4);
+  EXPECT_NE(msg.find("'\\xff\\x7f999"), std::string::npos) << msg;
+  EXPECT_LT(msg.size(), 200u);
+  for (const char c : msg) EXPECT_TRUE(c >= 0x20 && c < 0x7f) << msg;
 }
 
 TEST(OffErrors, ShortLines) {
@@ -236,7 +293,7 @@ TEST(OffErrors, IndexOutOfRange) {
 
 TEST(OffErrors, FewerThanThreeCorners) {
   expect_error("OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n2 0 1\n", ErrorCode::FewIndices, 7);
-  expect_error("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n0\n", ErrorCode::FewIndices, 6);
+  expect_error("OFF\n3 1 0\n0.0 0.0 0.0\n1 0 0\n0 1 0\n0\n", ErrorCode::FewIndices, 6);
   expect_error("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n-3 0 1 2\n", ErrorCode::BadNumber, 6);
 }
 

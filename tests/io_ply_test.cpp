@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <string>
 #include <vector>
@@ -482,21 +483,105 @@ TEST(PlyReader, HugeCountsAreTooLargeBeforeAllocation) {
   EXPECT_EQ(e.where().line, 9);
 }
 
-TEST(PlyReader, CountsOverTheConfiguredLimitAreTooLarge) {
-  ReadOptions small;
-  small.max_elements = 2;
-  Error e = error_of("ply\nformat ascii 1.0\n" + kBody, small);
+TEST(PlyReader, CountsOverEachConfiguredLimitAreTooLarge) {
+  ReadOptions vertices;
+  vertices.max_vertices = 2;
+  Error e = error_of("ply\nformat ascii 1.0\n" + kBody, vertices);
   EXPECT_EQ(e.code(), ErrorCode::TooLarge);
   EXPECT_EQ(e.where().line, 3);  // 3 vertices > 2
-  small.max_elements = 5;        // 3 vertices and 1 face fit, but not 6 corners
+  EXPECT_NE(e.message().find("over the limit of 2 vertices"), std::string::npos) << e.what();
   const std::string two_faces =
       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
       "property float z\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n"
       "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 2 1\n";
-  e = error_of(two_faces, small);
+  ReadOptions faces;
+  faces.max_faces = 1;
+  e = error_of(two_faces, faces);
+  EXPECT_EQ(e.code(), ErrorCode::TooLarge);
+  EXPECT_EQ(e.where().line, 7);  // element face 2
+  EXPECT_NE(e.message().find("over the limit of 1 faces"), std::string::npos) << e.what();
+  ReadOptions corners;
+  corners.max_corners = 5;  // 3 vertices and 1 face fit, but not 6 corners
+  e = error_of(two_faces, corners);
   EXPECT_EQ(e.code(), ErrorCode::TooLarge);
   EXPECT_EQ(e.where().line, 14);
   EXPECT_NE(e.message().find("face 1"), std::string::npos) << e.what();
+  ReadOptions polygon;
+  polygon.max_face_corners = 3;
+  EXPECT_EQ(parse(two_faces, polygon).face_count(), 2);
+  polygon.max_face_corners = 2;
+  e = error_of(two_faces, polygon);
+  EXPECT_EQ(e.code(), ErrorCode::TooLarge);
+  EXPECT_EQ(e.where().line, 13);
+  EXPECT_NE(e.message().find("face 0 has 3 indices, over the limit of 2"), std::string::npos)
+      << e.what();
+}
+
+/// True when every byte of `text` is printable ASCII.
+bool printable_ascii(const std::string& text) {
+  return std::all_of(text.begin(), text.end(), [](char c) { return c >= 0x20 && c < 0x7f; });
+}
+
+TEST(PlyReader, MessagesShowFileBytesEscapedAndCut) {
+  const std::string v3 = "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
+  const std::string f1 = "element face 1\nproperty list uchar int vertex_indices\n";
+  const std::string data = "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  const std::string roomy = "end_header\n0.0 0.0 0.0\n1.0 0.0 0.0\n0.0 1.0 0.0\n3 0 1 2\n";
+  struct Case {
+    std::string bytes;
+    ErrorCode code;
+    std::int64_t line;
+    std::string shown;  ///< how the file's bytes appear in the message
+  };
+  const std::vector<Case> cases = {
+      {"ply\nformat \xC3\xA9 1.0\n" + v3 + f1 + data, ErrorCode::BadHeader, 2, "'\\xc3\\xa9'"},
+      {"ply\nformat ascii 1.\x01\n" + v3 + f1 + data, ErrorCode::BadHeader, 2, "'1.\\x01'"},
+      {"ply\nformat ascii 1.0\nelement v\xFF 3x\n", ErrorCode::BadHeader, 3,
+       "bad count '3x' of element 'v\\xff'"},
+      {"ply\nformat ascii 1.0\nelement v\xFF 99999999999999999999\n", ErrorCode::TooLarge, 3,
+       "element 'v\\xff'"},
+      {"ply\nformat ascii 1.0\nelement vertex 3\nproperty fl\xFE x\n", ErrorCode::BadHeader, 4,
+       "type 'fl\\xfe'"},
+      {"ply\nformat ascii 1.0\n" + v3 + f1 +
+           "element e\x7F 1\nproperty list uchar int "
+           "vertex_indices\nelement e\x7F 1\n",
+       ErrorCode::BadHeader, 11, "a second element 'e\\x7f'"},
+      {"ply\nformat ascii 1.0\n" + v3 + "element face 1\nproperty list uchar int w\xC3\xA9\n" +
+           data,
+       ErrorCode::BadHeader, 7, "element 'face' has no list property"},
+      {"ply\nformat ascii 1.0\n" + v3 + "property float q\xC3\xA9\n" + f1 + roomy,
+       ErrorCode::Truncated, 11, "before property 'q\\xc3\\xa9' of vertex 0"},
+      {"ply\nformat ascii 1.0\n" + v3 + f1 + "end_header\n0 0 0\n1 \xC3\xA9 0\n0 1 0\n3 0 1 2\n",
+       ErrorCode::BadNumber, 11, "bad y coordinate '\\xc3\\xa9'"},
+      {"ply\nformat ascii 1.0\n" + v3 + f1 + "end_header\n0 0 0\n1 0 0\n0 1 0\n\xFF 0 1 2\n",
+       ErrorCode::BadNumber, 13, "bad list count '\\xff'"},
+      {"ply\nformat ascii 1.0\n" + v3 + f1 + "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 \x01\x02\n",
+       ErrorCode::BadNumber, 13, "bad index '\\x01\\x02'"},
+      {"ply\nformat ascii 1.0\n" + v3 + f1 + "element j\xFF 2\nproperty uchar a\n" + roomy + "7\n",
+       ErrorCode::Truncated, 17, "after 1 of 2 'j\\xff' records"},
+      {"ply\nformat ascii 1.0\n" + v3 + f1 + "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 " +
+           std::string(1 << 20, '7') + "x\n",
+       ErrorCode::IndexOverflow, 13, "bad index '7777"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.shown);
+    const Error e = error_of(c.bytes);
+    EXPECT_EQ(e.code(), c.code) << e.what();
+    EXPECT_EQ(e.where().line, c.line) << e.what();
+    EXPECT_NE(e.message().find(c.shown), std::string::npos) << e.what();
+    EXPECT_TRUE(printable_ascii(e.message())) << e.what();
+    EXPECT_LT(e.message().size(), 300u);
+  }
+}
+
+TEST(PlyReader, Utf16TextIsRefusedByName) {
+  std::string text = "\xFF\xFE";
+  for (const char ch : "ply\nformat ascii 1.0\n" + kBody) text += std::string{ch, '\0'};
+  const Error e = error_of(text);
+  EXPECT_EQ(e.code(), ErrorCode::BadHeader);
+  EXPECT_EQ(e.where().line, 1);
+  EXPECT_EQ(e.message(), "the file is UTF-16 encoded; save it as ASCII/UTF-8");
+  EXPECT_EQ(parse("\xEF\xBB\xBFply\nformat ascii 1.0\n" + kBody).face_count(), 1);
 }
 
 // ---- data errors: ascii -----------------------------------------------------------------------
@@ -513,10 +598,18 @@ TEST(PlyReader, AsciiDataErrorsCarryCodeAndLine) {
     std::string text;
   };
   const std::vector<Case> cases = {
-      {"0 0 0\n1 0\n0 1 0\n3 0 1 2\n3 0 2 1\n", ErrorCode::Truncated, 11,
+      // (Coordinates written "0.0" leave room for the shortest possible records: see below.)
+      {"0.0 0.0 0.0\n1.0 0.0\n0.0 1.0 0.0\n3 0 1 2\n3 0 2 1\n", ErrorCode::Truncated, 11,
        "property 'z' of vertex 1"},
-      {"0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", ErrorCode::Truncated, 14, "after 1 of 2 'face'"},
-      {"0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 2\n", ErrorCode::Truncated, 14, "after 2 of 3"},
+      {"0.0 0.0 0.0\n1.0 0.0 0.0\n0.0 1.0 0.0\n3 0 1 2\n", ErrorCode::Truncated, 14,
+       "after 1 of 2 'face'"},
+      {"0.0 0.0 0.0\n1.0 0.0 0.0\n0.0 1.0 0.0\n3 0 1 2\n3 0 2\n", ErrorCode::Truncated, 14,
+       "after 2 of 3"},
+      // Without that room: 3 vertex lines of at least 6 bytes and 2 face lines of at least 8 ("3 a
+      // b
+      // c") cannot fit in the 32 bytes after the header, so the face count is refused first.
+      {"0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", ErrorCode::TooLarge, 7,
+       "declares 2 records of at least 8 bytes each, but only 8 bytes are left"},
       {"0 0 0\n1 0 1.2.3\n0 1 0\n3 0 1 2\n3 0 2 1\n", ErrorCode::BadNumber, 11, "'1.2.3'"},
       {"0 0 0\n1 0 1e99999\n0 1 0\n3 0 1 2\n3 0 2 1\n", ErrorCode::BadNumber, 11, "1e99999"},
       {"0 0 0\n1,5 0 0\n0 1 0\n3 0 1 2\n3 0 2 1\n", ErrorCode::BadNumber, 11, "'1,5'"},
@@ -531,7 +624,8 @@ TEST(PlyReader, AsciiDataErrorsCarryCodeAndLine) {
       {"0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 1 99999999999999999999\n", ErrorCode::IndexOverflow, 14,
        "face 1"},
       {"0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 1 1.5\n", ErrorCode::BadNumber, 14, "'1.5'"},
-      {"0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n0\n", ErrorCode::FewIndices, 14, "face 1 has 0 indices"},
+      {"0.0 0.0 0.0\n1 0 0\n0 1 0\n3 0 1 2\n0\n", ErrorCode::FewIndices, 14,
+       "face 1 has 0 indices"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.data);
@@ -596,20 +690,43 @@ TEST(PlyReader, BinaryShortDataIsTruncatedAtTheRecordStart) {
   EXPECT_EQ(e.where().byte, fsrc.back());
   EXPECT_EQ(e.where().line, -1);
   EXPECT_NE(e.message().find("face 4 of 5"), std::string::npos) << e.what();
-  // The file ends right after the count byte of face 2.
-  e = error_of(b.substr(0, fsrc[2] + 1));
-  EXPECT_EQ(e.code(), ErrorCode::Truncated);
-  EXPECT_EQ(e.where().byte, fsrc[2]);
-  // The file ends exactly before face 3.
-  e = error_of(b.substr(0, fsrc[3]));
-  EXPECT_EQ(e.code(), ErrorCode::Truncated);
-  EXPECT_EQ(e.where().byte, fsrc[3]);
+  // The file ends right after the count byte of face 2, or exactly before face 3: the faces left
+  // cannot hold their minimum of 13 bytes (a count and 3 indices), so the header's face count is
+  // refused before anything is read.
+  for (const std::int64_t end : {fsrc[2] + 1, fsrc[3]}) {
+    e = error_of(b.substr(0, static_cast<std::size_t>(end)));
+    EXPECT_EQ(e.code(), ErrorCode::TooLarge) << e.what();
+    EXPECT_EQ(e.where().line, 8) << e.what();  // element face 5
+    EXPECT_NE(e.message().find("records of at least 13 bytes"), std::string::npos) << e.what();
+  }
+  // Faces larger than the minimum leave room to be truncated in place: a 7-gon (29 bytes) and a
+  // triangle need 26 bytes at least.
+  std::string h =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 7\nproperty uchar x\n"
+      "property uchar y\nproperty uchar z\nelement face 2\n"
+      "property list uchar int vertex_indices\nend_header\n";
+  for (int i = 0; i < 7; ++i) h += std::string{static_cast<char>(i), 0, 0};
+  const auto f0 = static_cast<std::int64_t>(h.size());
+  h += '\7';
+  for (int i = 0; i < 7; ++i) put_raw(h, static_cast<std::int32_t>(i), Enc::Le);
+  e = error_of(h);  // ends exactly before face 1
+  EXPECT_EQ(e.code(), ErrorCode::Truncated) << e.what();
+  EXPECT_EQ(e.where().byte, f0 + 29);
+  EXPECT_NE(e.message().find("face 1 of 2"), std::string::npos) << e.what();
+  h += '\3';
+  put_raw(h, static_cast<std::int32_t>(0), Enc::Le);
+  e = error_of(h);  // ends inside the indices of face 1
+  EXPECT_EQ(e.code(), ErrorCode::Truncated) << e.what();
+  EXPECT_EQ(e.where().byte, f0 + 29);
+  put_raw(h, static_cast<std::int32_t>(1), Enc::Le);
+  put_raw(h, static_cast<std::int32_t>(2), Enc::Le);
+  EXPECT_EQ(parse(h).face_count(), 2);
 }
 
 TEST(PlyReader, BinaryShortVertexDataIsTooLargeOrTruncated) {
   std::vector<std::int64_t> vsrc, fsrc;
   const std::string b = binary_tetra(vsrc, fsrc);
-  // The header alone cannot hold 4 vertices of 12 bytes and 5 faces of at least 1 byte.
+  // The header alone cannot hold 4 vertices of 12 bytes and 5 faces of at least 13 bytes.
   Error e = error_of(b.substr(0, vsrc[3] + 5));
   EXPECT_EQ(e.code(), ErrorCode::TooLarge);
   // With the face element first, the vertex element is read after it and truncated in place.
@@ -629,7 +746,7 @@ TEST(PlyReader, BinaryShortVertexDataIsTooLargeOrTruncated) {
   ASSERT_EQ(t.warnings.size(), 1u);
   EXPECT_EQ(t.warnings[0],
             "ignored 8 bytes after the last element, from byte " + std::to_string(f0 + 13 + 36));
-  // Two faces of at least 1 byte each fit the size check, but the second one's list does not.
+  // Two faces of at least 13 bytes each fit the size check, but the second one's list does not.
   std::string g =
       "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
       "property float y\nproperty float z\nelement face 2\n"
@@ -638,8 +755,8 @@ TEST(PlyReader, BinaryShortVertexDataIsTooLargeOrTruncated) {
   const auto g0 = static_cast<std::int64_t>(g.size());
   g += '\3';
   for (int i = 0; i < 3; ++i) put_raw(g, static_cast<std::int32_t>(i), Enc::Le);
-  g += '\3';
-  g += "abc";
+  g += '\4';
+  for (int i = 0; i < 3; ++i) put_raw(g, static_cast<std::int32_t>(i), Enc::Le);
   e = error_of(g);
   EXPECT_EQ(e.code(), ErrorCode::Truncated);
   EXPECT_EQ(e.where().byte, g0 + 13);
@@ -668,6 +785,124 @@ TEST(PlyReader, BinaryFaceErrorsNameTheFace) {
   EXPECT_EQ(e.code(), ErrorCode::BadIndex);
   EXPECT_EQ(e.where().byte, fsrc[3]);
   EXPECT_NE(e.message().find("face 3 has index -1"), std::string::npos) << e.what();
+}
+
+/// The peak resident memory of this process in KiB (VmHWM of /proc/self/status), or -1.
+std::int64_t peak_rss_kib() {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("VmHWM:", 0) == 0) return std::stoll(line.substr(6));
+  }
+  return -1;
+}
+
+/// Resets the peak resident memory to the current one; false where the kernel does not allow it.
+bool reset_peak_rss() {
+  std::ofstream out("/proc/self/clear_refs");
+  out << "5";
+  out.flush();
+  return static_cast<bool>(out);
+}
+
+/// A binary little-endian PLY of 3 vertices and `faces` triangles, all {0, 1, 2} except the
+/// first, whose last index is `first_last`; fills the byte offset of the first face.
+std::string many_triangles(std::int64_t faces, std::int32_t first_last, std::int64_t& face0) {
+  std::string b =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+      "property float y\nproperty float z\nelement face " +
+      std::to_string(faces) + "\nproperty list uchar int vertex_indices\nend_header\n";
+  for (int k = 0; k < 9; ++k) put_raw(b, k == 3 || k == 7 ? 1.0f : 0.0f, Enc::Le);
+  face0 = static_cast<std::int64_t>(b.size());
+  std::string tri;
+  tri += '\3';
+  for (std::int32_t i = 0; i < 3; ++i) put_raw(tri, i, Enc::Le);
+  b.reserve(b.size() + static_cast<std::size_t>(faces) * tri.size());
+  for (std::int64_t f = 0; f < faces; ++f) b += tri;
+  std::memcpy(b.data() + face0 + 9, &first_last, 4);
+  return b;
+}
+
+TEST(PlyReader, FaceRecordsNeedRoomForThreeIndices) {
+  // 1000 faces declared, 1000 bytes of data: each could be an empty list, but a face needs a
+  // count and 3 indices (13 bytes with 'list uchar int').
+  const std::string head =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty uchar x\n"
+      "property uchar y\nproperty uchar z\nelement face 1000\n"
+      "property list uchar int vertex_indices\nend_header\n";
+  Error e = error_of(head + std::string(9 + 1000, '\0'));
+  EXPECT_EQ(e.code(), ErrorCode::TooLarge) << e.what();
+  EXPECT_EQ(e.where().line, 7);
+  EXPECT_NE(e.message().find("1000 records of at least 13 bytes each, but only 1000 bytes"),
+            std::string::npos)
+      << e.what();
+  e = error_of(spheremorph::read_file(corpus("ply/empty_faces.ply")));  // float coordinates
+  EXPECT_EQ(e.code(), ErrorCode::TooLarge) << e.what();
+  EXPECT_EQ(e.where().line, 8);
+  // With 'list ushort short' the minimum is 2 + 3 * 2 bytes.
+  std::string small = head;
+  small.replace(small.find("list uchar int"), 14, "list ushort short");
+  e = error_of(small + std::string(9 + 7999, '\0'));
+  EXPECT_EQ(e.code(), ErrorCode::TooLarge) << e.what();
+  EXPECT_NE(e.message().find("at least 8 bytes each"), std::string::npos) << e.what();
+  // Ascii: a face line holds at least 4 values ("3 0 1 2").
+  e = error_of(
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 3\nproperty list uchar int vertex_indices\n"
+      "end_header\n0 0 0\n1 0 0\n0 1 0\n0\n0\n0\n");
+  EXPECT_EQ(e.code(), ErrorCode::TooLarge) << e.what();
+  EXPECT_EQ(e.where().line, 7);
+}
+
+TEST(PlyReader, BinaryFacesAllocateOnlyWhatTheyRead) {
+  // 2M triangles whose first face is bad: the reader must not zero-fill room for all of them
+  // (8 + 8 + 12 bytes a face, 56 MB) before it reads the first one.
+  std::int64_t face0 = 0;
+  const std::int64_t n = 2000000;
+  const std::string b = many_triangles(n, 7, face0);
+  ASSERT_TRUE(reset_peak_rss());
+  const std::int64_t before = peak_rss_kib();
+  ASSERT_GT(before, 0);
+  const Error e = error_of(b);
+  const std::int64_t grown = peak_rss_kib() - before;
+  EXPECT_EQ(e.code(), ErrorCode::BadIndex) << e.what();
+  EXPECT_EQ(e.where().byte, face0);
+  EXPECT_LT(grown, 16 * 1024) << "peak RSS grew by " << grown << " KiB";
+  // The same file without the bad index reads every face.
+  const PolygonSoup s = parse(many_triangles(n, 2, face0));
+  EXPECT_EQ(s.face_count(), n);
+  EXPECT_EQ(s.indices.size(), static_cast<std::size_t>(3 * n));
+  EXPECT_EQ(s.face_source[1], face0 + 13);
+}
+
+TEST(PlyReader, BinaryLimitsOnPolygonsAndStripTriangles) {
+  std::vector<std::int64_t> vsrc, fsrc;
+  const std::string b = binary_tetra(vsrc, fsrc);  // faces 0-3 triangles, face 4 a quad
+  ReadOptions polygon;
+  polygon.max_face_corners = 3;
+  Error e = error_of(b, polygon);
+  EXPECT_EQ(e.code(), ErrorCode::TooLarge) << e.what();
+  EXPECT_EQ(e.where().byte, fsrc[4]);
+  EXPECT_NE(e.message().find("face 4 has 4 indices, over the limit of 3"), std::string::npos)
+      << e.what();
+  ReadOptions corners;
+  corners.max_corners = 15;  // 4 triangles, then 4 more corners
+  e = error_of(b, corners);
+  EXPECT_EQ(e.code(), ErrorCode::TooLarge) << e.what();
+  EXPECT_EQ(e.where().byte, fsrc[4]);
+  // Strips: the triangles count as faces as they are decoded.
+  const std::string strips =
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+      "property float z\nelement tristrips 1\nproperty list uchar int vertex_indices\n"
+      "end_header\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n4 0 1 2 3\n";
+  ReadOptions faces;
+  faces.max_faces = 2;
+  EXPECT_EQ(parse(strips, faces).face_count(), 2);
+  faces.max_faces = 1;
+  e = error_of(strips, faces);
+  EXPECT_EQ(e.code(), ErrorCode::TooLarge) << e.what();
+  EXPECT_EQ(e.where().line, 14);
+  EXPECT_NE(e.message().find("faces exceed the limit of 1"), std::string::npos) << e.what();
 }
 
 TEST(PlyReader, WrongEndiannessGivesBadIndexWithAHint) {

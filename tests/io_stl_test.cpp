@@ -195,11 +195,6 @@ TEST(StlReader, BinarySizeMismatchErrors) {
   // No facets at all.
   e = error_of(binary_stl("binary", 0, {}));
   EXPECT_EQ(e.code(), ErrorCode::Empty);
-  // Over the configured limit.
-  ReadOptions small;
-  small.max_elements = 5;
-  e = error_of(binary_stl("binary", 2, kTwo), small);
-  EXPECT_EQ(e.code(), ErrorCode::TooLarge);
 }
 
 TEST(StlReader, AsciiErrorsCarryCodeAndLine) {
@@ -231,6 +226,9 @@ TEST(StlReader, AsciiErrorsCarryCodeAndLine) {
       {"solid x\n" + facet + "vertex 0 1 0\nvertex 1 1 0\nendloop\nendfacet\nendsolid\n",
        ErrorCode::BadHeader, 2},
       {"solid x\n" + facet + "vertex 0 1\n", ErrorCode::Truncated, 7},  // where the file ends
+      // The file ends after two vertex lines: cut off, not a facet with too few vertices.
+      {"solid x\n" + facet, ErrorCode::Truncated, 6},
+      {"solid x\n" + facet.substr(0, facet.size() - 1), ErrorCode::Truncated, 5},
       {"solid x\n" + facet + "vertex 0 1 0\nendloop\n", ErrorCode::Truncated, 8},
       {"solid x\n" + facet + "vertex 0 1 0\nendloop\nendfacet\nendsolid x\ngarbage\n",
        ErrorCode::BadHeader, 10},
@@ -246,6 +244,96 @@ TEST(StlReader, AsciiErrorsCarryCodeAndLine) {
     EXPECT_EQ(e.code(), c.code) << e.what();
     EXPECT_EQ(e.where().line, c.line) << e.what();
   }
+}
+
+TEST(StlReader, TruncatedAfterTwoVertexLinesSaysSo) {
+  Error e = error_of("solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n");
+  EXPECT_EQ(e.code(), ErrorCode::Truncated) << e.what();
+  EXPECT_EQ(e.message(), "the file ends inside the facet that starts at line 2");
+  e = error_of(spheremorph::read_file(corpus("stl/truncated_facet.stl")));
+  EXPECT_EQ(e.code(), ErrorCode::Truncated) << e.what();
+  EXPECT_EQ(e.where().line, 6);  // where the file ends, after its 5 lines
+}
+
+TEST(StlReader, EachConfiguredLimit) {
+  const std::string bin = binary_stl("binary", 2, kTwo);  // 2 facets, 4 vertices after welding
+  ReadOptions faces;
+  faces.max_faces = 1;
+  Error e = error_of(bin, faces);
+  EXPECT_EQ(e.code(), ErrorCode::TooLarge);
+  EXPECT_EQ(e.where().byte, 80);
+  EXPECT_NE(e.message().find("2 facets are over the limit of 1 faces"), std::string::npos)
+      << e.what();
+  ReadOptions corners;
+  corners.max_corners = 5;
+  e = error_of(bin, corners);
+  EXPECT_EQ(e.code(), ErrorCode::TooLarge);
+  EXPECT_EQ(e.where().byte, 80);
+  EXPECT_NE(e.message().find("6 corners, over the limit of 5"), std::string::npos) << e.what();
+  ReadOptions polygon;
+  polygon.max_face_corners = 2;
+  e = error_of(bin, polygon);
+  EXPECT_EQ(e.code(), ErrorCode::TooLarge);
+  ReadOptions vertices;
+  vertices.max_vertices = 4;
+  EXPECT_EQ(parse(bin, vertices).vertex_count(), 4);
+  vertices.max_vertices = 3;  // the 4th distinct position is facet 1's second corner
+  e = error_of(bin, vertices);
+  EXPECT_EQ(e.code(), ErrorCode::TooLarge);
+  EXPECT_EQ(e.where().byte, 134 + 24);
+  EXPECT_NE(e.message().find("more than 3 distinct vertices after welding"), std::string::npos)
+      << e.what();
+  // Ascii: facets are counted as they start, vertices located by line.
+  const std::string facet =
+      "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\n"
+      "endfacet\n";
+  const std::string two = "solid a\n" + facet +
+                          "facet normal 0 0 1\nouter loop\nvertex 1 0 0\nvertex 1 1 0\n"
+                          "vertex 0 1 0\nendloop\nendfacet\nendsolid a\n";
+  ASSERT_EQ(parse(two).vertex_count(), 4);
+  e = error_of(two, faces);
+  EXPECT_EQ(e.code(), ErrorCode::TooLarge);
+  EXPECT_EQ(e.where().line, 9);
+  e = error_of(two, vertices);
+  EXPECT_EQ(e.code(), ErrorCode::TooLarge);
+  EXPECT_EQ(e.where().line, 12);
+}
+
+TEST(StlReader, MessagesShowFileBytesEscapedAndCut) {
+  const std::string facet = "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"solid x\n\xC3\xA9t\xC3\xA9\n", "found '\\xc3\\xa9t\\xc3\\xa9'"},
+      {"solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 \xFF" + std::string(100000, '1') + " 0\n",
+       "value '\\xff1111"},
+      {"solid x\nfacet normal 0 0 1\n\x80uter loop\n", "found '\\x80uter'"},
+      {"solid x\n" + facet + "vertex 0 1 0\nend\xE2\x80\x94loop\n",
+       "found 'end\\xe2\\x80\\x94loop'"},
+      {"solid x\n" + facet + "vertex 0 1 0\nendloop\nend\xC3\x9F" + "acet\n",
+       "found 'end\\xc3\\x9facet'"},
+  };
+  for (const auto& [bytes, shown] : cases) {
+    SCOPED_TRACE(shown);
+    const Error e = error_of(bytes);
+    EXPECT_NE(e.message().find(shown), std::string::npos) << e.what();
+    EXPECT_LT(e.message().size(), 200u) << e.what();
+    for (const char c : e.message()) EXPECT_TRUE(c >= 0x20 && c < 0x7f) << e.what();
+  }
+}
+
+TEST(StlReader, Utf16TextIsRefusedByName) {
+  std::string text = "\xFF\xFE";
+  for (const char ch : std::string("solid x\nendsolid x\n")) text += std::string{ch, '\0'};
+  Error e = error_of(text);
+  EXPECT_EQ(e.code(), ErrorCode::BadHeader) << e.what();
+  EXPECT_EQ(e.message(), "the file is UTF-16 encoded; save it as ASCII/UTF-8");
+  EXPECT_EQ(e.where().line, 1);
+  // A binary STL whose header starts with the same bytes is still binary (decided by size).
+  EXPECT_EQ(parse(binary_stl("\xFF\xFE header", 2, kTwo)).face_count(), 2);
+  // A UTF-8 mark before "solid" is skipped.
+  EXPECT_EQ(parse("\xEF\xBB\xBFsolid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\n"
+                  "vertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid x\n")
+                .face_count(),
+            1);
 }
 
 #ifdef SPHEREMORPH_ASSIMP_DIR  // defined where Debian's assimp-testmodels is installed

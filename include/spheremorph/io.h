@@ -28,9 +28,16 @@ Format format_from_extension(std::string_view path);
 /// size rule 84 + 50·n), or Unknown when the content does not decide it.
 Format sniff_format(std::string_view bytes);
 
+/// Limits on what a reader accepts; anything over a limit is TOO_LARGE, reported before the
+/// memory for it is allocated.
 struct ReadOptions {
-  std::uint64_t max_file_bytes = std::uint64_t{1} << 34;  ///< 16 GiB: larger files are TOO_LARGE
-  std::int64_t max_elements = std::int64_t{1} << 28;      ///< vertices, faces or corners per file
+  std::uint64_t max_file_bytes = std::uint64_t{1} << 34;  ///< 16 GiB
+  std::int64_t max_vertices = std::int64_t{1} << 28;  ///< vertices per file (STL: after welding)
+  std::int64_t max_faces = std::int64_t{1} << 28;     ///< faces (polygons) per file
+  std::int64_t max_corners = std::int64_t{1} << 30;   ///< face corners per file, all faces together
+  /// Corners of one polygon. Validating and triangulating a non-convex polygon costs time
+  /// quadratic in its size, so one huge polygon could stall a run; real meshes stay far below.
+  std::int64_t max_face_corners = 10000;
 };
 
 /// Reads a file: the format comes from the content, else from the extension.

@@ -17,6 +17,14 @@ inline bool is_space(char c) {
   return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v';
 }
 
+/// How TextCursor::next_token splits a text into tokens (the defaults: blanks separate tokens,
+/// a line end ends them, nothing is a comment).
+struct TokenRules {
+  bool hash_comments = false;  ///< '#' starts a comment up to the line end, even inside a token
+  bool continuation = false;   ///< a '\\' followed only by blanks joins the next line to this one
+  bool cross_lines = false;    ///< line ends separate tokens like blanks do
+};
+
 /// A cursor over one buffer that knows its line number. Never reads outside [begin, end).
 class TextCursor {
  public:
@@ -57,6 +65,9 @@ class TextCursor {
     while (pos_ < text_.size() && !is_space(text_[pos_]) && text_[pos_] != '\n') ++pos_;
     return text_.substr(b, pos_ - b);
   }
+  /// The next token under `rules` ("" at the end of the line, at a comment when `rules` has
+  /// them, or at the end of the text).
+  std::string_view next_token(const TokenRules& rules);
   char peek() const { return pos_ < text_.size() ? text_[pos_] : '\0'; }
   void advance(std::size_t n = 1) { pos_ = std::min(text_.size(), pos_ + n); }
 
@@ -70,6 +81,59 @@ class TextCursor {
   std::size_t pos_ = 0;
   std::int64_t line_ = 1;
 };
+
+inline std::string_view TextCursor::next_token(const TokenRules& rules) {
+  for (;;) {
+    skip_blanks();
+    if (pos_ >= text_.size()) return {};
+    const char c = text_[pos_];
+    if (rules.hash_comments && c == '#') {
+      if (!rules.cross_lines) return {};
+      next_line();
+      continue;
+    }
+    if (c == '\n') {
+      if (!rules.cross_lines) return {};
+      next_line();
+      continue;
+    }
+    if (rules.continuation && c == '\\') {
+      std::size_t i = pos_ + 1;
+      while (i < text_.size() && is_space(text_[i])) ++i;
+      if (i >= text_.size() || text_[i] == '\n') {
+        pos_ = i;
+        next_line();
+        continue;
+      }
+    }
+    break;
+  }
+  const std::size_t b = pos_;
+  while (pos_ < text_.size()) {
+    const char c = text_[pos_];
+    if (is_space(c) || c == '\n' || (rules.hash_comments && c == '#')) break;
+    ++pos_;
+  }
+  return text_.substr(b, pos_ - b);
+}
+
+/// Checks the start of a text file for a byte order mark: a UTF-8 mark is skipped, a UTF-16 or
+/// UTF-32 one (which the readers cannot parse) throws Error(BadHeader) at line 1, byte 0.
+inline void skip_byte_order_mark(TextCursor& cur, std::string_view text) {
+  const auto starts = [&](std::string_view mark) { return text.substr(0, mark.size()) == mark; };
+  const char* encoding = nullptr;
+  if (starts(std::string_view("\xFF\xFE\0\0", 4)) || starts(std::string_view("\0\0\xFE\xFF", 4))) {
+    encoding = "UTF-32";
+  } else if (starts("\xFE\xFF") || starts("\xFF\xFE")) {
+    encoding = "UTF-16";
+  }
+  if (encoding != nullptr) {
+    throw Error(ErrorCode::BadHeader,
+                std::string("the file is ") + encoding + " encoded; save it as ASCII/UTF-8",
+                Location{cur.name(), 1, 0});
+  }
+  if (cur.pos() == 0 && starts("\xEF\xBB\xBF")) cur.advance(3);
+}
 
 /// A token for a message: at most 40 bytes, quoted, with non-printable bytes written as \xNN.
 inline std::string quote_token(std::string_view tok) {

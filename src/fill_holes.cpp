@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "detail/numeric.h"
 #include "detail/soup_topology.h"
 #include "spheremorph/predicates.h"
 
@@ -19,10 +20,6 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr double kLengthWeight = 1e-3;
 // Loops left open that are described one by one in the report.
 constexpr std::size_t kMaxFailureLines = 5;
-
-bool finite(const Point& p) {
-  return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
-}
 
 double squared_length(const double d[3]) { return d[0] * d[0] + d[1] * d[1] + d[2] * d[2]; }
 

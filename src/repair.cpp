@@ -8,13 +8,13 @@
 #include "spheremorph/repair.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <functional>
 #include <limits>
 
 #include "detail/fill_holes.h"
+#include "detail/numeric.h"
 #include "detail/prepare.h"
 #include "detail/soup_topology.h"
 #include "detail/triangulate.h"
@@ -25,25 +25,13 @@ namespace spheremorph {
 namespace {
 
 using detail::build_edges;
+using detail::count_of;
 using detail::DisjointSets;
+using detail::finite;
+using detail::Id;
+using detail::shortest;
 using detail::SoupEdges;
 using Point = std::array<double, 3>;
-
-bool finite(const Point& p) {
-  return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
-}
-
-// "1 face", "2 faces": a count and its noun, singular or plural ("s" appended by default).
-std::string count_of(std::int64_t n, const std::string& one, const std::string& many = "") {
-  return std::to_string(n) + " " + (n == 1 ? one : many.empty() ? one + "s" : many);
-}
-
-// The shortest text that reads back as x.
-std::string shortest(double x) {
-  char buf[32];
-  const auto res = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, res.ptr);
-}
 
 // "face 12 (line 20)": an element of the working soup by its original id and source.
 std::string face_name(const PolygonSoup& s, std::int64_t f) {
@@ -119,109 +107,287 @@ void reverse_face(PolygonSoup& s, std::int64_t f) {
 }
 
 // ---- opt-in: weld within a distance ----------------------------------------------------------
+//
+// Vertices closer than eps are merged, transitively, each class into its smallest id. "Closer"
+// is the test weld_close() (the squared distance, scaled by a power of two so that it neither
+// overflows nor underflows, below eps squared), so the result is exactly the closure of that
+// test over all pairs, for every finite eps > 0 and every finite coordinates.
+//
+// Grid. With H the smallest power of two >= eps, coarse cells have side H and fine cells side
+// h = H / 4 (< eps / 2), both aligned at the origin. Because h is a power of two, a cell number
+// floor(x / h) is computed exactly (a scaling by 2^-k and a floor), whatever eps is: no rounding
+// puts a point in the wrong cell, and tiny or subnormal eps needs no special case. A coordinate
+// whose cell number would reach 2^62 (eps tiny against it) is "far": its neighbouring doubles are
+// more than 128 eps apart, so only an exactly equal coordinate can be within eps of it; a far
+// coordinate is keyed by its own value, and only that key is searched on that axis. So cell
+// numbers never overflow, and a huge eps (larger than the whole mesh) just gives a handful of
+// cells: everything then merges through the rules below in O(n).
+//
+// Work. (1) A fine cell has diameter sqrt(3) h < 0.87 eps, so its vertices are all within eps of
+// each other: they are united at once, without a test. (2) Two points within eps lie in the same
+// or neighbouring coarse cells (coordinates differ by less than H), so each coarse cell is
+// compared with itself and its 26 neighbours (one of each pair), fine cell against fine cell:
+// a fine pair already in one class is skipped; one whose bounding boxes are at least eps apart is
+// skipped; one whose boxes are entirely within eps is united; only the others compare their
+// points, stopping at the first pair within eps. The box tests use the same rounded operations
+// in the same order as weld_close(), so they agree with it exactly.
+//
+// Bound. Hashing and sorting the cells is O(n) expected (O(n log n) in a cell sort when one coarse
+// cell holds most vertices). A fine cell meets the fine cells of 27 coarse cells, at most 64 in
+// each, so there are at most 27 * 64 = 1728 box tests per fine cell, hence per vertex: O(n), and
+// about 14 hash look-ups and box tests per vertex on a mesh whose edges are longer than eps. The
+// one super-linear term is the point comparison of two fine cells whose boxes straddle eps and
+// whose vertices are not joined yet: it costs |A| |B| only when no pair of them is within eps
+// although their boxes come within eps, i.e. two dense clusters that face each other at almost
+// exactly eps (the exact decision for such a pair, bichromatic closest pair, has no linear-time
+// algorithm in 3D). Every other comparison either ends with a union (at most n - 1 of them) or is
+// bounded by the vertices of neighbouring fine cells.
 
-// A grid cell: the floor of each coordinate over the cell size. Doubles, so that no coordinate
-// overflows an integer; far from the origin a neighbouring cell may be the same cell, which only
-// repeats work.
-struct Cell {
-  double x, y, z;
-  bool operator==(const Cell& o) const { return x == o.x && y == o.y && z == o.z; }
+// A vertex's cell, at one of the two levels: per axis a cell number, or for a far coordinate its
+// bits (flagged in `far`).
+struct WeldCell {
+  std::int64_t c[3];
+  std::uint8_t far;
+  bool operator==(const WeldCell& o) const {
+    return c[0] == o.c[0] && c[1] == o.c[1] && c[2] == o.c[2] && far == o.far;
+  }
 };
 
-std::uint64_t hash_cell(const Cell& c) {
-  const auto bits = [](double d) {
-    std::uint64_t u = 0;
-    d += 0.0;  // -0.0 and 0.0 hash alike
-    std::memcpy(&u, &d, sizeof u);
-    return u;
-  };
-  std::uint64_t h = bits(c.x) * 0x9E3779B97F4A7C15ull;
-  h = (h ^ (h >> 29) ^ bits(c.y)) * 0xBF58476D1CE4E5B9ull;
-  h = (h ^ (h >> 32) ^ bits(c.z)) * 0x94D049BB133111EBull;
-  return h ^ (h >> 31);
+std::uint64_t hash_cell(const WeldCell& cell) {
+  std::uint64_t h = 0x9E3779B97F4A7C15ull ^ cell.far;
+  for (const std::int64_t x : cell.c) {
+    h = (h ^ static_cast<std::uint64_t>(x)) * 0xBF58476D1CE4E5B9ull;
+    h ^= h >> 31;
+  }
+  return h;
 }
 
-// The vertices of each occupied cell: an open-addressing table of cells, each with a chain of
-// vertices through `next` (flat arrays, no allocation per vertex).
-class CellGrid {
+// Numbers the distinct coarse cells in order of first appearance (open addressing).
+class CellIndex {
  public:
-  explicit CellGrid(std::size_t vertices) : next_(vertices, -1) {
+  explicit CellIndex(std::size_t expected) {
     std::size_t capacity = 16;
-    while (capacity < 2 * vertices) capacity *= 2;
-    cells_.resize(capacity);
-    heads_.assign(capacity, -1);
+    while (capacity < 2 * expected) capacity *= 2;
+    slots_.assign(capacity, -1);
     mask_ = capacity - 1;
   }
-  // Adds vertex v to cell c.
-  void add(const Cell& c, std::int32_t v) {
-    std::size_t i = find_slot(c);
-    if (heads_[i] < 0) cells_[i] = c;
-    next_[v] = heads_[i];
-    heads_[i] = v;
+  // The number of `cell`, adding it when new.
+  std::int32_t insert(const WeldCell& cell) {
+    std::size_t i = hash_cell(cell) & mask_;
+    for (; slots_[i] >= 0; i = (i + 1) & mask_) {
+      if (cells_[slots_[i]] == cell) return slots_[i];
+    }
+    slots_[i] = static_cast<std::int32_t>(cells_.size());
+    cells_.push_back(cell);
+    return slots_[i];
   }
-  // The first vertex of cell c (-1 when empty); next(v) walks the rest.
-  std::int32_t first(const Cell& c) const { return heads_[find_slot(c)]; }
-  std::int32_t next(std::int32_t v) const { return next_[v]; }
+  // The number of `cell`, or -1.
+  std::int32_t find(const WeldCell& cell) const {
+    for (std::size_t i = hash_cell(cell) & mask_; slots_[i] >= 0; i = (i + 1) & mask_) {
+      if (cells_[slots_[i]] == cell) return slots_[i];
+    }
+    return -1;
+  }
+  const WeldCell& cell(std::int32_t id) const { return cells_[id]; }
+  std::int32_t size() const { return static_cast<std::int32_t>(cells_.size()); }
 
  private:
-  std::size_t find_slot(const Cell& c) const {
-    for (std::size_t i = hash_cell(c) & mask_;; i = (i + 1) & mask_) {
-      if (heads_[i] < 0 || cells_[i] == c) return i;
-    }
-  }
-  std::vector<Cell> cells_;
-  std::vector<std::int32_t> heads_;
-  std::vector<std::int32_t> next_;
+  std::vector<std::int32_t> slots_;
+  std::vector<WeldCell> cells_;
   std::size_t mask_ = 0;
 };
 
-// Merges referenced, finite vertices closer than eps (transitively), each class into its
-// smallest id. Cells are 2 eps wide, so every point within eps of a vertex lies in the 2x2x2
-// block of cells on the vertex's nearer sides. Returns the number of vertices merged away.
-std::int64_t weld_within(PolygonSoup& s, double eps) {
-  const auto nv = static_cast<std::int32_t>(s.positions.size());
-  const std::vector<std::uint8_t> used = referenced(s);
-  const double h = 2 * eps;
-  std::vector<std::uint8_t> in_grid(static_cast<std::size_t>(nv), 0);
-  CellGrid grid(static_cast<std::size_t>(nv));
-  for (std::int32_t v = 0; v < nv; ++v) {
-    const Point& p = s.positions[v];
-    if (!used[v] || !finite(p)) continue;
-    in_grid[v] = 1;
-    grid.add({std::floor(p[0] / h), std::floor(p[1] / h), std::floor(p[2] / h)}, v);
+// The exponent e of H = 2^e, the smallest power of two >= eps (eps finite and > 0).
+int weld_exponent(double eps) {
+  int e = 0;
+  const double m = std::frexp(eps, &e);  // eps = m 2^e, 0.5 <= m < 1
+  return m == 0.5 ? e - 1 : e;
+}
+
+// The squared distance of a and b and eps squared, both scaled by 2^(-2 e), compared.
+bool close_scaled(const Point& a, const Point& b, double eps_scaled, int e) {
+  const double d0 = std::ldexp(a[0] - b[0], -e);
+  const double d1 = std::ldexp(a[1] - b[1], -e);
+  const double d2 = std::ldexp(a[2] - b[2], -e);
+  return d0 * d0 + d1 * d1 + d2 * d2 < eps_scaled * eps_scaled;
+}
+
+// A fine cell: its vertices order[begin, end) and their bounding box.
+struct FineCell {
+  std::int32_t begin, end;
+  Point lo, hi;
+};
+
+// The squared gap and span of two boxes, scaled like close_scaled and summed in its order: each
+// rounded step is monotone, so gap2 <= the scaled squared distance of every pair of their points
+// <= span2, exactly as close_scaled computes it.
+void box_distances(const FineCell& a, const FineCell& b, int e, double& gap2, double& span2) {
+  gap2 = 0;
+  span2 = 0;
+  for (int k = 0; k < 3; ++k) {
+    const double gap = std::max({0.0, b.lo[k] - a.hi[k], a.lo[k] - b.hi[k]});
+    const double span = std::max(b.hi[k] - a.lo[k], a.hi[k] - b.lo[k]);
+    const double g = std::ldexp(gap, -e);
+    const double s = std::ldexp(span, -e);
+    gap2 += g * g;
+    span2 += s * s;
   }
-  DisjointSets sets(nv);
-  const double eps2 = eps * eps;
-  Cell block[8];
+}
+
+}  // namespace
+
+namespace detail {
+
+bool weld_close(const Point& a, const Point& b, double eps) {
+  const int e = weld_exponent(eps);
+  return close_scaled(a, b, std::ldexp(eps, -e), e);
+}
+
+std::vector<std::int32_t> weld_classes(const std::vector<Point>& positions,
+                                       const std::vector<std::uint8_t>& eligible, double eps) {
+  const auto nv = static_cast<std::int32_t>(positions.size());
+  DisjointSets<Id> sets(nv);
+  const int e = weld_exponent(eps);
+  const double eps_scaled = std::ldexp(eps, -e);
+  const int k = e - 2;  // fine cells of side 2^k
+  constexpr double kFar = 0x1p62;
+
+  // Fine cell numbers (or far bits) per eligible vertex, and the coarse cells.
+  std::vector<std::int32_t> members;
   for (std::int32_t v = 0; v < nv; ++v) {
-    if (!in_grid[v]) continue;
-    const Point& p = s.positions[v];
-    double base[3], side[3];
-    for (int k = 0; k < 3; ++k) {
-      const double t = p[k] / h;
-      base[k] = std::floor(t);
-      side[k] = t - base[k] < 0.5 ? -1 : 1;
+    if (eligible[v]) members.push_back(v);
+  }
+  std::vector<WeldCell> fine(members.size());
+  std::vector<std::int32_t> coarse(members.size());
+  CellIndex index(members.size());
+  for (std::size_t i = 0; i < members.size(); ++i) {
+    const Point& p = positions[members[i]];
+    WeldCell f{{0, 0, 0}, 0};
+    WeldCell c{{0, 0, 0}, 0};
+    for (int a = 0; a < 3; ++a) {
+      const double t = std::ldexp(p[a], -k);  // exact unless it overflows or underflows
+      if (!(std::fabs(t) < kFar)) {
+        std::int64_t bits = 0;
+        std::memcpy(&bits, &p[a], sizeof bits);
+        f.c[a] = c.c[a] = bits;
+        f.far |= static_cast<std::uint8_t>(1 << a);
+        c.far = f.far;
+        continue;
+      }
+      auto cell = static_cast<std::int64_t>(std::floor(t));
+      if (cell == 0 && p[a] < 0) cell = -1;  // a negative coordinate that underflowed to -0
+      f.c[a] = cell;
+      c.c[a] = cell >> 2;  // floor(cell / 4): an arithmetic shift
     }
-    int cells = 0;
-    for (int m = 0; m < 8; ++m) {
-      const Cell c{base[0] + ((m & 1) ? side[0] : 0), base[1] + ((m & 2) ? side[1] : 0),
-                   base[2] + ((m & 4) ? side[2] : 0)};
-      bool seen = false;  // far from the origin, base + 1 may equal base
-      for (int i = 0; i < cells && !seen; ++i) seen = block[i] == c;
-      if (!seen) block[cells++] = c;
+    fine[i] = f;
+    coarse[i] = index.insert(c);
+  }
+
+  // Vertices by coarse cell (counting sort), then by fine cell within it (by vertex id within a
+  // fine cell), and the fine cells of each coarse cell.
+  const std::int32_t cells = index.size();
+  std::vector<std::int32_t> start(static_cast<std::size_t>(cells) + 1, 0);
+  for (const std::int32_t c : coarse) ++start[c + 1];
+  for (std::int32_t c = 0; c < cells; ++c) start[c + 1] += start[c];
+  std::vector<std::int32_t> order(members.size());  // positions in `members`
+  {
+    std::vector<std::int32_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t i = 0; i < members.size(); ++i) {
+      order[fill[coarse[i]]++] = static_cast<std::int32_t>(i);
     }
-    for (int i = 0; i < cells; ++i) {
-      for (std::int32_t w = grid.first(block[i]); w >= 0; w = grid.next(w)) {
-        if (w <= v) continue;
-        const Point& q = s.positions[w];
-        const double d[3] = {p[0] - q[0], p[1] - q[1], p[2] - q[2]};
-        if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < eps2) sets.unite(v, w);
+  }
+  const auto fine_less = [&fine](std::int32_t x, std::int32_t y) {
+    const WeldCell& a = fine[x];
+    const WeldCell& b = fine[y];
+    for (int i = 0; i < 3; ++i) {
+      if (a.c[i] != b.c[i]) return a.c[i] < b.c[i];
+    }
+    return x < y;
+  };
+  std::vector<FineCell> fines;
+  std::vector<std::int32_t> fine_start(static_cast<std::size_t>(cells) + 1, 0);
+  for (std::int32_t c = 0; c < cells; ++c) {
+    std::sort(order.begin() + start[c], order.begin() + start[c + 1], fine_less);
+    fine_start[c] = static_cast<std::int32_t>(fines.size());
+    for (std::int32_t i = start[c]; i < start[c + 1]; ++i) {
+      const Point& p = positions[members[order[i]]];
+      if (i == start[c] || !(fine[order[i]] == fine[order[i - 1]])) {
+        fines.push_back(FineCell{i, i + 1, p, p});
+        continue;
+      }
+      FineCell& cell = fines.back();
+      cell.end = i + 1;
+      for (int a = 0; a < 3; ++a) {
+        cell.lo[a] = std::min(cell.lo[a], p[a]);
+        cell.hi[a] = std::max(cell.hi[a], p[a]);
+      }
+      sets.unite(members[order[cell.begin]], members[order[i]]);  // (1): within one fine cell
+    }
+  }
+  fine_start[cells] = static_cast<std::int32_t>(fines.size());
+
+  // (2): fine cells of neighbouring coarse cells.
+  const auto compare = [&](const FineCell& a, const FineCell& b) {
+    const std::int32_t ra = members[order[a.begin]];
+    const std::int32_t rb = members[order[b.begin]];
+    if (sets.find(ra) == sets.find(rb)) return;
+    double gap2 = 0, span2 = 0;
+    box_distances(a, b, e, gap2, span2);
+    const double limit = eps_scaled * eps_scaled;
+    if (!(gap2 < limit)) return;
+    if (span2 < limit) {
+      sets.unite(ra, rb);
+      return;
+    }
+    for (std::int32_t i = a.begin; i < a.end; ++i) {
+      const Point& p = positions[members[order[i]]];
+      for (std::int32_t j = b.begin; j < b.end; ++j) {
+        if (close_scaled(p, positions[members[order[j]]], eps_scaled, e)) {
+          sets.unite(ra, rb);
+          return;
+        }
+      }
+    }
+  };
+  for (std::int32_t c = 0; c < cells; ++c) {
+    const WeldCell& here = index.cell(c);
+    for (int m = 0; m < 27; ++m) {
+      const int offset[3] = {m % 3 - 1, m / 3 % 3 - 1, m / 9 - 1};
+      WeldCell there = here;
+      bool valid = true;
+      for (int a = 0; a < 3 && valid; ++a) {
+        if (here.far & (1 << a)) {
+          valid = offset[a] == 0;  // a far coordinate: only its own value is within eps
+        } else {
+          there.c[a] += offset[a];
+        }
+      }
+      const std::int32_t d = valid ? index.find(there) : -1;
+      if (d < c) continue;  // absent, or the pair was handled from d
+      for (std::int32_t x = fine_start[c]; x < fine_start[c + 1]; ++x) {
+        for (std::int32_t y = d == c ? x + 1 : fine_start[d]; y < fine_start[d + 1]; ++y) {
+          compare(fines[x], fines[y]);
+        }
       }
     }
   }
-  std::vector<std::int32_t> rep = std::move(sets).take_roots();
+  return std::move(sets).take_roots();
+}
+
+}  // namespace detail
+
+namespace {
+
+// Merges referenced, finite vertices closer than eps (weld_classes). Returns the number of
+// vertices merged away.
+std::int64_t weld_within(PolygonSoup& s, double eps) {
+  std::vector<std::uint8_t> eligible = referenced(s);
+  for (std::size_t v = 0; v < eligible.size(); ++v) {
+    eligible[v] = eligible[v] && finite(s.positions[v]);
+  }
+  const std::vector<std::int32_t> rep = detail::weld_classes(s.positions, eligible, eps);
   std::int64_t merged = 0;
-  for (std::int32_t v = 0; v < nv; ++v) merged += rep[v] != v;
+  for (std::size_t v = 0; v < rep.size(); ++v) merged += rep[v] != static_cast<std::int32_t>(v);
   if (merged) renumber_vertices(s, rep);
   return merged;
 }
@@ -498,29 +664,31 @@ std::int64_t drop_unreferenced(PolygonSoup& s) {
 // ---- lossless: triangulate polygons ---------------------------------------------------------
 
 struct TriangulateCounts {
-  std::int64_t polygons = 0;
-  std::int64_t triangles = 0;
+  std::int64_t polygons = 0;          // polygons triangulated
+  std::int64_t triangles = 0;         // triangles they gave
+  std::int64_t failed = 0;            // polygons left as they are
+  std::vector<std::string> failures;  // the first few, "face 12 (line 20), a polygon of ..."
 };
+
+// At most this many polygons that cannot be triangulated are named in the BAD_POLYGON problem.
+constexpr std::size_t kMaxPolygonFailures = 5;
 
 // Replaces every face of more than 3 corners by its triangles, which keep the face's original
 // id and source. Diagonals that are already edges of the mesh, or of an earlier polygon's
 // triangles, are avoided where possible, so that no edge gets more than two faces (two quads
 // folded onto each other across two sides, as in suzanne_open.obj, would otherwise both take
-// the diagonal they share). \throw Error(BadPolygon) for a polygon without a valid
-// triangulation.
+// the diagonal they share). A polygon without a valid triangulation stays as it is and is
+// counted in `failed`.
 TriangulateCounts triangulate_all(PolygonSoup& s) {
   TriangulateCounts counts;
   const std::int64_t nf = s.face_count();
   std::int64_t extra = 0;
   for (std::int64_t f = 0; f < nf; ++f) {
-    if (s.face_size(f) > 3) {
-      ++counts.polygons;
-      extra += s.face_size(f) - 3;
-    }
+    if (s.face_size(f) > 3) extra += s.face_size(f) - 3;
   }
-  if (counts.polygons == 0) return counts;
+  if (extra == 0) return counts;
   PolygonSoup out;
-  out.indices.reserve(static_cast<std::size_t>(3 * (nf + extra)));
+  out.indices.reserve(static_cast<std::size_t>(3 * nf + 3 * extra));
   out.offsets.reserve(static_cast<std::size_t>(nf + extra + 1));
   out.face_original.reserve(static_cast<std::size_t>(nf + extra));
   if (!s.face_source.empty()) out.face_source.reserve(static_cast<std::size_t>(nf + extra));
@@ -534,27 +702,28 @@ TriangulateCounts triangulate_all(PolygonSoup& s) {
   };
   for (std::int64_t f = 0; f < nf; ++f) {
     const auto n = static_cast<std::int32_t>(s.face_size(f));
+    const std::int32_t* c = s.face_begin(f);
     tris.clear();
     if (n == 3) {
-      const std::int32_t* c = s.face_begin(f);
       tris.push_back({c[0], c[1], c[2]});
     } else {
       const detail::PolygonFailure why =
-          detail::triangulate_polygon(s.positions, s.face_begin(f), n, tris, scratch, diagonal_ok);
+          detail::triangulate_polygon(s.positions, c, n, tris, scratch, diagonal_ok);
       if (why != detail::PolygonFailure::None) {
-        Location where{s.name};
-        if (!s.face_source.empty() && s.face_source[f] >= 0) {
-          if (s.source_kind == SourceKind::Line) where.line = s.face_source[f];
-          if (s.source_kind == SourceKind::ByteOffset) where.byte = s.face_source[f];
+        ++counts.failed;
+        if (counts.failures.size() < kMaxPolygonFailures) {
+          counts.failures.push_back(
+              face_name(s, f) + ", a polygon of " + std::to_string(n) + " corners: " +
+              (why == detail::PolygonFailure::NoPlane
+                   ? "its corners are collinear or its shape cancels out (no plane)"
+                   : "its corners overlap in its plane"));
         }
-        throw Error(ErrorCode::BadPolygon,
-                    face_name(s, f) + ", a polygon of " + std::to_string(n) +
-                        " corners, cannot be split into triangles of non-zero area: " +
-                        (why == detail::PolygonFailure::NoPlane
-                             ? "its corners are collinear or its shape cancels out (no plane)"
-                             : "its corners overlap in its plane"),
-                    where);
+        out.add_face(c, n);  // left as it is
+        out.face_original.push_back(s.face_original[f]);
+        if (!s.face_source.empty()) out.face_source.push_back(s.face_source[f]);
+        continue;
       }
+      ++counts.polygons;
       counts.triangles += n - 2;
       for (const auto& t : tris) {
         for (int k = 0; k < 3; ++k) {
@@ -577,42 +746,24 @@ TriangulateCounts triangulate_all(PolygonSoup& s) {
   return counts;
 }
 
-// ---- lossless: outward orientation ----------------------------------------------------------
-
-// True when the triangle soup is closed, edge- and vertex-manifold, consistently oriented, and
-// encloses a negative signed volume (computed about the centroid).
-bool oriented_inward(const PolygonSoup& s) {
-  if (s.face_count() == 0) return false;
-  const SoupEdges edges = build_edges(s);
-  for (std::int64_t e = 0; e < edges.edge_count(); ++e) {
-    if (edges.edge_size(e) != 2) return false;
-    if (s.indices[edges.edge_corner(e, 0)] == s.indices[edges.edge_corner(e, 1)]) return false;
-  }
-  const std::vector<detail::Id> fan = detail::corner_fans(s, edges);
-  std::vector<std::uint8_t> has_fan(s.positions.size(), 0);
-  for (std::size_t c = 0; c < fan.size(); ++c) {
-    if (fan[c] != static_cast<detail::Id>(c)) continue;
-    if (has_fan[s.indices[c]]++) return false;  // a second fan: pinched
-  }
-  Point centre{0, 0, 0};
-  for (const Point& p : s.positions) {
-    if (!finite(p)) return false;
-    for (int k = 0; k < 3; ++k) centre[k] += p[k];
-  }
-  for (int k = 0; k < 3; ++k) centre[k] /= static_cast<double>(s.positions.size());
-  double volume = 0;
-  for (std::int64_t f = 0; f < s.face_count(); ++f) {
-    const std::int32_t* c = s.face_begin(f);
-    double a[3], b[3], d[3];
-    for (int k = 0; k < 3; ++k) {
-      a[k] = s.positions[c[0]][k] - centre[k];
-      b[k] = s.positions[c[1]][k] - centre[k];
-      d[k] = s.positions[c[2]][k] - centre[k];
+// The BAD_POLYGON problem for the polygons triangulate_all left as they are.
+Diagnostic polygon_problem(const TriangulateCounts& r) {
+  const char* what = " cannot be split into triangles of non-zero area (left untriangulated): ";
+  std::string m;
+  if (r.failed == 1) {
+    const std::size_t colon = r.failures.front().find(": ");
+    m = r.failures.front().substr(0, colon) + "," + what + r.failures.front().substr(colon + 2);
+  } else {
+    m = std::to_string(r.failed) + " polygons" + what;
+    for (std::size_t i = 0; i < r.failures.size(); ++i) {
+      if (i) m += "; ";
+      m += r.failures[i];
     }
-    volume += a[0] * (b[1] * d[2] - b[2] * d[1]) + a[1] * (b[2] * d[0] - b[0] * d[2]) +
-              a[2] * (b[0] * d[1] - b[1] * d[0]);
+    if (r.failed > static_cast<std::int64_t>(r.failures.size())) {
+      m += "; ... (" + std::to_string(r.failed) + " in all)";
+    }
   }
-  return volume < 0;
+  return Diagnostic{ErrorCode::BadPolygon, m};
 }
 
 // A hint naming the repair that may fix a problem, when it was not asked for.
@@ -639,8 +790,7 @@ std::string repair_hint(ErrorCode code, const RepairOptions& o) {
 
 namespace detail {
 
-PolygonSoup apply_fixes(const PolygonSoup& soup, const RepairOptions& options,
-                        std::vector<FixNote>& fixes) {
+void check_input(const PolygonSoup& soup, const RepairOptions& options) {
   if (std::isnan(options.weld_epsilon) || options.weld_epsilon < 0 ||
       std::isinf(options.weld_epsilon)) {
     throw Error(ErrorCode::InvalidArgument, "the weld distance must be a finite number >= 0, not " +
@@ -683,6 +833,11 @@ PolygonSoup apply_fixes(const PolygonSoup& soup, const RepairOptions& options,
                     std::to_string(kMaxIds) + " (the most the repairs handle)",
                 Location{soup.name});
   }
+}
+
+PolygonSoup apply_fixes(const PolygonSoup& soup, const RepairOptions& options,
+                        std::vector<FixNote>& fixes, std::vector<Diagnostic>* problems) {
+  check_input(soup, options);
   PolygonSoup s = soup;
   make_ids_explicit(s);
   const auto note = [&fixes](const char* step, std::int64_t count, std::string message) {
@@ -777,22 +932,66 @@ PolygonSoup apply_fixes(const PolygonSoup& soup, const RepairOptions& options,
            "triangulated " + count_of(r.polygons, "polygon") + " into " +
                count_of(r.triangles, "triangle"));
     }
-  }
-  if (oriented_inward(s)) {
-    for (std::int64_t f = 0; f < s.face_count(); ++f) reverse_face(s, f);
-    note("flip", s.face_count(),
-         "flipped all " + std::to_string(s.face_count()) + " faces: the mesh was oriented inward");
+    if (r.failed) {
+      note("triangulate", 0,
+           "left " + count_of(r.failed, "polygon") + " untriangulated: " + r.failures.front());
+      if (problems) problems->push_back(polygon_problem(r));
+    }
   }
   return s;
+}
+
+bool flip_if_inward(PolygonSoup& soup, ValidationReport& report, std::vector<FixNote>& fixes) {
+  if (report.orientation != Orientation::Inward) return false;
+  for (std::int64_t f = 0; f < soup.face_count(); ++f) reverse_face(soup, f);
+  fixes.push_back(FixNote{
+      "flip", soup.face_count(),
+      "flipped all " + std::to_string(soup.face_count()) + " faces: the mesh was oriented inward"});
+  // Validated again rather than patched: whatever the flip changes (the volume's sign, the
+  // orientation and its warning, the direction of sampled edges) is then exactly what validate()
+  // says about the flipped soup.
+  report = validate(soup);
+  return true;
+}
+
+void add_polygon_problems(ValidationReport& report, const std::vector<Diagnostic>& problems) {
+  if (problems.empty()) return;
+  auto& list = report.problems;
+  // validate() names the untriangulated polygons that have no fan too: the fix's own problem,
+  // with the reason and location of each, replaces it.
+  list.erase(std::remove_if(list.begin(), list.end(),
+                            [](const Diagnostic& d) { return d.code == ErrorCode::BadPolygon; }),
+             list.end());
+  // BAD_POLYGON comes before the topological problems in validate()'s order.
+  const auto later = [](const Diagnostic& d) {
+    switch (d.code) {
+      case ErrorCode::Components:
+      case ErrorCode::NotClosed:
+      case ErrorCode::NonManifoldEdge:
+      case ErrorCode::NonManifoldVertex:
+      case ErrorCode::NonOrientable:
+      case ErrorCode::InconsistentOrientation:
+      case ErrorCode::Genus:
+      case ErrorCode::ZeroVolume:
+        return true;
+      default:
+        return false;
+    }
+  };
+  list.insert(std::find_if(list.begin(), list.end(), later), problems.begin(), problems.end());
 }
 
 }  // namespace detail
 
 PrepareResult prepare(const PolygonSoup& soup, const RepairOptions& options) {
+  detail::check_input(soup, options);  // the one place where prepare() throws
   PrepareResult result;
-  result.soup = detail::apply_fixes(soup, options, result.fixes);
   result.before = validate(soup);
+  std::vector<Diagnostic> polygon_problems;
+  result.soup = detail::apply_fixes(soup, options, result.fixes, &polygon_problems);
   result.after = validate(result.soup);
+  detail::flip_if_inward(result.soup, result.after, result.fixes);
+  detail::add_polygon_problems(result.after, polygon_problems);
   return result;
 }
 

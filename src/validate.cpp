@@ -23,6 +23,8 @@
 #include <string>
 #include <utility>
 
+#include "detail/numeric.h"
+#include "detail/soup_topology.h"
 #include "spheremorph/predicates.h"
 
 namespace spheremorph {
@@ -31,35 +33,11 @@ namespace {
 using i64 = std::int64_t;
 using u64 = std::uint64_t;
 using Vec3 = std::array<double, 3>;
+using detail::count_of;
+using detail::DisjointSets;
+using detail::finite;
 
 constexpr std::size_t kSampleLimit = 20;
-
-/// Union-find with path halving over an array the caller owns and initialises (parent[x] = x
-/// for every element it will use). A union makes the smaller root the root.
-template <class Id>
-struct Forest {
-  Id* parent;
-  Id find(Id x) const {
-    while (parent[x] != x) {
-      parent[x] = parent[parent[x]];
-      x = parent[x];
-    }
-    return x;
-  }
-  void unite(Id a, Id b) const {
-    a = find(a);
-    b = find(b);
-    if (a < b) {
-      parent[b] = a;
-    } else if (b < a) {
-      parent[a] = b;
-    }
-  }
-  /// Points every element of [0, n) straight at its root.
-  void flatten(Id n) const {
-    for (Id x = 0; x < n; ++x) parent[x] = parent[parent[x]];  // roots precede: see unite
-  }
-};
 
 /// Stable sort of 64-bit keys by their bits [lo, hi): least-significant-digit radix sort with
 /// 11-bit digits; bits outside the range keep their input order (the sort is stable).
@@ -177,8 +155,47 @@ Vec3 cross(const Vec3& a, const Vec3& b) {
   return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
 double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-bool finite(const Vec3& p) {
-  return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
+
+/// meshcheck's fan test: true when, for some corner s, every triangle (s, e, e + 1) over the
+/// edges e not at s faces the normal's way (each test in meshcheck's floating-point steps).
+/// The result is that of trying every s with every edge, but the tests run in another order:
+/// each corner first meets the few edges that rejected the corners before it (most recent
+/// first), so that a polygon whose fans all fail at a few reflex places (a star, a comb, a
+/// notch) costs O(n) tests instead of O(n^2); only a corner that passes them all scans its
+/// edges in order, adding the edge that rejects it to that list.
+bool has_fan(const std::vector<Vec3>& P, const std::int32_t* f, i64 n, const Vec3& nrm) {
+  constexpr int kKillers = 8;
+  i64 killers[kKillers];
+  int known = 0;
+  auto faces_its_way = [&](i64 s, i64 e) {  // the triangle (s, e, e + 1), e + 1 wrapping
+    const Vec3& p0 = P[f[s]];
+    return dot(cross(sub(P[f[e]], p0), sub(P[f[e + 1 == n ? 0 : e + 1]], p0)), nrm) > 0.0;
+  };
+  auto remember = [&](int at, i64 e) {  // moves or inserts e at the front of the list
+    if (at == known && known < kKillers) ++known;
+    for (int i = std::min(at, known - 1); i > 0; --i) killers[i] = killers[i - 1];
+    killers[0] = e;
+  };
+  for (i64 s = 0; s < n; ++s) {
+    const i64 before = s == 0 ? n - 1 : s - 1;  // the edges (before, s) and (s, s + 1) have no test
+    bool rejected = false;
+    for (int i = 0; i < known && !rejected; ++i) {
+      const i64 e = killers[i];
+      if (e != s && e != before && !faces_its_way(s, e)) {
+        remember(i, e);
+        rejected = true;
+      }
+    }
+    for (i64 k = 1; k < n - 1 && !rejected; ++k) {
+      const i64 e = s + k < n ? s + k : s + k - n;
+      if (!faces_its_way(s, e)) {
+        remember(known, e);
+        rejected = true;
+      }
+    }
+    if (!rejected) return true;
+  }
+  return false;
 }
 
 struct PolyShape {
@@ -224,15 +241,7 @@ PolyShape poly_shape(const std::vector<Vec3>& P, const std::int32_t* f, i64 n) {
       break;
     }
   }
-  shape.fan_ok = shape.convex;
-  for (i64 s = 0; s < n && !shape.fan_ok; ++s) {
-    const Vec3& p0 = at(s);
-    bool good = true;
-    for (i64 k = 1; k < n - 1 && good; ++k) {
-      good = dot(cross(sub(at(s + k), p0), sub(at(s + k + 1), p0)), nrm) > 0.0;
-    }
-    shape.fan_ok = good;
-  }
+  shape.fan_ok = shape.convex || has_fan(P, f, n, nrm);
   return shape;
 }
 
@@ -482,12 +491,8 @@ void analyse(const PolygonSoup& soup, ValidationReport& r, Details& d) {
 
   // ---- Edges, first pass: fans (corner unions), patches (face unions), and for every manifold
   // edge the neighbour across it, stored at the corner each half-edge leaves from.
-  std::vector<Id> fan(nc);
-  std::iota(fan.begin(), fan.end(), Id{0});
-  std::vector<Id> patch(nf);
-  std::iota(patch.begin(), patch.end(), Id{0});
+  DisjointSets<Id> fans(nc), patches(nf);
   std::vector<Id> across(nc, kNone);  // neighbour face << 1 | (both traverse the edge alike)
-  const Forest<Id> fans{fan.data()}, patches{patch.data()};
   i64 edge_count = 0;
   for_each_edge([&](const HalfEdge<Id>* h, const HalfEdge<Id>* end) {
     ++edge_count;
@@ -503,8 +508,8 @@ void analyse(const PolygonSoup& soup, ValidationReport& r, Details& d) {
     }
   });
   r.edges = edge_count;
-  fans.flatten(nc);
-  patches.flatten(nf);
+  std::vector<Id> fan = std::move(fans).take_roots();
+  std::vector<Id> patch = std::move(patches).take_roots();
 
   // ---- Non-manifold vertices: more than one fan.
   {
@@ -520,9 +525,7 @@ void analyse(const PolygonSoup& soup, ValidationReport& r, Details& d) {
 
   // ---- Components: referenced vertices joined through faces, numbered by first face.
   {
-    std::vector<Id> vertex(nv);
-    std::iota(vertex.begin(), vertex.end(), Id{0});
-    const Forest<Id> vertices{vertex.data()};
+    DisjointSets<Id> vertices(nv);
     for (Id f = 0; f < nf; ++f) {
       for (i64 c = O[f] + 1; c < O[f + 1]; ++c) {
         vertices.unite(static_cast<Id>(I[O[f]]), static_cast<Id>(I[c]));
@@ -648,12 +651,11 @@ void analyse(const PolygonSoup& soup, ValidationReport& r, Details& d) {
   // union-find reuses `across` (only the fans that boundary edges touch are initialised), then
   // `fan` numbers the loops by their roots.
   if (!boundary.empty()) {
-    Id* loop = across.data();
+    DisjointSets<Id> loops(std::move(across));
     for (const HalfEdge<Id>& h : boundary) {
-      loop[fan[h.cmin]] = fan[h.cmin];
-      loop[fan[h.cmax]] = fan[h.cmax];
+      loops.make_set(fan[h.cmin]);
+      loops.make_set(fan[h.cmax]);
     }
-    const Forest<Id> loops{loop};
     for (const HalfEdge<Id>& h : boundary) loops.unite(fan[h.cmin], fan[h.cmax]);
     std::vector<Id> root(boundary.size());
     for (std::size_t i = 0; i < boundary.size(); ++i) root[i] = loops.find(fan[boundary[i].cmin]);
@@ -808,10 +810,6 @@ std::string list_edges(const PolygonSoup& soup, const std::vector<EdgeRef>& edge
   return s;
 }
 
-std::string plural(i64 n, const char* one, const char* many) {
-  return std::to_string(n) + " " + (n == 1 ? one : many);
-}
-
 std::string join_counts(const std::vector<i64>& values) {
   std::string s;
   for (std::size_t i = 0; i < values.size() && i < kSampleLimit; ++i) {
@@ -828,26 +826,26 @@ void describe(const PolygonSoup& soup, const Details& d, ValidationReport& r) {
     r.problems.push_back({code, std::move(message)});
   };
   if (d.referenced < 4 || r.faces < 4) {
-    problem(ErrorCode::TooFew, plural(d.referenced, "referenced vertex", "referenced vertices") +
-                                   " and " + plural(r.faces, "face", "faces") +
+    problem(ErrorCode::TooFew, count_of(d.referenced, "referenced vertex", "referenced vertices") +
+                                   " and " + count_of(r.faces, "face", "faces") +
                                    ": a closed surface needs at least 4 of each");
   }
   if (r.nonfinite_vertices.count) {
     problem(ErrorCode::NonFinite,
-            plural(r.nonfinite_vertices.count, "vertex has", "vertices have") +
+            count_of(r.nonfinite_vertices.count, "vertex has", "vertices have") +
                 " a NaN or infinite coordinate: " +
                 list_ids(soup, true, d.nonfinite, r.nonfinite_vertices.count));
   }
   if (d.few_count) {
     problem(ErrorCode::FewIndices,
-            plural(d.few_count, "face has", "faces have") +
+            count_of(d.few_count, "face has", "faces have") +
                 " fewer than 3 corners or a repeated index (" +
                 std::to_string(r.faces_fewer_than_3.count) + " with < 3 corners, " +
                 std::to_string(r.faces_repeating_index.count) +
                 " repeating an index): " + list_ids(soup, false, d.few, d.few_count));
   }
   if (r.zero_area_faces.count) {
-    problem(ErrorCode::ZeroArea, plural(r.zero_area_faces.count, "face has", "faces have") +
+    problem(ErrorCode::ZeroArea, count_of(r.zero_area_faces.count, "face has", "faces have") +
                                      " exactly zero area (distinct but collinear corners): " +
                                      list_ids(soup, false, d.zero_area, r.zero_area_faces.count));
   }
@@ -865,12 +863,12 @@ void describe(const PolygonSoup& soup, const Details& d, ValidationReport& r) {
     if (r.duplicate_faces.count > static_cast<i64>(d.duplicate.size())) {
       s += ", ... (" + std::to_string(r.duplicate_faces.count) + " in all)";
     }
-    problem(ErrorCode::DuplicateFace, plural(r.duplicate_faces.count, "face uses", "faces use") +
+    problem(ErrorCode::DuplicateFace, count_of(r.duplicate_faces.count, "face uses", "faces use") +
                                           " the same vertices as an earlier face: " + s);
   }
   if (r.polygons_without_fan.count) {
     problem(ErrorCode::BadPolygon,
-            plural(r.polygons_without_fan.count, "polygon has", "polygons have") +
+            count_of(r.polygons_without_fan.count, "polygon has", "polygons have") +
                 " no fan from a corner that splits it into triangles facing its way: " +
                 list_ids(soup, false, d.no_fan, r.polygons_without_fan.count));
   }
@@ -886,19 +884,19 @@ void describe(const PolygonSoup& soup, const Details& d, ValidationReport& r) {
   }
   if (r.boundary_edges) {
     problem(ErrorCode::NotClosed,
-            plural(r.boundary_edges, "boundary edge", "boundary edges") + " in " +
-                plural(static_cast<i64>(r.boundary_loop_lengths.size()), "loop", "loops") +
+            count_of(r.boundary_edges, "boundary edge", "boundary edges") + " in " +
+                count_of(static_cast<i64>(r.boundary_loop_lengths.size()), "loop", "loops") +
                 " (edges per loop: " + join_counts(r.boundary_loop_lengths) +
                 "); first edges: " + list_edges(soup, d.boundary, r.boundary_edges, false));
   }
   if (r.nonmanifold_edges) {
     problem(ErrorCode::NonManifoldEdge,
-            plural(r.nonmanifold_edges, "edge has", "edges have") + " more than two faces: " +
+            count_of(r.nonmanifold_edges, "edge has", "edges have") + " more than two faces: " +
                 list_edges(soup, d.nonmanifold, r.nonmanifold_edges, true));
   }
   if (r.nonmanifold_vertices.count) {
     problem(ErrorCode::NonManifoldVertex,
-            plural(r.nonmanifold_vertices.count, "vertex has", "vertices have") +
+            count_of(r.nonmanifold_vertices.count, "vertex has", "vertices have") +
                 " more than one fan of faces (pinched): " +
                 list_ids(soup, true, d.nonmanifold_vertices, r.nonmanifold_vertices.count));
   }
@@ -912,12 +910,12 @@ void describe(const PolygonSoup& soup, const Details& d, ValidationReport& r) {
     }
     problem(ErrorCode::NonOrientable,
             "the surface cannot be oriented: " +
-                plural(count, "edge-connected patch is", "edge-connected patches are") +
+                count_of(count, "edge-connected patch is", "edge-connected patches are") +
                 " one-sided (like a Moebius strip); first face of each: " +
                 list_ids(soup, false, first, count));
   } else if (r.misoriented_edges) {
     problem(ErrorCode::InconsistentOrientation,
-            plural(r.misoriented_edges, "edge is", "edges are") +
+            count_of(r.misoriented_edges, "edge is", "edges are") +
                 " traversed the same way by both of its faces (neighbours disagree): " +
                 list_edges(soup, d.misoriented, r.misoriented_edges, false));
   }
@@ -938,7 +936,7 @@ void describe(const PolygonSoup& soup, const Details& d, ValidationReport& r) {
       const PatchInfo& p = r.patches[0];
       problem(ErrorCode::Genus, "genus " + genus_text(0) + " (Euler characteristic " +
                                     std::to_string(p.euler_characteristic) + ", " +
-                                    plural(p.boundary_loops, "boundary loop", "boundary loops") +
+                                    count_of(p.boundary_loops, "boundary loop", "boundary loops") +
                                     "); only genus 0 maps to a sphere");
     } else if (bad) {
       std::string s;
@@ -953,8 +951,8 @@ void describe(const PolygonSoup& soup, const Details& d, ValidationReport& r) {
   }
   if (d.zero_volume) {
     problem(ErrorCode::ZeroVolume, "the closed surface encloses no volume (signed volume " +
-                                       std::to_string(r.signed_volume) + ", area " +
-                                       std::to_string(r.surface_area) +
+                                       detail::six_digits(r.signed_volume) + ", area " +
+                                       detail::six_digits(r.surface_area) +
                                        "): a flat or folded sheet");
   }
 
@@ -970,20 +968,20 @@ void describe(const PolygonSoup& soup, const Details& d, ValidationReport& r) {
   }
   if (polygons) r.warnings.push_back("not all triangles (face sizes " + sizes + ")");
   if (d.nonplanar) {
-    r.warnings.push_back(plural(d.nonplanar, "non-planar polygon", "non-planar polygons"));
+    r.warnings.push_back(count_of(d.nonplanar, "non-planar polygon", "non-planar polygons"));
   }
   if (d.near_zero) {
-    r.warnings.push_back(plural(d.near_zero, "near-zero-area face", "near-zero-area faces") +
+    r.warnings.push_back(count_of(d.near_zero, "near-zero-area face", "near-zero-area faces") +
                          " (area below 1e-14 diagonal^2)");
   }
   if (r.duplicate_positions.count) {
-    r.warnings.push_back(plural(r.duplicate_positions.count, "vertex shares", "vertices share") +
+    r.warnings.push_back(count_of(r.duplicate_positions.count, "vertex shares", "vertices share") +
                          " the position of an earlier vertex: " +
                          list_ids(soup, true, d.duplicate_positions, r.duplicate_positions.count));
   }
   if (r.unreferenced_vertices.count) {
     r.warnings.push_back(
-        plural(r.unreferenced_vertices.count, "unreferenced vertex", "unreferenced vertices") +
+        count_of(r.unreferenced_vertices.count, "unreferenced vertex", "unreferenced vertices") +
         ": " + list_ids(soup, true, d.unreferenced, r.unreferenced_vertices.count));
   }
 }

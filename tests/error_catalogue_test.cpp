@@ -3,6 +3,7 @@
 // (Parse-level cases — empty, truncated, bad numbers, bad indices, ... — are in io_*_test.cpp.)
 #include <gtest/gtest.h>
 
+#include <map>
 #include <set>
 #include <string>
 
@@ -127,6 +128,24 @@ TEST(ErrorCatalogue, ZeroAreaFace) {
   PrepareResult r =
       prepare(read_soup(corpus("topology/zero_area.obj")), {.remove_degenerate = true});
   EXPECT_EQ(find(r.after.problems, ErrorCode::ZeroArea), nullptr) << codes(r.after.problems);
+}
+
+TEST(ErrorCatalogue, PolygonThatCannotBeTriangulated) {
+  // Reported, not thrown: `check` gets the counts as read and the problem with its line.
+  PrepareResult p = prepare_file("bad_polygon.obj");
+  EXPECT_EQ(p.before.faces, 6);
+  EXPECT_EQ(p.before.vertices, 8);
+  EXPECT_EQ(p.before.polygons_without_fan.first, (std::vector<std::int64_t>{1}));
+  ASSERT_FALSE(p.after.problems.empty());
+  const Diagnostic& d = p.after.problems.front();
+  EXPECT_EQ(d.code, ErrorCode::BadPolygon) << codes(p.after.problems);
+  EXPECT_EQ(d.message,
+            "face 1 (line 12), a polygon of 4 corners, cannot be split into triangles of "
+            "non-zero area (left untriangulated): its corners are collinear or its shape "
+            "cancels out (no plane)");
+  EXPECT_EQ(p.after.faces, 11);  // 5 quads as 10 triangles, and the bow tie
+  EXPECT_EQ(p.after.faces_by_size, (std::map<std::int64_t, std::int64_t>{{3, 10}, {4, 1}}));
+  EXPECT_FALSE(p.usable());
 }
 
 TEST(ErrorCatalogue, FewerThanFourVertices) {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -194,16 +195,66 @@ TEST(Prepare, PolygonThatCannotBeTriangulatedIsBadPolygon) {
   s.source_kind = SourceKind::Line;
   s.face_source = {20, 21, 22, 23, 24};
   s.face_original = {10, 11, 12, 13, 14};
+  // prepare() does not throw: the input is validated as read, the polygon stays as it is, and a
+  // BAD_POLYGON problem names it with its line, before the topological problems.
+  const PrepareResult r = prepare(s);
+  EXPECT_EQ(r.before.faces, 5);
+  EXPECT_EQ(r.before.vertices, 8);
+  EXPECT_EQ(r.before.polygons_without_fan.count, 1);
+  EXPECT_FALSE(r.usable());
+  // ZERO_AREA (its corners are collinear) and BAD_POLYGON, in validate()'s order.
+  ASSERT_GE(r.after.problems.size(), 2u);
+  EXPECT_EQ(r.after.problems[0].code, ErrorCode::ZeroArea);
+  const Diagnostic& d = r.after.problems[1];
+  EXPECT_EQ(d.code, ErrorCode::BadPolygon);
+  EXPECT_NE(d.message.find("face 14 (line 24)"), std::string::npos) << d.message;
+  EXPECT_NE(d.message.find("collinear"), std::string::npos) << d.message;
+  EXPECT_EQ(std::count_if(r.after.problems.begin(), r.after.problems.end(),
+                          [](const Diagnostic& x) { return x.code == ErrorCode::BadPolygon; }),
+            1);
+  EXPECT_TRUE(has_problem(r.after, ErrorCode::Components));
+  EXPECT_EQ(r.soup.face_count(), 5);
+  EXPECT_EQ(faces_of(r.soup)[4], (std::vector<std::int32_t>{4, 5, 6, 7}));
+  EXPECT_EQ(r.soup.face_original[4], 14);
+  EXPECT_EQ(note(r.fixes, "triangulate").count, 0);
+  // The stages that need a usable mesh get it as an error: here a bow tie (no plane, but not
+  // zero area) as the cube's face 0.
+  s = test::cube_quads();
+  const std::int32_t bow[4] = {0, 2, 3, 1};
+  std::copy(bow, bow + 4, s.indices.begin());
+  s.name = "flat.obj";
+  s.source_kind = SourceKind::Line;
+  s.face_source = {24, 25, 26, 27, 28, 29};
+  s.face_original = {14, 15, 16, 17, 18, 19};
   try {
-    prepare(s);
+    prepare_usable_mesh(s);
     FAIL() << "no error";
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), ErrorCode::BadPolygon);
     EXPECT_EQ(e.where().file, "flat.obj");
-    EXPECT_EQ(e.where().line, 24);
     EXPECT_NE(e.message().find("face 14 (line 24)"), std::string::npos) << e.message();
-    EXPECT_NE(e.message().find("collinear"), std::string::npos) << e.message();
   }
+}
+
+TEST(Prepare, SeveralPolygonsThatCannotBeTriangulatedAreNamedInOneProblem) {
+  PolygonSoup s = test::cube_quads();
+  const std::int32_t bow[4] = {0, 2, 3, 1};  // faces 0 and 1 as bow ties (no plane)
+  std::copy(bow, bow + 4, s.indices.begin());
+  const std::int32_t bow2[4] = {4, 6, 7, 5};
+  std::copy(bow2, bow2 + 4, s.indices.begin() + 4);
+  const PrepareResult r = prepare(s);
+  ASSERT_FALSE(r.after.problems.empty());
+  EXPECT_EQ(r.after.problems[0].code, ErrorCode::BadPolygon);
+  EXPECT_EQ(r.after.problems[0].message.rfind(
+                "2 polygons cannot be split into triangles of non-zero area (left "
+                "untriangulated): face 0, a polygon of 4 corners: ",
+                0),
+            0u)
+      << r.after.problems[0].message;
+  EXPECT_NE(r.after.problems[0].message.find("; face 1, a polygon of 4 corners: "),
+            std::string::npos)
+      << r.after.problems[0].message;
+  EXPECT_EQ(r.soup.face_count(), 2 + 4 * 2);
 }
 
 TEST(Prepare, ExactlyEqualPositionsAreWelded) {
@@ -302,6 +353,40 @@ TEST(Prepare, OpenInwardMeshIsNotFlipped) {
   const PrepareResult r = prepare(s);
   EXPECT_TRUE(r.fixes.empty());
   EXPECT_TRUE(has_problem(r.after, ErrorCode::NotClosed));
+}
+
+TEST(Prepare, FlipFollowsValidatesOrientation) {
+  // Two inward tetrahedra on one non-manifold edge (0, 1), or on one pinched vertex 0: closed
+  // and consistently oriented, so validate() calls them inward; the flip used to look for a
+  // manifold mesh on its own and left them so.
+  const PolygonSoup on_edge = with_reversed(
+      soup_of(
+          {{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}, {3, 1, -1}, {3, -1, 1}},
+          {{0, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}, {0, 4, 1}, {0, 1, 5}, {0, 5, 4}, {1, 4, 5}}),
+      {0, 1, 2, 3, 4, 5, 6, 7});
+  const PolygonSoup on_vertex = with_reversed(
+      soup_of(
+          {{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}, {3, 3, 1}, {3, 1, -1}, {1, 3, -1}},
+          {{0, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}, {4, 5, 6}, {4, 0, 5}, {4, 6, 0}, {5, 0, 6}}),
+      {0, 1, 2, 3, 4, 5, 6, 7});
+  for (const PolygonSoup& s : {on_edge, on_vertex}) {
+    const PrepareResult r = prepare(s);
+    EXPECT_EQ(r.before.orientation, Orientation::Inward);
+    EXPECT_EQ(note(r.fixes, "flip").count, 8);
+    EXPECT_EQ(r.after.orientation, Orientation::Outward);
+    EXPECT_GT(r.after.signed_volume, 0);
+    EXPECT_DOUBLE_EQ(r.after.signed_volume, -r.before.signed_volume);
+    EXPECT_EQ(six_volume(r.soup), 32);  // two tetrahedra of volume 8 / 3
+    // The report is that of the flipped soup.
+    const ValidationReport again = validate(r.soup);
+    EXPECT_EQ(again.signed_volume, r.after.signed_volume);
+    EXPECT_EQ(again.warnings, r.after.warnings);
+    ASSERT_EQ(again.problems.size(), r.after.problems.size());
+    for (std::size_t i = 0; i < again.problems.size(); ++i) {
+      EXPECT_EQ(again.problems[i].message, r.after.problems[i].message);
+    }
+    EXPECT_EQ(again.nonmanifold_edge_sample, r.after.nonmanifold_edge_sample);
+  }
 }
 
 TEST(Prepare, StepsComeInOrder) {
@@ -429,6 +514,135 @@ TEST(Repair, WeldWithinADistanceIsTransitive) {
   EXPECT_EQ(note(fixes, "weld_epsilon").count, 2);
   EXPECT_EQ(out.vertex_original, (std::vector<std::int64_t>{0, 3, 4}));
   EXPECT_EQ(faces_of(out), (Faces{{0, 1, 2}, {0, 2, 1}, {0, 1, 2}}));
+}
+
+// The classes of the closure of weld_close by brute force over all pairs.
+std::vector<std::int32_t> brute_weld(const Points& p, double eps) {
+  detail::DisjointSets<detail::Id> sets(static_cast<detail::Id>(p.size()));
+  for (std::size_t a = 0; a < p.size(); ++a) {
+    for (std::size_t b = a + 1; b < p.size(); ++b) {
+      if (detail::weld_close(p[a], p[b], eps)) {
+        sets.unite(static_cast<detail::Id>(a), static_cast<detail::Id>(b));
+      }
+    }
+  }
+  return std::move(sets).take_roots();
+}
+
+TEST(Repair, WeldClassesAgreeWithAllPairs) {
+  // Clusters and chains of points at every scale, with distances near eps, against the brute
+  // force closure of the same test: tiny and subnormal eps, coordinates whose cell numbers would
+  // overflow (1e300 with eps 1e-300), a huge eps, and differences that overflow.
+  std::uint64_t state = 12345;
+  auto uniform = [&state] {  // in [0, 1)
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(state >> 11) * 0x1p-53;
+  };
+  struct Case {
+    double scale, eps;
+  };
+  const Case cases[] = {{1, 0.1},         {1, 0.01},        {1, 1e-3},        {1e3, 7.0},
+                        {1e300, 1e298},   {1e300, 1e-300},  {1e-300, 1e-301}, {1e-310, 3e-311},
+                        {4e-323, 1e-323}, {1e308, 1.7e308}, {1, 1e300},       {1e8, 1e-9}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(testing::Message() << "scale " << c.scale << " eps " << c.eps);
+    Points p;
+    for (int cluster = 0; cluster < 12; ++cluster) {
+      const std::array<double, 3> centre{(uniform() - 0.5) * c.scale, (uniform() - 0.5) * c.scale,
+                                         (uniform() - 0.5) * c.scale};
+      for (int i = 0; i < 15; ++i) {
+        std::array<double, 3> q = centre;
+        for (int k = 0; k < 3; ++k) q[k] += (uniform() - 0.5) * 2.5 * c.eps;
+        if (!std::isfinite(q[0] + q[1] + q[2])) continue;  // (1e308 + 2e308)
+        p.push_back(q);
+        if (i % 4 == 0) p.push_back(centre);  // exact copies too
+      }
+    }
+    const std::vector<std::uint8_t> all(p.size(), 1);
+    const std::vector<std::int32_t> got = detail::weld_classes(p, all, c.eps);
+    EXPECT_EQ(got, brute_weld(p, c.eps));
+    std::int64_t merged = 0;
+    for (std::size_t v = 0; v < got.size(); ++v) merged += got[v] != static_cast<std::int32_t>(v);
+    EXPECT_GT(merged, 0);
+    if (c.eps < c.scale) EXPECT_LT(merged, static_cast<std::int64_t>(p.size()) - 1);
+    // At exactly eps: apart; just under eps: merged.
+    const Points edge = {{0, 0, 0}, {c.eps, 0, 0}, {0, std::nextafter(c.eps, 0.0), 0}};
+    EXPECT_EQ(detail::weld_classes(edge, {1, 1, 1}, c.eps), (std::vector<std::int32_t>{0, 1, 0}));
+  }
+}
+
+TEST(Repair, WeldClassesLeaveIneligibleVerticesAlone) {
+  const Points p = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}, {1e-9, 0, 0}};
+  EXPECT_EQ(detail::weld_classes(p, {1, 0, 1, 1}, 1e-6), (std::vector<std::int32_t>{0, 1, 0, 0}));
+}
+
+TEST(Repair, WeldWithinTinyAndHugeDistances) {
+  // 1e-310 welds the subnormal neighbour of vertex 0 but not vertices an ulp of 1 apart.
+  const PolygonSoup s = soup_of({{0, 0, 0},
+                                 {1, 0, 0},
+                                 {0, 1, 0},
+                                 {0, 0, 1},
+                                 {1e-320, 0, 0},
+                                 {std::nextafter(1.0, 2.0), 0, 0}},
+                                {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {5, 2, 3}, {4, 2, 3}});
+  std::vector<FixNote> fixes;
+  const PolygonSoup tiny = detail::apply_fixes(s, {.weld_epsilon = 1e-310}, fixes);
+  EXPECT_EQ(note(fixes, "weld_epsilon").count, 1);
+  EXPECT_EQ(tiny.vertex_original, (std::vector<std::int64_t>{0, 1, 2, 3, 5}));
+  // A distance larger than the mesh merges everything into vertex 0 (and no face is left).
+  fixes.clear();
+  const PolygonSoup huge = detail::apply_fixes(s, {.weld_epsilon = 1e300}, fixes);
+  EXPECT_EQ(note(fixes, "weld_epsilon").count, 5);
+  EXPECT_EQ(huge.face_count(), 0);
+}
+
+// A UV sphere of radius 1 with `around` vertices per ring and around / 2 - 1 rings.
+PolygonSoup uv_sphere(int around) {
+  const int rings = around / 2;
+  PolygonSoup s;
+  s.positions.push_back({0, 0, 1});
+  for (int i = 1; i < rings; ++i) {
+    for (int j = 0; j < around; ++j) {
+      const double t = M_PI * i / rings, p = 2 * M_PI * j / around;
+      s.positions.push_back({std::sin(t) * std::cos(p), std::sin(t) * std::sin(p), std::cos(t)});
+    }
+  }
+  s.positions.push_back({0, 0, -1});
+  const auto id = [&](int i, int j) { return 1 + (i - 1) * around + j % around; };
+  const int south = static_cast<int>(s.positions.size()) - 1;
+  for (int j = 0; j < around; ++j) {
+    const std::int32_t f[3] = {0, id(1, j), id(1, j + 1)};
+    s.add_face(f, 3);
+    const std::int32_t g[3] = {south, id(rings - 1, j + 1), id(rings - 1, j)};
+    s.add_face(g, 3);
+  }
+  for (int i = 1; i + 1 < rings; ++i) {
+    for (int j = 0; j < around; ++j) {
+      const std::int32_t f[3] = {id(i, j), id(i + 1, j), id(i + 1, j + 1)};
+      const std::int32_t g[3] = {id(i, j), id(i + 1, j + 1), id(i, j + 1)};
+      s.add_face(f, 3);
+      s.add_face(g, 3);
+    }
+  }
+  return s;
+}
+
+TEST(Repair, WeldWithinIsFastWhateverTheDistance) {
+  // 45k vertices. The grid of 2 eps cells used to put every vertex in one cell for a tiny eps
+  // (p / 2 eps overflowed) or a huge one, and then tested every pair: minutes.
+  const PolygonSoup s = uv_sphere(300);
+  ASSERT_EQ(s.vertex_count(), 300 * 149 + 2);
+  for (double eps : {1e-310, 1e-12, 1e-3, 0.05, 10.0}) {
+    SCOPED_TRACE(eps);
+    const auto start = std::chrono::steady_clock::now();
+    std::vector<FixNote> fixes;
+    const PolygonSoup out = detail::apply_fixes(s, {.weld_epsilon = eps}, fixes);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_LT(seconds, 1.5);
+    if (eps < 1e-9) EXPECT_EQ(out.vertex_count(), s.vertex_count());
+    if (eps == 10.0) EXPECT_EQ(note(fixes, "weld_epsilon").count, s.vertex_count() - 1);
+  }
 }
 
 TEST(Repair, WeldDistanceMustBeFinite) {

@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <vector>
 
@@ -174,6 +176,91 @@ TEST(Triangulate, LargeStarPolygon) {
   ASSERT_EQ(run(p, out), PolygonFailure::None);
   ASSERT_EQ(out.size(), static_cast<std::size_t>(n - 2));
   for (const auto& t : out) EXPECT_GT(twice_area_xy(p, t), 0);
+}
+
+// Twice the signed area of the polygon `p` in the xy plane (shoelace).
+double twice_polygon_area_xy(const Points& p) {
+  double sum = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const auto& a = p[i];
+    const auto& b = p[(i + 1) % p.size()];
+    sum += a[0] * b[1] - a[1] * b[0];
+  }
+  return sum;
+}
+
+// Checks that `out` splits `p` into n - 2 triangles that all face its way and add up to its area.
+void expect_triangulation(const Points& p, const Tris& out) {
+  ASSERT_EQ(out.size(), p.size() - 2);
+  double total = 0;
+  std::size_t wrong = 0;
+  for (const auto& t : out) {
+    const double a = twice_area_xy(p, t);
+    wrong += !(a > 0);
+    total += a;
+  }
+  EXPECT_EQ(wrong, 0u);
+  const double want = twice_polygon_area_xy(p);
+  EXPECT_NEAR(total, want, 1e-9 * std::fabs(want));
+}
+
+TEST(Triangulate, TenThousandCornerStarAndCombAreFast) {
+  // The readers' default cap. Ear clipping that tested every corner against each ear took 0.2 s
+  // for the star and 7 s for the comb.
+  const int n = 10000;
+  Points star, comb;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * M_PI * i / n, r = i % 2 ? 0.3 : 1.0;
+    star.push_back({r * std::cos(a), r * std::sin(a), 0});
+  }
+  const int teeth = (n - 2) / 4;
+  comb = {{0, 0, 0}, {2.0 * teeth, 0, 0}};
+  for (int j = teeth - 1; j >= 0; --j) {
+    comb.push_back({2.0 * j + 2, 1, 0});
+    comb.push_back({2.0 * j + 2, 10, 0});
+    comb.push_back({2.0 * j + 1, 10, 0});
+    comb.push_back({2.0 * j + 1, 1, 0});
+  }
+  for (const Points* p : {&star, &comb}) {
+    SCOPED_TRACE(p == &star ? "star" : "comb");
+    Tris out;
+    const auto start = std::chrono::steady_clock::now();
+    ASSERT_EQ(run(*p, out), PolygonFailure::None);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_LT(seconds, 0.5);  // milliseconds here; about 0.1 s under ASan
+    expect_triangulation(*p, out);
+  }
+}
+
+TEST(Triangulate, RandomStarShapedPolygonsAddUpToTheirArea) {
+  std::uint64_t state = 7;
+  auto uniform = [&state] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(state >> 11) * 0x1p-53;
+  };
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = 4 + static_cast<int>(uniform() * 300);
+    Points p;
+    for (int i = 0; i < n; ++i) {
+      const double a = 2 * M_PI * (i + 0.9 * uniform()) / n;
+      const double r = 0.05 + uniform();
+      p.push_back({r * std::cos(a), r * std::sin(a), 0});
+    }
+    SCOPED_TRACE(trial);
+    Tris out;
+    ASSERT_EQ(run(p, out), PolygonFailure::None);
+    expect_triangulation(p, out);
+  }
+}
+
+TEST(Triangulate, PolygonPinchedAtACornerHasNoEar) {
+  // Two pieces that touch at (2, 0), corners 1 and 5: 3 + 4 corners give only 3 triangles of
+  // non-zero area, not 5, so no split exists and none is made across the pinch.
+  const Points p = {{0, 0, 0}, {2, 0, 0}, {4, 0, 0}, {4, 4, 0}, {2, 1, 0}, {2, 0, 0}, {0, 4, 0}};
+  Tris out;
+  EXPECT_EQ(run(p, out), PolygonFailure::NoEar);
+  EXPECT_TRUE(out.empty());
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -408,6 +409,17 @@ TEST(Validate, FlatSheetHasZeroVolume) {
   EXPECT_EQ(r.orientation, Orientation::Undefined);
 }
 
+TEST(Validate, ZeroVolumeMessageFormatsNumbersWithoutTheLocale) {
+  // Six significant digits, shortest form (std::to_string gave "0.000000" and "2.000000").
+  const auto r = validate(flat_sheet());
+  EXPECT_NE(message(r, ErrorCode::ZeroVolume).find("(signed volume 0, area 2)"), std::string::npos)
+      << message(r, ErrorCode::ZeroVolume);
+  auto s = flat_sheet();
+  for (auto& p : s.positions) p = {p[0] * 1e-4, p[1] * 1e-4, p[2]};
+  EXPECT_NE(message(validate(s), ErrorCode::ZeroVolume).find("area 2e-08)"), std::string::npos)
+      << message(validate(s), ErrorCode::ZeroVolume);
+}
+
 TEST(Validate, TiltedAndShiftedFlatSheetHasZeroVolumeToo) {
   // Tilted and moved far away: the rounded coordinates are no longer exactly coplanar, so the
   // volume is zero only within the bound.
@@ -610,6 +622,128 @@ std::vector<std::optional<std::int64_t>> genera(const nlohmann::json& g) {
   }
   std::sort(out.begin(), out.end());
   return out;
+}
+
+using Points = std::vector<std::array<double, 3>>;
+
+/// A soup of one polygon over all of `points`, in order.
+PolygonSoup one_polygon(const Points& points) {
+  std::vector<std::int32_t> corners(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) corners[i] = static_cast<std::int32_t>(i);
+  return soup_of(points, {corners});
+}
+
+/// meshcheck's fan test literally: every corner, every triangle of its fan, in order, against the
+/// unit Newell normal; true when one fan faces the normal's way throughout (or it is convex).
+bool fan_by_every_corner(const Points& P) {
+  const std::int64_t n = static_cast<std::int64_t>(P.size());
+  auto at = [&](std::int64_t i) -> const std::array<double, 3>& { return P[((i % n) + n) % n]; };
+  auto sub = [](const std::array<double, 3>& a, const std::array<double, 3>& b) {
+    return std::array<double, 3>{a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+  };
+  auto turn = [](const std::array<double, 3>& a, const std::array<double, 3>& b,
+                 const std::array<double, 3>& m) {  // dot(cross(a, b), m)
+    return (a[1] * b[2] - a[2] * b[1]) * m[0] + (a[2] * b[0] - a[0] * b[2]) * m[1] +
+           (a[0] * b[1] - a[1] * b[0]) * m[2];
+  };
+  double nx = 0, ny = 0, nz = 0;
+  for (std::int64_t i = 0; i < n; ++i) {
+    const auto &a = at(i), &b = at(i + 1);
+    nx += (a[1] - b[1]) * (a[2] + b[2]);
+    ny += (a[2] - b[2]) * (a[0] + b[0]);
+    nz += (a[0] - b[0]) * (a[1] + b[1]);
+  }
+  const double ln = std::sqrt(nx * nx + ny * ny + nz * nz);
+  if (ln == 0) return false;
+  const std::array<double, 3> m{nx / ln, ny / ln, nz / ln};
+  bool convex = true;
+  for (std::int64_t i = 0; i < n && convex; ++i) {
+    convex = turn(sub(at(i), at(i - 1)), sub(at(i + 1), at(i)), m) > 0.0;
+  }
+  if (convex) return true;
+  for (std::int64_t s = 0; s < n; ++s) {
+    bool good = true;
+    for (std::int64_t k = 1; k < n - 1 && good; ++k) {
+      good = turn(sub(at(s + k), at(s)), sub(at(s + k + 1), at(s)), m) > 0.0;
+    }
+    if (good) return true;
+  }
+  return false;
+}
+
+TEST(Validate, FanTestAgreesWithTryingEveryCorner) {
+  // Random star-shaped polygons (random radii at increasing angles, slightly off their plane):
+  // about half have a fan. Batches of 20 so that every id of the sample can be compared.
+  std::uint64_t state = 99;
+  auto uniform = [&state] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(state >> 11) * 0x1p-53;
+  };
+  std::int64_t with_fan = 0, without = 0;
+  for (int batch = 0; batch < 15; ++batch) {
+    PolygonSoup s;
+    Ids expected;
+    for (int f = 0; f < 20; ++f) {
+      const int n = 4 + static_cast<int>(uniform() * 40);
+      std::vector<std::int32_t> corners;
+      Points local;
+      for (int i = 0; i < n; ++i) {
+        const double a = 2 * M_PI * (i + 0.8 * uniform()) / n;
+        const double r = 0.2 + uniform();
+        local.push_back({r * std::cos(a), r * std::sin(a), 0.01 * uniform()});
+        corners.push_back(static_cast<std::int32_t>(s.positions.size()));
+        s.positions.push_back(local.back());
+      }
+      s.add_face(corners.data(), n);
+      if (fan_by_every_corner(local)) {
+        ++with_fan;
+      } else {
+        ++without;
+        expected.push_back(f);
+      }
+    }
+    const auto r = validate(s);
+    EXPECT_EQ(r.polygons_without_fan.count, static_cast<std::int64_t>(expected.size()));
+    EXPECT_EQ(r.polygons_without_fan.first, expected);
+  }
+  EXPECT_GT(with_fan, 30);
+  EXPECT_GT(without, 30);
+}
+
+TEST(Validate, FanTestOfLongPolygonsIsFast) {
+  // 10000 corners (the readers' default cap). A circle with a narrow slit: only the slit's
+  // corners see every side, so trying the corners in order scans ~n/2 sides for each of ~n
+  // corners (0.4 s; 7 s at 50000); a star and a comb have no fan at all.
+  const int n = 10000;
+  Points slit, star, comb;
+  for (int i = 0; i < n - 2; ++i) {
+    const double a = 2 * M_PI * (i + 0.5) / (n - 2);
+    slit.push_back({std::cos(a), std::sin(a), 0});
+  }
+  slit.push_back({0.05, 0.0005, 0});
+  slit.push_back({0.05, -0.0005, 0});
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * M_PI * i / n, r = i % 2 ? 0.3 : 1.0;
+    star.push_back({r * std::cos(a), r * std::sin(a), 0});
+  }
+  const int teeth = (n - 2) / 4;
+  comb = {{0, 0, 0}, {2.0 * teeth, 0, 0}};
+  for (int j = teeth - 1; j >= 0; --j) {
+    comb.push_back({2.0 * j + 2, 1, 0});
+    comb.push_back({2.0 * j + 2, 10, 0});
+    comb.push_back({2.0 * j + 1, 10, 0});
+    comb.push_back({2.0 * j + 1, 1, 0});
+  }
+  for (const auto& [points, fan] :
+       {std::pair<const Points*, bool>{&slit, true}, {&star, false}, {&comb, false}}) {
+    const PolygonSoup s = one_polygon(*points);
+    const auto start = std::chrono::steady_clock::now();
+    const auto r = validate(s);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_LT(seconds, 0.2) << points->size();  // milliseconds; 0.4 s before
+    EXPECT_EQ(r.polygons_without_fan.count, fan ? 0 : 1) << points->size();
+  }
 }
 
 TEST(ValidateSharedMeshes, AgreeWithMeshcheck) {

@@ -1,4 +1,5 @@
-// Corner-based topology of a polygon soup, shared by the repairs (repair.cpp, fill_holes.cpp).
+// Corner-based topology of a polygon soup, shared by the repairs (repair.cpp, fill_holes.cpp),
+// and the union-find that validate.cpp uses too.
 //
 // A corner c is an index into soup.indices; it is also the half-edge from indices[c] to the next
 // corner of its face. Half-edges are grouped into undirected edges by a counting sort on their
@@ -21,16 +22,25 @@ namespace spheremorph::detail {
 /// A corner, face, edge or vertex id in the topology arrays.
 using Id = std::int32_t;
 
-/// Union-find over [0, n) with path halving. A union keeps the smaller root, so the root of a
-/// class is always its smallest member (deterministic, independent of the union order).
+/// Union-find over [0, n) with path halving: the one union-find of validation and the repairs.
+/// A union keeps the smaller root, so the root of a class is always its smallest member
+/// (deterministic, independent of the union order), and every parent is smaller than its child,
+/// so one pass in increasing order points every element straight at its root. T is the id type:
+/// Id for the repairs, a 32- or 64-bit unsigned type in validate().
+template <class T>
 class DisjointSets {
  public:
   /// n singleton classes.
-  explicit DisjointSets(Id n) : parent_(static_cast<std::size_t>(n)) {
-    for (Id i = 0; i < n; ++i) parent_[i] = i;
+  explicit DisjointSets(T n) : parent_(static_cast<std::size_t>(n)) {
+    for (T i = 0; i < n; ++i) parent_[i] = i;
   }
+  /// Adopts `storage` as the parent array, reusing its memory: only the elements the caller sets
+  /// with make_set() may be used.
+  explicit DisjointSets(std::vector<T>&& storage) : parent_(std::move(storage)) {}
+  /// Makes x a singleton (for adopted storage).
+  void make_set(T x) { parent_[x] = x; }
   /// The smallest member of x's class.
-  Id find(Id x) {
+  T find(T x) {
     while (parent_[x] != x) {
       parent_[x] = parent_[parent_[x]];
       x = parent_[x];
@@ -38,24 +48,24 @@ class DisjointSets {
     return x;
   }
   /// Joins the classes of a and b.
-  void unite(Id a, Id b) {
+  void unite(T a, T b) {
     a = find(a);
     b = find(b);
-    if (a == b) return;
     if (a < b) {
       parent_[b] = a;
-    } else {
+    } else if (b < a) {
       parent_[a] = b;
     }
   }
-  /// The root of every element, reusing the storage (the sets are spent afterwards).
-  std::vector<Id> take_roots() && {
+  /// The root of every element, reusing the storage (the sets are spent afterwards). Every
+  /// element must be in use (constructed by count, or made a set).
+  std::vector<T> take_roots() && {
     for (std::size_t i = 0; i < parent_.size(); ++i) parent_[i] = parent_[parent_[i]];
     return std::move(parent_);  // parents are smaller, so one pass in order gives the roots
   }
 
  private:
-  std::vector<Id> parent_;
+  std::vector<T> parent_;
 };
 
 /// The key of the undirected edge {a, b}: (min << 32) | max.
@@ -214,7 +224,7 @@ inline SoupEdges build_edges(const PolygonSoup& soup) {
 /// Fans: corners around one vertex joined across every edge with exactly two faces (whatever
 /// their orientation). Returns, per corner, the smallest corner of its fan.
 inline std::vector<Id> corner_fans(const PolygonSoup& soup, const SoupEdges& edges) {
-  DisjointSets sets(static_cast<Id>(soup.indices.size()));
+  DisjointSets<Id> sets(static_cast<Id>(soup.indices.size()));
   for (Id e = 0; e < edges.edge_count(); ++e) {
     if (edges.edge_size(e) != 2) continue;
     const Id c1 = edges.edge_corner(e, 0);
@@ -235,7 +245,7 @@ inline std::vector<Id> corner_fans(const PolygonSoup& soup, const SoupEdges& edg
 /// Edge-connected patches (faces joined through any shared edge, so pinched vertices are pulled
 /// apart). Returns, per face, the smallest face id of its patch.
 inline std::vector<Id> face_patches(const PolygonSoup& soup, const SoupEdges& edges) {
-  DisjointSets sets(static_cast<Id>(soup.face_count()));
+  DisjointSets<Id> sets(static_cast<Id>(soup.face_count()));
   for (Id e = 0; e < edges.edge_count(); ++e) {
     const Id f0 = edges.corner_face[edges.edge_corner(e, 0)];
     for (Id k = 1; k < edges.edge_size(e); ++k) {

@@ -14,7 +14,10 @@ struct PolygonScratch {
   std::vector<double> u, v;              ///< corner coordinates in the projection plane
   std::vector<std::int32_t> prev, next;  ///< the ring of corners not yet clipped
   std::vector<std::array<std::int32_t, 3>>
-      triangles;  ///< ears of the current walk (corner numbers)
+      triangles;                          ///< ears of the current walk (corner numbers)
+  std::vector<std::uint8_t> flags;        ///< per corner: clipped, blocking (see triangulate.cpp)
+  std::vector<std::int32_t> cell_start;   ///< a uniform grid over the projected corners: the
+  std::vector<std::int32_t> cell_corner;  ///< corners of cell k are cell_corner[start[k]..]
 };
 
 /// Why triangulate_polygon failed.
@@ -33,6 +36,11 @@ enum class PolygonFailure {
 /// gets stuck, from later corners). Every triangle produced has strictly positive area in the
 /// projection, so it is never exactly degenerate and faces the polygon's way. A polygon with a
 /// non-finite coordinate is fanned from corner 0 without any test (validation reports it).
+/// An ear is a strictly convex corner whose triangle holds no blocking corner (one that is not
+/// strictly convex, or shares its projected position with another corner) in its interior or on
+/// its sides; for a simple polygon that is the same as holding no corner at all. Blocking corners
+/// are looked up in a uniform grid, so an ear test costs about the number of corners near the
+/// triangle rather than n: a 10000-corner star or comb takes milliseconds.
 ///
 /// When `diagonal_ok` is given, a split that uses a diagonal (a, b) of vertex ids for which it
 /// returns false is avoided while another valid split exists (the caller forbids edges that the

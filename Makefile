@@ -46,11 +46,14 @@ clean:
 	rm -rf $(BUILD) $(ASAN_BUILD) out
 
 # libFuzzer run of every fuzz target (clang), FUZZ_SECONDS each, seeded with the test corpus.
+# FUZZ_RUNS=N instead makes a reproducible run: N inputs from a fixed seed (what CI does).
 FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 60
+FUZZ_RUNS ?=
+FUZZ_LIMIT = $(if $(FUZZ_RUNS),-runs=$(FUZZ_RUNS) -seed=1,-max_total_time=$(FUZZ_SECONDS))
 fuzz: deps
 	CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPHEREMORPH_FUZZ=ON -DSPHEREMORPH_BUILD_BENCH=OFF
 	cmake --build $(FUZZ_BUILD) -j $(JOBS)
-	mkdir -p $(FUZZ_BUILD)/corpus-read
-	$(FUZZ_BUILD)/fuzz/fuzz_read -max_total_time=$(FUZZ_SECONDS) -max_len=65536 -rss_limit_mb=2048 -timeout=10 \
+	rm -rf $(FUZZ_BUILD)/corpus-read && mkdir -p $(FUZZ_BUILD)/corpus-read
+	$(FUZZ_BUILD)/fuzz/fuzz_read $(FUZZ_LIMIT) -max_len=65536 -rss_limit_mb=2048 -timeout=10 \
 	  -artifact_prefix=$(FUZZ_BUILD)/ $(FUZZ_BUILD)/corpus-read tests/corpus

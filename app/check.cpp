@@ -1,9 +1,11 @@
 // spheremorph check FILE... [--json]
+#include <algorithm>
 #include <cstdio>
 
 #include "commands.h"
 #include "describe.h"
 #include "exit_codes.h"
+#include "spheremorph/report_json.h"
 
 namespace spheremorph::cli {
 
@@ -16,35 +18,25 @@ int run_check(const CheckArgs& args, const ReadOptions& read, const Log& log) {
     } catch (const Error& e) {
       worst = std::max(worst, static_cast<int>(kUnreadable));
       if (args.json) {
-        std::printf("%s\n", failure_json(file, e, false).dump().c_str());
+        std::printf("%s\n", check_failure_json(file, e).c_str());
       } else {
         std::printf("%s: unreadable\n", file.c_str());
         log.error(e.what());
       }
+      std::fflush(stdout);
       continue;
     }
-    PrepareResult prepared;
-    try {
-      prepared = prepare(soup);
-    } catch (const Error& e) {  // e.g. a polygon that cannot be triangulated
-      worst = std::max(worst, static_cast<int>(kNotUsable));
-      if (args.json) {
-        std::printf("%s\n", failure_json(file, e, true).dump().c_str());
-      } else {
-        std::printf("%s: NOT usable\n", file.c_str());
-        log.error(e.what());
-      }
-      continue;
-    }
-    if (!file_usable(prepared)) worst = std::max(worst, static_cast<int>(kNotUsable));
+    const PrepareResult prepared = prepare(soup);
+    if (!prepared.input_usable()) worst = std::max(worst, static_cast<int>(kNotUsable));
     if (args.json) {
-      std::printf("%s\n", check_json(file, soup.format, soup.warnings, prepared).dump().c_str());
+      std::printf("%s\n", check_json(file, soup, prepared).c_str());
     } else {
-      std::printf("%s: %s\n  %s\n", file.c_str(), file_usable(prepared) ? "usable" : "NOT usable",
+      std::printf("%s: %s\n  %s\n", file.c_str(), prepared.input_usable() ? "usable" : "NOT usable",
                   describe_counts(prepared.before).c_str());
       std::fflush(stdout);
-      if (!log.quiet) print_details(soup.warnings, prepared, Subject::File, log.verbose);
+      print_details(soup.warnings, prepared, Subject::File, log.quiet, log.verbose);
     }
+    std::fflush(stdout);
   }
   return worst;
 }

@@ -23,6 +23,11 @@ inline Format writable_format(const std::string& path, const Log& log) {
   return f;
 }
 
+/// Writes the prepared mesh to `path`; returns kOk, or the exit code of the failure after logging
+/// it: kWriteFailed, also when the format cannot hold the mesh (e.g. NaN into STL).
+int write_result(const std::string& path, const PrepareResult& prepared, Format format,
+                 const Log& log);
+
 struct CheckArgs {
   std::vector<std::string> files;
   bool json = false;

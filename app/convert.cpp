@@ -11,15 +11,14 @@ int run_convert(const ConvertArgs& args, const ReadOptions& read, const Log& log
   const Format out_format = writable_format(args.output, log);
   if (out_format == Format::Unknown) return kUsage;
   PolygonSoup soup;
-  PrepareResult prepared;
   try {
     soup = read_soup(args.input, read);
-    prepared = prepare(soup);
   } catch (const Error& e) {
     log.error(e.what());
-    return exit_code_for(e.code());
+    return kUnreadable;
   }
-  if (!log.quiet) print_details(soup.warnings, prepared, Subject::Result, log.verbose);
+  const PrepareResult prepared = prepare(soup);
+  print_details(soup.warnings, prepared, Subject::Result, log.quiet, log.verbose);
   if (!prepared.usable()) {
     if (args.require_usable) {
       log.error(args.input + ": not usable; " + args.output +
@@ -28,14 +27,7 @@ int run_convert(const ConvertArgs& args, const ReadOptions& read, const Log& log
     }
     log.info("note: " + args.input + " is not usable for morphing; converting it anyway");
   }
-  try {
-    write_mesh(args.output, to_mesh(prepared.soup), out_format);
-  } catch (const Error& e) {
-    log.error(e.what());
-    return kWriteFailed;
-  }
-  log.info("wrote " + args.output + ": " + describe_counts(prepared.after));
-  return kOk;
+  return write_result(args.output, prepared, out_format, log);
 }
 
 }  // namespace spheremorph::cli

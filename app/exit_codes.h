@@ -14,19 +14,12 @@ enum Exit : int {
   kInternal = 5,     ///< internal error or out of memory (a bug: please report it)
 };
 
-/// The exit code for a library error that stopped a command while reading input.
+/// The exit code for an error thrown after the input was read (preparing or writing): anything
+/// thrown while reading is kUnreadable, whatever its code.
 inline int exit_code_for(ErrorCode code) {
   switch (code) {
     case ErrorCode::Io:
-    case ErrorCode::UnknownFormat:
-    case ErrorCode::Empty:
-    case ErrorCode::Truncated:
-    case ErrorCode::TooLarge:
-    case ErrorCode::BadNumber:
-    case ErrorCode::BadHeader:
-    case ErrorCode::BadIndex:
-    case ErrorCode::IndexOverflow:
-      return kUnreadable;
+      return kWriteFailed;
     case ErrorCode::InvalidArgument:
       return kUsage;
     case ErrorCode::Internal:

@@ -43,13 +43,19 @@ int main(int argc, char** argv) {
   app.footer(kFooter);
   app.set_version_flag("--version", std::string("spheremorph ") + SPHEREMORPH_VERSION);
   app.require_subcommand(1);
+  app.fallthrough();  // global options may also follow the subcommand
   Log log;
   ReadOptions read;
   app.add_flag("-q,--quiet", log.quiet, "Print only results and errors");
   app.add_flag("-v,--verbose", log.verbose,
                "Print details (the input's own problems before fixes)");
-  app.add_option("--max-faces", read.max_elements,
-                 "Refuse inputs with more vertices, faces or corners than this (TOO_LARGE)")
+  app.add_option("--max-faces", read.max_faces, "Refuse inputs with more faces (TOO_LARGE)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--max-vertices", read.max_vertices,
+                 "Refuse inputs with more vertices (TOO_LARGE)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--max-face-corners", read.max_face_corners,
+                 "Refuse polygons with more corners (TOO_LARGE); default 10000")
       ->check(CLI::PositiveNumber);
   app.add_option("--max-file-bytes", read.max_file_bytes, "Refuse larger input files (TOO_LARGE)")
       ->check(CLI::PositiveNumber);
@@ -59,7 +65,7 @@ int main(int argc, char** argv) {
       "check",
       "Say whether each file is usable for morphing (exit 0: all, 1: some not, 2: some "
       "unreadable)");
-  check_cmd->add_option("FILE", check.files, "Mesh files")->required()->check(CLI::ExistingPath);
+  check_cmd->add_option("FILE", check.files, "Mesh files")->required();
   check_cmd->add_flag("--json", check.json, "Print one JSON object per file, one per line");
   check_cmd->footer(std::string(R"(
 A mesh is usable when it is one component, closed, edge- and vertex-manifold, consistently
@@ -75,7 +81,7 @@ a file usable, check says so; 'spheremorph repair IN -o OUT' then writes the fix
       "repair",
       "Repair a mesh; write OUT only if the result is usable (exit 0), else exit 1 and write "
       "nothing");
-  repair_cmd->add_option("IN", repair.input, "Input mesh")->required()->check(CLI::ExistingPath);
+  repair_cmd->add_option("IN", repair.input, "Input mesh")->required();
   repair_cmd->add_option("-o,--output", repair.output, "Output mesh (.obj .off .ply .stl .glb)")
       ->required();
   repair_cmd->add_option("--report", repair.report,
@@ -86,7 +92,7 @@ a file usable, check says so; 'spheremorph repair IN -o OUT' then writes the fix
   ConvertArgs convert;
   CLI::App* convert_cmd = app.add_subcommand(
       "convert", "Convert IN to OUT (format from the extension), after the lossless fixes");
-  convert_cmd->add_option("IN", convert.input, "Input mesh")->required()->check(CLI::ExistingPath);
+  convert_cmd->add_option("IN", convert.input, "Input mesh")->required();
   convert_cmd->add_option("OUT", convert.output, "Output mesh (.obj .off .ply .stl .glb)")
       ->required();
   convert_cmd->add_flag("--require-usable", convert.require_usable,

@@ -16,23 +16,16 @@ int run_repair(const RepairArgs& args, const ReadOptions& read, const Log& log) 
     soup = read_soup(args.input, read);
   } catch (const Error& e) {
     log.error(e.what());
-    return exit_code_for(e.code());
+    return kUnreadable;
   }
-  PrepareResult prepared;
-  try {
-    prepared = prepare(soup, args.options);
-  } catch (const Error& e) {
-    log.error(e.what());
-    return exit_code_for(e.code());
-  }
+  const PrepareResult prepared = prepare(soup, args.options);
   log.info(args.input + ": " + describe_counts(prepared.before));
-  if (!log.quiet) print_details(soup.warnings, prepared, Subject::Result, log.verbose);
+  print_details(soup.warnings, prepared, Subject::Result, log.quiet, log.verbose);
   if (!args.report.empty()) {
-    nlohmann::ordered_json j = check_json(args.input, soup.format, soup.warnings, prepared);
-    j["output"] =
-        prepared.usable() ? nlohmann::ordered_json(args.output) : nlohmann::ordered_json(nullptr);
+    const std::string written = prepared.usable() ? args.output : "";
     try {
-      write_file_atomically(args.report, j.dump(2) + "\n");
+      write_file_atomically(args.report,
+                            check_json(args.input, soup, prepared, 2, &written) + "\n");
     } catch (const Error& e) {
       log.error(e.what());
       return kWriteFailed;
@@ -42,14 +35,7 @@ int run_repair(const RepairArgs& args, const ReadOptions& read, const Log& log) 
     log.error(args.input + ": still not usable after the repairs; " + args.output + " not written");
     return kNotUsable;
   }
-  try {
-    write_mesh(args.output, to_mesh(prepared.soup), out_format);
-  } catch (const Error& e) {
-    log.error(e.what());
-    return kWriteFailed;
-  }
-  log.info("wrote " + args.output + ": " + describe_counts(prepared.after));
-  return kOk;
+  return write_result(args.output, prepared, out_format, log);
 }
 
 }  // namespace spheremorph::cli

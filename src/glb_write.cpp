@@ -79,35 +79,9 @@ int add_index_accessor(tinygltf::Model& model, const Eigen::MatrixX3i& F) {
   return static_cast<int>(model.accessors.size()) - 1;
 }
 
-/// The float32 positions of a mesh. \throw Error(NonFinite) for a coordinate that is not a
-/// finite float32; Error(InvalidArgument) for a face index outside the vertices.
 std::vector<float> glb_positions(const Mesh& mesh) {
-  const Eigen::Index nv = mesh.V.rows();
-  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
-    for (int k = 0; k < 3; ++k) {
-      if (mesh.F(f, k) < 0 || mesh.F(f, k) >= nv) {
-        throw Error(ErrorCode::InvalidArgument,
-                    "cannot write GLB: face " + std::to_string(f) + " corner " + std::to_string(k) +
-                        " has vertex index " + std::to_string(mesh.F(f, k)) + ", outside [0, " +
-                        std::to_string(nv) + ")");
-      }
-    }
-  }
-  std::vector<float> out(static_cast<std::size_t>(nv) * 3);
-  for (Eigen::Index v = 0; v < nv; ++v) {
-    for (int k = 0; k < 3; ++k) {
-      const double x = mesh.V(v, k);
-      if (!(std::fabs(x) <= static_cast<double>(FLT_MAX))) {
-        char buf[32];
-        const std::string text(buf, std::to_chars(buf, buf + sizeof buf, x).ptr);
-        throw Error(ErrorCode::NonFinite, "cannot write GLB: vertex " + std::to_string(v) +
-                                              " has coordinate " + text +
-                                              ", which is not a finite float32");
-      }
-      out[static_cast<std::size_t>(v) * 3 + k] = static_cast<float>(x);
-    }
-  }
-  return out;
+  check_faces(mesh, "GLB");
+  return float_positions(mesh, "GLB");
 }
 
 /// Area-weighted unit vertex normals (float32 xyz). A vertex whose faces' normals cancel (or that

@@ -188,8 +188,6 @@ PolygonSoup read_soup(const std::string& path, const ReadOptions& options) {
   Format format = sniff_format(data);
   const Format by_ext = format_from_extension(path);
   if (format == Format::Unknown) format = by_ext;
-  // A .gltf whose JSON we did not recognise is still glTF.
-  if (format == Format::Glb && by_ext == Format::Gltf) format = Format::Glb;
   // External glTF buffers resolve beside the file; a bare file name lies in the working folder.
   std::string base_dir = std::filesystem::path(path).parent_path().string();
   if (base_dir.empty()) base_dir = ".";
@@ -231,7 +229,14 @@ void write_mesh(const std::string& path, const Mesh& mesh, Format format) {
                 ".stl, .glb)",
                 Location{path});
   }
-  write_file_atomically(path, encode_mesh(mesh, format));
+  std::string bytes;
+  try {
+    bytes = encode_mesh(mesh, format);
+  } catch (const Error& e) {  // name the output file in the message
+    if (!e.where().file.empty()) throw;
+    throw Error(e.code(), e.message(), Location{path});
+  }
+  write_file_atomically(path, bytes);
 }
 
 namespace {

@@ -1,4 +1,4 @@
-// io_write.cpp: the OBJ, OFF, PLY and STL encoders behind encode_mesh (GLB is in io_gltf.cpp).
+// io_write.cpp: the OBJ, OFF, PLY and STL encoders behind encode_mesh (GLB is in glb_write.cpp).
 //
 // Every encoder checks that the faces index existing vertices before it reads a position, writes
 // into one preallocated buffer (no streams, no locale), and formats doubles with std::to_chars,
@@ -54,23 +54,6 @@ class TextWriter {
   std::size_t used_ = 0;
 };
 
-/// Checks that every face corner indexes a vertex of the mesh.
-/// \throw Error(InvalidArgument) naming the first bad face and corner.
-void check_faces(const Mesh& mesh, const char* format) {
-  const Eigen::Index nv = mesh.V.rows();
-  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
-    for (int k = 0; k < 3; ++k) {
-      const std::int64_t i = mesh.F(f, k);
-      if (i < 0 || i >= nv) {
-        throw Error(ErrorCode::InvalidArgument,
-                    std::string("cannot write ") + format + ": face " + std::to_string(f) +
-                        " corner " + std::to_string(k) + " has vertex index " + std::to_string(i) +
-                        ", outside [0, " + std::to_string(nv) + ")");
-      }
-    }
-  }
-}
-
 /// Writes the shortest round-trip form of x at p; returns the end.
 char* put_double(char* p, double x) { return std::to_chars(p, p + kDoubleChars, x).ptr; }
 
@@ -110,6 +93,25 @@ char* put_le(char* p, T value) {
   return p + sizeof(T);
 }
 
+}  // namespace
+
+/// Checks that every face corner indexes a vertex of the mesh.
+/// \throw Error(InvalidArgument) naming the first bad face and corner.
+void check_faces(const Mesh& mesh, const char* format) {
+  const Eigen::Index nv = mesh.V.rows();
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const std::int64_t i = mesh.F(f, k);
+      if (i < 0 || i >= nv) {
+        throw Error(ErrorCode::InvalidArgument,
+                    std::string("cannot write ") + format + ": face " + std::to_string(f) +
+                        " corner " + std::to_string(k) + " has vertex index " + std::to_string(i) +
+                        ", outside [0, " + std::to_string(nv) + ")");
+      }
+    }
+  }
+}
+
 /// The float32 positions of a mesh, for the formats that store float32.
 /// \throw Error(NonFinite) naming the vertex when a coordinate is NaN, infinite, or outside the
 /// float32 range (it would be written as infinity).
@@ -130,8 +132,6 @@ std::vector<float> float_positions(const Mesh& mesh, const char* format) {
   }
   return out;
 }
-
-}  // namespace
 
 std::string encode_obj(const Mesh& mesh) {
   check_faces(mesh, "OBJ");

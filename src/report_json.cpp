@@ -51,9 +51,7 @@ const char* orientation_name(Orientation o) {
   return nullptr;
 }
 
-}  // namespace
-
-std::string to_json(const ValidationReport& report, int indent) {
+json report_object(const ValidationReport& report) {
   json j;
   j["vertices"] = report.vertices;
   j["faces"] = report.faces;
@@ -108,7 +106,80 @@ std::string to_json(const ValidationReport& report, int indent) {
   j["problems"] = problems;
   j["warnings"] = report.warnings;
   // Messages carry file names, which need not be UTF-8: replace bad bytes instead of throwing.
+  return j;
+}
+
+json diagnostics(const std::vector<Diagnostic>& ds) {
+  json a = json::array();
+  for (const auto& d : ds) a.push_back({{"code", error_code_name(d.code)}, {"message", d.message}});
+  return a;
+}
+
+// Invalid UTF-8 (file names, tokens from a file) is replaced, never an exception.
+std::string dump(const json& j, int indent) {
   return j.dump(indent, ' ', false, json::error_handler_t::replace);
+}
+
+}  // namespace
+
+std::string to_json(const ValidationReport& report, int indent) {
+  return dump(report_object(report), indent);
+}
+
+std::string check_json(const std::string& file, const PolygonSoup& as_read, const PrepareResult& p,
+                       int indent, const std::string* output) {
+  const ValidationReport& r = p.before;  // the file as read: comparable with meshcheck.py
+  json j;
+  j["file"] = file;
+  j["format"] = as_read.format;
+  j["readable"] = true;
+  j["usable"] = p.input_usable();
+  j["usable_after_fixes"] = p.usable();
+  j["vertices"] = r.vertices;
+  j["faces"] = r.faces;
+  j["components"] = r.components;
+  j["patches"] = r.patches.size();
+  j["boundary_edges"] = r.boundary_edges;
+  j["boundary_loops"] = r.boundary_loop_lengths.size();
+  j["nonmanifold_edges"] = r.nonmanifold_edges;
+  j["nonmanifold_vertices"] = r.nonmanifold_vertices.count;
+  j["genus"] = genus(r.genus);
+  // The file's own problems; when it is usable as read, those the fixes leave (if any).
+  j["errors"] = diagnostics(p.before.usable() ? p.after.problems : p.before.problems);
+  json warnings = as_read.warnings;
+  for (const auto& w : p.after.warnings) warnings.push_back(w);
+  j["warnings"] = warnings;
+  json fixes = json::array();
+  for (const auto& f : p.fixes) {
+    fixes.push_back({{"step", f.step}, {"count", f.count}, {"message", f.message}});
+  }
+  j["fixes"] = fixes;
+  if (output) j["output"] = output->empty() ? json(nullptr) : json(*output);
+  j["as_read"] = report_object(p.before);
+  j["after_fixes"] = report_object(p.after);
+  return dump(j, indent);
+}
+
+std::string check_failure_json(const std::string& file, const Error& e, int indent) {
+  json j;
+  j["file"] = file;
+  j["format"] = nullptr;
+  j["readable"] = false;
+  j["usable"] = false;
+  j["usable_after_fixes"] = false;
+  for (const char* k : {"vertices", "faces", "components", "patches", "boundary_edges",
+                        "boundary_loops", "nonmanifold_edges", "nonmanifold_vertices", "genus"}) {
+    j[k] = nullptr;
+  }
+  json err = {{"code", error_code_name(e.code())}, {"message", e.message()}};
+  if (e.where().line >= 0) err["line"] = e.where().line;
+  if (e.where().byte >= 0) err["byte"] = e.where().byte;
+  j["errors"] = json::array({err});
+  j["warnings"] = json::array();
+  j["fixes"] = json::array();
+  j["as_read"] = nullptr;
+  j["after_fixes"] = nullptr;
+  return dump(j, indent);
 }
 
 }  // namespace spheremorph

@@ -164,10 +164,66 @@ TEST(Cli, ConvertToEveryFormatAndBack) {
   }
 }
 
-TEST(Cli, ConvertMissingInputIsUsageOrUnreadable) {
-  // CLI11 checks that the input exists: a usage error before anything is read.
-  EXPECT_EQ(run_cli("convert /nonexistent/a.obj " + q((temp_dir() / "a.ply").string())).code, 4);
+TEST(Cli, MissingInputIsUnreadable) {
+  EXPECT_EQ(run_cli("convert /nonexistent/a.obj " + q((temp_dir() / "a.ply").string())).code, 2);
   EXPECT_FALSE(fs::exists(temp_dir() / "a.ply"));
+  // check goes on with the other files and reports the worst outcome.
+  CliRun r = run_cli("check " + q(shared_mesh("bunny.obj")) + " /nonexistent/b.obj");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("bunny.obj: usable"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("/nonexistent/b.obj: unreadable"), std::string::npos) << r.out;
+}
+
+TEST(Cli, ParseErrorsAreUnreadableInEveryCommand) {
+  const std::string bad = write_temp("two_corners.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n");
+  const std::string out = (temp_dir() / "two_corners.ply").string();
+  EXPECT_EQ(run_cli("check " + q(bad)).code, 2);
+  EXPECT_EQ(run_cli("convert " + q(bad) + " " + q(out)).code, 2);
+  EXPECT_EQ(run_cli("repair " + q(bad) + " -o " + q(out)).code, 2);
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Cli, GlobalOptionsBeforeOrAfterTheSubcommand) {
+  EXPECT_EQ(run_cli("-q check " + q(shared_mesh("bunny.obj"))).code, 0);
+  EXPECT_EQ(run_cli("check " + q(shared_mesh("bunny.obj")) + " -q").code, 0);
+  EXPECT_EQ(run_cli("check --max-faces 7000 " + q(shared_mesh("bunny.obj"))).code,
+            0);  // 6598 faces
+  CliRun r = run_cli("check --max-faces 6000 " + q(shared_mesh("bunny.obj")), true);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("TOO_LARGE"), std::string::npos) << r.out;
+}
+
+TEST(Cli, QuietRepairStillSaysWhy) {
+  const std::string out = (temp_dir() / "hand_quiet.obj").string();
+  CliRun r = run_cli("-q repair " + q(shared_mesh("hand_open.obj")) + " -o " + q(out), true);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("NOT_CLOSED"), std::string::npos) << r.out;
+}
+
+TEST(Cli, JsonSurvivesBytesThatAreNotUtf8) {
+  // A coordinate token with a byte 0xff: the error quotes it, the JSON stays valid.
+  const std::string bad = write_temp("ff.obj", "v 0 0 \xff\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  CliRun r = run_cli("check --json " + q(bad));
+  EXPECT_EQ(r.code, 2);
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["errors"][0]["code"], "BAD_NUMBER");
+  EXPECT_EQ(j["errors"][0]["line"], 1);
+}
+
+TEST(Cli, UnreadableJsonHasEveryKey) {
+  const std::string bad = write_temp("empty.off", "");
+  CliRun r = run_cli("check --json " + q(bad));
+  EXPECT_EQ(r.code, 2);
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* k :
+       {"file", "format", "readable", "usable", "usable_after_fixes", "vertices", "faces",
+        "components", "patches", "boundary_edges", "boundary_loops", "nonmanifold_edges",
+        "nonmanifold_vertices", "genus", "errors", "warnings", "fixes", "as_read", "after_fixes"}) {
+    EXPECT_TRUE(j.contains(k)) << k;
+  }
+  EXPECT_FALSE(j["readable"].get<bool>());
+  EXPECT_EQ(j["errors"][0]["code"], "EMPTY");
+  EXPECT_EQ(j["errors"][0]["byte"], 0);
 }
 
 TEST(Cli, WriteFailureExit3) {

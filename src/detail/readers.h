@@ -3,6 +3,7 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "spheremorph/errors.h"
 #include "spheremorph/io.h"
@@ -23,5 +24,14 @@ std::string encode_off(const Mesh& mesh);
 std::string encode_ply(const Mesh& mesh);
 std::string encode_stl(const Mesh& mesh);
 std::string encode_glb(const Mesh& mesh);
+
+/// Checks that every face corner indexes a vertex of the mesh, before an encoder reads positions.
+/// \throw Error(InvalidArgument) naming the first bad face and corner.
+void check_faces(const Mesh& mesh, const char* format);
+
+/// The float32 positions of a mesh (#V·3), for the formats that store float32.
+/// \throw Error(NonFinite) naming the vertex when a coordinate is NaN, infinite, or outside the
+/// float32 range (it would be written as infinity).
+std::vector<float> float_positions(const Mesh& mesh, const char* format);
 
 }  // namespace spheremorph::detail

@@ -1,0 +1,20 @@
+#include "commands.h"
+#include "describe.h"
+#include "exit_codes.h"
+#include "spheremorph/io.h"
+
+namespace spheremorph::cli {
+
+int write_result(const std::string& path, const PrepareResult& prepared, Format format,
+                 const Log& log) {
+  try {
+    write_mesh(path, to_mesh(prepared.soup), format);
+  } catch (const Error& e) {
+    log.error(e.what());
+    return e.code() == ErrorCode::Internal ? kInternal : kWriteFailed;
+  }
+  log.info("wrote " + path + ": " + describe_counts(prepared.after));
+  return kOk;
+}
+
+}  // namespace spheremorph::cli

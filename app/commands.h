@@ -23,6 +23,11 @@ inline Format writable_format(const std::string& path, const Log& log) {
   return f;
 }
 
+/// Reads the input of repair or convert into `soup`; on failure logs the error and returns false
+/// (the caller exits with kUnreadable).
+bool read_input(const std::string& path, const ReadOptions& read, const Log& log,
+                PolygonSoup& soup);
+
 /// Writes the prepared mesh to `path`; returns kOk, or the exit code of the failure after logging
 /// it: kWriteFailed, also when the format cannot hold the mesh (e.g. NaN into STL).
 int write_result(const std::string& path, const PrepareResult& prepared, Format format,

@@ -11,12 +11,7 @@ int run_convert(const ConvertArgs& args, const ReadOptions& read, const Log& log
   const Format out_format = writable_format(args.output, log);
   if (out_format == Format::Unknown) return kUsage;
   PolygonSoup soup;
-  try {
-    soup = read_soup(args.input, read);
-  } catch (const Error& e) {
-    log.error(e.what());
-    return kUnreadable;
-  }
+  if (!read_input(args.input, read, log, soup)) return kUnreadable;
   const PrepareResult prepared = prepare(soup);
   print_details(soup.warnings, prepared, Subject::Result, log.quiet, log.verbose);
   if (!prepared.usable()) {

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "spheremorph/errors.h"
+#include "spheremorph/io.h"
 #include "spheremorph/mesh.h"
 #include "spheremorph/soup.h"
 
@@ -94,6 +96,31 @@ inline double six_volume(const PolygonSoup& s) {
          a[2] * (b[0] * c[1] - b[1] * c[0]);
   }
   return v;
+}
+
+/// The Error that parsing `bytes` as `format` (named `name`) throws; a test failure when none is.
+inline Error parse_error(const std::string& bytes, Format format, const std::string& name,
+                         const ReadOptions& options = {}) {
+  try {
+    parse_soup(bytes, format, name, options);
+  } catch (const Error& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no error for:\n" << bytes.substr(0, 200);
+  return Error(ErrorCode::Internal, "no error");
+}
+
+/// Parses a text file expecting an Error with `code` at `line`, whose message names the file;
+/// returns the message (without location).
+inline std::string expect_parse_error(const std::string& text, Format format,
+                                      const std::string& name, ErrorCode code, std::int64_t line,
+                                      const ReadOptions& options = {}) {
+  const Error e = parse_error(text, format, name, options);
+  EXPECT_EQ(error_code_name(e.code()), std::string(error_code_name(code))) << e.what();
+  EXPECT_EQ(e.where().line, line) << e.what();
+  EXPECT_EQ(e.where().file, name);
+  EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+  return e.message();
 }
 
 inline Mesh tetrahedron_mesh() { return to_mesh(tetrahedron()); }

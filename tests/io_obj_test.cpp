@@ -27,17 +27,7 @@ PolygonSoup parse(const std::string& text, const ReadOptions& options = {}) {
 // Parses `text`, expecting an Error with `code` at `line` of "case.obj"; returns the message.
 std::string expect_error(const std::string& text, ErrorCode code, std::int64_t line,
                          const ReadOptions& options = {}) {
-  try {
-    parse(text, options);
-  } catch (const Error& e) {
-    EXPECT_EQ(error_code_name(e.code()), std::string(error_code_name(code))) << e.what();
-    EXPECT_EQ(e.where().line, line) << e.what();
-    EXPECT_EQ(e.where().file, "case.obj");
-    EXPECT_NE(std::string(e.what()).find("case.obj"), std::string::npos) << e.what();
-    return e.message();
-  }
-  ADD_FAILURE() << "no error for:\n" << text.substr(0, 200);
-  return "";
+  return test::expect_parse_error(text, Format::Obj, "case.obj", code, line, options);
 }
 
 const std::string kTriangle = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";

@@ -37,13 +37,7 @@ PolygonSoup parse(const std::string& bytes, const ReadOptions& options = {}) {
 
 /// The Error that parsing `bytes` throws (a test failure when none is thrown).
 Error error_of(const std::string& bytes, const ReadOptions& options = {}) {
-  try {
-    parse(bytes, options);
-  } catch (const Error& e) {
-    return e;
-  }
-  ADD_FAILURE() << "parsing did not throw";
-  return Error(ErrorCode::Internal, "no error");
+  return spheremorph::test::parse_error(bytes, Format::Stl, "t.stl", options);
 }
 
 /// Appends a little-endian value.

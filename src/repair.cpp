@@ -79,26 +79,40 @@ void renumber_vertices(PolygonSoup& s, const std::vector<std::int32_t>& rep) {
   for (std::int32_t& i : s.indices) i = new_id[rep[i]];
 }
 
-// Keeps the faces f with keep[f] != 0, in order.
-void keep_faces(PolygonSoup& s, const std::vector<std::uint8_t>& keep) {
+// Rewrites the faces of a soup in place and in order: emit() each face that stays (face f >= every
+// face emitted before, its corners read before they can be overwritten), then finish().
+struct FaceCompaction {
+  PolygonSoup& s;
   std::int64_t out_face = 0;
   std::int64_t out_corner = 0;
-  const std::int64_t nf = s.face_count();
-  std::int64_t e = 0;  // offsets[f + 1] as read, before the compaction overwrites it
-  for (std::int64_t f = 0; f < nf; ++f) {
-    const std::int64_t b = e;
-    e = s.offsets[f + 1];
-    if (!keep[f]) continue;
-    for (std::int64_t c = b; c < e; ++c) s.indices[out_corner++] = s.indices[c];
+
+  template <typename It>
+  void emit(std::int64_t f, It first, It last) {
+    for (; first != last; ++first) s.indices[out_corner++] = *first;
     s.face_original[out_face] = s.face_original[f];
     if (!s.face_source.empty()) s.face_source[out_face] = s.face_source[f];
     ++out_face;
     s.offsets[out_face] = out_corner;
   }
-  s.indices.resize(out_corner);
-  s.offsets.resize(out_face + 1);
-  s.face_original.resize(out_face);
-  if (!s.face_source.empty()) s.face_source.resize(out_face);
+  void finish() {
+    s.indices.resize(out_corner);
+    s.offsets.resize(out_face + 1);
+    s.face_original.resize(out_face);
+    if (!s.face_source.empty()) s.face_source.resize(out_face);
+  }
+};
+
+// Keeps the faces f with keep[f] != 0, in order.
+void keep_faces(PolygonSoup& s, const std::vector<std::uint8_t>& keep) {
+  FaceCompaction out{s};
+  const std::int64_t nf = s.face_count();
+  std::int64_t e = 0;  // offsets[f + 1] as read, before the compaction overwrites it
+  for (std::int64_t f = 0; f < nf; ++f) {
+    const std::int64_t b = e;
+    e = s.offsets[f + 1];
+    if (keep[f]) out.emit(f, s.indices.begin() + b, s.indices.begin() + e);
+  }
+  out.finish();
 }
 
 // Reverses face f, keeping its first corner: (a, b, c, d) becomes (a, d, c, b).
@@ -440,8 +454,7 @@ RepeatCounts fix_repeats(PolygonSoup& s) {
   RepeatCounts counts;
   const std::int64_t nf = s.face_count();
   std::vector<std::int32_t> ring, sorted;
-  std::int64_t out_face = 0;
-  std::int64_t out_corner = 0;
+  FaceCompaction out{s};
   std::int64_t e = 0;  // offsets[f + 1] as read, before the compaction overwrites it
   for (std::int64_t f = 0; f < nf; ++f) {
     const std::int64_t b = e;
@@ -466,16 +479,9 @@ RepeatCounts fix_repeats(PolygonSoup& s) {
       continue;
     }
     if (static_cast<std::int64_t>(ring.size()) != e - b) ++counts.collapsed;
-    for (std::int32_t v : ring) s.indices[out_corner++] = v;
-    s.face_original[out_face] = s.face_original[f];
-    if (!s.face_source.empty()) s.face_source[out_face] = s.face_source[f];
-    ++out_face;
-    s.offsets[out_face] = out_corner;
+    out.emit(f, ring.begin(), ring.end());
   }
-  s.indices.resize(out_corner);
-  s.offsets.resize(out_face + 1);
-  s.face_original.resize(out_face);
-  if (!s.face_source.empty()) s.face_source.resize(out_face);
+  out.finish();
   return counts;
 }
 

@@ -31,6 +31,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(TinyGLTF REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(OpenMP REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GMP REQUIRED IMPORTED_TARGET gmp gmpxx)
 
@@ -52,6 +53,19 @@ add_library(spheremorph
   src/fill_holes.cpp
   src/repair.cpp
   src/report_json.cpp
+  src/normalise.cpp
+  src/laplacian.cpp
+  src/sphere_rings.cpp
+  src/init_laplace.cpp
+  src/init_thermal.cpp
+  src/init_tutte.cpp
+  src/optimise_paper.cpp
+  src/optimise_area.cpp
+  src/certificate.cpp
+  src/sphere_map.cpp
+  src/diameter.cpp
+  src/subdivide.cpp
+  src/sphere_map_json.cpp
 )
 add_library(spheremorph::spheremorph ALIAS spheremorph)
 target_include_directories(spheremorph PUBLIC
@@ -60,11 +74,11 @@ target_include_directories(spheremorph PUBLIC
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(spheremorph
   PUBLIC Eigen3::Eigen
-  PRIVATE TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json PkgConfig::GMP)
+  PRIVATE TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json PkgConfig::GMP OpenMP::OpenMP_CXX)
 target_compile_options(spheremorph PRIVATE -Wall -Wextra)
 target_compile_definitions(spheremorph PRIVATE SPHEREMORPH_VERSION="${PROJECT_VERSION}")
 
-add_executable(spheremorph_cli app/main.cpp app/check.cpp app/repair.cpp app/convert.cpp app/describe.cpp app/input_output.cpp)
+add_executable(spheremorph_cli app/main.cpp app/check.cpp app/repair.cpp app/convert.cpp app/describe.cpp app/input_output.cpp app/map.cpp)
 target_include_directories(spheremorph_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/app)
 set_target_properties(spheremorph_cli PROPERTIES OUTPUT_NAME spheremorph)
 target_link_libraries(spheremorph_cli PRIVATE spheremorph CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -12,6 +12,7 @@ enum Exit : int {
   kWriteFailed = 3,  ///< an output could not be written
   kUsage = 4,        ///< bad command line
   kInternal = 5,     ///< internal error or out of memory (a bug: please report it)
+  kMapFailed = 6,    ///< a usable mesh could not be mapped onto the sphere (MAP_FAILED, NOT_CERTIFIED)
 };
 
 /// The exit code for an error thrown after the input was read (preparing or writing): anything
@@ -24,6 +25,9 @@ inline int exit_code_for(ErrorCode code) {
       return kUsage;
     case ErrorCode::Internal:
       return kInternal;
+    case ErrorCode::MapFailed:
+    case ErrorCode::NotCertified:
+      return kMapFailed;
     default:
       return kNotUsable;
   }

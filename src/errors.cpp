@@ -58,6 +58,10 @@ const char* error_code_name(ErrorCode code) {
       return "INVALID_ARGUMENT";
     case ErrorCode::Internal:
       return "INTERNAL";
+    case ErrorCode::MapFailed:
+      return "MAP_FAILED";
+    case ErrorCode::NotCertified:
+      return "NOT_CERTIFIED";
   }
   return "UNKNOWN";
 }

@@ -144,3 +144,17 @@ bool collinear(const Point3& a, const Point3& b, const Point3& c) {
 }
 
 }  // namespace spheremorph
+
+// Placeholder: orient3d with d = 0 is already exact; a dedicated filter and SoS follow.
+namespace spheremorph {
+int orient_sphere(const Point3& a, const Point3& b, const Point3& c) {
+  return orient3d(a, b, c, Point3{0, 0, 0});
+}
+int orient_sphere_exact(const Point3& a, const Point3& b, const Point3& c) {
+  return orient3d_exact(a, b, c, Point3{0, 0, 0});
+}
+int orient_sphere_sos(const Point3& a, std::int64_t, const Point3& b, std::int64_t,
+                      const Point3& c, std::int64_t) {
+  return orient_sphere(a, b, c);
+}
+}  // namespace spheremorph

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 
 namespace spheremorph {
 
@@ -32,5 +33,22 @@ int orient2d_exact(double ax, double ay, double bx, double by, double cx, double
 
 /// orient3d evaluated in exact rational arithmetic only (no filter).
 int orient3d_exact(const Point3& a, const Point3& b, const Point3& c, const Point3& d);
+
+/// Sign of det[a, b, c] = a · (b × c): +1 when a, b, c, points of (or near) the unit sphere, turn
+/// counter-clockwise seen from outside (the centre lies below their plane), 0 when a, b, c and the
+/// centre are coplanar. This is the orientation of a spherical triangle (paper eq. 4:
+/// (V1 × V2) · V0 > 0), and = orient3d(a, b, c, 0).
+int orient_sphere(const Point3& a, const Point3& b, const Point3& c);
+
+/// orient_sphere evaluated in exact rational arithmetic only (no filter).
+int orient_sphere_exact(const Point3& a, const Point3& b, const Point3& c);
+
+/// orient_sphere under Simulation of Simplicity (Edelsbrunner and Mücke): every point is moved by
+/// an infinitesimal perturbation determined by its id alone, the same in every call, so the result
+/// is never 0 for three distinct ids and the signs of all calls are those of one real (perturbed)
+/// configuration: decisions built on it cannot contradict each other. Equal to orient_sphere
+/// whenever that is not 0. Points with equal ids must be equal points; then the result is 0.
+int orient_sphere_sos(const Point3& a, std::int64_t ia, const Point3& b, std::int64_t ib,
+                      const Point3& c, std::int64_t ic);
 
 }  // namespace spheremorph

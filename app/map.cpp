@@ -1,0 +1,2 @@
+// map.cpp: placeholder.
+#include "commands.h"

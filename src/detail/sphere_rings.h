@@ -1,0 +1,39 @@
+// sphere_rings.h: vertex one-rings of a closed mesh and the flip-free vertex move that every
+// sphere-map optimisation is built on.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace spheremorph::detail {
+
+/// For each vertex v, the faces around it as the pairs (a, b) such that (v, a, b) is the face
+/// rotated to start at v (so det[S(v), S(a), S(b)] is that face's orientation), in CSR form.
+struct VertexRings {
+  std::vector<std::int64_t> offset;       ///< #V + 1
+  std::vector<std::array<int, 2>> pairs;  ///< 3 #F
+  std::vector<int> faces;                 ///< the face id of each pair
+  int size() const { return static_cast<int>(offset.size()) - 1; }
+};
+VertexRings vertex_rings(const Eigen::MatrixX3i& F, std::int64_t vertex_count);
+
+/// The vertices grouped into classes of pairwise non-adjacent vertices (greedy colouring in
+/// vertex order: deterministic). Vertices of one class can move at the same time.
+struct Colouring {
+  std::vector<int> vertices;            ///< all vertices, class by class
+  std::vector<std::int64_t> class_offset;  ///< #classes + 1
+};
+Colouring colour_vertices(const VertexRings& rings);
+
+/// Moves vertex v from S(v) along the chord towards the unit vector `target`, as far as the faces
+/// around v allow: each incident face's orientation det must stay >= min(its current value,
+/// `floor`) (so faces above the floor never go below it, faces below it never get thinner). The
+/// new position is normalised and accepted only if every incident face is then positively
+/// oriented under the exact predicate. Returns the fraction of the chord travelled (0: not moved).
+/// When target is more than 90° from S(v), the move aims at the point 90° away towards it.
+double move_towards(int v, const Eigen::Vector3d& target, Eigen::MatrixX3d& S,
+                    const VertexRings& rings, double floor);
+
+}  // namespace spheremorph::detail

@@ -1,0 +1,2 @@
+// sphere_map_json.cpp: placeholder.
+#include "spheremorph/report_json.h"

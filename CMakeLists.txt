@@ -68,6 +68,8 @@ add_library(spheremorph
   src/sphere_map_json.cpp
 )
 add_library(spheremorph::spheremorph ALIAS spheremorph)
+# The expansion arithmetic of the exact predicates needs every rounding where it is written.
+set_source_files_properties(src/predicates.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(spheremorph PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>

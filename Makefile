@@ -27,13 +27,17 @@ demo: build
 
 bench: build
 	$(BUILD)/bench/bench_io
+	$(BUILD)/bench/bench_sphere_map
 
 # The whole test suite under AddressSanitizer and UndefinedBehaviorSanitizer.
 sanitize: deps
 	cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPHEREMORPH_SANITIZE=ON -DSPHEREMORPH_BUILD_BENCH=OFF
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
+	# The whole-corpus sphere-map matrices (minutes in Release) run in `make test`; under the
+	# sanitizers every other test runs, the sphere-map stage on its smaller cases.
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-	  ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS)
+	  ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS) \
+	  -E '^(SphereMapLaplace|SphereMapTutte|SphereMapThermal)\.|EveryUsableSharedMesh|MillionVertex'
 
 FORMAT_FILES = $(shell git ls-files '*.cpp' '*.h')
 format:

@@ -8,6 +8,7 @@
 #include "log.h"
 #include "spheremorph/io.h"
 #include "spheremorph/repair.h"
+#include "spheremorph/sphere_map.h"
 
 namespace spheremorph::cli {
 
@@ -50,5 +51,14 @@ struct ConvertArgs {
   bool require_usable = false;
 };
 int run_convert(const ConvertArgs& args, const ReadOptions& read, const Log& log);
+
+struct MapArgs {
+  std::string input, output, report;
+  /// Names as parse_sphere_init / parse_sphere_objective take them; the library's defaults.
+  std::string init = sphere_init_name(SphereMapOptions{}.init);
+  std::string objective = sphere_objective_name(SphereMapOptions{}.objective);
+  int max_iterations = OptimiseOptions{}.max_iterations;  ///< sweeps (0: the initial map only)
+};
+int run_map(const MapArgs& args, const ReadOptions& read, const Log& log);
 
 }  // namespace spheremorph::cli

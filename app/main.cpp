@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <new>
+#include <string>
 
 #include "commands.h"
 #include "exit_codes.h"
@@ -15,7 +16,7 @@ namespace {
 constexpr const char* kFooter = R"(
 Exit codes: 0 success; 1 a mesh is not usable (or could not be repaired); 2 an input could not be
 read (missing file, unknown format, parse error); 3 an output could not be written; 4 bad command
-line; 5 internal error.
+line; 5 internal error; 6 a usable mesh could not be mapped onto the sphere (map).
 Formats read: OBJ, OFF, PLY (ascii and binary, faces or tristrips), STL (ascii and binary), glTF 2.0
 (.gltf, .glb). Formats written: .obj, .off, .ply (binary), .stl (binary), .glb.
 More: README.md and docs/ in the source tree.)";
@@ -39,7 +40,8 @@ void add_repair_flags(CLI::App* cmd, RepairOptions& o) {
 int main(int argc, char** argv) {
   CLI::App app{
       "spheremorph: morph any closed genus-0 triangle mesh into any other (Athanasiadis, Fudos, "
-      "Nikou, Stamati, SAC 2010).\nThis version reads, checks, repairs and converts meshes."};
+      "Nikou, Stamati, SAC 2010).\nThis version reads, checks, repairs and converts meshes, and "
+      "maps them onto the sphere."};
   app.footer(kFooter);
   app.set_version_flag("--version", std::string("spheremorph ") + SPHEREMORPH_VERSION);
   app.require_subcommand(1);
@@ -99,6 +101,63 @@ a file usable, check says so; 'spheremorph repair IN -o OUT' then writes the fix
                         "Refuse (exit 1) to convert a mesh that is not usable");
   convert_cmd->footer(kFooter);
 
+  MapArgs map;
+  CLI::App* map_cmd = app.add_subcommand(
+      "map",
+      "Map a usable mesh onto the unit sphere, bijectively (certified); write OUT only if the "
+      "map is certified (exit 0), else exit 6 and write nothing");
+  map_cmd->add_option("IN", map.input, "Input mesh (must be usable: see 'check')")->required();
+  map_cmd->add_option("-o,--output", map.output, "Output mesh (.obj or .ply)")->required();
+  map_cmd
+      ->add_option("--init", map.init,
+                   "Initial map: laplace, thermal or tutte (default " + map.init + ")")
+      ->check(CLI::IsMember({"laplace", "thermal", "tutte"}))
+      ->type_name("NAME");
+  map_cmd
+      ->add_option("--objective", map.objective,
+                   "Optimisation objective: paper or area (default " + map.objective + ")")
+      ->check(CLI::IsMember({"paper", "area"}))
+      ->type_name("NAME");
+  map_cmd
+      ->add_option("--max-iterations", map.max_iterations,
+                   "Cap on optimisation sweeps (default " + std::to_string(map.max_iterations) +
+                       "; 0: no sweeps)")
+      ->check(CLI::NonNegativeNumber)
+      ->type_name("N");
+  map_cmd->add_option("--report", map.report,
+                      "Write a JSON report of the map to this file (also when it fails)");
+  map_cmd->footer(std::string(R"(
+IN is read and given the lossless fixes only (see 'check'); a mesh that is still not usable is
+refused (exit 1): run 'spheremorph repair' first.
+
+Initial maps (--init; the default is )") +
+                  map.init + R"():
+  laplace  the paper, section 3.1: radial projection V/|V|, then each vertex moved to the
+           normalised area-weighted sum of the centroids of its faces until no face is folded.
+           Fails (exit 6, MAP_FAILED) when it collapses or stalls, as it can on long limbs.
+  thermal  the paper, section 3.1 (Brechbuehler, Gerig, Kuebler 1995): latitude from a Laplace
+           solve between poles at the ends of the mesh diameter, longitude from a second solve
+           with a date line from pole to pole.
+  tutte    ours: the radial projection when it is already fold-free (the optimum of the paper
+           objective); otherwise a Tutte embedding (uniform weights) of the mesh minus one
+           vertex star, its link fixed on a convex polygon, lifted to the sphere by inverse
+           gnomonic projection, which keeps every face positively oriented in exact arithmetic.
+The optimisation starts from the initial map even when rounding or the method left folded
+faces, never makes them worse and usually unfolds them; folds that remain fail the map (exit 6).
+Objectives (--objective), optimised with no face ever folded:
+  paper    eq. 5: maximise the mean of S(v) . M(v), M(v) the unit direction of v from the
+           centre, so each vertex stays close to its own direction.
+  area     eqs. 2-3, the variant the paper rejected: equal face areas 4 pi / #F (a penalty),
+           maximise the mean cosine of the edge arcs.
+
+OUT (.obj or .ply) holds the same faces as IN after the lossless fixes, in the same order, and
+one vertex per vertex of IN (same order) at its unit vector on the sphere. It is written only
+when the map is certified: every vertex within 1e-12 of the unit sphere, every face positively
+oriented (exact predicate), spherical face areas summing to 4 pi, so no two faces overlap.
+A one-line summary goes to stderr; progress too for runs longer than half a second (not with
+--quiet).
+)" + kFooter);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -116,6 +175,7 @@ a file usable, check says so; 'spheremorph repair IN -o OUT' then writes the fix
     if (check_cmd->parsed()) return run_check(check, read, log);
     if (repair_cmd->parsed()) return run_repair(repair, read, log);
     if (convert_cmd->parsed()) return run_convert(convert, read, log);
+    if (map_cmd->parsed()) return run_map(map, read, log);
   } catch (const Error& e) {
     log.error(e.what());
     return exit_code_for(e.code());

@@ -1,2 +1,237 @@
-// map.cpp: placeholder.
+// spheremorph map IN -o OUT [--init NAME] [--objective NAME] [--max-iterations N] [--report R]
+//
+// Read, the lossless fixes, map_to_sphere, write OUT = the prepared faces with the unit vectors
+// as positions. OUT is written only for a certified map; the report (when asked for) is written
+// in every case after the input was read, so a failed run leaves its reason on disk.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <string>
+
 #include "commands.h"
+#include "describe.h"
+#include "exit_codes.h"
+#include "spheremorph/io.h"
+#include "spheremorph/report_json.h"
+#include "spheremorph/sphere_map.h"
+
+namespace spheremorph::cli {
+namespace {
+
+using json = nlohmann::ordered_json;
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+json number_or_null(double x) { return x >= 0 ? json(x) : json(nullptr); }
+
+/// Progress lines on stderr: none in the first half second (quick runs stay silent), then at
+/// most one every half second. The library may call from worker threads, so a call that finds
+/// another one printing is dropped rather than waited for.
+class ProgressPrinter {
+ public:
+  explicit ProgressPrinter(bool enabled) : enabled_(enabled), start_(Clock::now()) {}
+
+  void operator()(const std::string& stage, double fraction, const std::string& note) {
+    if (!enabled_) return;
+    std::unique_lock<std::mutex> lock(mutex_, std::try_to_lock);
+    if (!lock.owns_lock()) return;
+    const Clock::time_point now = Clock::now();
+    if (now - start_ < kInterval || (printed_ && now - last_ < kInterval)) return;
+    printed_ = true;
+    last_ = now;
+    std::string line = "  map: " + stage;
+    if (fraction >= 0) {
+      char pct[32];
+      std::snprintf(pct, sizeof pct, " %3.0f%%", 100.0 * std::min(fraction, 1.0));
+      line += pct;
+    }
+    if (!note.empty()) line += " (" + note + ")";
+    char t[48];
+    std::snprintf(t, sizeof t, ", %.1f s", std::chrono::duration<double>(now - start_).count());
+    line += t;
+    std::fprintf(stderr, "%s\n", line.c_str());
+  }
+
+ private:
+  static constexpr std::chrono::milliseconds kInterval{500};
+  bool enabled_;
+  Clock::time_point start_, last_;
+  bool printed_ = false;
+  std::mutex mutex_;
+};
+
+/// The times the command measured itself; negative = not reached.
+struct Seconds {
+  double read = -1, prepare = -1, write = -1, total = -1;
+};
+
+/// The whole report: file and output, the map part (with the command's own times merged into
+/// `seconds`), then the lossless fixes.
+json report_object(const std::string& input, const std::string* output, const std::string& map_part,
+                   const Seconds& sec, const std::vector<FixNote>& fixes) {
+  const json m = json::parse(map_part);
+  json r;
+  r["file"] = input;
+  r["output"] = output ? json(*output) : json(nullptr);
+  for (const auto& [key, value] : m.items()) {
+    if (key != "seconds") {
+      r[key] = value;
+      continue;
+    }
+    r["seconds"] =
+        json{{"read", number_or_null(sec.read)},   {"prepare", number_or_null(sec.prepare)},
+             {"normalise", value["normalise"]},    {"init", value["init"]},
+             {"optimise", value["optimise"]},      {"certify", value["certify"]},
+             {"write", number_or_null(sec.write)}, {"total", number_or_null(sec.total)}};
+  }
+  json f = json::array();
+  for (const FixNote& n : fixes) {
+    f.push_back({{"step", n.step}, {"count", n.count}, {"message", n.message}});
+  }
+  r["fixes"] = f;
+  return r;
+}
+
+/// Writes the report when one was asked for; false (after logging) when writing failed.
+bool write_report(const std::string& path, const json& report, const Log& log) {
+  if (path.empty()) return true;
+  try {
+    write_file_atomically(path, report.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
+    return true;
+  } catch (const Error& e) {
+    log.error(e.what());
+    return false;
+  }
+}
+
+std::string fixed(double x, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, x);
+  return buf;
+}
+
+std::string general(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.4g", x);
+  return buf;
+}
+
+}  // namespace
+
+int run_map(const MapArgs& args, const ReadOptions& read, const Log& log) {
+  const Clock::time_point t_start = Clock::now();
+  // Everything that can be refused without reading is refused first, before any work.
+  const Format out_format = format_from_extension(args.output);
+  if (out_format != Format::Obj && out_format != Format::Ply) {
+    log.error(args.output + ": map writes .obj or .ply (the extension names the format)");
+    return kUsage;
+  }
+  SphereMapOptions options;
+  const auto init = parse_sphere_init(args.init);
+  const auto objective = parse_sphere_objective(args.objective);
+  if (!init || !objective) {
+    log.error(!init ? "unknown --init " + args.init + " (use laplace, thermal or tutte)"
+                    : "unknown --objective " + args.objective + " (use paper or area)");
+    return kUsage;
+  }
+  options.init = *init;
+  options.objective = *objective;
+  options.optimise.max_iterations = args.max_iterations;
+  auto progress = std::make_shared<ProgressPrinter>(!log.quiet);
+  options.progress = [progress](const std::string& stage, double fraction,
+                                const std::string& note) { (*progress)(stage, fraction, note); };
+
+  Seconds sec;
+  Clock::time_point t0 = Clock::now();
+  PolygonSoup soup;
+  if (!read_input(args.input, read, log, soup)) return kUnreadable;
+  sec.read = seconds_since(t0);
+
+  t0 = Clock::now();
+  const PrepareResult prepared = prepare(soup);
+  sec.prepare = seconds_since(t0);
+  log.detail(args.input + ": " + describe_counts(prepared.before));
+  print_details(soup.warnings, prepared, Subject::Result, log.quiet, log.verbose);
+  if (!prepared.usable()) {
+    const Diagnostic& first = prepared.after.problems.front();
+    const Error e(first.code, first.message);
+    sec.total = seconds_since(t_start);
+    write_report(args.report,
+                 report_object(args.input, nullptr,
+                               sphere_map_failure_json(prepared.after.vertices,
+                                                       prepared.after.faces, options, e),
+                               sec, prepared.fixes),
+                 log);
+    log.error(args.input + ": not usable, so it cannot be mapped (see 'spheremorph check'; " +
+              "'spheremorph repair' may fix it); " + args.output + " not written");
+    return kNotUsable;
+  }
+  const Mesh mesh = to_mesh(prepared.soup);
+
+  SphereMap map;
+  try {
+    map = map_to_sphere(mesh, options);
+    if (!map.certificate.certified) {
+      throw Error(ErrorCode::NotCertified, map.certificate.failure.empty()
+                                               ? std::string("the map failed its certificate")
+                                               : map.certificate.failure);
+    }
+  } catch (const Error& e) {
+    sec.total = seconds_since(t_start);
+    // A certificate failure keeps the map's figures in the report; a thrown failure has none.
+    const std::string part =
+        map.stats.vertices > 0 ? sphere_map_json(map, options)
+                               : sphere_map_failure_json(mesh.V.rows(), mesh.F.rows(), options, e);
+    write_report(args.report, report_object(args.input, nullptr, part, sec, prepared.fixes), log);
+    log.error(args.input + ": " + e.what() + "; " + args.output + " not written");
+    const int code = exit_code_for(e.code());
+    return code == kNotUsable || code == kUsage ? kMapFailed : code;
+  }
+
+  t0 = Clock::now();
+  try {
+    write_mesh(args.output, Mesh{map.S, mesh.F}, out_format);
+  } catch (const Error& e) {
+    log.error(e.what());
+    sec.total = seconds_since(t_start);
+    write_report(
+        args.report,
+        report_object(args.input, nullptr, sphere_map_json(map, options), sec, prepared.fixes),
+        log);
+    return e.code() == ErrorCode::Internal ? kInternal : kWriteFailed;
+  }
+  sec.write = seconds_since(t0);
+  sec.total = seconds_since(t_start);
+  if (!write_report(args.report,
+                    report_object(args.input, &args.output, sphere_map_json(map, options), sec,
+                                  prepared.fixes),
+                    log)) {
+    return kWriteFailed;
+  }
+
+  const SphereMapStats& s = map.stats;
+  const SphereCertificate& c = map.certificate;
+  log.detail("  init: " + s.init_detail);
+  log.detail("  objective " + std::string(sphere_objective_name(options.objective)) + ": " +
+             general(s.objective_initial) + " -> " + general(s.objective_final) +
+             (s.converged ? " (converged)" : " (iteration cap)"));
+  log.detail("  distortion: face area ratio " + general(map.distortion.area_ratio_min) + " .. " +
+             general(map.distortion.area_ratio_max) + ", mean angle error " +
+             general(map.distortion.angle_error_mean_deg) + " deg, mean conformal ratio " +
+             general(map.distortion.conformal_mean));
+  log.info("wrote " + args.output + ": " + std::to_string(s.vertices) +
+           " vertices on the sphere (init " + sphere_init_name(options.init) + ", " +
+           std::to_string(s.iterations) + " iterations, " + fixed(sec.total, 3) + " s); " +
+           (c.certified ? "certified" : "NOT certified") + ", " + std::to_string(c.flipped_faces) +
+           " flipped faces, area sum " + fixed(c.area_sum_over_4pi, 12) +
+           " x 4pi, min face area ratio " + general(c.min_face_area_ratio));
+  return kOk;
+}
+
+}  // namespace spheremorph::cli

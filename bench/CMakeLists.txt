@@ -1,3 +1,9 @@
 add_executable(bench_io io.cpp)
 target_link_libraries(bench_io PRIVATE spheremorph)
 target_include_directories(bench_io PRIVATE ${PROJECT_SOURCE_DIR}/src)
+
+add_executable(bench_sphere_map sphere_map.cpp)
+target_link_libraries(bench_sphere_map PRIVATE spheremorph)
+target_include_directories(bench_sphere_map PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_definitions(bench_sphere_map PRIVATE
+  SPHEREMORPH_SHARED_DIR="${SPHEREMORPH_SHARED_DIR}")

@@ -14,7 +14,9 @@
 #include "spheremorph/errors.h"
 #include "spheremorph/io.h"
 #include "spheremorph/mesh.h"
+#include "spheremorph/repair.h"
 #include "spheremorph/soup.h"
+#include "spheremorph/subdivide.h"
 
 namespace spheremorph::test {
 
@@ -124,5 +126,31 @@ inline std::string expect_parse_error(const std::string& text, Format format,
 }
 
 inline Mesh tetrahedron_mesh() { return to_mesh(tetrahedron()); }
+
+/// A usable mesh of ../shared/meshes, read and given the lossless fixes (horse.ply is flipped).
+inline Mesh usable_mesh(const std::string& name) {
+  return prepare_usable_mesh(read_soup(shared_mesh(name)));
+}
+
+/// Every usable genus-0 mesh of ../shared/meshes (README table), smallest first.
+inline std::vector<std::string> usable_mesh_names() {
+  return {"spot_small.obj", "fish.obj",      "bunny_small.obj", "goathead.obj", "spot.obj",
+          "spot_quads.obj", "wingnut.obj",   "bunny.obj",       "penguin.obj",  "max_planck.obj",
+          "fandisk.obj",    "human_man.obj", "human_woman.obj", "cat.obj",      "hand.obj",
+          "plane.obj",      "armadillo.obj", "horse.ply"};
+}
+
+/// A star-shaped closed mesh around the origin: an octahedron subdivided `levels` times, each
+/// vertex pushed to radius 1 + amplitude * (a deterministic pseudo-random number in [-1, 1]).
+inline Mesh star_sphere(int levels, double amplitude) {
+  Mesh m = subdivide_midpoint(to_mesh(octahedron()), levels);
+  std::uint64_t state = 0x9E3779B97F4A7C15ull;
+  for (Eigen::Index v = 0; v < m.V.rows(); ++v) {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    const double r = static_cast<double>(state >> 11) / static_cast<double>(1ull << 53);
+    m.V.row(v) = m.V.row(v).normalized() * (1 + amplitude * (2 * r - 1));
+  }
+  return m;
+}
 
 }  // namespace spheremorph::test

@@ -19,9 +19,9 @@ namespace spheremorph {
 using ProgressFn = std::function<void(double fraction, const std::string& note)>;
 
 struct InitResult {
-  Eigen::MatrixX3d S;   ///< #V x 3 unit vectors
-  int iterations = 0;   ///< smoothing iterations (laplace) or solver iterations; 0 when none
-  std::string detail;   ///< one line on what was done (poles, cut vertex, ...)
+  Eigen::MatrixX3d S;  ///< #V x 3 unit vectors
+  int iterations = 0;  ///< smoothing iterations (laplace) or solver iterations; 0 when none
+  std::string detail;  ///< one line on what was done (poles, cut vertex, ...)
 };
 
 struct LaplaceInitOptions {
@@ -56,7 +56,8 @@ struct TutteInitOptions {
 /// (uniform weights) of the mesh minus one vertex star, with the star's link fixed on a convex
 /// polygon, lifted to the sphere by inverse gnomonic (central) projection, which maps straight
 /// edges to great-circle arcs and so keeps every face positively oriented; the removed vertex goes
-/// to the antipode. \throw Error(MapFailed) if rounding leaves folded faces it cannot repair.
+/// to the south pole. In crowded regions (long limbs) rounding can leave folded faces; the detail
+/// line counts them and the optimisation unfolds them. \throw Error(MapFailed) if a solve fails.
 InitResult tutte_init(const Mesh& centred, const TutteInitOptions& options = {});
 
 }  // namespace spheremorph

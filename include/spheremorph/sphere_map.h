@@ -18,15 +18,17 @@ namespace spheremorph {
 enum class SphereInit { Laplace, Thermal, Tutte };
 enum class SphereObjective { Paper, Area };
 
-const char* sphere_init_name(SphereInit init);                   ///< "laplace", "thermal", "tutte"
+const char* sphere_init_name(SphereInit init);  ///< "laplace", "thermal", "tutte"
 std::optional<SphereInit> parse_sphere_init(std::string_view name);  ///< nullopt when unknown
-const char* sphere_objective_name(SphereObjective objective);    ///< "paper", "area"
+const char* sphere_objective_name(SphereObjective objective);        ///< "paper", "area"
 std::optional<SphereObjective> parse_sphere_objective(std::string_view name);
 
 struct SphereMapOptions {
-  SphereInit init = SphereInit::Tutte;
+  /// thermal: it certified every usable shared mesh and gave the best objective on the benchmark
+  /// (bench/sphere_map); tutte is fold-free in exact arithmetic but crowds long limbs.
+  SphereInit init = SphereInit::Thermal;
   SphereObjective objective = SphereObjective::Paper;
-  OptimiseOptions optimise;       ///< max_iterations, tolerance, unit_targets
+  OptimiseOptions optimise;  ///< max_iterations, tolerance, unit_targets
   int laplace_max_iterations = 20000;
   /// Stage name ("init", "optimise", "certify") and fraction done (-1 when unknown).
   std::function<void(const std::string& stage, double fraction, const std::string& note)> progress;
@@ -34,14 +36,15 @@ struct SphereMapOptions {
 
 struct SphereMapStats {
   std::int64_t vertices = 0, faces = 0;
-  std::int64_t constraints = 0;   ///< #V + 3 #F
+  std::int64_t constraints = 0;  ///< #V + 3 #F
   int init_iterations = 0;
-  int iterations = 0;             ///< optimisation sweeps
+  int iterations = 0;  ///< optimisation sweeps
   bool converged = false;
   std::string init_detail;
-  double objective_initial = 0;   ///< paper objective of the initial map (mean cosine)
-  double objective_final = 0;     ///< and of the result
-  double area_error_max = -1;     ///< objective area only: largest relative face-area deviation
+  std::int64_t folded_at_start = 0;  ///< folded faces of the initial map (the optimisation starts)
+  double objective_initial = 0;      ///< paper objective of the initial map (mean cosine)
+  double objective_final = 0;        ///< and of the result
+  double area_error_max = -1;        ///< objective area only: largest relative face-area deviation
   double seconds_normalise = 0, seconds_init = 0, seconds_optimise = 0, seconds_certify = 0;
 };
 
@@ -55,8 +58,10 @@ struct SphereMap {
 
 /// Maps a usable mesh (closed, manifold, genus 0, outward, no zero-area face: what
 /// prepare_usable_mesh returns) onto the unit sphere and certifies the result.
-/// \throw Error(MapFailed) when the initialiser cannot give a fold-free start,
-/// Error(NotCertified) when the result fails its certificate (the message names the faces).
+/// The optimisation starts from the initial map even when it has folded faces (it never makes
+/// them worse and usually unfolds them). \throw Error(MapFailed) when the initialiser fails or
+/// folded faces of its map remain, Error(NotCertified) when the result fails its certificate for
+/// another reason (the message names the faces).
 SphereMap map_to_sphere(const Mesh& mesh, const SphereMapOptions& options = {});
 
 }  // namespace spheremorph

@@ -1,13 +1,12 @@
 // sphere_optimise.h: the paper's constrained optimisation of a sphere map (§3.2), and the
 // area/angle variant the paper rejected.
 //
-// Both keep the feasible set strictly: the input map must have every face positively oriented
-// (det[S0, S1, S2] > 0, eq. 4) and every vertex on the unit sphere (eq. 1), and no step ever
-// breaks either (each vertex move is clamped so that every incident face keeps a positive
-// orientation, and the final orientation of every moved face is checked with the exact
-// predicate). Each iteration is one sweep over all vertices, O(#V + #F); vertices are processed
-// by colour classes of a deterministic greedy colouring, so the result does not depend on the
-// number of threads.
+// Both keep the feasible set strictly: every vertex stays on the unit sphere (eq. 1) and no step
+// ever folds a positively oriented face (eq. 4: det[S0, S1, S2] > 0; each vertex move is clamped,
+// and every moved face's orientation is checked with the exact predicate). A start with folded
+// faces is accepted; those faces are never made worse, and the moves usually unfold them. Each
+// iteration is one sweep over all vertices, O(#V + #F); vertices are processed by colour classes of
+// a deterministic greedy colouring, so the result does not depend on the number of threads.
 #pragma once
 
 #include <Eigen/Core>
@@ -24,6 +23,11 @@ struct OptimiseOptions {
   /// Targets M(v) of eq. 5 normalised to unit length (default) or the centred positions as they
   /// are (each vertex then weighs with its distance from the centre).
   bool unit_targets = true;
+  /// No move takes a face's orientation det[S0, S1, S2] below this fraction of the mean over the
+  /// faces (8π / #F for small faces), unless it is already below: then it may only grow.
+  double floor_fraction = 1e-3;
+  /// Start by rotating the map rigidly to maximise the objective (kept only if no face folds).
+  bool align_rotation = true;
   ProgressFn progress;
 };
 
@@ -40,8 +44,7 @@ struct OptimiseResult {
 /// unit length when `unit_targets`. 1 means every vertex sits in its own direction.
 double paper_objective(const Mesh& centred, const Eigen::MatrixX3d& S, bool unit_targets = true);
 
-/// Maximises paper_objective over feasible maps (see the file comment for why maximise).
-/// \pre every face of S positively oriented. \throw Error(InvalidArgument) if not.
+/// Maximises paper_objective over feasible maps (see optimise_paper.cpp for why maximise).
 OptimiseResult optimise_paper(const Mesh& centred, Eigen::MatrixX3d& S,
                               const OptimiseOptions& options = {});
 

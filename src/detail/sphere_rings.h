@@ -22,18 +22,20 @@ VertexRings vertex_rings(const Eigen::MatrixX3i& F, std::int64_t vertex_count);
 /// The vertices grouped into classes of pairwise non-adjacent vertices (greedy colouring in
 /// vertex order: deterministic). Vertices of one class can move at the same time.
 struct Colouring {
-  std::vector<int> vertices;            ///< all vertices, class by class
+  std::vector<int> vertices;               ///< all vertices, class by class
   std::vector<std::int64_t> class_offset;  ///< #classes + 1
 };
 Colouring colour_vertices(const VertexRings& rings);
 
 /// Moves vertex v from S(v) along the chord towards the unit vector `target`, as far as the faces
-/// around v allow: each incident face's orientation det must stay >= min(its current value,
-/// `floor`) (so faces above the floor never go below it, faces below it never get thinner). The
-/// new position is normalised and accepted only if every incident face is then positively
-/// oriented under the exact predicate. Returns the fraction of the chord travelled (0: not moved).
+/// around v allow: a positively oriented incident face may shrink (its det) to min(`floor`, half
+/// its value) and must stay positive under the exact predicate; a folded or flat one (det <= 0)
+/// must not get worse; no edge at v may grow beyond 120 degrees. The new position is normalised.
+/// Returns the fraction of the chord travelled (0: not moved).
 /// When target is more than 90° from S(v), the move aims at the point 90° away towards it.
+/// With `blocking`, receives the ring slot (index into rings.pairs) of the face that stopped the
+/// move short of the target, or -1 when none did.
 double move_towards(int v, const Eigen::Vector3d& target, Eigen::MatrixX3d& S,
-                    const VertexRings& rings, double floor);
+                    const VertexRings& rings, double floor, std::int64_t* blocking = nullptr);
 
 }  // namespace spheremorph::detail

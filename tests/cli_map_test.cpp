@@ -1,0 +1,291 @@
+// End-to-end tests of `spheremorph map`: exit codes, the output mesh, the report, determinism.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "helpers.h"
+#include "spheremorph/certificate.h"
+#include "spheremorph/io.h"
+#include "spheremorph/repair.h"
+#include "spheremorph/sphere_map.h"
+
+namespace fs = std::filesystem;
+using namespace spheremorph;
+using spheremorph::test::cli_path;
+using spheremorph::test::shared_mesh;
+using spheremorph::test::temp_dir;
+using spheremorph::test::write_temp;
+using json = nlohmann::json;
+
+namespace {
+
+struct CliRun {
+  int code = -1;
+  std::string out;
+};
+
+// Runs the tool with arguments (already shell-quoted where needed); stderr is dropped unless
+// merged into the captured output.
+CliRun run_cli(const std::string& args, bool merge_stderr = false) {
+  const std::string cmd =
+      "timeout 300 " + cli_path() + " " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
+  CliRun r;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int status = ::pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return r;
+}
+
+std::string q(const std::string& s) { return "'" + s + "'"; }
+std::string tmp(const std::string& name) { return (temp_dir() / name).string(); }
+
+/// The library's default initial map, which the command uses without --init.
+std::string default_init() { return sphere_init_name(SphereMapOptions{}.init); }
+
+json read_json(const std::string& path) { return json::parse(read_file(path)); }
+
+/// Checks an output of `map` against its input: the faces of prepare_usable_mesh(input) in the
+/// same order, unit vectors as positions, and a certificate.
+void expect_sphere_map_of(const std::string& input, const std::string& output) {
+  const Mesh in = prepare_usable_mesh(read_soup(input));
+  const PolygonSoup out = read_soup(output);
+  ASSERT_EQ(static_cast<Eigen::Index>(out.positions.size()), in.V.rows());
+  ASSERT_EQ(out.face_count(), in.F.rows());
+  Eigen::MatrixX3i F(in.F.rows(), 3);
+  for (std::int64_t f = 0; f < out.face_count(); ++f) {
+    ASSERT_EQ(out.face_size(f), 3) << "face " << f;
+    for (int k = 0; k < 3; ++k) F(f, k) = out.face_begin(f)[k];
+  }
+  ASSERT_EQ(F, in.F);
+  Eigen::MatrixX3d S(in.V.rows(), 3);
+  for (std::size_t v = 0; v < out.positions.size(); ++v) {
+    const auto& p = out.positions[v];
+    const double norm = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+    ASSERT_LE(std::abs(norm - 1), 1e-12) << "vertex " << v;
+    S.row(static_cast<Eigen::Index>(v)) << p[0], p[1], p[2];
+  }
+  const SphereCertificate c = certify_sphere_map(F, S);
+  EXPECT_TRUE(c.certified) << c.failure;
+  EXPECT_EQ(c.flipped_faces, 0);
+}
+
+const char* const kReportKeys[] = {"file",
+                                   "vertices",
+                                   "faces",
+                                   "constraints",
+                                   "iterations",
+                                   "init_iterations",
+                                   "converged",
+                                   "seconds",
+                                   "init",
+                                   "objective",
+                                   "certified",
+                                   "flipped_faces",
+                                   "area_sum_over_4pi",
+                                   "min_face_area_ratio",
+                                   "max_norm_error",
+                                   "objective_initial",
+                                   "objective_final",
+                                   "area_error_max",
+                                   "distortion",
+                                   "fixes",
+                                   "frame",
+                                   "init_detail",
+                                   "failure"};
+
+}  // namespace
+
+TEST(CliMap, Help) {
+  const CliRun h = run_cli("map --help");
+  EXPECT_EQ(h.code, 0);
+  for (const char* word : {"--init", "laplace", "thermal", "tutte", "--objective", "paper", "area",
+                           "--max-iterations", "--report", "certified", "Exit codes"}) {
+    EXPECT_NE(h.out.find(word), std::string::npos) << word;
+  }
+  const CliRun top = run_cli("--help");
+  EXPECT_NE(top.out.find("map"), std::string::npos);
+}
+
+TEST(CliMap, DefaultMapOfSpotSmallIsCertifiedAndReported) {
+  const std::string in = shared_mesh("spot_small.obj");
+  const std::string out = tmp("spot_small_sphere.obj");
+  const std::string report = tmp("spot_small_report.json");
+  ASSERT_EQ(run_cli("map " + q(in) + " -o " + q(out) + " --report " + q(report)).code, 0);
+  expect_sphere_map_of(in, out);
+  const json j = read_json(report);
+  for (const char* k : kReportKeys) EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_EQ(j["file"], in);
+  EXPECT_EQ(j["output"], out);
+  EXPECT_EQ(j["certified"], true);
+  EXPECT_EQ(j["flipped_faces"], 0);
+  EXPECT_EQ(j["vertices"], 829);
+  EXPECT_EQ(j["faces"], 1654);
+  EXPECT_EQ(j["constraints"], 829 + 3 * 1654);
+  EXPECT_EQ(j["init"], default_init());
+  EXPECT_EQ(j["objective"], "paper");
+  EXPECT_TRUE(j["failure"].is_null());
+  EXPECT_TRUE(j["area_error_max"].is_null());
+  EXPECT_NEAR(j["area_sum_over_4pi"].get<double>(), 1.0, 1e-9);
+  EXPECT_GT(j["min_face_area_ratio"].get<double>(), 0);
+  EXPECT_LE(j["max_norm_error"].get<double>(), 1e-12);
+  EXPECT_GE(j["objective_final"].get<double>(), j["objective_initial"].get<double>());
+  for (const char* k :
+       {"read", "prepare", "normalise", "init", "optimise", "certify", "write", "total"}) {
+    ASSERT_TRUE(j["seconds"].contains(k)) << k;
+    EXPECT_TRUE(j["seconds"][k].is_number()) << k;
+    EXPECT_GE(j["seconds"][k].get<double>(), 0) << k;
+  }
+  for (const char* k :
+       {"area_ratio_min", "area_ratio_max", "area_log2_mean_abs", "angle_error_mean_deg",
+        "angle_error_max_deg", "conformal_mean", "direction_mean_deg"}) {
+    EXPECT_TRUE(j["distortion"].contains(k)) << k;
+  }
+  EXPECT_TRUE(j["fixes"].is_array());
+  EXPECT_EQ(j["frame"]["centre"].size(), 3u);
+  EXPECT_GT(j["frame"]["scale"].get<double>(), 0);
+}
+
+TEST(CliMap, PlyOutputHoldsTheSameMap) {
+  const std::string in = shared_mesh("spot_small.obj");
+  const std::string obj = tmp("spot_small_same.obj"), ply = tmp("spot_small_same.ply");
+  ASSERT_EQ(run_cli("map " + q(in) + " -o " + q(obj)).code, 0);
+  ASSERT_EQ(run_cli("map " + q(in) + " -o " + q(ply)).code, 0);
+  expect_sphere_map_of(in, ply);
+  // Both writers keep the doubles exactly.
+  EXPECT_EQ(read_soup(obj).positions, read_soup(ply).positions);
+}
+
+TEST(CliMap, EveryInitIsAccepted) {
+  const std::string in = shared_mesh("spot_small.obj");
+  for (const char* init : {"laplace", "thermal", "tutte"}) {
+    SCOPED_TRACE(init);
+    const std::string out = tmp(std::string("spot_small_") + init + ".obj");
+    const std::string report = tmp(std::string("spot_small_") + init + ".json");
+    const CliRun r =
+        run_cli("map " + q(in) + " -o " + q(out) + " --init " + init + " --report " + q(report));
+    ASSERT_EQ(r.code, 0);
+    expect_sphere_map_of(in, out);
+    const json j = read_json(report);
+    EXPECT_EQ(j["init"], init);
+    EXPECT_EQ(j["certified"], true);
+  }
+}
+
+TEST(CliMap, AreaObjectiveReportsItsAreaError) {
+  const std::string in = shared_mesh("spot_small.obj");
+  const std::string out = tmp("spot_small_area.obj"), report = tmp("spot_small_area.json");
+  ASSERT_EQ(
+      run_cli("map " + q(in) + " -o " + q(out) + " --objective area --report " + q(report)).code,
+      0);
+  expect_sphere_map_of(in, out);
+  const json j = read_json(report);
+  EXPECT_EQ(j["objective"], "area");
+  ASSERT_TRUE(j["area_error_max"].is_number());
+  EXPECT_GE(j["area_error_max"].get<double>(), 0);
+}
+
+// No sweeps: the initial map, at most rigidly rotated to a better objective, still certified.
+TEST(CliMap, MaxIterationsZeroRunsNoSweeps) {
+  const std::string in = shared_mesh("spot_small.obj");
+  const std::string out = tmp("spot_small_it0.obj"), report = tmp("spot_small_it0.json");
+  ASSERT_EQ(
+      run_cli("map " + q(in) + " -o " + q(out) + " --max-iterations 0 --report " + q(report)).code,
+      0);
+  expect_sphere_map_of(in, out);
+  const json j = read_json(report);
+  EXPECT_EQ(j["iterations"], 0);
+  EXPECT_EQ(j["max_iterations"], 0);
+  EXPECT_GE(j["objective_final"].get<double>(), j["objective_initial"].get<double>());
+}
+
+TEST(CliMap, UsageErrorsExit4AndWriteNothing) {
+  const std::string in = shared_mesh("spot_small.obj");
+  const std::string out = tmp("usage.obj");
+  EXPECT_EQ(run_cli("map " + q(in) + " -o " + q(out) + " --init harmonic").code, 4);
+  EXPECT_EQ(run_cli("map " + q(in) + " -o " + q(out) + " --objective volume").code, 4);
+  EXPECT_EQ(run_cli("map " + q(in) + " -o " + q(out) + " --max-iterations -1").code, 4);
+  EXPECT_EQ(run_cli("map " + q(in)).code, 4);  // no -o
+  EXPECT_FALSE(fs::exists(out));
+  // Only .obj and .ply hold a sphere map; the extension is refused before any work.
+  for (const char* ext : {"off", "stl", "glb", "xyz"}) {
+    const std::string bad = tmp(std::string("usage.") + ext);
+    const std::string report = tmp(std::string("usage_") + ext + ".json");
+    EXPECT_EQ(run_cli("map " + q(in) + " -o " + q(bad) + " --report " + q(report)).code, 4) << ext;
+    EXPECT_FALSE(fs::exists(bad)) << ext;
+    EXPECT_FALSE(fs::exists(report)) << ext;
+  }
+}
+
+TEST(CliMap, UnreadableInputExits2) {
+  const std::string out = tmp("unreadable.obj");
+  EXPECT_EQ(run_cli("map " + q(tmp("does-not-exist.obj")) + " -o " + q(out)).code, 2);
+  const std::string bad = write_temp("map_bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 0\n");
+  EXPECT_EQ(run_cli("map " + q(bad) + " -o " + q(out)).code, 2);
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(CliMap, UnusableInputExits1WithTheReasonAndNoOutput) {
+  const std::string out = tmp("bob_sphere.obj"), report = tmp("bob_report.json");
+  const CliRun r = run_cli(
+      "map " + q(shared_mesh("bob.ply")) + " -o " + q(out) + " --report " + q(report), true);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("genus"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out));
+  const json j = read_json(report);
+  EXPECT_EQ(j["certified"], false);
+  EXPECT_EQ(j["failure_code"], "GENUS");
+  EXPECT_TRUE(j["output"].is_null());
+}
+
+TEST(CliMap, SameInputGivesByteIdenticalOutputs) {
+  const std::string in = shared_mesh("bunny.obj");
+  for (const char* ext : {"obj", "ply"}) {
+    const std::string a = tmp(std::string("bunny_a.") + ext);
+    const std::string b = tmp(std::string("bunny_b.") + ext);
+    ASSERT_EQ(run_cli("map " + q(in) + " -o " + q(a)).code, 0);
+    ASSERT_EQ(run_cli("map " + q(in) + " -o " + q(b)).code, 0);
+    EXPECT_EQ(read_file(a), read_file(b)) << ext;
+  }
+}
+
+TEST(CliMap, QuietPrintsNothingOnSuccess) {
+  const std::string out = tmp("quiet.obj");
+  const CliRun r =
+      run_cli("--quiet map " + q(shared_mesh("spot_small.obj")) + " -o " + q(out), true);
+  EXPECT_EQ(r.code, 0);
+  EXPECT_EQ(r.out, "");
+  // Without --quiet the one-line summary names the figures.
+  const CliRun loud = run_cli("map " + q(shared_mesh("spot_small.obj")) + " -o " + q(out), true);
+  EXPECT_EQ(loud.code, 0);
+  for (const std::string word :
+       {std::string("829 vertices"), "init " + default_init(), std::string("iterations"),
+        std::string("certified"), std::string("0 flipped faces"), std::string("area sum"),
+        std::string("min face area ratio")}) {
+    EXPECT_NE(loud.out.find(word), std::string::npos) << word << "\n" << loud.out;
+  }
+}
+
+// horse.ply is oriented inward: the lossless fixes flip it, the report lists the flip, and the
+// output has the flipped faces (those of prepare_usable_mesh).
+TEST(CliMap, InwardHorseMapsAfterTheAutomaticFlip) {
+  const std::string in = shared_mesh("horse.ply");
+  const std::string out = tmp("horse_sphere.ply"), report = tmp("horse_report.json");
+  ASSERT_EQ(run_cli("map " + q(in) + " -o " + q(out) + " --report " + q(report)).code, 0);
+  expect_sphere_map_of(in, out);
+  const json j = read_json(report);
+  EXPECT_EQ(j["vertices"], 48485);
+  EXPECT_EQ(j["certified"], true);
+  EXPECT_EQ(j["flipped_faces"], 0);
+  bool flip = false;
+  for (const auto& f : j["fixes"]) flip = flip || f["step"] == "flip";
+  EXPECT_TRUE(flip) << j["fixes"].dump();
+}

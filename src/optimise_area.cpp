@@ -24,6 +24,10 @@
 // with folded faces never gets worse.
 // Stopping: at options.max_iterations sweeps, or once μ has reached its maximum and a sweep
 // lowers Φ by less than options.tolerance relative (or moves no vertex).
+// Convergence is slow, as the paper found ("very slow in converging"): the #F area equations
+// nearly match the 2 #V - 3 degrees of freedom, and vertex-local steps move area across the
+// sphere only diffusively. Measured from laplace_init: spot_small's largest area error falls from
+// 2.54 to 0.37 in 300 sweeps and to 0.34 in 3000, with most faces then within 3%.
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>

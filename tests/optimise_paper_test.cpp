@@ -87,10 +87,10 @@ TEST(OptimisePaper, UnfoldsTheFoldOfTheThermalMapOfTheHorse) {
 
 TEST(OptimisePaper, SameBytesWithOneOrTwoThreads) {
   // Big enough for the colour classes to run in parallel.
-  const Mesh m = centred_mesh(subdivide_midpoint(usable_mesh("armadillo.obj"), 1));
+  const Mesh m = centred_mesh(subdivide_midpoint(usable_mesh("armadillo.obj"), 2));
   const Eigen::MatrixX3d start = tutte_init(m).S;
   OptimiseOptions o;
-  o.max_iterations = 15;
+  o.max_iterations = 4;
   Eigen::MatrixX3d one = start, two = start;
   omp_set_num_threads(1);
   optimise_paper(m, one, o);

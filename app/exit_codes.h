@@ -12,7 +12,8 @@ enum Exit : int {
   kWriteFailed = 3,  ///< an output could not be written
   kUsage = 4,        ///< bad command line
   kInternal = 5,     ///< internal error or out of memory (a bug: please report it)
-  kMapFailed = 6,    ///< a usable mesh could not be mapped onto the sphere (MAP_FAILED, NOT_CERTIFIED)
+  kMapFailed =
+      6,  ///< a usable mesh could not be mapped onto the sphere (MAP_FAILED, NOT_CERTIFIED)
 };
 
 /// The exit code for an error thrown after the input was read (preparing or writing): anything

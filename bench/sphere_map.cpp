@@ -18,6 +18,8 @@
 //   --max-vertices N  only meshes of at most N vertices
 //   --init NAME       only this initial map (laplace, thermal or tutte)
 //   --meshes DIR      the folder of the shared meshes (default: the configured shared folder)
+// laplace and thermal are skipped above 150,000 vertices (the paper's slow baselines) unless one
+// is the default initial map, which the targets use.
 // Times: std::chrono::steady_clock, best of 3 runs below 20,000 vertices, one run above. It is
 // a benchmark, not a test: it exits 0 whatever the figures, 2 on a bad command line.
 #include "spheremorph/sphere_map.h"
@@ -51,7 +53,7 @@ using Clock = std::chrono::steady_clock;
 
 constexpr std::int64_t kQuickMaxVertices = 15000;
 constexpr std::int64_t kBestOf3Below = 20000;
-constexpr std::int64_t kPaperInitsUpTo = 150000;  // laplace and thermal are skipped above
+constexpr std::int64_t kPaperInitsUpTo = 150000;  // above: laplace, thermal only if the default
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -125,7 +127,10 @@ Row run_map(const std::string& label, const Mesh& mesh, SphereInit init, double 
   row.faces = mesh.F.rows();
   row.constraints = row.vertices + 3 * row.faces;
   row.baseline = baseline;
-  if (init != SphereInit::Tutte && row.vertices > kPaperInitsUpTo) {
+  // The paper's initialisers are its slow baselines (laplace smoothing can run its 20,000
+  // iterations and fail); above the limit only ours and the default (the targets' init) run.
+  if (init != SphereInit::Tutte && init != SphereMapOptions{}.init &&
+      row.vertices > kPaperInitsUpTo) {
     row.note = "skipped: the paper's slow baselines are run up to " +
                std::to_string(kPaperInitsUpTo) + " vertices";
     return row;

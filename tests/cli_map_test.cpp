@@ -289,3 +289,25 @@ TEST(CliMap, InwardHorseMapsAfterTheAutomaticFlip) {
   for (const auto& f : j["fixes"]) flip = flip || f["step"] == "flip";
   EXPECT_TRUE(flip) << j["fixes"].dump();
 }
+
+// laplace smoothing collapses on wingnut (the vertices gather in a small cap, paper §3.1's known
+// weakness): exit 6, nothing written, and the report says why.
+TEST(CliMap, FailedMapExits6WithTheReasonInTheReport) {
+  const std::string out = tmp("wingnut_laplace.obj"), report = tmp("wingnut_laplace.json");
+  const CliRun r = run_cli("map " + q(shared_mesh("wingnut.obj")) + " -o " + q(out) +
+                               " --init laplace --report " + q(report),
+                           true);
+  EXPECT_EQ(r.code, 6);
+  EXPECT_NE(r.out.find("MAP_FAILED"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out));
+  const json j = read_json(report);
+  for (const char* k : kReportKeys) EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_EQ(j["certified"], false);
+  EXPECT_EQ(j["failure_code"], "MAP_FAILED");
+  EXPECT_NE(j["failure"].get<std::string>().find("laplace"), std::string::npos);
+  EXPECT_TRUE(j["output"].is_null());
+  EXPECT_EQ(j["init"], "laplace");
+  EXPECT_EQ(j["vertices"], 3047);
+  EXPECT_TRUE(j["seconds"]["read"].is_number());
+  EXPECT_TRUE(j["seconds"]["write"].is_null());
+}

@@ -19,13 +19,13 @@ namespace spheremorph {
 struct SphereCertificate {
   bool certified = false;
   std::int64_t faces = 0;
-  std::int64_t flipped_faces = 0;         ///< faces with det[S0, S1, S2] <= 0, exactly
-  std::vector<std::int64_t> failing_faces;  ///< the first (at most 20) of them, in face order
-  std::int64_t off_sphere_vertices = 0;   ///< vertices with | |v| - 1 | > 1e-12 (or non-finite)
+  std::int64_t flipped_faces = 0;            ///< faces with det[S0, S1, S2] <= 0, exactly
+  std::vector<std::int64_t> failing_faces;   ///< the first (at most 20) of them, in face order
+  std::int64_t off_sphere_vertices = 0;      ///< vertices with | |v| - 1 | > 1e-12 (or non-finite)
   std::vector<std::int64_t> off_sphere_ids;  ///< the first (at most 20) of them
-  double max_norm_error = 0;              ///< max over vertices of | |v| - 1 |
-  double area_sum_over_4pi = 0;           ///< sum of signed spherical face areas / 4π
-  double min_face_area_ratio = 0;         ///< smallest spherical face area / (4π / #F)
+  double max_norm_error = 0;                 ///< max over vertices of | |v| - 1 |
+  double area_sum_over_4pi = 0;              ///< sum of signed spherical face areas / 4π
+  double min_face_area_ratio = 0;            ///< smallest spherical face area / (4π / #F)
   std::string failure;  ///< "" when certified; otherwise what failed, with face / vertex ids
 };
 

@@ -43,8 +43,8 @@ enum class ErrorCode : int {
   RepairFailed = 24,     ///< REPAIR_FAILED: an opt-in repair could not make the mesh usable
   InvalidArgument = 25,  ///< INVALID_ARGUMENT: a bad option or parameter
   Internal = 26,         ///< INTERNAL: a broken internal invariant (a bug: please report it)
-  MapFailed = 27,     ///< MAP_FAILED: an initial sphere map collapsed, stalled or left folds
-  NotCertified = 28,  ///< NOT_CERTIFIED: a sphere map failed its certificate (names the faces)
+  MapFailed = 27,        ///< MAP_FAILED: an initial sphere map collapsed, stalled or left folds
+  NotCertified = 28,     ///< NOT_CERTIFIED: a sphere map failed its certificate (names the faces)
 };
 
 /// The stable upper-case name of a code, e.g. "NOT_CLOSED".

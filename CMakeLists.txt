@@ -59,6 +59,8 @@ add_library(spheremorph
   src/init_laplace.cpp
   src/init_thermal.cpp
   src/init_tutte.cpp
+  src/init_progressive.cpp
+  src/radial.cpp
   src/optimise_paper.cpp
   src/optimise_area.cpp
   src/certificate.cpp

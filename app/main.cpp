@@ -110,8 +110,8 @@ a file usable, check says so; 'spheremorph repair IN -o OUT' then writes the fix
   map_cmd->add_option("-o,--output", map.output, "Output mesh (.obj or .ply)")->required();
   map_cmd
       ->add_option("--init", map.init,
-                   "Initial map: laplace, thermal or tutte (default " + map.init + ")")
-      ->check(CLI::IsMember({"laplace", "thermal", "tutte"}))
+                   "Initial map: laplace, thermal, tutte or progressive (default " + map.init + ")")
+      ->check(CLI::IsMember({"laplace", "thermal", "tutte", "progressive"}))
       ->type_name("NAME");
   map_cmd
       ->add_option("--objective", map.objective,
@@ -142,6 +142,12 @@ Initial maps (--init; the default is )") +
            objective); otherwise a Tutte embedding (uniform weights) of the mesh minus one
            vertex star, its link fixed on a convex polygon, lifted to the sphere by inverse
            gnomonic projection, which keeps every face positively oriented in exact arithmetic.
+           Harmonic, so it crowds long limbs (and can fold there by rounding).
+  progressive  ours: the radial projection when it is already fold-free; otherwise the mesh
+           simplified by edge collapses to a tetrahedron, placed on the sphere, and refined
+           collapse by collapse, each restored vertex placed where all its faces stay positive
+           (exact test) and moved towards its own direction. Fold-free by construction, close
+           to the optimum, and the fastest.
 The optimisation starts from the initial map even when rounding or the method left folded
 faces, never makes them worse and usually unfolds them; folds that remain fail the map (exit 6).
 Objectives (--objective), optimised with no face ever folded:

@@ -136,8 +136,9 @@ int run_map(const MapArgs& args, const ReadOptions& read, const Log& log) {
   const auto init = parse_sphere_init(args.init);
   const auto objective = parse_sphere_objective(args.objective);
   if (!init || !objective) {
-    log.error(!init ? "unknown --init " + args.init + " (use laplace, thermal or tutte)"
-                    : "unknown --objective " + args.objective + " (use paper or area)");
+    log.error(!init
+                  ? "unknown --init " + args.init + " (use laplace, thermal, tutte or progressive)"
+                  : "unknown --objective " + args.objective + " (use paper or area)");
     return kUsage;
   }
   options.init = *init;
@@ -156,7 +157,6 @@ int run_map(const MapArgs& args, const ReadOptions& read, const Log& log) {
   t0 = Clock::now();
   const PrepareResult prepared = prepare(soup);
   sec.prepare = seconds_since(t0);
-  log.detail(args.input + ": " + describe_counts(prepared.before));
   print_details(soup.warnings, prepared, Subject::Result, log.quiet, log.verbose);
   if (!prepared.usable()) {
     const Diagnostic& first = prepared.after.problems.front();

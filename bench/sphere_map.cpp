@@ -1,6 +1,6 @@
 // bench_sphere_map: the paper's Tables 1 and 2 redone: sphere maps of shared meshes at several
-// sizes with each initial map (laplace, thermal, tutte), against a baseline timed in the same
-// run, the paper's own figures and the Choi anchors of issue 3, and the issue's targets.
+// sizes with each initial map (laplace, thermal, tutte, progressive), against a baseline timed in
+// the same run, the paper's own figures and the Choi anchors of issue 3, and the issue's targets.
 //
 // The baseline is one sparse Cholesky factorisation and solve (Eigen::SimplicialLDLT, AMD
 // ordering) of the cotangent Laplacian of the same mesh, with a small diagonal shift so that it
@@ -16,7 +16,8 @@
 // Usage: bench_sphere_map [--quick] [--max-vertices N] [--init NAME] [--meshes DIR]
 //   --quick           only meshes of at most 15,000 vertices
 //   --max-vertices N  only meshes of at most N vertices
-//   --init NAME       only this initial map (laplace, thermal or tutte)
+//   --init NAME       only this initial map (laplace, thermal, tutte or progressive)
+//   --model LABEL     only this model, as labelled in the table (e.g. "cat x2"); repeatable
 //   --meshes DIR      the folder of the shared meshes (default: the configured shared folder)
 // laplace and thermal are skipped above 150,000 vertices (the paper's slow baselines) unless one
 // is the default initial map, which the targets use.
@@ -53,7 +54,7 @@ using Clock = std::chrono::steady_clock;
 
 constexpr std::int64_t kQuickMaxVertices = 15000;
 constexpr std::int64_t kBestOf3Below = 20000;
-constexpr std::int64_t kPaperInitsUpTo = 150000;  // above: laplace, thermal only if the default
+constexpr std::int64_t kPaperInitsUpTo = 150000;  // above: only the default init
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -128,11 +129,11 @@ Row run_map(const std::string& label, const Mesh& mesh, SphereInit init, double 
   row.constraints = row.vertices + 3 * row.faces;
   row.baseline = baseline;
   // The paper's initialisers are its slow baselines (laplace smoothing can run its 20,000
-  // iterations and fail); above the limit only ours and the default (the targets' init) run.
-  if (init != SphereInit::Tutte && init != SphereMapOptions{}.init &&
-      row.vertices > kPaperInitsUpTo) {
-    row.note = "skipped: the paper's slow baselines are run up to " +
-               std::to_string(kPaperInitsUpTo) + " vertices";
+  // iterations and fail) and tutte's crowded start needs hundreds of sweeps; above the limit
+  // only the default (the targets' init) runs.
+  if (init != SphereMapOptions{}.init && row.vertices > kPaperInitsUpTo) {
+    row.note = "skipped: only the default runs above " + std::to_string(kPaperInitsUpTo) +
+               " vertices (the others take minutes there)";
     return row;
   }
   row.ran = true;
@@ -338,8 +339,9 @@ void print_targets(const std::vector<Row>& rows) {
 
 int usage() {
   std::fprintf(stderr,
-               "usage: bench_sphere_map [--quick] [--max-vertices N] [--init laplace|thermal|tutte]"
-               " [--meshes DIR]\n");
+               "usage: bench_sphere_map [--quick] [--max-vertices N] [--init "
+               "laplace|thermal|tutte|progressive]"
+               " [--model LABEL]... [--meshes DIR]\n");
   return 2;
 }
 
@@ -349,6 +351,7 @@ int main(int argc, char** argv) {
   std::int64_t max_vertices = -1;
   bool quick = false;
   std::optional<SphereInit> only_init;
+  std::vector<std::string> only_models;
   std::string meshes = std::string(SPHEREMORPH_SHARED_DIR) + "/meshes";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -360,6 +363,8 @@ int main(int argc, char** argv) {
     } else if (a == "--init" && i + 1 < argc) {
       only_init = parse_sphere_init(argv[++i]);
       if (!only_init) return usage();
+    } else if (a == "--model" && i + 1 < argc) {
+      only_models.push_back(argv[++i]);
     } else if (a == "--meshes" && i + 1 < argc) {
       meshes = argv[++i];
     } else {
@@ -381,9 +386,14 @@ int main(int argc, char** argv) {
   print_header();
   std::fflush(stdout);
 
-  const SphereInit inits[] = {SphereInit::Laplace, SphereInit::Thermal, SphereInit::Tutte};
+  const SphereInit inits[] = {SphereInit::Laplace, SphereInit::Thermal, SphereInit::Tutte,
+                              SphereInit::Progressive};
   std::vector<Row> rows;
   for (const Model& m : kModels) {
+    if (!only_models.empty() &&
+        std::find(only_models.begin(), only_models.end(), m.label) == only_models.end()) {
+      continue;
+    }
     Mesh mesh;
     try {
       const Mesh base = prepare_usable_mesh(read_soup(meshes + "/" + m.file));

@@ -22,6 +22,7 @@
 #include <numbers>
 #include <vector>
 
+#include "detail/radial.h"
 #include "detail/sphere_rings.h"
 #include "spheremorph/certificate.h"
 #include "spheremorph/errors.h"
@@ -31,31 +32,6 @@ namespace spheremorph {
 namespace {
 
 using detail::VertexRings;
-
-/// The radial projection; a vertex exactly at the centre gets +z and is listed in `at_centre`.
-Eigen::MatrixX3d radial_projection(const Eigen::MatrixX3d& V, std::vector<int>& at_centre) {
-  Eigen::MatrixX3d S(V.rows(), 3);
-  for (Eigen::Index v = 0; v < V.rows(); ++v) {
-    const double n = V.row(v).norm();
-    if (n > 0) {
-      S.row(v) = V.row(v) / n;
-    } else {
-      S.row(v) << 0, 0, 1;
-      at_centre.push_back(static_cast<int>(v));
-    }
-  }
-  return S;
-}
-
-/// True when S covers the sphere exactly once: no folded face and total area 4π.
-bool is_bijective(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& S) {
-  if (count_folded_faces(F, S) != 0) return false;
-  double area = 0;
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    area += signed_spherical_area(S.row(F(f, 0)), S.row(F(f, 1)), S.row(F(f, 2)));
-  }
-  return std::abs(area / (4 * std::numbers::pi) - 1) < 1e-6;
-}
 
 /// The vertex to cut out: the one of highest degree (lowest id on ties), so that the fixed
 /// polygon has many sides and the disc's boundary is as round as the mesh allows.
@@ -101,8 +77,8 @@ InitResult tutte_init(const Mesh& centred, const TutteInitOptions& options) {
   const VertexRings rings = detail::vertex_rings(centred.F, n);
   if (options.try_radial) {
     std::vector<int> at_centre;
-    Eigen::MatrixX3d radial = radial_projection(centred.V, at_centre);
-    if (at_centre.empty() && is_bijective(centred.F, radial)) {
+    Eigen::MatrixX3d radial = detail::radial_projection(centred.V, at_centre);
+    if (at_centre.empty() && detail::is_bijective(centred.F, radial)) {
       result.S = std::move(radial);
       result.detail = "radial projection (already a bijection)";
       return result;

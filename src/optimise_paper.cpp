@@ -105,17 +105,23 @@ OptimiseResult optimise_paper(const Mesh& centred, Eigen::MatrixX3d& S,
         if (!active[static_cast<std::size_t>(v)]) continue;
         const Eigen::Vector3d target = targets.row(v).transpose();
         std::int64_t blocking = -1;
-        double t = detail::move_towards(v, target, S, rings, floor, &blocking);
+        const auto begin_v = rings.offset[static_cast<std::size_t>(v)];
+        const auto* pairs = rings.pairs.data() + begin_v;
+        const auto count =
+            static_cast<std::size_t>(rings.offset[static_cast<std::size_t>(v) + 1] - begin_v);
+        double t =
+            detail::move_towards(v, target, S, pairs, count, floor, &blocking, options.shrink);
         bool any = t > 0;
         if (blocking >= 0) {
           // Slide along the blocking face's constraint plane.
-          const auto& [a, b] = rings.pairs[static_cast<std::size_t>(blocking)];
+          const auto& [a, b] = pairs[blocking];
           const Eigen::Vector3d normal = S.row(a).transpose().cross(S.row(b).transpose());
           const Eigen::Vector3d p = S.row(v).transpose();
           Eigen::Vector3d d = target - p;
           d -= (d.dot(normal) / normal.squaredNorm()) * normal;
           if (d.squaredNorm() > 1e-32) {
-            t = detail::move_towards(v, (p + d).normalized(), S, rings, floor);
+            t = detail::move_towards(v, (p + d).normalized(), S, pairs, count, floor, nullptr,
+                                     options.shrink);
             any = any || t > 0;
           }
         }

@@ -36,6 +36,11 @@ InitResult initial_map(const Mesh& centred, const SphereMapOptions& options) {
       o.progress = stage_progress(options, "init");
       return thermal_init(centred, o);
     }
+    case SphereInit::Progressive: {
+      ProgressiveInitOptions o;
+      o.progress = stage_progress(options, "init");
+      return progressive_init(centred, o);
+    }
     case SphereInit::Tutte:
       break;
   }
@@ -68,6 +73,8 @@ const char* sphere_init_name(SphereInit init) {
       return "laplace";
     case SphereInit::Thermal:
       return "thermal";
+    case SphereInit::Progressive:
+      return "progressive";
     case SphereInit::Tutte:
       break;
   }
@@ -75,7 +82,8 @@ const char* sphere_init_name(SphereInit init) {
 }
 
 std::optional<SphereInit> parse_sphere_init(std::string_view name) {
-  for (auto i : {SphereInit::Laplace, SphereInit::Thermal, SphereInit::Tutte}) {
+  for (auto i :
+       {SphereInit::Laplace, SphereInit::Thermal, SphereInit::Tutte, SphereInit::Progressive}) {
     if (name == sphere_init_name(i)) return i;
   }
   return std::nullopt;
@@ -117,6 +125,8 @@ SphereMap map_to_sphere(const Mesh& mesh, const SphereMapOptions& options) {
   start = std::chrono::steady_clock::now();
   OptimiseOptions optimise = options.optimise;
   optimise.progress = stage_progress(options, "optimise");
+  // A progressive start is not crowded: keep its faces from being thinned below the floor.
+  if (options.init == SphereInit::Progressive) optimise.shrink = 1;
   if (options.objective == SphereObjective::Area) {
     const AreaOptimiseResult r = optimise_area(centred, map.S, optimise);
     stats.iterations = r.iterations;

@@ -73,6 +73,17 @@ constexpr double kMaxEdgeCos = -0.5;
 
 double move_towards(int v, const Eigen::Vector3d& target, Eigen::MatrixX3d& S,
                     const VertexRings& rings, double floor, std::int64_t* blocking) {
+  const auto begin = rings.offset[static_cast<std::size_t>(v)];
+  const auto count =
+      static_cast<std::size_t>(rings.offset[static_cast<std::size_t>(v) + 1] - begin);
+  const double t = move_towards(v, target, S, rings.pairs.data() + begin, count, floor, blocking);
+  if (blocking && *blocking >= 0) *blocking += begin;
+  return t;
+}
+
+double move_towards(int v, const Eigen::Vector3d& target, Eigen::MatrixX3d& S,
+                    const std::array<int, 2>* pairs, std::size_t count, double floor,
+                    std::int64_t* blocking, double shrink) {
   if (blocking) *blocking = -1;
   const Eigen::Vector3d p = S.row(v).transpose();
   Eigen::Vector3d m = target;
@@ -91,20 +102,18 @@ double move_towards(int v, const Eigen::Vector3d& target, Eigen::MatrixX3d& S,
   // det(p + t d, a, b) = g + t (d · (a x b)). Normalising the point only scales it by
   // 1 / |p + t d| >= 1, so keeping the linear value above the floor keeps the real one above it.
   double t = 1;
-  const auto begin = rings.offset[static_cast<std::size_t>(v)];
-  const auto end = rings.offset[static_cast<std::size_t>(v) + 1];
-  for (auto s = begin; s < end; ++s) {
-    const auto& [a, b] = rings.pairs[static_cast<std::size_t>(s)];
+  for (std::size_t s = 0; s < count; ++s) {
+    const auto& [a, b] = pairs[s];
     const Eigen::Vector3d n = S.row(a).transpose().cross(S.row(b).transpose());
     const double g = p.dot(n), dg = d.dot(n);
     if (dg < 0) {
-      // A positive face may shrink to half its value or to the floor, whichever is smaller; a
-      // folded (or flat) face may not get worse at all.
-      const double lower = g > 0 ? std::min(floor, 0.5 * g) : g;
+      // A positive face may shrink to `shrink` times its value or to the floor, whichever is
+      // smaller; a folded (or flat) face may not get worse at all.
+      const double lower = g > 0 ? std::min(floor, shrink * g) : g;
       const double limit = std::max(0.0, (g - lower) / -dg);
       if (limit < t) {
         t = limit;
-        if (blocking) *blocking = s;
+        if (blocking) *blocking = static_cast<std::int64_t>(s);
       }
     }
   }
@@ -113,8 +122,8 @@ double move_towards(int v, const Eigen::Vector3d& target, Eigen::MatrixX3d& S,
   for (int attempt = 0; attempt < 4 && t > 0; ++attempt, t *= 0.5) {
     const Eigen::Vector3d q = (p + t * d).normalized();
     bool accept = true;
-    for (auto s = begin; s < end && accept; ++s) {
-      const auto& [a, b] = rings.pairs[static_cast<std::size_t>(s)];
+    for (std::size_t s = 0; s < count && accept; ++s) {
+      const auto& [a, b] = pairs[s];
       const Eigen::Vector3d pa = S.row(a).transpose(), pb = S.row(b).transpose();
       // Keep the edges at v shorter than kMaxEdgeCos allows (or no longer than they are): a face
       // with nearly antipodal corners has an ill-defined area, and the map would be useless there.

@@ -166,7 +166,7 @@ TEST(CliMap, PlyOutputHoldsTheSameMap) {
 
 TEST(CliMap, EveryInitIsAccepted) {
   const std::string in = shared_mesh("spot_small.obj");
-  for (const char* init : {"laplace", "thermal", "tutte"}) {
+  for (const char* init : {"laplace", "thermal", "tutte", "progressive"}) {
     SCOPED_TRACE(init);
     const std::string out = tmp(std::string("spot_small_") + init + ".obj");
     const std::string report = tmp(std::string("spot_small_") + init + ".json");

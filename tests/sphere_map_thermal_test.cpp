@@ -1,5 +1,5 @@
-// map_to_sphere with the default initialiser (thermal) on every usable shared mesh, plus the
-// stage's own properties: determinism with threads, frames, star-shaped meshes.
+// map_to_sphere with the thermal initialiser on every usable shared mesh, plus the stage's own
+// properties (default options): determinism with threads, frames, star-shaped meshes, names.
 #include <omp.h>
 
 #include <cstring>
@@ -9,14 +9,15 @@
 namespace spheremorph {
 namespace {
 
-TEST(SphereMapThermal, DefaultCertifiesEveryUsableSharedMesh) {
-  EXPECT_EQ(SphereMapOptions{}.init, SphereInit::Thermal);
-  test::expect_maps(SphereMapOptions{}, {});
+TEST(SphereMapThermal, CertifiesEveryUsableSharedMesh) {
+  SphereMapOptions o;
+  o.init = SphereInit::Thermal;
+  test::expect_maps(o, {});
 }
 
 TEST(SphereMap, StarShapedMeshIsItsRadialProjectionWithNoIteration) {
   const Mesh star = test::star_sphere(3, 0.2);
-  for (SphereInit init : {SphereInit::Laplace, SphereInit::Tutte}) {
+  for (SphereInit init : {SphereInit::Laplace, SphereInit::Tutte, SphereInit::Progressive}) {
     SCOPED_TRACE(sphere_init_name(init));
     SphereMapOptions o;
     o.init = init;
@@ -51,7 +52,8 @@ TEST(SphereMap, FrameTakesTheMeshBackToItsInputPlace) {
 }
 
 TEST(SphereMap, UnknownNamesAreRefusedAndKnownOnesRoundTrip) {
-  for (SphereInit i : {SphereInit::Laplace, SphereInit::Thermal, SphereInit::Tutte}) {
+  for (SphereInit i :
+       {SphereInit::Laplace, SphereInit::Thermal, SphereInit::Tutte, SphereInit::Progressive}) {
     EXPECT_EQ(parse_sphere_init(sphere_init_name(i)), i);
   }
   for (SphereObjective o : {SphereObjective::Paper, SphereObjective::Area}) {

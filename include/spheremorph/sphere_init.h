@@ -60,4 +60,17 @@ struct TutteInitOptions {
 /// line counts them and the optimisation unfolds them. \throw Error(MapFailed) if a solve fails.
 InitResult tutte_init(const Mesh& centred, const TutteInitOptions& options = {});
 
+struct ProgressiveInitOptions {
+  ProgressFn progress;
+};
+
+/// Ours (`progressive`), the default: the radial projection when it is already a bijection (the
+/// optimum of the paper objective); otherwise the mesh simplified by half-edge collapses (link
+/// condition, shortest edges first) to a tetrahedron placed on a regular one, then refined collapse
+/// by collapse: each restored vertex starts next to the vertex it was merged into, inside the wedge
+/// where all its faces are positive (checked exactly), and it and its neighbours then move towards
+/// their own directions as far as their faces allow. Fold-free by construction and close to the
+/// radial directions. \throw Error(MapFailed) if a vertex finds no valid place (never seen).
+InitResult progressive_init(const Mesh& centred, const ProgressiveInitOptions& options = {});
+
 }  // namespace spheremorph

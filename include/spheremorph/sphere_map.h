@@ -15,7 +15,7 @@
 
 namespace spheremorph {
 
-enum class SphereInit { Laplace, Thermal, Tutte };
+enum class SphereInit { Laplace, Thermal, Tutte, Progressive };
 enum class SphereObjective { Paper, Area };
 
 const char* sphere_init_name(SphereInit init);  ///< "laplace", "thermal", "tutte"
@@ -24,9 +24,10 @@ const char* sphere_objective_name(SphereObjective objective);        ///< "paper
 std::optional<SphereObjective> parse_sphere_objective(std::string_view name);
 
 struct SphereMapOptions {
-  /// thermal: it certified every usable shared mesh and gave the best objective on the benchmark
-  /// (bench/sphere_map); tutte is fold-free in exact arithmetic but crowds long limbs.
-  SphereInit init = SphereInit::Thermal;
+  /// progressive: on the benchmark (bench/sphere_map) it certified every usable shared mesh,
+  /// fastest, with the best paper objective; thermal and tutte are harmonic maps that crowd long
+  /// limbs, laplace stalls on them.
+  SphereInit init = SphereInit::Progressive;
   SphereObjective objective = SphereObjective::Paper;
   OptimiseOptions optimise;  ///< max_iterations, tolerance, unit_targets
   int laplace_max_iterations = 20000;

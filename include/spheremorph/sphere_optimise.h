@@ -19,13 +19,17 @@ namespace spheremorph {
 
 struct OptimiseOptions {
   int max_iterations = 300;  ///< sweeps
-  double tolerance = 1e-6;   ///< stop when a sweep improves the objective by less (relative)
+  double tolerance = 1e-5;   ///< stop when a sweep improves the mean cosine by less
   /// Targets M(v) of eq. 5 normalised to unit length (default) or the centred positions as they
   /// are (each vertex then weighs with its distance from the centre).
   bool unit_targets = true;
   /// No move takes a face's orientation det[S0, S1, S2] below this fraction of the mean over the
   /// faces (8π / #F for small faces), unless it is already below: then it may only grow.
   double floor_fraction = 1e-3;
+  /// Below the floor a positive face may still shrink to this fraction of its value per move
+  /// (0.5: crowded starts such as harmonic maps can spread out; 1: a face below the floor never
+  /// gets thinner, for starts that are not crowded, such as the progressive one).
+  double shrink = 0.5;
   /// Start by rotating the map rigidly to maximise the objective (kept only if no face folds).
   bool align_rotation = true;
   ProgressFn progress;

@@ -29,13 +29,20 @@ Colouring colour_vertices(const VertexRings& rings);
 
 /// Moves vertex v from S(v) along the chord towards the unit vector `target`, as far as the faces
 /// around v allow: a positively oriented incident face may shrink (its det) to min(`floor`, half
-/// its value) and must stay positive under the exact predicate; a folded or flat one (det <= 0)
-/// must not get worse; no edge at v may grow beyond 120 degrees. The new position is normalised.
-/// Returns the fraction of the chord travelled (0: not moved).
-/// When target is more than 90° from S(v), the move aims at the point 90° away towards it.
-/// With `blocking`, receives the ring slot (index into rings.pairs) of the face that stopped the
-/// move short of the target, or -1 when none did.
+/// its value: shrink = 0.5) and must stay positive under the exact predicate; a folded or flat one
+/// (det <= 0) must not get worse; no edge at v may grow beyond 120 degrees. The new position is
+/// normalised. Returns the fraction of the chord travelled (0: not moved). When target is more than
+/// 90° from S(v), the move aims at the point 90° away towards it. With `blocking`, receives the
+/// ring slot (index into rings.pairs) of the face that stopped the move short of the target, or -1
+/// when none did.
 double move_towards(int v, const Eigen::Vector3d& target, Eigen::MatrixX3d& S,
                     const VertexRings& rings, double floor, std::int64_t* blocking = nullptr);
+
+/// The same move with v's faces given as `count` pairs (a, b) (faces (v, a, b)); `blocking`
+/// receives an index into `pairs`. For rings that change (the progressive initialiser), which
+/// passes shrink = 1: a face below the floor never gets thinner.
+double move_towards(int v, const Eigen::Vector3d& target, Eigen::MatrixX3d& S,
+                    const std::array<int, 2>* pairs, std::size_t count, double floor,
+                    std::int64_t* blocking = nullptr, double shrink = 0.5);
 
 }  // namespace spheremorph::detail

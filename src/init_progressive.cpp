@@ -32,7 +32,7 @@ using Face = std::array<int, 3>;
 
 struct Collapse {
   int removed = -1, kept = -1;
-  std::vector<int> faces;   ///< the faces around `removed` before the collapse
+  std::vector<int> faces;    ///< the faces around `removed` before the collapse
   std::vector<Face> before;  ///< their corners before the collapse
 };
 
@@ -59,19 +59,18 @@ struct Hierarchy {
   std::vector<int> mark;
   int stamp = 0;
 
-  std::vector<std::array<int, 2>> pairs(int v) const {
-    std::vector<std::array<int, 2>> out;
-    out.reserve(around[static_cast<std::size_t>(v)].size());
+  /// The faces around v as pairs (a, b) of faces (v, a, b), into `out`.
+  void pairs(int v, std::vector<std::array<int, 2>>& out) const {
+    out.clear();
     for (int f : around[static_cast<std::size_t>(v)]) {
       out.push_back(pair_after(faces[static_cast<std::size_t>(f)], v));
     }
-    return out;
   }
 
-  /// Neighbours of v, each once.
-  std::vector<int> neighbours(int v) {
+  /// Neighbours of v, each once, into `out`.
+  void neighbours(int v, std::vector<int>& out) {
     ++stamp;
-    std::vector<int> out;
+    out.clear();
     for (int f : around[static_cast<std::size_t>(v)]) {
       for (int x : faces[static_cast<std::size_t>(f)]) {
         if (x != v && mark[static_cast<std::size_t>(x)] != stamp) {
@@ -80,8 +79,8 @@ struct Hierarchy {
         }
       }
     }
-    return out;
   }
+  std::vector<int> scratch;
 
   /// Collapses u into v if the link condition holds (the result is again a simplicial sphere).
   bool collapse(int u, int v, Collapse& record) {
@@ -91,7 +90,7 @@ struct Hierarchy {
       if (contains(faces[static_cast<std::size_t>(f)], v)) shared.push_back(f);
     }
     if (shared.size() != 2) return false;
-    neighbours(u);  // marks u's neighbours with the current stamp
+    neighbours(u, scratch);  // marks u's neighbours with the current stamp
     const int u_stamp = stamp;
     int common = 0;
     for (int f : around[static_cast<std::size_t>(v)]) {
@@ -194,13 +193,17 @@ InitResult progressive_init(const Mesh& centred, const ProgressiveInitOptions& o
   using Entry = std::pair<double, std::array<int, 2>>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
   const auto push = [&](int a, int b) {
-    queue.push({(centred.V.row(a) - centred.V.row(b)).squaredNorm(), {std::min(a, b), std::max(a, b)}});
+    queue.push(
+        {(centred.V.row(a) - centred.V.row(b)).squaredNorm(), {std::min(a, b), std::max(a, b)}});
   };
   for (int f = 0; f < face_count; ++f) {
     for (int k = 0; k < 3; ++k) {
-      if (centred.F(f, k) < centred.F(f, (k + 1) % 3)) push(centred.F(f, k), centred.F(f, (k + 1) % 3));
+      if (centred.F(f, k) < centred.F(f, (k + 1) % 3))
+        push(centred.F(f, k), centred.F(f, (k + 1) % 3));
     }
   }
+  std::vector<int> ring;
+  std::vector<std::array<int, 2>> pairs_u, pairs_x;
   std::vector<Collapse> collapses;
   collapses.reserve(static_cast<std::size_t>(std::max(n - 4, 0)));
   int alive = n;
@@ -221,17 +224,24 @@ InitResult progressive_init(const Mesh& centred, const ProgressiveInitOptions& o
     }
     const auto [a, b] = queue.top().second;
     queue.pop();
-    if (!h.vertex_alive[static_cast<std::size_t>(a)] || !h.vertex_alive[static_cast<std::size_t>(b)]) continue;
-    const bool a_smaller = h.around[static_cast<std::size_t>(a)].size() <= h.around[static_cast<std::size_t>(b)].size();
+    if (!h.vertex_alive[static_cast<std::size_t>(a)] ||
+        !h.vertex_alive[static_cast<std::size_t>(b)])
+      continue;
+    const bool a_smaller = h.around[static_cast<std::size_t>(a)].size() <=
+                           h.around[static_cast<std::size_t>(b)].size();
     const int u = a_smaller ? a : b, v = a_smaller ? b : a;
     Collapse record;
     if (!h.collapse(u, v, record)) continue;
     collapses.push_back(std::move(record));
     --alive;
     rescanned = false;
-    for (int x : h.neighbours(v)) push(v, x);
+    // All of v's edges again, not only those it inherits from u: an edge that failed the link
+    // condition may pass now, and it must come back in length order.
+    h.neighbours(v, ring);
+    for (int x : ring) push(v, x);
     if (options.progress && alive % 65536 == 0) {
-      options.progress(0.5 * (n - alive) / n, "simplified to " + std::to_string(alive) + " vertices");
+      options.progress(0.5 * (n - alive) / n,
+                       "simplified to " + std::to_string(alive) + " vertices");
     }
   }
 
@@ -247,12 +257,15 @@ InitResult progressive_init(const Mesh& centred, const ProgressiveInitOptions& o
   }
   const double s = 1 / std::sqrt(3.0);
   const std::array<Eigen::Vector3d, 4> corners{Eigen::Vector3d(s, s, s), Eigen::Vector3d(s, -s, -s),
-                                               Eigen::Vector3d(-s, s, -s), Eigen::Vector3d(-s, -s, s)};
+                                               Eigen::Vector3d(-s, s, -s),
+                                               Eigen::Vector3d(-s, -s, s)};
   Eigen::MatrixX3d S = Eigen::MatrixX3d::Zero(n, 3);
   std::array<int, 4> perm{0, 1, 2, 3}, best{};
   double best_score = -1e300;
   do {
-    for (int k = 0; k < 4; ++k) S.row(base[static_cast<std::size_t>(k)]) = corners[static_cast<std::size_t>(perm[static_cast<std::size_t>(k)])].transpose();
+    for (int k = 0; k < 4; ++k)
+      S.row(base[static_cast<std::size_t>(k)]) =
+          corners[static_cast<std::size_t>(perm[static_cast<std::size_t>(k)])].transpose();
     const Face& t = h.faces[static_cast<std::size_t>(base_face)];
     if (orient_sphere(point(S.row(t[0]).transpose()), point(S.row(t[1]).transpose()),
                       point(S.row(t[2]).transpose())) <= 0) {
@@ -265,7 +278,9 @@ InitResult progressive_init(const Mesh& centred, const ProgressiveInitOptions& o
       best = perm;
     }
   } while (std::next_permutation(perm.begin(), perm.end()));
-  for (int k = 0; k < 4; ++k) S.row(base[static_cast<std::size_t>(k)]) = corners[static_cast<std::size_t>(best[static_cast<std::size_t>(k)])].transpose();
+  for (int k = 0; k < 4; ++k)
+    S.row(base[static_cast<std::size_t>(k)]) =
+        corners[static_cast<std::size_t>(best[static_cast<std::size_t>(k)])].transpose();
 
   // Refine: undo the collapses, newest first.
   int faces_alive = 4;
@@ -274,14 +289,14 @@ InitResult progressive_init(const Mesh& centred, const ProgressiveInitOptions& o
     h.restore(c);
     faces_alive += 2;
     const int u = c.removed, v = c.kept;
-    const auto pairs_u = h.pairs(u);
+    h.pairs(u, pairs_u);
     // The two new faces: (u, v, w1) and (v, u, w2).
     Eigen::Vector3d d = Eigen::Vector3d::Zero();
     const Eigen::Vector3d pv = S.row(v).transpose();
     double shortest = 2;
     for (const auto& [a, b] : pairs_u) {
-      if (a == v) d += pv.cross(S.row(b).transpose()).normalized();         // face (u, v, b)
-      if (b == v) d += S.row(a).transpose().cross(pv).normalized();         // face (u, a, v)
+      if (a == v) d += pv.cross(S.row(b).transpose()).normalized();  // face (u, v, b)
+      if (b == v) d += S.row(a).transpose().cross(pv).normalized();  // face (u, a, v)
       if (a != v) shortest = std::min(shortest, (S.row(a).transpose() - pv).norm());
     }
     d -= d.dot(pv) * pv;
@@ -296,19 +311,35 @@ InitResult progressive_init(const Mesh& centred, const ProgressiveInitOptions& o
       }
     }
     if (!placed) {
-      throw Error(ErrorCode::MapFailed,
-                  "progressive: no position for vertex " + std::to_string(u) + " next to vertex " +
-                      std::to_string(v) + " keeps its faces positive");
+      throw Error(ErrorCode::MapFailed, "progressive: no position for vertex " + std::to_string(u) +
+                                            " next to vertex " + std::to_string(v) +
+                                            " keeps its faces positive");
     }
     const double floor = 1e-3 * 8 * 3.14159265358979323846 / faces_alive;
-    detail::move_towards(u, targets.row(u).transpose(), S, pairs_u.data(), pairs_u.size(), floor, nullptr, 1.0);
-    for (int x : h.neighbours(u)) {
-      const auto pairs_x = h.pairs(x);
-      detail::move_towards(x, targets.row(x).transpose(), S, pairs_x.data(), pairs_x.size(), floor, nullptr, 1.0);
+    // Each of u and its neighbours moves first towards the middle of its ring (u's new faces,
+    // and the faces it cut out of v's, start thin; without this thin faces beget thinner ones),
+    // then towards its own direction.
+    const auto relax = [&](int x, const std::vector<std::array<int, 2>>& pairs_x) {
+      Eigen::Vector3d middle = Eigen::Vector3d::Zero();
+      for (const auto& pair : pairs_x) middle += S.row(pair[0]).transpose();
+      if (middle.norm() > 0) {
+        detail::move_towards(x, middle.normalized(), S, pairs_x.data(), pairs_x.size(), floor,
+                             nullptr, 1.0);
+      }
+      detail::move_towards(x, targets.row(x).transpose(), S, pairs_x.data(), pairs_x.size(), floor,
+                           nullptr, 1.0);
+    };
+    relax(u, pairs_u);
+    h.neighbours(u, ring);
+    for (int x : ring) {
+      h.pairs(x, pairs_x);
+      relax(x, pairs_x);
     }
-    detail::move_towards(u, targets.row(u).transpose(), S, pairs_u.data(), pairs_u.size(), floor, nullptr, 1.0);
+    detail::move_towards(u, targets.row(u).transpose(), S, pairs_u.data(), pairs_u.size(), floor,
+                         nullptr, 1.0);
     if (options.progress && i % 65536 == 0) {
-      options.progress(0.5 + 0.5 * (collapses.size() - i) / collapses.size(), "refined to " + std::to_string(n - static_cast<int>(i)) + " vertices");
+      options.progress(0.5 + 0.5 * (collapses.size() - i) / collapses.size(),
+                       "refined to " + std::to_string(n - static_cast<int>(i)) + " vertices");
     }
   }
   InitResult result;

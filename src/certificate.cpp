@@ -36,21 +36,6 @@ constexpr double kFourPi = 4 * std::numbers::pi;
 constexpr double kDegrees = 180 / std::numbers::pi;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-/// Neumaier's compensated sum.
-struct CompensatedSum {
-  double sum = 0, carry = 0;
-  void add(double x) {
-    const double t = sum + x;
-    carry += std::fabs(sum) >= std::fabs(x) ? (sum - t) + x : (x - t) + sum;
-    sum = t;
-  }
-  void add(const CompensatedSum& other) {
-    add(other.sum);
-    add(other.carry);
-  }
-  double value() const { return sum + carry; }
-};
-
 Eigen::Index block_count(Eigen::Index n) { return (n + kBlock - 1) / kBlock; }
 
 /// Appends the ids of `from` to `to` while it has fewer than kMaxIds.
@@ -95,7 +80,7 @@ double area_with_sign(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const 
 
 /// Partial certificate of one block of faces.
 struct FaceBlock {
-  CompensatedSum area;
+  detail::CompensatedSum area;
   double min_area = kInf;
   std::int64_t flipped = 0;
   std::vector<std::int64_t> flipped_ids;
@@ -237,7 +222,7 @@ SphereCertificate certify_sphere_map(const Eigen::MatrixX3i& F, const Eigen::Mat
       }
     }
   }
-  CompensatedSum area;
+  detail::CompensatedSum area;
   double min_area = kInf;
   for (const FaceBlock& block : fblocks) {
     area.add(block.area);
@@ -258,13 +243,13 @@ namespace {
 
 /// Partial distortion sums of one block of faces.
 struct DistortionBlock {
-  CompensatedSum mesh_area;                    // first pass: twice the mesh area
+  detail::CompensatedSum mesh_area;            // first pass: twice the mesh area
   double ratio_min = kInf, ratio_max = -kInf;  // of sphere area / mesh area (rescaled later)
-  CompensatedSum log_weighted;                 // sum of mesh area * |log2 ratio|
-  CompensatedSum log_weight;                   // sum of mesh area over the faces in log_weighted
-  CompensatedSum angle_error;                  // radians, over corners
+  detail::CompensatedSum log_weighted;         // sum of mesh area * |log2 ratio|
+  detail::CompensatedSum log_weight;           // sum of mesh area over the faces in log_weighted
+  detail::CompensatedSum angle_error;          // radians, over corners
   double angle_error_max = 0;
-  CompensatedSum conformal;
+  detail::CompensatedSum conformal;
   std::int64_t conformal_faces = 0;
 };
 
@@ -302,7 +287,7 @@ DistortionStats map_distortion(const Mesh& centred, const Eigen::MatrixX3d& S) {
       block.mesh_area.add(u.cross(w).norm());
     }
   }
-  CompensatedSum total;
+  detail::CompensatedSum total;
   for (const DistortionBlock& block : blocks) total.add(block.mesh_area);
   const double mesh_area = total.value() / 2;
   // ratio = (E / 4π) / (A / A_total) = (E / A) * scale
@@ -349,7 +334,7 @@ DistortionStats map_distortion(const Mesh& centred, const Eigen::MatrixX3d& S) {
   }
 
   double ratio_min = kInf, ratio_max = -kInf, angle_max = 0;
-  CompensatedSum log_weighted, log_weight, angle, conformal;
+  detail::CompensatedSum log_weighted, log_weight, angle, conformal;
   std::int64_t conformal_faces = 0;
   for (const DistortionBlock& block : blocks) {
     ratio_min = std::min(ratio_min, block.ratio_min);
@@ -371,7 +356,7 @@ DistortionStats map_distortion(const Mesh& centred, const Eigen::MatrixX3d& S) {
   stats.angle_error_max_deg = angle_max * kDegrees;
 
   // Directions, per vertex.
-  std::vector<CompensatedSum> direction(static_cast<std::size_t>(block_count(nv)));
+  std::vector<detail::CompensatedSum> direction(static_cast<std::size_t>(block_count(nv)));
   const Eigen::Index nvb = static_cast<Eigen::Index>(direction.size());
 #pragma omp parallel for schedule(static) if (nvb > 1)
   for (Eigen::Index b = 0; b < nvb; ++b) {
@@ -381,8 +366,8 @@ DistortionStats map_distortion(const Mesh& centred, const Eigen::MatrixX3d& S) {
       direction[static_cast<std::size_t>(b)].add(std::atan2(s.cross(x).norm(), s.dot(x)));
     }
   }
-  CompensatedSum direction_sum;
-  for (const CompensatedSum& d : direction) direction_sum.add(d);
+  detail::CompensatedSum direction_sum;
+  for (const detail::CompensatedSum& d : direction) direction_sum.add(d);
   stats.direction_mean_deg = direction_sum.value() / static_cast<double>(nv) * kDegrees;
   return stats;
 }

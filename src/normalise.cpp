@@ -24,25 +24,10 @@ namespace {
 
 constexpr Eigen::Index kBlock = 8192;  // faces per partial sum: fixed, for determinism
 
-/// Neumaier's compensated sum.
-struct CompensatedSum {
-  double sum = 0, carry = 0;
-  void add(double x) {
-    const double t = sum + x;
-    carry += std::fabs(sum) >= std::fabs(x) ? (sum - t) + x : (x - t) + sum;
-    sum = t;
-  }
-  void add(const CompensatedSum& other) {
-    add(other.sum);
-    add(other.carry);
-  }
-  double value() const { return sum + carry; }
-};
-
 /// Partial sums of one block of faces: twice the area, and twice the area times the centroid.
 struct AreaMoments {
-  CompensatedSum area;
-  std::array<CompensatedSum, 3> moment;
+  detail::CompensatedSum area;
+  std::array<detail::CompensatedSum, 3> moment;
 };
 
 void check_input(const Mesh& mesh) {

@@ -24,28 +24,9 @@ using json = nlohmann::json;
 
 namespace {
 
-struct CliRun {
-  int code = -1;
-  std::string out;
-};
-
-// Runs the tool with arguments (already shell-quoted where needed); stderr is dropped unless
-// merged into the captured output.
-CliRun run_cli(const std::string& args, bool merge_stderr = false) {
-  const std::string cmd =
-      "timeout 300 " + cli_path() + " " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
-  CliRun r;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = ::pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return r;
-}
-
-std::string q(const std::string& s) { return "'" + s + "'"; }
+using spheremorph::test::CliRun;
+using spheremorph::test::q;
+using spheremorph::test::run_cli;
 std::string tmp(const std::string& name) { return (temp_dir() / name).string(); }
 
 /// The library's default initial map, which the command uses without --init.

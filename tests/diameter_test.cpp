@@ -5,8 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
-#include <ctime>
 #include <random>
 #include <string>
 
@@ -161,21 +159,16 @@ TEST(Diameter, Deterministic) {
   EXPECT_EQ(a.lower_bound_factor, b.lower_bound_factor);
 }
 
-#ifdef NDEBUG  // a timing only means something in an optimised build
 // One million points: an ellipsoid (with its major axis ends planted, so the answer is known) and
-// a round sphere (the worst case). CPU time, not wall time: the test machine is shared.
-TEST(Diameter, OneMillionPointsInUnderHalfASecond) {
+// a round sphere (the worst case for the pruning). Its speed is measured by bench_sphere_map's
+// thermal rows, not here.
+TEST(Diameter, OneMillionPoints) {
   std::mt19937_64 rng(3);
   for (int kind : {2, 5}) {
     Eigen::MatrixX3d V = random_points(1000000, kind, rng);
     V.row(123456) << -1, 0, 0;
     V.row(654321) << 1, 0, 0;
-    const std::clock_t start = std::clock();
     const Diameter d = mesh_diameter(V);
-    const double seconds = static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
-    std::printf("[ diameter ] 1M points, %s: %.3f s CPU, length %.9f, factor %.6f\n",
-                kind == 2 ? "ellipsoid" : "sphere", seconds, d.length, d.lower_bound_factor);
-    EXPECT_LT(seconds, 0.5);
     if (kind == 2) {  // exact: the planted major axis
       EXPECT_EQ(d.pair[0], 123456);
       EXPECT_EQ(d.pair[1], 654321);
@@ -188,7 +181,6 @@ TEST(Diameter, OneMillionPointsInUnderHalfASecond) {
     }
   }
 }
-#endif
 
 }  // namespace
 }  // namespace spheremorph::test

@@ -2,12 +2,17 @@
 #pragma once
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -127,6 +132,31 @@ inline std::string expect_parse_error(const std::string& text, Format format,
 
 inline Mesh tetrahedron_mesh() { return to_mesh(tetrahedron()); }
 
+/// The exit code and stdout of one run of the tool.
+struct CliRun {
+  int code = -1;
+  std::string out;
+};
+
+/// Runs the tool with arguments (already shell-quoted where needed); stderr is dropped unless
+/// merged into the captured output.
+inline CliRun run_cli(const std::string& args, bool merge_stderr = false) {
+  const std::string cmd =
+      "timeout 300 " + cli_path() + " " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
+  CliRun r;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int status = ::pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return r;
+}
+
+/// A path quoted for the shell.
+inline std::string q(const std::string& s) { return "'" + s + "'"; }
+
 /// A usable mesh of ../shared/meshes, read and given the lossless fixes (horse.ply is flipped).
 inline Mesh usable_mesh(const std::string& name) {
   return prepare_usable_mesh(read_soup(shared_mesh(name)));
@@ -138,6 +168,42 @@ inline std::vector<std::string> usable_mesh_names() {
           "spot_quads.obj", "wingnut.obj",   "bunny.obj",       "penguin.obj",  "max_planck.obj",
           "fandisk.obj",    "human_man.obj", "human_woman.obj", "cat.obj",      "hand.obj",
           "plane.obj",      "armadillo.obj", "horse.ply"};
+}
+
+/// An icosahedron subdivided `levels` times (each face into four), on the unit sphere, outward.
+inline Mesh icosphere(int levels) {
+  const double t = (1 + std::sqrt(5.0)) / 2;
+  std::vector<Eigen::RowVector3d> P = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
+                                       {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
+                                       {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  for (auto& p : P) p.normalize();
+  std::vector<std::array<int, 3>> T = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                                       {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                                       {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                                       {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  for (int l = 0; l < levels; ++l) {
+    std::map<std::pair<int, int>, int> mid;
+    auto midpoint = [&](int a, int b) {
+      const auto key = std::minmax(a, b);
+      auto it = mid.find(key);
+      if (it != mid.end()) return it->second;
+      P.push_back((P[a] + P[b]).normalized());
+      return mid[key] = static_cast<int>(P.size()) - 1;
+    };
+    std::vector<std::array<int, 3>> next;
+    for (const auto& [a, b, c] : T) {
+      const int ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
+      next.insert(next.end(), {{a, ab, ca}, {b, bc, ab}, {c, ca, bc}, {ab, bc, ca}});
+    }
+    T = std::move(next);
+  }
+  Mesh m;
+  m.V.resize(static_cast<Eigen::Index>(P.size()), 3);
+  for (std::size_t i = 0; i < P.size(); ++i) m.V.row(static_cast<Eigen::Index>(i)) = P[i];
+  m.F.resize(static_cast<Eigen::Index>(T.size()), 3);
+  for (std::size_t i = 0; i < T.size(); ++i)
+    m.F.row(static_cast<Eigen::Index>(i)) << T[i][0], T[i][1], T[i][2];
+  return m;
 }
 
 /// A star-shaped closed mesh around the origin: an octahedron subdivided `levels` times, each

@@ -22,41 +22,7 @@
 namespace spheremorph {
 namespace {
 
-// An icosahedron subdivided `levels` times (each face into four), on the unit sphere, outward.
-Mesh icosphere(int levels) {
-  const double t = (1 + std::sqrt(5.0)) / 2;
-  std::vector<Eigen::RowVector3d> P = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
-                                       {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
-                                       {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  for (auto& p : P) p.normalize();
-  std::vector<std::array<int, 3>> T = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                                       {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                                       {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                                       {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
-  for (int l = 0; l < levels; ++l) {
-    std::map<std::pair<int, int>, int> mid;
-    auto midpoint = [&](int a, int b) {
-      const auto key = std::minmax(a, b);
-      auto it = mid.find(key);
-      if (it != mid.end()) return it->second;
-      P.push_back((P[a] + P[b]).normalized());
-      return mid[key] = static_cast<int>(P.size()) - 1;
-    };
-    std::vector<std::array<int, 3>> next;
-    for (const auto& [a, b, c] : T) {
-      const int ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
-      next.insert(next.end(), {{a, ab, ca}, {b, bc, ab}, {c, ca, bc}, {ab, bc, ca}});
-    }
-    T = std::move(next);
-  }
-  Mesh m;
-  m.V.resize(static_cast<Eigen::Index>(P.size()), 3);
-  for (std::size_t i = 0; i < P.size(); ++i) m.V.row(static_cast<Eigen::Index>(i)) = P[i];
-  m.F.resize(static_cast<Eigen::Index>(T.size()), 3);
-  for (std::size_t i = 0; i < T.size(); ++i)
-    m.F.row(static_cast<Eigen::Index>(i)) << T[i][0], T[i][1], T[i][2];
-  return m;
-}
+using test::icosphere;
 
 // A deterministic value in [-1, 1] per index (splitmix64).
 double noise(std::uint64_t i) {

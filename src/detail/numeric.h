@@ -1,6 +1,6 @@
-// Small numeric and message helpers shared by validation and the repairs (validate.cpp,
-// repair.cpp, fill_holes.cpp): one definition of "finite point", of a counted noun, and of the
-// locale-free text of a double.
+// Small numeric and message helpers shared by validation, the repairs and the sphere-map stage:
+// one definition of "finite point", of a counted noun, of the locale-free text of a double, and
+// of a compensated sum.
 #pragma once
 
 #include <array>
@@ -10,6 +10,21 @@
 #include <string>
 
 namespace spheremorph::detail {
+
+/// Neumaier's compensated sum.
+struct CompensatedSum {
+  double sum = 0, carry = 0;
+  void add(double x) {
+    const double t = sum + x;
+    carry += std::fabs(sum) >= std::fabs(x) ? (sum - t) + x : (x - t) + sum;
+    sum = t;
+  }
+  void add(const CompensatedSum& other) {
+    add(other.sum);
+    add(other.carry);
+  }
+  double value() const { return sum + carry; }
+};
 
 /// True when all three coordinates are finite (neither NaN nor infinite).
 inline bool finite(const std::array<double, 3>& p) {

@@ -170,6 +170,15 @@ inline std::vector<std::string> usable_mesh_names() {
           "plane.obj",      "armadillo.obj", "horse.ply"};
 }
 
+/// A deterministic value in [-1, 1] per index (splitmix64).
+inline double noise(std::uint64_t i) {
+  std::uint64_t z = i + 0x9e3779b97f4a7c15ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  z ^= z >> 31;
+  return static_cast<double>(z >> 11) / static_cast<double>(1ULL << 52) - 1.0;
+}
+
 /// An icosahedron subdivided `levels` times (each face into four), on the unit sphere, outward.
 inline Mesh icosphere(int levels) {
   const double t = (1 + std::sqrt(5.0)) / 2;

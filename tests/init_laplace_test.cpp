@@ -13,6 +13,7 @@
 #include "helpers.h"
 #include "spheremorph/errors.h"
 #include "spheremorph/io.h"
+#include "spheremorph/normalise.h"
 #include "spheremorph/predicates.h"
 #include "spheremorph/repair.h"
 #include "spheremorph/sphere_init.h"
@@ -21,30 +22,7 @@ namespace spheremorph {
 namespace {
 
 using test::icosphere;
-
-// A deterministic value in [-1, 1] per index (splitmix64).
-double noise(std::uint64_t i) {
-  std::uint64_t z = i + 0x9e3779b97f4a7c15ULL;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  z ^= z >> 31;
-  return static_cast<double>(z >> 11) / static_cast<double>(1ULL << 52) - 1.0;
-}
-
-// Centre (area-weighted centroid) and scale (largest distance 1), as normalise.h specifies.
-Mesh centred(Mesh m) {
-  Eigen::RowVector3d sum = Eigen::RowVector3d::Zero();
-  double area = 0;
-  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
-    const Eigen::RowVector3d a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
-    const double w = 0.5 * (b - a).cross(c - a).norm();
-    sum += w * (a + b + c) / 3.0;
-    area += w;
-  }
-  m.V.rowwise() -= sum / area;
-  m.V /= m.V.rowwise().norm().maxCoeff();
-  return m;
-}
+using test::noise;
 
 // The unit icosphere bent into an arc: first stretched to an ellipsoid of half-axes
 // (length, width, width), then its long axis wrapped around a circle of radius `radius` in the
@@ -56,7 +34,7 @@ Mesh bent_ellipsoid(int levels, double length, double width, double radius) {
     const double t = X / radius;
     m.V.row(v) << (radius - Z) * std::sin(t), Y, radius - (radius - Z) * std::cos(t);
   }
-  return centred(m);
+  return centred_mesh(m);
 }
 
 // The unit icosphere with its northern cap pushed sideways (x += shift exp(-(x² + y²) / width²)
@@ -67,7 +45,7 @@ Mesh sheared_bump(int levels, double shift, double width) {
     const double x = m.V(v, 0), y = m.V(v, 1);
     if (m.V(v, 2) > 0) m.V(v, 0) += shift * std::exp(-(x * x + y * y) / (width * width));
   }
-  return centred(m);
+  return centred_mesh(m);
 }
 
 std::int64_t count_folded(const Eigen::MatrixX3d& S, const Eigen::MatrixX3i& F) {
@@ -282,7 +260,7 @@ TEST(LaplaceInit, SharedMeshes) {
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
-    const Mesh m = centred(test::usable_mesh(c.name));
+    const Mesh m = centred_mesh(test::usable_mesh(c.name));
     const std::int64_t before = radial_folds(m);
     LaplaceInitOptions o;
     o.max_iterations = c.max_iterations;

@@ -14,6 +14,7 @@
 #include "helpers.h"
 #include "spheremorph/errors.h"
 #include "spheremorph/io.h"
+#include "spheremorph/normalise.h"
 #include "spheremorph/predicates.h"
 #include "spheremorph/repair.h"
 #include "spheremorph/sphere_init.h"
@@ -23,30 +24,7 @@ namespace spheremorph {
 namespace {
 
 using test::icosphere;
-
-// A deterministic value in [-1, 1] per index (splitmix64).
-double noise(std::uint64_t i) {
-  std::uint64_t z = i + 0x9e3779b97f4a7c15ULL;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  z ^= z >> 31;
-  return static_cast<double>(z >> 11) / static_cast<double>(1ULL << 52) - 1.0;
-}
-
-// Centre (area-weighted centroid) and scale (largest distance 1), as normalise.h specifies.
-Mesh centred(Mesh m) {
-  Eigen::RowVector3d sum = Eigen::RowVector3d::Zero();
-  double area = 0;
-  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
-    const Eigen::RowVector3d a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
-    const double w = 0.5 * (b - a).cross(c - a).norm();
-    sum += w * (a + b + c) / 3.0;
-    area += w;
-  }
-  m.V.rowwise() -= sum / area;
-  m.V /= m.V.rowwise().norm().maxCoeff();
-  return m;
-}
+using test::noise;
 
 // The unit icosphere bent into an arc: first stretched to an ellipsoid of half-axes
 // (length, width, width), then its long axis wrapped around a circle of radius `radius` in the
@@ -58,7 +36,7 @@ Mesh bent_ellipsoid(int levels, double length, double width, double radius) {
     const double t = X / radius;
     m.V.row(v) << (radius - Z) * std::sin(t), Y, radius - (radius - Z) * std::cos(t);
   }
-  return centred(m);
+  return centred_mesh(m);
 }
 
 // The faces that are not positively oriented, decided in exact arithmetic only.
@@ -196,7 +174,7 @@ TEST(OptimiseArea, SameBitsForAnyThreadCount) {
 TEST(OptimiseArea, SharedMeshesFromLaplaceInit) {
   for (const char* name : {"spot_small.obj", "fish.obj"}) {
     SCOPED_TRACE(name);
-    const Mesh m = centred(test::usable_mesh(name));
+    const Mesh m = centred_mesh(test::usable_mesh(name));
     InitResult init = laplace_init(m);
     Eigen::MatrixX3d S = init.S;
     ASSERT_EQ(count_folded(S, m.F), 0);

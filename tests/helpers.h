@@ -19,6 +19,7 @@
 #include "spheremorph/errors.h"
 #include "spheremorph/io.h"
 #include "spheremorph/mesh.h"
+#include "spheremorph/normalise.h"
 #include "spheremorph/repair.h"
 #include "spheremorph/soup.h"
 #include "spheremorph/subdivide.h"
@@ -213,6 +214,19 @@ inline Mesh icosphere(int levels) {
   for (std::size_t i = 0; i < T.size(); ++i)
     m.F.row(static_cast<Eigen::Index>(i)) << T[i][0], T[i][1], T[i][2];
   return m;
+}
+
+/// The unit icosphere bent into an arc: first stretched to an ellipsoid of half-axes
+/// (length, width, width), then its long axis wrapped around a circle of radius `radius` in the
+/// xz plane (orientation-preserving while radius > width).
+inline Mesh bent_ellipsoid(int levels, double length, double width, double radius) {
+  Mesh m = icosphere(levels);
+  for (Eigen::Index v = 0; v < m.V.rows(); ++v) {
+    const double X = length * m.V(v, 0), Y = width * m.V(v, 1), Z = width * m.V(v, 2);
+    const double t = X / radius;
+    m.V.row(v) << (radius - Z) * std::sin(t), Y, radius - (radius - Z) * std::cos(t);
+  }
+  return centred_mesh(m);
 }
 
 /// A star-shaped closed mesh around the origin: an octahedron subdivided `levels` times, each

@@ -23,21 +23,9 @@
 namespace spheremorph {
 namespace {
 
+using test::bent_ellipsoid;
 using test::icosphere;
 using test::noise;
-
-// The unit icosphere bent into an arc: first stretched to an ellipsoid of half-axes
-// (length, width, width), then its long axis wrapped around a circle of radius `radius` in the
-// xz plane (orientation-preserving while radius > width).
-Mesh bent_ellipsoid(int levels, double length, double width, double radius) {
-  Mesh m = icosphere(levels);
-  for (Eigen::Index v = 0; v < m.V.rows(); ++v) {
-    const double X = length * m.V(v, 0), Y = width * m.V(v, 1), Z = width * m.V(v, 2);
-    const double t = X / radius;
-    m.V.row(v) << (radius - Z) * std::sin(t), Y, radius - (radius - Z) * std::cos(t);
-  }
-  return centred_mesh(m);
-}
 
 // The faces that are not positively oriented, decided in exact arithmetic only.
 std::vector<Eigen::Index> folded_faces(const Eigen::MatrixX3d& S, const Eigen::MatrixX3i& F) {

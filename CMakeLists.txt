@@ -68,6 +68,15 @@ add_library(spheremorph
   src/diameter.cpp
   src/subdivide.cpp
   src/sphere_map_json.cpp
+  src/mesh_adjacency.cpp
+  src/overlay_walk.cpp
+  src/overlay.cpp
+  src/merged_check.cpp
+  src/interpolate.cpp
+  src/morph_glb.cpp
+  src/frames_obj.cpp
+  src/morph.cpp
+  src/morph_json.cpp
 )
 add_library(spheremorph::spheremorph ALIAS spheremorph)
 # The expansion arithmetic of the exact predicates needs every rounding where it is written.
@@ -82,7 +91,7 @@ target_link_libraries(spheremorph
 target_compile_options(spheremorph PRIVATE -Wall -Wextra)
 target_compile_definitions(spheremorph PRIVATE SPHEREMORPH_VERSION="${PROJECT_VERSION}")
 
-add_executable(spheremorph_cli app/main.cpp app/check.cpp app/repair.cpp app/convert.cpp app/describe.cpp app/input_output.cpp app/map.cpp)
+add_executable(spheremorph_cli app/main.cpp app/check.cpp app/repair.cpp app/convert.cpp app/describe.cpp app/input_output.cpp app/map.cpp app/morph.cpp)
 target_include_directories(spheremorph_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/app)
 set_target_properties(spheremorph_cli PROPERTIES OUTPUT_NAME spheremorph)
 target_link_libraries(spheremorph_cli PRIVATE spheremorph CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -14,6 +14,7 @@ enum Exit : int {
   kInternal = 5,     ///< internal error or out of memory (a bug: please report it)
   kMapFailed =
       6,  ///< a usable mesh could not be mapped onto the sphere (MAP_FAILED, NOT_CERTIFIED)
+  kOverlayFailed = 7,  ///< the maps could not be merged (OVERLAY_FAILED) or over --max-faces
 };
 
 /// The exit code for an error thrown after the input was read (preparing or writing): anything
@@ -29,6 +30,8 @@ inline int exit_code_for(ErrorCode code) {
     case ErrorCode::MapFailed:
     case ErrorCode::NotCertified:
       return kMapFailed;
+    case ErrorCode::OverlayFailed:
+      return kOverlayFailed;
     default:
       return kNotUsable;
   }

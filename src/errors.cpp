@@ -62,6 +62,8 @@ const char* error_code_name(ErrorCode code) {
       return "MAP_FAILED";
     case ErrorCode::NotCertified:
       return "NOT_CERTIFIED";
+    case ErrorCode::OverlayFailed:
+      return "OVERLAY_FAILED";
   }
   return "UNKNOWN";
 }

@@ -45,6 +45,7 @@ enum class ErrorCode : int {
   Internal = 26,         ///< INTERNAL: a broken internal invariant (a bug: please report it)
   MapFailed = 27,        ///< MAP_FAILED: an initial sphere map collapsed, stalled or left folds
   NotCertified = 28,     ///< NOT_CERTIFIED: a sphere map failed its certificate (names the faces)
+  OverlayFailed = 29,    ///< OVERLAY_FAILED: a merged mesh failed an invariant check (names it)
 };
 
 /// The stable upper-case name of a code, e.g. "NOT_CLOSED".

@@ -1,0 +1,1 @@
+// frames_obj.cpp: (in progress)

@@ -1,0 +1,1 @@
+// interpolate.cpp: (in progress)

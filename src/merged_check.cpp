@@ -1,0 +1,1 @@
+// merged_check.cpp: (in progress)

@@ -1,0 +1,1 @@
+// mesh_adjacency.cpp (in progress)

@@ -1,0 +1,1 @@
+// morph.cpp: (in progress)

@@ -1,0 +1,1 @@
+// morph_glb.cpp: (in progress)

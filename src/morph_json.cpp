@@ -1,0 +1,1 @@
+// morph_json.cpp: (in progress)

@@ -1,0 +1,1 @@
+// overlay_walk.cpp (in progress)

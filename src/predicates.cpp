@@ -460,6 +460,19 @@ int orient_sphere_exact(const Point3& a, const Point3& b, const Point3& c) {
   return expansion_ok ? orient_sphere_expansion(a, b, c) : orient_sphere_gmp(a, b, c);
 }
 
+bool same_ray(const Point3& p, const Point3& q) {
+  if (p == q) return p[0] != 0 || p[1] != 0 || p[2] != 0;
+  if (sign_det2(p[1], q[2], p[2], q[1]) != 0 || sign_det2(p[2], q[0], p[0], q[2]) != 0 ||
+      sign_det2(p[0], q[1], p[1], q[0]) != 0) {
+    return false;
+  }
+  // Proportional (or one of them zero): the same ray when a nonzero coordinate agrees in sign.
+  for (int k = 0; k < 3; ++k) {
+    if (p[k] != 0 || q[k] != 0) return sign_of(p[k]) == sign_of(q[k]);
+  }
+  return false;
+}
+
 int orient_sphere_sos(const Point3& a, std::int64_t ia, const Point3& b, std::int64_t ib,
                       const Point3& c, std::int64_t ic) {
   if (ia == ib || ib == ic || ia == ic) {

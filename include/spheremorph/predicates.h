@@ -43,6 +43,11 @@ int orient_sphere(const Point3& a, const Point3& b, const Point3& c);
 /// orient_sphere evaluated in exact rational arithmetic only (no filter).
 int orient_sphere_exact(const Point3& a, const Point3& b, const Point3& c);
 
+/// True when p and q are the same ray from the origin: q = λ·p exactly for some λ > 0 (every
+/// 2x2 minor of [p; q] exactly 0 and the signs agree). False when either is the zero vector. Two
+/// vertices of two sphere maps coincide exactly when their points are the same ray.
+bool same_ray(const Point3& p, const Point3& q);
+
 /// orient_sphere under Simulation of Simplicity (Edelsbrunner and Mücke): every point is moved by
 /// an infinitesimal perturbation determined by its id alone, the same in every call, so the result
 /// is never 0 for three distinct ids and the signs of all calls are those of one real (perturbed)

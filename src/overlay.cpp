@@ -21,6 +21,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <string>
 
 #include "detail/mesh_adjacency.h"
@@ -45,6 +46,9 @@ double seconds_since(Clock::time_point t0) {
 [[noreturn]] void broken(const std::string& what) {
   throw Error(ErrorCode::Internal, "overlay: " + what);
 }
+
+/// Below this many items a loop runs on one thread: waking a team costs more than it saves.
+constexpr std::int64_t kParallelMin = 32768;
 
 /// A directed side of a cell: the piece from -> to has the cell (fa, fb) on its left; bucketed by
 /// fa, so only fb is stored.
@@ -136,6 +140,91 @@ struct CrossingIndex {
   }
 };
 
+/// Sorts each face of A's sides by (fb, from), chains every (fa, fb) group into the cell's
+/// counter-clockwise boundary and fans it into M.F. Two passes over the faces of A, each in
+/// parallel: count the triangles of each face's cells, then write them at their prefix offsets
+/// (the output does not depend on the thread count).
+void build_cells(std::vector<Side>& sides, const std::vector<std::int64_t>& bucket,
+                 std::int32_t faces_a, MergedMesh& M, OverlayStats& st) {
+  const std::int64_t nF = M.F.rows();
+  std::vector<std::int64_t> offset(static_cast<std::size_t>(faces_a) + 1, 0);
+#pragma omp parallel for schedule(dynamic, 4096) if (faces_a >= kParallelMin)
+  for (std::int32_t fa = 0; fa < faces_a; ++fa) {
+    const auto first = sides.begin() + bucket[fa], last = sides.begin() + bucket[fa + 1];
+    std::sort(first, last, [](const Side& x, const Side& y) {
+      return x.fb != y.fb ? x.fb < y.fb : x.from < y.from;
+    });
+    std::int64_t groups = 0;
+    for (auto g = first; g != last; ++g) groups += g == first || g->fb != (g - 1)->fb;
+    offset[fa + 1] = (last - first) - 2 * groups;  // a cell of k sides is k - 2 triangles
+  }
+  for (std::int32_t fa = 0; fa < faces_a; ++fa) offset[fa + 1] += offset[fa];
+  if (offset[faces_a] != nF) {
+    broken(std::to_string(offset[faces_a]) + " merged faces for " + std::to_string(M.F.rows()) +
+           " expected (a closed genus-0 mesh has 2 V - 4)");
+  }
+  std::string error;
+  std::int64_t cells = 0;
+  int max_corners = 0;
+#pragma omp parallel reduction(+ : cells) reduction(max : max_corners) if (faces_a >= kParallelMin)
+  {
+    std::vector<std::int32_t> cycle;
+    std::vector<char> used;
+#pragma omp for schedule(dynamic, 4096)
+    for (std::int32_t fa = 0; fa < faces_a; ++fa) {
+      const auto first = sides.begin() + bucket[fa], last = sides.begin() + bucket[fa + 1];
+      std::int64_t nf = offset[fa];
+      for (auto g = first; g != last;) {
+        auto g_end = g;
+        while (g_end != last && g_end->fb == g->fb) ++g_end;
+        const std::int64_t k = g_end - g;
+        const char* problem = nullptr;
+        if (k < 3 || k > 64) problem = "is not a polygon of 3 to 64 sides";
+        cycle.assign(1, g->from);
+        used.assign(k, 0);
+        used[0] = 1;
+        std::int32_t cur = g->to;
+        while (!problem && cur != cycle[0]) {
+          // Sides are sorted by `from` within the group: binary search the next one.
+          const auto it = std::lower_bound(
+              g, g_end, cur, [](const Side& s, std::int32_t v) { return s.from < v; });
+          if (it == g_end || it->from != cur || used[it - g]) {
+            problem = "does not close";
+            break;
+          }
+          used[it - g] = 1;
+          cycle.push_back(cur);
+          cur = it->to;
+        }
+        if (!problem && static_cast<std::int64_t>(cycle.size()) != k) {
+          problem = "has more than one boundary loop";
+        }
+        if (problem) {
+#pragma omp critical(overlay_cells_error)
+          if (error.empty()) {
+            error = "the cell of face " + std::to_string(fa) + " of A and face " +
+                    std::to_string(g->fb) + " of B " + problem + " (" + std::to_string(k) +
+                    " sides)";
+          }
+          break;
+        }
+        for (std::int64_t i = 1; i + 1 < k; ++i) {
+          M.F.row(nf) << cycle[0], cycle[i], cycle[i + 1];
+          M.cell_face_a[nf] = fa;
+          M.cell_face_b[nf] = g->fb;
+          ++nf;
+        }
+        ++cells;
+        max_corners = std::max(max_corners, static_cast<int>(k));
+        g = g_end;
+      }
+    }
+  }
+  if (!error.empty()) broken(error);
+  st.cells = cells;
+  st.max_cell_corners = max_corners;
+}
+
 }  // namespace
 
 const char* merged_origin_name(MergedOrigin origin) {
@@ -190,15 +279,37 @@ Overlay overlay_sphere_maps(const Mesh& A, const Eigen::MatrixX3d& SA, const Mes
   const MeshAdjacency adjA = detail::mesh_adjacency(A.F, nA);
   const MeshAdjacency adjB = detail::mesh_adjacency(B.F, nB);
   const WalkMesh wa{A.F, SA, adjA}, wb{B.F, SB, adjB};
-  const EdgeWalks walksA = detail::walk_edges(wa, wb, max_crossings, progress("walk A"));
-  st.seconds_walk_a = seconds_since(t0);
-  const std::int64_t K = walksA.crossings;
-  if (budget > 0 && 2 * (static_cast<std::int64_t>(nA) + K) - 4 > budget) {
-    over_budget(2 * (static_cast<std::int64_t>(nA) + K) - 4, "at least");
+  // The two walk sets are independent: one thread each.
+  const bool parallel = static_cast<std::int64_t>(nA) + nB >= kParallelMin;
+  EdgeWalks walksA, walksB;
+  std::exception_ptr walk_error[2];
+#pragma omp parallel sections num_threads(2) if (parallel)
+  {
+#pragma omp section
+    {
+      try {
+        const Clock::time_point t = Clock::now();
+        walksA = detail::walk_edges(wa, wb, max_crossings, progress("walk A"));
+        st.seconds_walk_a = seconds_since(t);
+      } catch (...) {
+        walk_error[0] = std::current_exception();
+      }
+    }
+#pragma omp section
+    {
+      try {
+        const Clock::time_point t = Clock::now();
+        walksB = detail::walk_edges(wb, wa, max_crossings, progress("walk B"));
+        st.seconds_walk_b = seconds_since(t);
+      } catch (...) {
+        walk_error[1] = std::current_exception();
+      }
+    }
   }
-  t0 = Clock::now();
-  const EdgeWalks walksB = detail::walk_edges(wb, wa, max_crossings, progress("walk B"));
-  st.seconds_walk_b = seconds_since(t0);
+  for (const std::exception_ptr& e : walk_error) {
+    if (e) std::rethrow_exception(e);
+  }
+  const std::int64_t K = walksA.crossings;
   if (walksB.crossings != K) {
     broken("the walks of A's edges found " + std::to_string(K) + " crossings, those of B's " +
            std::to_string(walksB.crossings));
@@ -350,56 +461,7 @@ Overlay overlay_sphere_maps(const Mesh& A, const Eigen::MatrixX3d& SA, const Mes
   M.F.resize(nF, 3);
   M.cell_face_a.resize(nF);
   M.cell_face_b.resize(nF);
-  std::int64_t nf = 0;
-  std::vector<std::int32_t> cycle;
-  std::vector<char> used;
-  for (std::int32_t fa = 0; fa < adjA.faces; ++fa) {
-    const auto first = sides.begin() + bucket[fa], last = sides.begin() + bucket[fa + 1];
-    std::sort(first, last, [](const Side& x, const Side& y) {
-      return x.fb != y.fb ? x.fb < y.fb : x.from < y.from;
-    });
-    for (auto g = first; g != last;) {
-      auto g_end = g;
-      while (g_end != last && g_end->fb == g->fb) ++g_end;
-      const std::int64_t k = g_end - g;
-      auto fail = [&](const char* what) {
-        broken("the cell of face " + std::to_string(fa) + " of A and face " +
-               std::to_string(g->fb) + " of B " + what + " (" + std::to_string(k) + " sides)");
-      };
-      if (k < 3 || k > 64) fail("is not a polygon of 3 to 64 sides");
-      cycle.assign(1, g->from);
-      used.assign(k, 0);
-      used[0] = 1;
-      std::int32_t cur = g->to;
-      while (cur != cycle[0]) {
-        // Sides are sorted by `from` within the group: binary search the next one.
-        const auto it = std::lower_bound(g, g_end, cur,
-                                         [](const Side& s, std::int32_t v) { return s.from < v; });
-        if (it == g_end || it->from != cur || used[it - g]) fail("does not close");
-        used[it - g] = 1;
-        cycle.push_back(cur);
-        cur = it->to;
-      }
-      if (static_cast<std::int64_t>(cycle.size()) != k) fail("has more than one boundary loop");
-      if (nf + k - 2 > nF) broken("more merged faces than 2 V - 4 (Euler's formula)");
-      for (std::int64_t i = 1; i + 1 < k; ++i) {
-        M.F.row(nf) << cycle[0], cycle[i], cycle[i + 1];
-        M.cell_face_a[nf] = fa;
-        M.cell_face_b[nf] = g->fb;
-        ++nf;
-      }
-      ++st.cells;
-      st.max_cell_corners = std::max<int>(st.max_cell_corners, static_cast<int>(k));
-      g = g_end;
-    }
-    if (options.progress && (fa & 0xFFFF) == 0) {
-      options.progress("cells", static_cast<double>(fa) / adjA.faces);
-    }
-  }
-  if (nf != nF) {
-    broken(std::to_string(nf) + " merged faces for " + std::to_string(nM) +
-           " vertices (a closed genus-0 mesh has 2 V - 4 = " + std::to_string(nF) + ")");
-  }
+  build_cells(sides, bucket, adjA.faces, M, st);
   std::vector<Side>().swap(sides);
   st.seconds_cells = seconds_since(t0);
 
@@ -422,7 +484,7 @@ Overlay overlay_sphere_maps(const Mesh& A, const Eigen::MatrixX3d& SA, const Mes
     M.bary_b.row(m) = pb.bary.transpose();
     M.PB.row(m) = blend(B.F, B.V, pb);
   };
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nA >= kParallelMin)
   for (std::int32_t a = 0; a < nA; ++a) {
     const Eigen::Vector3d x = SA.row(a).transpose();
     const FacePoint pa = face_point(A.F, SA, adjA, {MeshLocation::Vertex, a}, x);
@@ -435,7 +497,7 @@ Overlay overlay_sphere_maps(const Mesh& A, const Eigen::MatrixX3d& SA, const Mes
       M.source(a, 2) = loc.id;
     }
   }
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nB >= kParallelMin)
   for (std::int32_t b = 0; b < nB; ++b) {
     const MeshLocation& loc = walksB.vertex_location[b];
     if (loc.kind == MeshLocation::Vertex) continue;  // the vertex of A it coincides with
@@ -447,7 +509,7 @@ Overlay overlay_sphere_maps(const Mesh& A, const Eigen::MatrixX3d& SA, const Mes
     M.origin[m] = MergedOrigin::VertexB;
     M.source(m, 2) = b;
   }
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (K >= kParallelMin)
   for (std::int64_t x = 0; x < K; ++x) {
     const std::int32_t ea = crossing_a[x], eb = crossing_b[x];
     const auto [a0, a1] = adjA.edges[ea];

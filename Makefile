@@ -26,11 +26,12 @@ demo: build
 	bash scripts/demo.sh $(BUILD)
 
 # BENCH_ARGS=--quick limits the sphere-map table to meshes of at most 15k vertices (a minute or
-# two instead of about 20 on 2 cores).
+# two instead of about 20 on 2 cores) and leaves out the 1M + 1M overlay pair.
 BENCH_ARGS ?=
 bench: build
 	$(BUILD)/bench/bench_io
 	$(BUILD)/bench/bench_sphere_map $(BENCH_ARGS)
+	$(BUILD)/bench/bench_overlay $(BENCH_ARGS)
 
 # The whole test suite under AddressSanitizer and UndefinedBehaviorSanitizer.
 sanitize: deps

@@ -7,3 +7,8 @@ target_link_libraries(bench_sphere_map PRIVATE spheremorph)
 target_include_directories(bench_sphere_map PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(bench_sphere_map PRIVATE
   SPHEREMORPH_SHARED_DIR="${SPHEREMORPH_SHARED_DIR}")
+
+add_executable(bench_overlay overlay.cpp)
+target_link_libraries(bench_overlay PRIVATE spheremorph)
+target_compile_definitions(bench_overlay PRIVATE
+  SPHEREMORPH_SHARED_DIR="${SPHEREMORPH_SHARED_DIR}")

@@ -284,6 +284,7 @@ EdgeWalks walk_edges(const WalkMesh& walker, const WalkMesh& ground, std::int64_
   located[0] = 1;
   queue.push_back(0);
   std::int64_t walked = 0;
+  if (progress) progress(0.0);
   for (std::size_t head = 0; head < queue.size(); ++head) {
     const std::int32_t u = queue[head];
     const P3 pu = point(walker.S, u);
@@ -341,6 +342,7 @@ EdgeWalks walk_edges(const WalkMesh& walker, const WalkMesh& ground, std::int64_
   if (static_cast<std::int32_t>(queue.size()) != nv) {
     throw Error(ErrorCode::Internal, "overlay: the walker mesh is not connected");
   }
+  if (progress) progress(1.0);
   return out;
 }
 

@@ -12,12 +12,12 @@ namespace spheremorph {
 
 struct MergedInvariants {
   // Topology of F.
-  bool closed = false;      ///< every edge in exactly two faces
-  bool manifold = false;    ///< edge- and vertex-manifold (one fan of faces around each vertex)
-  bool oriented = false;    ///< every edge used once in each direction
-  bool connected = false;   ///< one component
-  std::int64_t euler = 0;   ///< V - E + F (2 for genus 0)
-  bool genus0 = false;      ///< closed, manifold, connected and euler == 2
+  bool closed = false;     ///< every edge in exactly two faces
+  bool manifold = false;   ///< edge- and vertex-manifold (one fan of faces around each vertex)
+  bool oriented = false;   ///< every edge used once in each direction
+  bool connected = false;  ///< one component
+  std::int64_t euler = 0;  ///< V - E + F (2 for genus 0)
+  bool genus0 = false;     ///< closed, manifold, connected and euler == 2
   // Containment.
   double bary_min_a = 0, bary_min_b = 0;  ///< smallest barycentric coordinate (>= -1e-12)
   double bary_sum_error = 0;              ///< largest |sum - 1| over A and B (<= 1e-12)

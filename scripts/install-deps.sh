@@ -23,16 +23,27 @@ if ! command -v npm >/dev/null 2>&1; then
   missing+=(nodejs npm)
 fi
 
-if ((${#missing[@]} == 0)); then
-  exit 0
+if ((${#missing[@]} > 0)); then
+  echo "install-deps: installing ${missing[*]}" >&2
+  sudo=()
+  if [[ $(id -u) -ne 0 ]]; then
+    command -v sudo >/dev/null || { echo "install-deps: need root or sudo to install ${missing[*]}" >&2; exit 1; }
+    sudo=(sudo)
+  fi
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo[@]}" apt-get update -qq
+  "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-echo "install-deps: installing ${missing[*]}" >&2
-sudo=()
-if [[ $(id -u) -ne 0 ]]; then
-  command -v sudo >/dev/null || { echo "install-deps: need root or sudo to install ${missing[*]}" >&2; exit 1; }
-  sudo=(sudo)
+# The Khronos glTF validator (npm package gltf-validator, the version package-lock.json pins),
+# which the tests run on every GLB they write: `npm ci` only when the installed version is not
+# the pinned one.
+validator="$(cd "$(dirname "$0")/.." && pwd)/tools/gltf-validator"
+wanted=$(node -p 'require(process.argv[1]).packages["node_modules/gltf-validator"].version' \
+  "$validator/package-lock.json")
+installed=$(node -p 'require(process.argv[1]).version' \
+  "$validator/node_modules/gltf-validator/package.json" 2>/dev/null || true)
+if [[ $installed != "$wanted" ]]; then
+  echo "install-deps: installing the npm package gltf-validator $wanted in $validator" >&2
+  (cd "$validator" && npm ci --no-audit --no-fund --silent)
 fi
-export DEBIAN_FRONTEND=noninteractive
-"${sudo[@]}" apt-get update -qq
-"${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -129,6 +130,17 @@ inline std::string expect_parse_error(const std::string& text, Format format,
   EXPECT_EQ(e.where().file, name);
   EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
   return e.message();
+}
+
+/// The Error that f throws; a test failure (and an Internal error) when it throws none.
+inline Error thrown_error(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no error thrown";
+  return Error(ErrorCode::Internal, "no error thrown");
 }
 
 inline Mesh tetrahedron_mesh() { return to_mesh(tetrahedron()); }

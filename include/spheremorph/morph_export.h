@@ -18,9 +18,9 @@
 namespace spheremorph {
 
 struct MorphGlbOptions {
-  std::string target_name = "B";   ///< the morph target's name (mesh.extras.targetNames)
+  std::string target_name = "B";  ///< the morph target's name (mesh.extras.targetNames)
   std::string mesh_name = "morph";
-  double seconds = 4.0;            ///< length of the 0 -> 1 -> 0 weight animation
+  double seconds = 4.0;  ///< length of the 0 -> 1 -> 0 weight animation
 };
 
 /// The GLB bytes of the morph. \throw Error(InvalidArgument) on an empty mesh or non-finite

@@ -2,11 +2,13 @@
 // library, prints, and returns an exit code from exit_codes.h.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
 #include "log.h"
 #include "spheremorph/io.h"
+#include "spheremorph/morph.h"
 #include "spheremorph/repair.h"
 #include "spheremorph/sphere_map.h"
 
@@ -60,5 +62,19 @@ struct MapArgs {
   int max_iterations = OptimiseOptions{}.max_iterations;  ///< sweeps (0: the initial map only)
 };
 int run_map(const MapArgs& args, const ReadOptions& read, const Log& log);
+
+struct MorphArgs {
+  std::string input_a, input_b, output, report;
+  std::string features = feature_mode_name(MorphOptions{}.features);
+  int frames = 0;  ///< in-between OBJ files (0: none; else >= 2, with frames_dir)
+  std::string frames_dir;
+  /// The merged mesh's face budget (OverlayOptions::max_faces; 0: none). For morph this is what
+  /// --max-faces means, wherever it is written: main.cpp moves a global --max-faces here.
+  std::int64_t max_faces = 50'000'000;
+  std::string init = sphere_init_name(SphereMapOptions{}.init);
+  std::string objective = sphere_objective_name(SphereMapOptions{}.objective);
+  int max_iterations = OptimiseOptions{}.max_iterations;
+};
+int run_morph(const MorphArgs& args, const ReadOptions& read, const Log& log);
 
 }  // namespace spheremorph::cli

@@ -16,7 +16,8 @@ namespace {
 constexpr const char* kFooter = R"(
 Exit codes: 0 success; 1 a mesh is not usable (or could not be repaired); 2 an input could not be
 read (missing file, unknown format, parse error); 3 an output could not be written; 4 bad command
-line; 5 internal error; 6 a usable mesh could not be mapped onto the sphere (map).
+line; 5 internal error; 6 a usable mesh could not be mapped onto the sphere (map, morph); 7 the
+two maps could not be merged, or the merged mesh would exceed --max-faces (morph).
 Formats read: OBJ, OFF, PLY (ascii and binary, faces or tristrips), STL (ascii and binary), glTF 2.0
 (.gltf, .glb). Formats written: .obj, .off, .ply (binary), .stl (binary), .glb.
 More: README.md and docs/ in the source tree.)";
@@ -35,13 +36,31 @@ void add_repair_flags(CLI::App* cmd, RepairOptions& o) {
       ->type_name("EPS");
 }
 
+/// --init, --objective and --max-iterations, the same for map and morph.
+void add_sphere_map_flags(CLI::App* cmd, std::string& init, std::string& objective,
+                          int& max_iterations) {
+  cmd->add_option("--init", init,
+                  "Initial map: laplace, thermal, tutte or progressive (default " + init + ")")
+      ->check(CLI::IsMember({"laplace", "thermal", "tutte", "progressive"}))
+      ->type_name("NAME");
+  cmd->add_option("--objective", objective,
+                  "Optimisation objective: paper or area (default " + objective + ")")
+      ->check(CLI::IsMember({"paper", "area"}))
+      ->type_name("NAME");
+  cmd->add_option("--max-iterations", max_iterations,
+                  "Cap on optimisation sweeps (default " + std::to_string(max_iterations) +
+                      "; 0: no sweeps)")
+      ->check(CLI::NonNegativeNumber)
+      ->type_name("N");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{
       "spheremorph: morph any closed genus-0 triangle mesh into any other (Athanasiadis, Fudos, "
-      "Nikou, Stamati, SAC 2010).\nThis version reads, checks, repairs and converts meshes, and "
-      "maps them onto the sphere."};
+      "Nikou, Stamati, SAC 2010).\nThis version reads, checks, repairs and converts meshes, maps "
+      "them onto the sphere, and morphs one into another (without feature alignment yet)."};
   app.footer(kFooter);
   app.set_version_flag("--version", std::string("spheremorph ") + SPHEREMORPH_VERSION);
   app.require_subcommand(1);
@@ -51,7 +70,8 @@ int main(int argc, char** argv) {
   app.add_flag("-q,--quiet", log.quiet, "Print only results and errors");
   app.add_flag("-v,--verbose", log.verbose,
                "Print details (the input's own problems before fixes)");
-  app.add_option("--max-faces", read.max_faces, "Refuse inputs with more faces (TOO_LARGE)")
+  app.add_option("--max-faces", read.max_faces,
+                 "Refuse inputs with more faces (TOO_LARGE); for morph: the merged mesh's budget")
       ->check(CLI::PositiveNumber);
   app.add_option("--max-vertices", read.max_vertices,
                  "Refuse inputs with more vertices (TOO_LARGE)")
@@ -108,22 +128,7 @@ a file usable, check says so; 'spheremorph repair IN -o OUT' then writes the fix
       "map is certified (exit 0), else exit 6 and write nothing");
   map_cmd->add_option("IN", map.input, "Input mesh (must be usable: see 'check')")->required();
   map_cmd->add_option("-o,--output", map.output, "Output mesh (.obj or .ply)")->required();
-  map_cmd
-      ->add_option("--init", map.init,
-                   "Initial map: laplace, thermal, tutte or progressive (default " + map.init + ")")
-      ->check(CLI::IsMember({"laplace", "thermal", "tutte", "progressive"}))
-      ->type_name("NAME");
-  map_cmd
-      ->add_option("--objective", map.objective,
-                   "Optimisation objective: paper or area (default " + map.objective + ")")
-      ->check(CLI::IsMember({"paper", "area"}))
-      ->type_name("NAME");
-  map_cmd
-      ->add_option("--max-iterations", map.max_iterations,
-                   "Cap on optimisation sweeps (default " + std::to_string(map.max_iterations) +
-                       "; 0: no sweeps)")
-      ->check(CLI::NonNegativeNumber)
-      ->type_name("N");
+  add_sphere_map_flags(map_cmd, map.init, map.objective, map.max_iterations);
   map_cmd->add_option("--report", map.report,
                       "Write a JSON report of the map to this file (also when it fails)");
   map_cmd->footer(std::string(R"(
@@ -164,6 +169,60 @@ A one-line summary goes to stderr; progress too for runs longer than half a seco
 --quiet).
 )" + kFooter);
 
+  MorphArgs morph;
+  CLI::App* morph_cmd = app.add_subcommand(
+      "morph",
+      "Morph A into B: map both onto the sphere, merge the maps, write OUT.glb (a glTF morph "
+      "that viewers play); nothing written unless every stage succeeds");
+  morph_cmd->add_option("A", morph.input_a, "The mesh at t = 0 (must be usable: see 'check')")
+      ->required();
+  morph_cmd->add_option("B", morph.input_b, "The mesh at t = 1 (must be usable)")->required();
+  morph_cmd->add_option("-o,--output", morph.output, "Output morph (.glb)")->required();
+  morph_cmd
+      ->add_option("--features", morph.features,
+                   "Feature alignment: off (the default; 'auto' comes with the feature stage)")
+      ->check(CLI::IsMember({"auto", "off"}))
+      ->type_name("MODE");
+  morph_cmd
+      ->add_option("--frames", morph.frames,
+                   "Also write N OBJ frames at evenly spaced t (0 and 1 included; N >= 2)")
+      ->type_name("N");
+  morph_cmd->add_option("--frames-dir", morph.frames_dir, "Where the frames go (with --frames)")
+      ->type_name("DIR");
+  morph_cmd->add_option("--report", morph.report,
+                        "Write a JSON report of the morph to this file (also when it fails)");
+  morph_cmd
+      ->add_option("--max-faces", morph.max_faces,
+                   "Budget of the MERGED mesh, in faces (default " +
+                       std::to_string(morph.max_faces) +
+                       "; 0: none); over it: exit 7, before the maps are made when predicted")
+      ->check(CLI::NonNegativeNumber)
+      ->type_name("N");
+  add_sphere_map_flags(morph_cmd, morph.init, morph.objective, morph.max_iterations);
+  morph_cmd->footer(std::string(R"(
+A and B are read and given the lossless fixes only (see 'check'); a mesh that is still not usable
+is refused (exit 1): run 'spheremorph repair' first. Both are mapped onto the sphere with the same
+--init, --objective and --max-iterations as 'map' (exit 6 when a map fails its certificate), the
+two maps are overlaid into one merged mesh whose vertices are the vertices of A, of B and every
+crossing of their edges, and its invariants are checked (closed, manifold, genus 0, oriented, on
+both surfaces; exit 7 when one fails).
+
+OUT.glb holds one mesh: POSITION is the merged mesh on A (t = 0), one morph target holds the
+displacements to B (t = 1), with normals, and an animation plays t = 0 -> 1 -> 0. Open it in
+Blender (File > Import > glTF 2.0), the three.js editor or any glTF viewer (docs/morph_export.md).
+With --frames N --frames-dir DIR, N OBJ files DIR/<OUT's stem>_<i>.obj hold the in-between shapes
+P(t) = (1 - t) A + t B at t = i / (N - 1).
+
+--max-faces here is the merged mesh's budget, wherever it is written on the command line (for
+morph it is not the read limit it is for the other commands). The merged size is predicted from
+the vertex counts (crossings about 6.6 sqrt(#A #B)) before the maps are made and checked exactly
+once the crossings are known.
+--features: without feature detection (the next stage) A and B are overlaid as their maps lie,
+the paper's 'no alignment' baseline; 'off' stays available when 'auto' comes.
+A one-line summary goes to stderr; progress too for runs longer than half a second (not with
+--quiet); --verbose adds both certificates, the overlay's counts and the invariant figures.
+)") + kFooter);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -182,6 +241,15 @@ A one-line summary goes to stderr; progress too for runs longer than half a seco
     if (repair_cmd->parsed()) return run_repair(repair, read, log);
     if (convert_cmd->parsed()) return run_convert(convert, read, log);
     if (map_cmd->parsed()) return run_map(map, read, log);
+    if (morph_cmd->parsed()) {
+      // For morph, --max-faces is the merged budget wherever it was written: one given before
+      // the subcommand (parsed as the global read limit) moves there, unless morph has its own.
+      if (app.get_option("--max-faces")->count() > 0) {
+        if (morph_cmd->get_option("--max-faces")->count() == 0) morph.max_faces = read.max_faces;
+        read.max_faces = ReadOptions{}.max_faces;
+      }
+      return run_morph(morph, read, log);
+    }
   } catch (const Error& e) {
     log.error(e.what());
     return exit_code_for(e.code());

@@ -3,17 +3,17 @@
 // Read, the lossless fixes, map_to_sphere, write OUT = the prepared faces with the unit vectors
 // as positions. OUT is written only for a certified map; the report (when asked for) is written
 // in every case after the input was read, so a failed run leaves its reason on disk.
-#include <algorithm>
-#include <chrono>
-#include <cstdio>
 #include <memory>
-#include <mutex>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "commands.h"
 #include "describe.h"
 #include "exit_codes.h"
+#include "map_options.h"
+#include "numbers.h"
+#include "progress.h"
+#include "report_file.h"
 #include "spheremorph/io.h"
 #include "spheremorph/report_json.h"
 #include "spheremorph/sphere_map.h"
@@ -22,49 +22,6 @@ namespace spheremorph::cli {
 namespace {
 
 using json = nlohmann::ordered_json;
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-json number_or_null(double x) { return x >= 0 ? json(x) : json(nullptr); }
-
-/// Progress lines on stderr: none in the first half second (quick runs stay silent), then at
-/// most one every half second. The library may call from worker threads, so a call that finds
-/// another one printing is dropped rather than waited for.
-class ProgressPrinter {
- public:
-  explicit ProgressPrinter(bool enabled) : enabled_(enabled), start_(Clock::now()) {}
-
-  void operator()(const std::string& stage, double fraction, const std::string& note) {
-    if (!enabled_) return;
-    std::unique_lock<std::mutex> lock(mutex_, std::try_to_lock);
-    if (!lock.owns_lock()) return;
-    const Clock::time_point now = Clock::now();
-    if (now - start_ < kInterval || (printed_ && now - last_ < kInterval)) return;
-    printed_ = true;
-    last_ = now;
-    std::string line = "  map: " + stage;
-    if (fraction >= 0) {
-      char pct[32];
-      std::snprintf(pct, sizeof pct, " %3.0f%%", 100.0 * std::min(fraction, 1.0));
-      line += pct;
-    }
-    if (!note.empty()) line += " (" + note + ")";
-    char t[48];
-    std::snprintf(t, sizeof t, ", %.1f s", std::chrono::duration<double>(now - start_).count());
-    line += t;
-    std::fprintf(stderr, "%s\n", line.c_str());
-  }
-
- private:
-  static constexpr std::chrono::milliseconds kInterval{500};
-  bool enabled_;
-  Clock::time_point start_, last_;
-  bool printed_ = false;
-  std::mutex mutex_;
-};
 
 /// The times the command measured itself; negative = not reached.
 struct Seconds {
@@ -98,30 +55,6 @@ json report_object(const std::string& input, const std::string* output, const st
   return r;
 }
 
-/// Writes the report when one was asked for; false (after logging) when writing failed.
-bool write_report(const std::string& path, const json& report, const Log& log) {
-  if (path.empty()) return true;
-  try {
-    write_file_atomically(path, report.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
-    return true;
-  } catch (const Error& e) {
-    log.error(e.what());
-    return false;
-  }
-}
-
-std::string fixed(double x, int digits) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, x);
-  return buf;
-}
-
-std::string general(double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.4g", x);
-  return buf;
-}
-
 }  // namespace
 
 int run_map(const MapArgs& args, const ReadOptions& read, const Log& log) {
@@ -133,18 +66,10 @@ int run_map(const MapArgs& args, const ReadOptions& read, const Log& log) {
     return kUsage;
   }
   SphereMapOptions options;
-  const auto init = parse_sphere_init(args.init);
-  const auto objective = parse_sphere_objective(args.objective);
-  if (!init || !objective) {
-    log.error(!init
-                  ? "unknown --init " + args.init + " (use laplace, thermal, tutte or progressive)"
-                  : "unknown --objective " + args.objective + " (use paper or area)");
+  if (!parse_map_options(args.init, args.objective, args.max_iterations, log, options)) {
     return kUsage;
   }
-  options.init = *init;
-  options.objective = *objective;
-  options.optimise.max_iterations = args.max_iterations;
-  auto progress = std::make_shared<ProgressPrinter>(!log.quiet);
+  auto progress = std::make_shared<ProgressPrinter>(!log.quiet, "map");
   options.progress = [progress](const std::string& stage, double fraction,
                                 const std::string& note) { (*progress)(stage, fraction, note); };
 

@@ -1,1 +1,349 @@
-// morph.cpp (in progress)
+// spheremorph morph A B -o OUT.glb [--features off] [--frames N --frames-dir DIR] [--report R]
+//                    [--max-faces N] [--init NAME] [--objective NAME] [--max-iterations N]
+//
+// Read both, the lossless fixes, morph_meshes (map A, map B, overlay, invariant checks), then
+// the frames and the .glb. Every file is written atomically and the .glb last, so a failed run
+// leaves no morph behind; the report (when asked for) is written in every case once both inputs
+// were read, so a failed run leaves its reason on disk.
+#include "spheremorph/morph.h"
+
+#include <atomic>
+#include <filesystem>
+#include <memory>
+#include <new>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "describe.h"
+#include "exit_codes.h"
+#include "map_options.h"
+#include "numbers.h"
+#include "progress.h"
+#include "report_file.h"
+#include "spheremorph/interpolate.h"
+#include "spheremorph/io.h"
+#include "spheremorph/morph_export.h"
+#include "spheremorph/morph_json.h"
+#include "spheremorph/repair.h"
+#include "spheremorph/report_json.h"
+
+namespace spheremorph::cli {
+namespace {
+
+using json = nlohmann::ordered_json;
+
+/// The stages of the command, in order; the report's `failed_stage` is one of these names.
+enum Stage : int { kRead, kValidate, kMapA, kMapB, kOverlay, kCheck, kExport };
+const char* const kStageNames[] = {"read",    "validate", "map A", "map B",
+                                   "overlay", "check",    "export"};
+
+/// The stage morph_meshes reports it is in (its progress callback names it).
+int library_stage(const std::string& name) {
+  if (name == "map A") return kMapA;
+  if (name == "map B") return kMapB;
+  if (name == "overlay") return kOverlay;
+  if (name == "check") return kCheck;
+  return -1;
+}
+
+/// The times the command measured itself; negative = not reached.
+struct Seconds {
+  double read = -1, validate = -1, export_ = -1, total = -1;
+};
+
+/// What the report says about one input.
+struct InputPart {
+  std::string path;
+  std::int64_t vertices = -1, faces = -1;  ///< after the lossless fixes; -1 unknown
+  std::vector<FixNote> fixes;
+};
+
+json count_or_null(std::int64_t n) { return n >= 0 ? json(n) : json(nullptr); }
+
+json fixes_json(const std::vector<FixNote>& fixes) {
+  json f = json::array();
+  for (const FixNote& n : fixes) {
+    f.push_back({{"step", n.step}, {"count", n.count}, {"message", n.message}});
+  }
+  return f;
+}
+
+/// Everything a report holds, filled as far as the run got.
+struct Report {
+  const MorphArgs* args = nullptr;
+  InputPart a, b;
+  Seconds sec;
+  const std::string* library_part = nullptr;  ///< morph_json of a successful morph
+  json map_a = nullptr, map_b = nullptr;      ///< a failed map's sphere_map_failure_json
+  std::int64_t max_faces = 0;
+  bool written = false;               ///< the .glb was written
+  std::vector<std::string> frames;    ///< frame files written
+  std::string failure, failure_code;  ///< "" on success
+  int failed_stage = -1;
+};
+
+/// The report: inputs and outputs, then the library's part (maps, overlay, merged mesh,
+/// invariants) with the command's own times merged into `seconds`, then the failure and fixes.
+json report_json(const Report& r) {
+  const MorphArgs& args = *r.args;
+  json lib = r.library_part ? json::parse(*r.library_part) : json(nullptr);
+  auto lib_key = [&](const char* k) { return lib.is_null() ? json(nullptr) : lib[k]; };
+  auto lib_second = [&](const char* k) {
+    return lib.is_null() ? json(nullptr) : lib["seconds"][k];
+  };
+  json j;
+  j["file_a"] = r.a.path;
+  j["file_b"] = r.b.path;
+  j["output"] = r.written ? json(args.output) : json(nullptr);
+  j["frames"] = args.frames > 0
+                    ? json{{"count", args.frames}, {"dir", args.frames_dir}, {"files", r.frames}}
+                    : json(nullptr);
+  j["features"] = args.features;
+  j["max_faces"] = r.max_faces > 0 ? json(r.max_faces) : json(nullptr);
+  j["vertices_a"] = count_or_null(r.a.vertices);
+  j["faces_a"] = count_or_null(r.a.faces);
+  j["vertices_b"] = count_or_null(r.b.vertices);
+  j["faces_b"] = count_or_null(r.b.faces);
+  j["seconds"] = json{{"read", number_or_null(r.sec.read)},
+                      {"validate", number_or_null(r.sec.validate)},
+                      {"map_a", lib_second("map_a")},
+                      {"map_b", lib_second("map_b")},
+                      {"overlay", lib_second("overlay")},
+                      {"check", lib_second("check")},
+                      {"export", number_or_null(r.sec.export_)},
+                      {"total", number_or_null(r.sec.total)}};
+  j["map_a"] = lib.is_null() ? r.map_a : lib["map_a"];
+  j["map_b"] = lib.is_null() ? r.map_b : lib["map_b"];
+  j["overlay"] = lib_key("overlay");
+  j["merged"] = lib_key("merged");
+  j["invariants"] = lib_key("invariants");
+  j["failure"] = r.failure.empty() ? json(nullptr) : json(r.failure);
+  j["failure_code"] = r.failure_code.empty() ? json(nullptr) : json(r.failure_code);
+  j["failed_stage"] = r.failed_stage >= 0 ? json(kStageNames[r.failed_stage]) : json(nullptr);
+  j["fixes_a"] = fixes_json(r.a.fixes);
+  j["fixes_b"] = fixes_json(r.b.fixes);
+  return j;
+}
+
+/// Records a failure in the report and writes it (whatever the outcome of that, the failure's
+/// own exit code stands).
+int fail(Report& r, int stage, const Error& e, int code, const Log& log, Clock::time_point start) {
+  r.failure = e.message();
+  r.failure_code = error_code_name(e.code());
+  r.failed_stage = stage;
+  r.sec.total = seconds_since(start);
+  write_report(r.args->report, report_json(r), log);
+  return code;
+}
+
+/// The exit code of an error thrown by morph_meshes in `stage` (exit_codes.h).
+int morph_exit_code(int stage, ErrorCode code) {
+  if (code == ErrorCode::Internal) return kInternal;
+  if (code == ErrorCode::Io) return kWriteFailed;
+  if (code == ErrorCode::TooLarge || code == ErrorCode::OverlayFailed) return kOverlayFailed;
+  if (stage == kMapA || stage == kMapB) return kMapFailed;
+  // Anything else from the overlay or the check (a size mismatch, a walk that contradicts
+  // itself) is a broken invariant of ours, not a property of the inputs.
+  return kInternal;
+}
+
+/// "A " + path, then the reader's notes, fixes and problems of one input, when there are any.
+void print_input(const char* label, const std::string& path, const PolygonSoup& soup,
+                 const PrepareResult& p, const Log& log) {
+  const bool anything = !soup.warnings.empty() || !p.fixes.empty() || !p.after.warnings.empty() ||
+                        !p.usable() || log.verbose;
+  if (anything && !log.quiet) log.info(std::string(label) + " " + path + ":");
+  print_details(soup.warnings, p, Subject::Result, log.quiet, log.verbose);
+}
+
+std::string map_line(const char* label, const SphereMap& m) {
+  const SphereCertificate& c = m.certificate;
+  return std::string("  map ") + label + ": " + std::to_string(m.stats.vertices) + " vertices, " +
+         std::to_string(m.stats.iterations) + " iterations, " +
+         (c.certified ? "certified" : "NOT certified") + ", area sum " +
+         fixed(c.area_sum_over_4pi, 12) + " x 4pi, min face area ratio " +
+         general(c.min_face_area_ratio) + "; " + m.stats.init_detail;
+}
+
+void print_details_of(const MorphResult& m, const Log& log) {
+  const OverlayStats& s = m.overlay.stats;
+  const MergedInvariants& v = m.invariants;
+  log.detail(map_line("A", m.map_a));
+  log.detail(map_line("B", m.map_b));
+  log.detail("  overlay: " + std::to_string(s.actual.crossings) + " crossings (predicted " +
+             std::to_string(s.predicted.crossings) + "), " + std::to_string(s.actual.vertices) +
+             " vertices (predicted " + std::to_string(s.predicted.vertices) + "), " +
+             std::to_string(s.actual.faces) + " faces (predicted " +
+             std::to_string(s.predicted.faces) + "); " + std::to_string(s.coincident_vertices) +
+             " coincident vertices, " + std::to_string(s.b_on_a_edges) + " B on A edges, " +
+             std::to_string(s.a_on_b_edges) + " A on B edges, " +
+             std::to_string(s.overlapping_pieces) + " overlapping pieces, " +
+             std::to_string(s.cells) + " cells of at most " + std::to_string(s.max_cell_corners) +
+             " corners");
+  log.detail("  invariants: euler " + std::to_string(v.euler) + ", barycentric min " +
+             general(v.bary_min_a) + " (A) " + general(v.bary_min_b) + " (B), sum error " +
+             general(v.bary_sum_error) + ", surface distance " + general(v.surface_distance_a) +
+             " (A) " + general(v.surface_distance_b) + " (B), sphere area sum " +
+             fixed(v.sphere_area_sum_over_4pi, 12) + " x 4pi, " +
+             std::to_string(v.negative_sphere_faces) + " negative sphere faces");
+  log.detail("  seconds: map A " + fixed(m.seconds.map_a, 3) + ", map B " +
+             fixed(m.seconds.map_b, 3) + ", overlay " + fixed(m.seconds.overlay, 3) + " (walk A " +
+             fixed(s.seconds_walk_a, 3) + ", walk B " + fixed(s.seconds_walk_b, 3) + ", cells " +
+             fixed(s.seconds_cells, 3) + ", attributes " + fixed(s.seconds_attributes, 3) +
+             "), check " + fixed(m.seconds.check, 3));
+}
+
+/// Refusals that need no reading: the output's extension, the frames, the feature mode.
+bool usage_ok(const MorphArgs& args, const Log& log) {
+  if (format_from_extension(args.output) != Format::Glb) {
+    log.error(args.output + ": morph writes a .glb (glTF 2.0 binary with a morph target)");
+    return false;
+  }
+  const auto features = parse_feature_mode(args.features);
+  if (!features) {
+    log.error("unknown --features " + args.features + " (use off)");
+    return false;
+  }
+  if (*features == FeatureMode::Auto) {
+    log.error(
+        "--features auto: feature detection, alignment and pairing are the next stage and not "
+        "built yet; use --features off (the default)");
+    return false;
+  }
+  if (args.frames != 0 || !args.frames_dir.empty()) {
+    if (args.frames_dir.empty()) {
+      log.error("--frames N needs --frames-dir DIR (where the N OBJ files go)");
+      return false;
+    }
+    if (args.frames < 2) {
+      log.error("--frames N needs N >= 2 (t = 0 and t = 1 are both written)");
+      return false;
+    }
+  }
+  if (args.max_faces < 0) {
+    log.error("--max-faces must be >= 0 (0: no budget)");
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+int run_morph(const MorphArgs& args, const ReadOptions& read, const Log& log) {
+  const Clock::time_point t_start = Clock::now();
+  // Everything that can be refused without reading is refused first, before any work.
+  if (!usage_ok(args, log)) return kUsage;
+  MorphOptions options;
+  options.features = *parse_feature_mode(args.features);
+  if (!parse_map_options(args.init, args.objective, args.max_iterations, log, options.map)) {
+    return kUsage;
+  }
+  options.overlay.max_faces = args.max_faces;
+  // The stage morph_meshes is in, as its progress says (the maps may call from worker threads).
+  auto stage = std::make_shared<std::atomic<int>>(kMapA);
+  auto printer = std::make_shared<ProgressPrinter>(!log.quiet, "morph");
+  options.progress = [stage, printer](const std::string& name, double fraction,
+                                      const std::string& note) {
+    const int s = library_stage(name);
+    if (s >= 0) stage->store(s);
+    (*printer)(name, fraction, note);
+  };
+
+  Report report;
+  report.args = &args;
+  report.a.path = args.input_a;
+  report.b.path = args.input_b;
+  report.max_faces = args.max_faces;
+
+  Clock::time_point t0 = Clock::now();
+  PolygonSoup soup_a, soup_b;
+  if (!read_input(args.input_a, read, log, soup_a)) return kUnreadable;
+  if (!read_input(args.input_b, read, log, soup_b)) return kUnreadable;
+  report.sec.read = seconds_since(t0);
+
+  t0 = Clock::now();
+  const PrepareResult prepared_a = prepare(soup_a);
+  const PrepareResult prepared_b = prepare(soup_b);
+  report.sec.validate = seconds_since(t0);
+  report.a.fixes = prepared_a.fixes;
+  report.b.fixes = prepared_b.fixes;
+  report.a.vertices = prepared_a.after.vertices;
+  report.a.faces = prepared_a.after.faces;
+  report.b.vertices = prepared_b.after.vertices;
+  report.b.faces = prepared_b.after.faces;
+  print_input("A", args.input_a, soup_a, prepared_a, log);
+  print_input("B", args.input_b, soup_b, prepared_b, log);
+  for (const auto* p : {&prepared_a, &prepared_b}) {
+    if (p->usable()) continue;
+    const std::string& path = p == &prepared_a ? args.input_a : args.input_b;
+    const Diagnostic& first = p->after.problems.front();
+    log.error(path + ": not usable, so it cannot be morphed (see 'spheremorph check'; " +
+              "'spheremorph repair' may fix it); " + args.output + " not written");
+    return fail(report, kValidate, Error(first.code, path + ": " + first.message), kNotUsable, log,
+                t_start);
+  }
+  const Mesh A = to_mesh(prepared_a.soup);
+  const Mesh B = to_mesh(prepared_b.soup);
+
+  MorphResult morph;
+  try {
+    morph = morph_meshes(A, B, options);
+  } catch (const Error& e) {
+    const int s = stage->load();
+    if (e.code() != ErrorCode::TooLarge && (s == kMapA || s == kMapB)) {
+      report.map_a =
+          s == kMapA ? json::parse(sphere_map_failure_json(A.V.rows(), A.F.rows(), options.map, e))
+                     : json(nullptr);
+      report.map_b =
+          s == kMapB ? json::parse(sphere_map_failure_json(B.V.rows(), B.F.rows(), options.map, e))
+                     : json(nullptr);
+    }
+    // The budget is the overlay's, checked from the vertex counts before the maps are made.
+    const int failed = e.code() == ErrorCode::TooLarge ? kOverlay : s;
+    const std::string which = failed == kMapA   ? args.input_a + ": "
+                              : failed == kMapB ? args.input_b + ": "
+                                                : std::string();
+    log.error(which + e.what() + "; " + args.output + " not written");
+    return fail(report, failed, e, morph_exit_code(failed, e.code()), log, t_start);
+  }
+  const std::string library_part = morph_json(morph, options);
+  report.library_part = &library_part;
+
+  // Frames first, the .glb last: a failed export never leaves a .glb that looks complete.
+  t0 = Clock::now();
+  try {
+    if (args.frames > 0) {
+      const LinearInterpolator interpolator(morph.overlay.merged);
+      report.frames =
+          write_frames_obj(args.frames_dir, std::filesystem::path(args.output).stem().string(),
+                           morph.overlay.merged, interpolator, args.frames);
+    }
+    write_morph_glb(args.output, morph.overlay.merged);
+  } catch (const Error& e) {
+    log.error(e.what() + std::string("; ") + args.output + " not written");
+    const int code = e.code() == ErrorCode::Io ? kWriteFailed : kInternal;
+    return fail(report, kExport, e, code, log, t_start);
+  }
+  report.written = true;
+  report.sec.export_ = seconds_since(t0);
+  report.sec.total = seconds_since(t_start);
+  if (!write_report(args.report, report_json(report), log)) return kWriteFailed;
+
+  print_details_of(morph, log);
+  const OverlayStats& s = morph.overlay.stats;
+  if (!report.frames.empty()) {
+    log.info("wrote " + std::to_string(report.frames.size()) + " frames: " + report.frames.front() +
+             " .. " + report.frames.back());
+  }
+  log.info("wrote " + args.output + ": merged " +
+           std::to_string(morph.overlay.merged.vertex_count()) + " vertices, " +
+           std::to_string(morph.overlay.merged.face_count()) + " faces, " +
+           std::to_string(s.actual.crossings) + " crossings (predicted " +
+           std::to_string(s.predicted.crossings) + "), " + fixed(report.sec.total, 3) +
+           " s; invariants ok");
+  return kOk;
+}
+
+}  // namespace spheremorph::cli

@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# `make demo`: reads, checks, repairs and converts the Stanford bunny with the spheremorph tool.
+# `make demo`: reads, checks, repairs and converts the Stanford bunny with the spheremorph tool,
+# then morphs it into a generated blob (and, when ../shared/meshes is beside the checkout, one of
+# its meshes into another, read in place).
 # Usage: scripts/demo.sh BUILD_DIR
 set -euo pipefail
 build=${1:-build}
@@ -17,6 +19,7 @@ step() { printf '\n== %s\n$ %s\n' "$1" "${*:2}"; "${@:2}"; }
 
 node "$root/demo/bunny-to-obj.mjs" "$out/bunny.obj"
 node "$root/demo/bunny-to-obj.mjs" "$out/bunny_hole.obj" --drop-faces 3
+node "$root/demo/blob-obj.mjs" "$out/blob.obj"
 
 step "Check the bunny" "$tool" check "$out/bunny.obj"
 step "Convert it to every writable format" "$tool" convert "$out/bunny.obj" "$out/bunny.glb"
@@ -31,10 +34,31 @@ set -e
 step "Repair it by filling the hole" "$tool" repair "$out/bunny_hole.obj" --fill-holes -o "$out/bunny_repaired.obj"
 step "The repaired bunny, as JSON" "$tool" check --json "$out/bunny_repaired.obj"
 
+step "Morph the bunny into a blob (a closed genus-0 shape made by demo/blob-obj.mjs)" \
+  "$tool" morph "$out/bunny.obj" "$out/blob.obj" -o "$out/bunny_blob.glb" \
+  --frames 5 --frames-dir "$out/bunny_blob_frames" --report "$out/bunny_blob.json"
+
+morphs="  bunny_blob.glb       the bunny (t = 0) into the blob (t = 1)"
+shared=$(cd "$root/../shared/meshes" 2>/dev/null && pwd || true)
+if [[ -n $shared && -f "$shared/spot.obj" && -f "$shared/bunny.obj" ]]; then
+  step "Morph two meshes of ../shared/meshes, read in place: Spot the cow into the bunny" \
+    "$tool" morph "$shared/spot.obj" "$shared/bunny.obj" -o "$out/spot_bunny.glb" \
+    --report "$out/spot_bunny.json"
+  morphs+=$'\n'"  spot_bunny.glb       Spot the cow into the Stanford bunny (../shared/meshes)"
+fi
+
 cat <<TXT
 
 Demo done. Outputs are in $out:
-  bunny.glb            open it in Blender (File > Import > glTF 2.0) or any glTF viewer
+$morphs
+                       each .glb is one mesh with one morph target and an animation that plays
+                       t = 0 -> 1 -> 0 over 4 s; to look at it:
+                         Blender: File > Import > glTF 2.0, then play the timeline (Space)
+                         three.js editor: https://threejs.org/editor/, drag the file in
+                         Khronos glTF sample viewer: https://github.khronos.org/glTF-Sample-Viewer-Release/
+  bunny_blob_frames/   the same morph as 5 OBJ files at t = 0, 0.25, 0.5, 0.75, 1
+  bunny_blob.json      the morph's report: seconds per stage, both certificates, merged size, invariants
+  bunny.glb            the bunny alone (Blender: File > Import > glTF 2.0, or any glTF viewer)
   bunny.{ply,stl,off}  the same mesh in the other formats
   bunny_repaired.obj   the holed bunny after 'repair --fill-holes'
 TXT

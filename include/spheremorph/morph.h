@@ -20,12 +20,12 @@ namespace spheremorph {
 /// (the paper's "no alignment" baseline; kept forever). Auto: feature detection, alignment and
 /// pairing (not built yet: asking for it is Error(InvalidArgument)).
 enum class FeatureMode { Off, Auto };
-const char* feature_mode_name(FeatureMode mode);                  ///< "off", "auto"
+const char* feature_mode_name(FeatureMode mode);                       ///< "off", "auto"
 std::optional<FeatureMode> parse_feature_mode(std::string_view name);  ///< nullopt when unknown
 
 struct MorphOptions {
   FeatureMode features = FeatureMode::Off;
-  SphereMapOptions map;   ///< used for both meshes (its progress callback is wrapped per mesh)
+  SphereMapOptions map;  ///< used for both meshes (its progress callback is wrapped per mesh)
   OverlayOptions overlay;
   /// Stage ("map A", "map B", "overlay", "check"), fraction done (-1 unknown), note.
   std::function<void(const std::string& stage, double fraction, const std::string& note)> progress;

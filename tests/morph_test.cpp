@@ -1,0 +1,133 @@
+// morph_meshes and morph_json on small generated meshes: the stages in order, the refusals that
+// come before any work, the input frames kept, and the report's keys.
+#include "spheremorph/morph.h"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "helpers.h"
+#include "spheremorph/errors.h"
+#include "spheremorph/morph_json.h"
+
+using namespace spheremorph;
+using spheremorph::test::bent_ellipsoid;
+using spheremorph::test::star_sphere;
+
+namespace {
+
+// Two different genus-0 shapes of a few hundred vertices: a bumpy sphere and a bent ellipsoid.
+Mesh shape_a() { return star_sphere(3, 0.2); }
+Mesh shape_b() { return bent_ellipsoid(2, 2.0, 0.6, 3.0); }
+
+}  // namespace
+
+TEST(Morph, FeatureModeNamesRoundTrip) {
+  for (const FeatureMode m : {FeatureMode::Off, FeatureMode::Auto}) {
+    EXPECT_EQ(parse_feature_mode(feature_mode_name(m)), m);
+  }
+  EXPECT_STREQ(feature_mode_name(FeatureMode::Off), "off");
+  EXPECT_FALSE(parse_feature_mode("sometimes").has_value());
+  EXPECT_EQ(MorphOptions{}.features, FeatureMode::Off);
+}
+
+TEST(Morph, AutoFeaturesAreRefusedUntilTheFeatureStageExists) {
+  MorphOptions o;
+  o.features = FeatureMode::Auto;
+  try {
+    morph_meshes(shape_a(), shape_b(), o);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::InvalidArgument);
+    EXPECT_NE(std::string(e.what()).find("--features off"), std::string::npos) << e.what();
+  }
+}
+
+// A budget the prediction exceeds is refused before either map is made.
+TEST(Morph, OverTheBudgetIsRefusedBeforeMapping) {
+  std::vector<std::string> stages;
+  MorphOptions o;
+  o.overlay.max_faces = 100;
+  o.progress = [&](const std::string& stage, double, const std::string&) {
+    stages.push_back(stage);
+  };
+  try {
+    morph_meshes(shape_a(), shape_b(), o);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::TooLarge);
+    EXPECT_NE(std::string(e.what()).find("100"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(stages.empty());
+}
+
+TEST(Morph, SmallPairRunsEveryStageInOrderAndKeepsTheInputFrames) {
+  // A far from the origin and large, B small: the maps normalise copies, the merged mesh stays
+  // in each input's own frame.
+  Mesh A = shape_a();
+  A.V = (A.V * 250.0).rowwise() + Eigen::RowVector3d(1000, -20, 5);
+  const Mesh B = shape_b();
+  std::vector<std::string> firsts;
+  MorphOptions o;
+  o.progress = [&](const std::string& stage, double, const std::string&) {
+    if (firsts.empty() || firsts.back() != stage) firsts.push_back(stage);
+  };
+  const MorphResult r = morph_meshes(A, B, o);
+  EXPECT_EQ(firsts, (std::vector<std::string>{"map A", "map B", "overlay", "check"}));
+  EXPECT_TRUE(r.map_a.certificate.certified);
+  EXPECT_TRUE(r.map_b.certificate.certified);
+  EXPECT_TRUE(r.invariants.ok) << r.invariants.failure;
+  const MergedMesh& m = r.overlay.merged;
+  EXPECT_EQ(m.face_count(), 2 * m.vertex_count() - 4);
+  EXPECT_GT(r.overlay.stats.actual.crossings, 0);
+  for (const double s : {r.seconds.map_a, r.seconds.map_b, r.seconds.overlay, r.seconds.check}) {
+    EXPECT_GE(s, 0);
+  }
+  // The bounding boxes of PA and PB are those of A and B: both surfaces, input frames.
+  const double scale_a = (A.V.colwise().maxCoeff() - A.V.colwise().minCoeff()).norm();
+  const double scale_b = (B.V.colwise().maxCoeff() - B.V.colwise().minCoeff()).norm();
+  EXPECT_LE((m.PA.colwise().maxCoeff() - A.V.colwise().maxCoeff()).norm(), 1e-9 * scale_a);
+  EXPECT_LE((m.PA.colwise().minCoeff() - A.V.colwise().minCoeff()).norm(), 1e-9 * scale_a);
+  EXPECT_LE((m.PB.colwise().maxCoeff() - B.V.colwise().maxCoeff()).norm(), 1e-9 * scale_b);
+  EXPECT_LE((m.PB.colwise().minCoeff() - B.V.colwise().minCoeff()).norm(), 1e-9 * scale_b);
+
+  const nlohmann::json j = nlohmann::json::parse(morph_json(r, o));
+  for (const char* k :
+       {"features", "map_a", "map_b", "overlay", "merged", "invariants", "seconds"}) {
+    EXPECT_TRUE(j.contains(k)) << k;
+  }
+  EXPECT_EQ(j["features"], "off");
+  EXPECT_EQ(j["map_a"]["certified"], true);
+  EXPECT_EQ(j["map_b"]["vertices"], B.V.rows());
+  EXPECT_EQ(j["overlay"]["actual"]["crossings"], r.overlay.stats.actual.crossings);
+  EXPECT_EQ(j["overlay"]["predicted"]["crossings"], r.overlay.stats.predicted.crossings);
+  EXPECT_TRUE(j["overlay"]["max_faces"].is_null());
+  EXPECT_EQ(j["merged"]["vertices"], m.vertex_count());
+  EXPECT_EQ(j["merged"]["faces"], m.face_count());
+  EXPECT_EQ(j["invariants"]["ok"], true);
+  EXPECT_TRUE(j["invariants"]["failure"].is_null());
+  EXPECT_EQ(j["invariants"]["euler"], 2);
+  for (const char* k : {"map_a", "map_b", "overlay", "check"}) {
+    EXPECT_TRUE(j["seconds"][k].is_number()) << k;
+  }
+}
+
+// The map options' own callback still hears the map stages, named per mesh (every map reports
+// at least its certify stage).
+TEST(Morph, TheMapOptionsOwnProgressCallbackIsKept) {
+  std::vector<std::string> map_stages;
+  MorphOptions o;
+  o.map.progress = [&](const std::string& stage, double, const std::string&) {
+    map_stages.push_back(stage);
+  };
+  const MorphResult r = morph_meshes(shape_a(), shape_b(), o);
+  EXPECT_TRUE(r.invariants.ok);
+  bool a = false, b = false;
+  for (const std::string& s : map_stages) {
+    a = a || s.rfind("map A ", 0) == 0;
+    b = b || s.rfind("map B ", 0) == 0;
+  }
+  EXPECT_TRUE(a && b) << map_stages.size();
+}

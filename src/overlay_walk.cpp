@@ -52,18 +52,38 @@ class ArcWalk {
     rid_ = rid;
     sid_ = sid;
     steps_ = 0;
-    switch (start.kind) {
-      case MeshLocation::Vertex:
-        return at_vertex(start.id);
-      case MeshLocation::Edge:
-        return on_edge(start.id);
-      case MeshLocation::Face:
-        return in_face(start.id);
+    // The states hand over to each other through `Step` rather than by calling each other, so an
+    // arc through many vertices needs no deep recursion.
+    Step next = start.kind == MeshLocation::Vertex ? at_vertex(start.id)
+                : start.kind == MeshLocation::Edge ? on_edge(start.id)
+                                                   : in_face(start.id);
+    for (;;) {
+      switch (next.kind) {
+        case Step::Done:
+          return next.end;
+        case Step::AtVertex:
+          next = at_vertex(next.id);
+          break;
+        case Step::Entered:
+          next = entered(next.id, next.local_edge);
+          break;
+      }
     }
-    contradiction("bad start location", rid, sid);
   }
 
  private:
+  /// What a state decided: the walk ended at `end`, or goes on at vertex `id`, or inside face
+  /// `id` entered across its local edge `local_edge`.
+  struct Step {
+    enum Kind : std::int8_t { Done, AtVertex, Entered } kind;
+    MeshLocation end{};
+    std::int32_t id = -1;
+    int local_edge = -1;
+  };
+  static Step done(MeshLocation end) { return {Step::Done, end}; }
+  static Step go_vertex(std::int32_t v) { return {Step::AtVertex, {}, v}; }
+  static Step go_enter(std::int32_t f, int k) { return {Step::Entered, {}, f, k}; }
+
   std::int32_t corner(std::int32_t f, int j) const { return g_.F(f, j % 3); }
   P3 pt(std::int32_t v) const { return point(g_.S, v); }
   std::int32_t edge(std::int32_t f, int j) const { return g_.adj.edge_of[3 * f + j % 3]; }
@@ -77,7 +97,7 @@ class ArcWalk {
   }
 
   /// At ground vertex v (r itself, or a vertex inside the arc whose event is already recorded).
-  MeshLocation at_vertex(std::int32_t v) {
+  Step at_vertex(std::int32_t v) {
     for (;;) {
       step();
       const P3 pv = pt(v);
@@ -94,8 +114,8 @@ class ArcWalk {
         if (oa == 0 && orient(pv, s_, pb) > 0) {
           // The arc runs along the edge v -> a (local edge i of f; f on its left).
           span(f, g_.adj.neighbour[3 * f + i]);
-          if (same_ray(s_, pa)) return {MeshLocation::Vertex, a};
-          if (orient(s_, pa, pb) > 0) return {MeshLocation::Edge, edge(f, i)};
+          if (same_ray(s_, pa)) return done({MeshLocation::Vertex, a});
+          if (orient(s_, pa, pb) > 0) return done({MeshLocation::Edge, edge(f, i)});
           event(WalkEvent::GroundVertex, a);
           next_v = a;
           break;
@@ -104,11 +124,11 @@ class ArcWalk {
           // Into the interior of f; it leaves f across the opposite edge a -> b, or ends in f.
           span(f, f);
           const int o = orient(pa, pb, s_);
-          if (o > 0) return {MeshLocation::Face, f};
-          if (o == 0) return {MeshLocation::Edge, edge(f, i + 1)};
+          if (o > 0) return done({MeshLocation::Face, f});
+          if (o == 0) return done({MeshLocation::Edge, edge(f, i + 1)});
           event(WalkEvent::Crossing, edge(f, i + 1));
-          return entered(g_.adj.neighbour[3 * f + (i + 1) % 3],
-                         g_.adj.neighbour_at[3 * f + (i + 1) % 3]);
+          return go_enter(g_.adj.neighbour[3 * f + (i + 1) % 3],
+                          g_.adj.neighbour_at[3 * f + (i + 1) % 3]);
         }
         // The next face counter-clockwise around v shares the edge v -> b (local edge i + 2).
         const std::int32_t hn = 3 * f + (i + 2) % 3;
@@ -127,10 +147,10 @@ class ArcWalk {
 
   /// Inside face f, entered across its local edge k at an interior point of that edge; corner k
   /// (u) lies left of C and corner k + 1 (w) right of it.
-  MeshLocation entered(std::int32_t f, int k) {
+  Step entered(std::int32_t f, int k) {
     for (;;) {
       step();
-      const std::int32_t u = corner(f, k), w = corner(f, k + 1), c = corner(f, k + 2);
+      const std::int32_t w = corner(f, k + 1), c = corner(f, k + 2);
       const P3 pc = pt(c);
       const int oc = orient(r_, s_, pc);
       span(f, f);
@@ -141,24 +161,23 @@ class ArcWalk {
         exit = (k + 2) % 3;  // c (right) -> u (left)
       } else {
         // The arc heads for the corner c.
-        if (same_ray(s_, pc)) return {MeshLocation::Vertex, c};
-        if (orient(pt(w), pc, s_) > 0) return {MeshLocation::Face, f};
+        if (same_ray(s_, pc)) return done({MeshLocation::Vertex, c});
+        if (orient(pt(w), pc, s_) > 0) return done({MeshLocation::Face, f});
         event(WalkEvent::GroundVertex, c);
-        return at_vertex(c);
+        return go_vertex(c);
       }
       const int o = orient(pt(corner(f, exit)), pt(corner(f, exit + 1)), s_);
-      if (o > 0) return {MeshLocation::Face, f};
-      if (o == 0) return {MeshLocation::Edge, edge(f, exit)};
+      if (o > 0) return done({MeshLocation::Face, f});
+      if (o == 0) return done({MeshLocation::Edge, edge(f, exit)});
       event(WalkEvent::Crossing, edge(f, exit));
       const std::int32_t h = 3 * f + exit;
       k = g_.adj.neighbour_at[h];
       f = g_.adj.neighbour[h];
-      (void)u;
     }
   }
 
   /// r strictly inside face f.
-  MeshLocation in_face(std::int32_t f) {
+  Step in_face(std::int32_t f) {
     step();
     P3 p[3];
     int o[3], zeros = 0, negative = 0;
@@ -170,14 +189,14 @@ class ArcWalk {
     }
     if (negative == 0) {
       span(f, f);
-      if (zeros == 0) return {MeshLocation::Face, f};
+      if (zeros == 0) return done({MeshLocation::Face, f});
       if (zeros == 1) {
         for (int j = 0; j < 3; ++j) {
-          if (o[j] == 0) return {MeshLocation::Edge, edge(f, j)};
+          if (o[j] == 0) return done({MeshLocation::Edge, edge(f, j)});
         }
       }
       for (int j = 0; j < 3; ++j) {  // two edges through s: their common corner
-        if (o[j] == 0 && o[(j + 1) % 3] == 0) return {MeshLocation::Vertex, corner(f, j + 1)};
+        if (o[j] == 0 && o[(j + 1) % 3] == 0) return done({MeshLocation::Vertex, corner(f, j + 1)});
       }
     }
     int side[3];
@@ -187,19 +206,19 @@ class ArcWalk {
       if (side[j] < 0 && side[j1] > 0) {
         span(f, f);
         event(WalkEvent::Crossing, edge(f, j));
-        return entered(g_.adj.neighbour[3 * f + j], g_.adj.neighbour_at[3 * f + j]);
+        return go_enter(g_.adj.neighbour[3 * f + j], g_.adj.neighbour_at[3 * f + j]);
       }
       if (side[j] == 0 && side[j1] > 0 && side[j2] < 0) {
         span(f, f);
         event(WalkEvent::GroundVertex, corner(f, j));
-        return at_vertex(corner(f, j));
+        return go_vertex(corner(f, j));
       }
     }
     contradiction("no way out of ground face " + std::to_string(f), rid_, sid_);
   }
 
   /// r strictly inside ground edge e.
-  MeshLocation on_edge(std::int32_t e) {
+  Step on_edge(std::int32_t e) {
     step();
     const std::int32_t h = g_.adj.edge_face[e];
     const std::int32_t f = h / 3;
@@ -211,20 +230,20 @@ class ArcWalk {
       // C is the edge's great circle: the arc runs along the edge, towards w or towards u.
       if (orient(r_, s_, pc) > 0) {
         span(f, g);
-        if (same_ray(s_, pw)) return {MeshLocation::Vertex, w};
-        if (orient(s_, pw, pc) > 0) return {MeshLocation::Edge, e};
+        if (same_ray(s_, pw)) return done({MeshLocation::Vertex, w});
+        if (orient(s_, pw, pc) > 0) return done({MeshLocation::Edge, e});
         event(WalkEvent::GroundVertex, w);
-        return at_vertex(w);
+        return go_vertex(w);
       }
       span(g, f);
-      if (same_ray(s_, pu)) return {MeshLocation::Vertex, u};
-      if (orient(pu, s_, pc) > 0) return {MeshLocation::Edge, e};
+      if (same_ray(s_, pu)) return done({MeshLocation::Vertex, u});
+      if (orient(pu, s_, pc) > 0) return done({MeshLocation::Edge, e});
       event(WalkEvent::GroundVertex, u);
-      return at_vertex(u);
+      return go_vertex(u);
     }
     const int o = orient(pu, pw, s_);
-    if (o > 0) return entered(f, j);
-    if (o < 0) return entered(g, g_.adj.neighbour_at[h]);
+    if (o > 0) return go_enter(f, j);
+    if (o < 0) return go_enter(g, g_.adj.neighbour_at[h]);
     contradiction("its end lies on the great circle of ground edge " + std::to_string(e), rid_,
                   sid_);
   }

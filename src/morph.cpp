@@ -6,16 +6,14 @@
 #include <chrono>
 #include <utility>
 
+#include "detail/stopwatch.h"
 #include "spheremorph/errors.h"
 
 namespace spheremorph {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+using detail::Clock;
+using detail::seconds_since;
 
 /// The map options for one mesh: the caller's, with progress reported as stage "map A" (or B)
 /// to the morph's callback and, prefixed the same way, to the map options' own callback.

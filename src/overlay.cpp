@@ -26,22 +26,20 @@
 
 #include "detail/mesh_adjacency.h"
 #include "detail/overlay_walk.h"
+#include "detail/stopwatch.h"
 #include "spheremorph/errors.h"
 
 namespace spheremorph {
 namespace {
 
+using detail::Clock;
 using detail::EdgeWalks;
 using detail::MeshAdjacency;
 using detail::MeshLocation;
+using detail::seconds_since;
 using detail::WalkEvent;
 using detail::WalkMesh;
 using detail::WalkSpan;
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 [[noreturn]] void broken(const std::string& what) {
   throw Error(ErrorCode::Internal, "overlay: " + what);

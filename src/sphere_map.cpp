@@ -5,15 +5,14 @@
 #include <chrono>
 #include <vector>
 
+#include "detail/stopwatch.h"
 #include "spheremorph/errors.h"
 #include "spheremorph/predicates.h"
 
 namespace spheremorph {
 namespace {
 
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
+using detail::seconds_since;
 
 /// The progress callback of one stage, forwarding to the stage-aware one of the options.
 ProgressFn stage_progress(const SphereMapOptions& options, const char* stage) {

@@ -35,52 +35,18 @@ find_package(OpenMP REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GMP REQUIRED IMPORTED_TARGET gmp gmpxx)
 
-add_library(spheremorph
-  src/errors.cpp
-  src/soup.cpp
-  src/mesh.cpp
-  src/io.cpp
-  src/io_obj.cpp
-  src/io_off.cpp
-  src/io_ply.cpp
-  src/io_stl.cpp
-  src/io_gltf.cpp
-  src/glb_write.cpp
-  src/io_write.cpp
-  src/predicates.cpp
-  src/validate.cpp
-  src/triangulate.cpp
-  src/fill_holes.cpp
-  src/repair.cpp
-  src/report_json.cpp
-  src/normalise.cpp
-  src/laplacian.cpp
-  src/sphere_rings.cpp
-  src/init_laplace.cpp
-  src/init_thermal.cpp
-  src/init_tutte.cpp
-  src/init_progressive.cpp
-  src/radial.cpp
-  src/optimise_paper.cpp
-  src/optimise_area.cpp
-  src/certificate.cpp
-  src/sphere_map.cpp
-  src/diameter.cpp
-  src/subdivide.cpp
-  src/sphere_map_json.cpp
-  src/mesh_adjacency.cpp
-  src/overlay_walk.cpp
-  src/overlay.cpp
-  src/merged_check.cpp
-  src/interpolate.cpp
-  src/morph_glb.cpp
-  src/frames_obj.cpp
-  src/morph.cpp
-  src/morph_json.cpp
-)
+# One folder per stage of the pipeline (docs/architecture.md); each stage includes only the
+# stages before it: core <- io <- prepare <- sphere <- overlay <- morph <- report (<- app).
+set(SPHEREMORPH_STAGES core io prepare sphere overlay morph report)
+set(SPHEREMORPH_SOURCES)
+foreach(stage ${SPHEREMORPH_STAGES})
+  file(GLOB stage_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${stage}/*.cpp)
+  list(APPEND SPHEREMORPH_SOURCES ${stage_sources})
+endforeach()
+add_library(spheremorph ${SPHEREMORPH_SOURCES})
 add_library(spheremorph::spheremorph ALIAS spheremorph)
 # The expansion arithmetic of the exact predicates needs every rounding where it is written.
-set_source_files_properties(src/predicates.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+set_source_files_properties(src/core/predicates.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(spheremorph PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>

@@ -5,7 +5,7 @@
 #include "commands.h"
 #include "describe.h"
 #include "exit_codes.h"
-#include "spheremorph/report_json.h"
+#include "spheremorph/report/report_json.h"
 
 namespace spheremorph::cli {
 

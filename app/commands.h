@@ -7,10 +7,10 @@
 #include <vector>
 
 #include "log.h"
-#include "spheremorph/io.h"
-#include "spheremorph/morph.h"
-#include "spheremorph/repair.h"
-#include "spheremorph/sphere_map.h"
+#include "spheremorph/io/io.h"
+#include "spheremorph/morph/morph.h"
+#include "spheremorph/prepare/repair.h"
+#include "spheremorph/sphere/sphere_map.h"
 
 namespace spheremorph::cli {
 

@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "spheremorph/repair.h"
-#include "spheremorph/validate.h"
+#include "spheremorph/prepare/repair.h"
+#include "spheremorph/prepare/validate.h"
 
 namespace spheremorph::cli {
 

@@ -1,7 +1,7 @@
 // The documented exit codes of the spheremorph command (README "Exit codes").
 #pragma once
 
-#include "spheremorph/errors.h"
+#include "spheremorph/core/errors.h"
 
 namespace spheremorph::cli {
 

@@ -2,7 +2,7 @@
 #include "commands.h"
 #include "describe.h"
 #include "exit_codes.h"
-#include "spheremorph/io.h"
+#include "spheremorph/io/io.h"
 
 namespace spheremorph::cli {
 

@@ -14,9 +14,9 @@
 #include "numbers.h"
 #include "progress.h"
 #include "report_file.h"
-#include "spheremorph/io.h"
-#include "spheremorph/report_json.h"
-#include "spheremorph/sphere_map.h"
+#include "spheremorph/io/io.h"
+#include "spheremorph/report/report_json.h"
+#include "spheremorph/sphere/sphere_map.h"
 
 namespace spheremorph::cli {
 namespace {

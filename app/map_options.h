@@ -5,7 +5,7 @@
 #include <string>
 
 #include "log.h"
-#include "spheremorph/sphere_map.h"
+#include "spheremorph/sphere/sphere_map.h"
 
 namespace spheremorph::cli {
 

@@ -5,7 +5,7 @@
 // the frames and the .glb. Every file is written atomically and the .glb last, so a failed run
 // leaves no morph behind; the report (when asked for) is written in every case once both inputs
 // were read, so a failed run leaves its reason on disk.
-#include "spheremorph/morph.h"
+#include "spheremorph/morph/morph.h"
 
 #include <atomic>
 #include <filesystem>
@@ -22,12 +22,12 @@
 #include "numbers.h"
 #include "progress.h"
 #include "report_file.h"
-#include "spheremorph/interpolate.h"
-#include "spheremorph/io.h"
-#include "spheremorph/morph_export.h"
-#include "spheremorph/morph_json.h"
-#include "spheremorph/repair.h"
-#include "spheremorph/report_json.h"
+#include "spheremorph/morph/interpolate.h"
+#include "spheremorph/io/io.h"
+#include "spheremorph/morph/morph_export.h"
+#include "spheremorph/report/morph_json.h"
+#include "spheremorph/prepare/repair.h"
+#include "spheremorph/report/report_json.h"
 
 namespace spheremorph::cli {
 namespace {

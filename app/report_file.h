@@ -5,8 +5,8 @@
 #include <string>
 
 #include "log.h"
-#include "spheremorph/errors.h"
-#include "spheremorph/io.h"
+#include "spheremorph/core/errors.h"
+#include "spheremorph/io/io.h"
 
 namespace spheremorph::cli {
 

@@ -7,7 +7,7 @@
 //
 // Usage: bench_io [--faces N] [--dir D]   (files stay in D when given, else a temp folder is
 // used and removed)
-#include "spheremorph/io.h"
+#include "spheremorph/io/io.h"
 
 #include <unistd.h>
 
@@ -24,8 +24,8 @@
 #include <unordered_map>
 #include <vector>
 
-#include "spheremorph/errors.h"
-#include "spheremorph/mesh.h"
+#include "spheremorph/core/errors.h"
+#include "spheremorph/core/mesh.h"
 
 namespace {
 

@@ -20,7 +20,7 @@
 //   --meshes DIR the folder of the shared meshes (default: the configured shared folder)
 // Times: std::chrono::steady_clock, best of 3 below 50,000 vertices in all, one run above. It is
 // a benchmark, not a test: it exits 0 whatever the figures, 2 on a bad command line.
-#include "spheremorph/overlay.h"
+#include "spheremorph/overlay/overlay.h"
 
 #include <algorithm>
 #include <chrono>
@@ -32,13 +32,13 @@
 #include <thread>
 #include <vector>
 
-#include "spheremorph/certificate.h"
-#include "spheremorph/errors.h"
-#include "spheremorph/io.h"
-#include "spheremorph/merged_check.h"
-#include "spheremorph/repair.h"
-#include "spheremorph/sphere_map.h"
-#include "spheremorph/subdivide.h"
+#include "spheremorph/sphere/certificate.h"
+#include "spheremorph/core/errors.h"
+#include "spheremorph/io/io.h"
+#include "spheremorph/overlay/merged_check.h"
+#include "spheremorph/prepare/repair.h"
+#include "spheremorph/sphere/sphere_map.h"
+#include "spheremorph/core/subdivide.h"
 
 #ifndef SPHEREMORPH_SHARED_DIR
 #define SPHEREMORPH_SHARED_DIR "../shared"

@@ -23,7 +23,7 @@
 // is the default initial map, which the targets use.
 // Times: std::chrono::steady_clock, best of 3 runs below 20,000 vertices, one run above. It is
 // a benchmark, not a test: it exits 0 whatever the figures, 2 on a bad command line.
-#include "spheremorph/sphere_map.h"
+#include "spheremorph/sphere/sphere_map.h"
 
 #include <Eigen/SparseCholesky>
 #include <algorithm>
@@ -37,11 +37,11 @@
 #include <thread>
 #include <vector>
 
-#include "detail/laplacian.h"
-#include "spheremorph/errors.h"
-#include "spheremorph/io.h"
-#include "spheremorph/repair.h"
-#include "spheremorph/subdivide.h"
+#include "core/laplacian.h"
+#include "spheremorph/core/errors.h"
+#include "spheremorph/io/io.h"
+#include "spheremorph/prepare/repair.h"
+#include "spheremorph/core/subdivide.h"
 
 #ifndef SPHEREMORPH_SHARED_DIR
 #define SPHEREMORPH_SHARED_DIR "../shared"

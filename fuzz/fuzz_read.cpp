@@ -5,9 +5,9 @@
 #include <cstdint>
 #include <string_view>
 
-#include "spheremorph/io.h"
-#include "spheremorph/repair.h"
-#include "spheremorph/validate.h"
+#include "spheremorph/io/io.h"
+#include "spheremorph/prepare/repair.h"
+#include "spheremorph/prepare/validate.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace spheremorph;

@@ -1,7 +1,7 @@
 // Sphere-map certificate and distortion: the octahedron, flipped and folded faces, vertices off
 // the sphere, a double cover, exactly decided near-degenerate and degenerate faces, large
 // triangles, determinism across thread counts, and the distortion figures of known maps.
-#include "spheremorph/certificate.h"
+#include "spheremorph/sphere/certificate.h"
 
 #include <gmpxx.h>
 #include <gtest/gtest.h>
@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "helpers.h"
-#include "spheremorph/normalise.h"
+#include "spheremorph/sphere/normalise.h"
 
 namespace spheremorph {
 namespace {

@@ -9,10 +9,10 @@
 #include <string>
 
 #include "helpers.h"
-#include "spheremorph/certificate.h"
-#include "spheremorph/io.h"
-#include "spheremorph/repair.h"
-#include "spheremorph/sphere_map.h"
+#include "spheremorph/sphere/certificate.h"
+#include "spheremorph/io/io.h"
+#include "spheremorph/prepare/repair.h"
+#include "spheremorph/sphere/sphere_map.h"
 
 namespace fs = std::filesystem;
 using namespace spheremorph;

@@ -9,8 +9,8 @@
 #include <string>
 
 #include "helpers.h"
-#include "spheremorph/io.h"
-#include "spheremorph/morph_export.h"
+#include "spheremorph/io/io.h"
+#include "spheremorph/morph/morph_export.h"
 
 namespace fs = std::filesystem;
 using namespace spheremorph;

@@ -1,6 +1,6 @@
 // Tests of mesh_diameter: against brute force on random sets and meshes (exact, or within the
 // proven factor), small and degenerate inputs, and the time at one million points.
-#include "detail/diameter.h"
+#include "sphere/diameter.h"
 
 #include <gtest/gtest.h>
 
@@ -9,9 +9,9 @@
 #include <string>
 
 #include "helpers.h"
-#include "spheremorph/errors.h"
-#include "spheremorph/io.h"
-#include "spheremorph/repair.h"
+#include "spheremorph/core/errors.h"
+#include "spheremorph/io/io.h"
+#include "spheremorph/prepare/repair.h"
 
 namespace spheremorph::test {
 namespace {

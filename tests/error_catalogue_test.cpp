@@ -8,8 +8,8 @@
 #include <string>
 
 #include "helpers.h"
-#include "spheremorph/io.h"
-#include "spheremorph/repair.h"
+#include "spheremorph/io/io.h"
+#include "spheremorph/prepare/repair.h"
 
 using namespace spheremorph;
 using spheremorph::test::corpus;

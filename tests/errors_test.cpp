@@ -1,4 +1,4 @@
-#include "spheremorph/errors.h"
+#include "spheremorph/core/errors.h"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // Tests of the hole-filling programme and of fill_holes on small soups.
-#include "detail/fill_holes.h"
+#include "prepare/fill_holes.h"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <cmath>
 #include <vector>
 
-#include "detail/soup_topology.h"
+#include "prepare/soup_topology.h"
 #include "helpers.h"
 
 namespace spheremorph::detail {

@@ -17,13 +17,13 @@
 #include <string>
 #include <vector>
 
-#include "spheremorph/errors.h"
-#include "spheremorph/io.h"
-#include "spheremorph/mesh.h"
-#include "spheremorph/normalise.h"
-#include "spheremorph/repair.h"
-#include "spheremorph/soup.h"
-#include "spheremorph/subdivide.h"
+#include "spheremorph/core/errors.h"
+#include "spheremorph/io/io.h"
+#include "spheremorph/core/mesh.h"
+#include "spheremorph/sphere/normalise.h"
+#include "spheremorph/prepare/repair.h"
+#include "spheremorph/core/soup.h"
+#include "spheremorph/core/subdivide.h"
 
 namespace spheremorph::test {
 

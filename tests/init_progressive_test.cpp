@@ -5,10 +5,10 @@
 #include <cstring>
 
 #include "helpers.h"
-#include "spheremorph/certificate.h"
-#include "spheremorph/normalise.h"
-#include "spheremorph/sphere_init.h"
-#include "spheremorph/sphere_optimise.h"
+#include "spheremorph/sphere/certificate.h"
+#include "spheremorph/sphere/normalise.h"
+#include "spheremorph/sphere/sphere_init.h"
+#include "spheremorph/sphere/sphere_optimise.h"
 
 namespace spheremorph {
 namespace {

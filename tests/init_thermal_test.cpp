@@ -15,13 +15,13 @@
 #include <string>
 #include <vector>
 
-#include "detail/diameter.h"
+#include "sphere/diameter.h"
 #include "helpers.h"
-#include "spheremorph/errors.h"
-#include "spheremorph/io.h"
-#include "spheremorph/predicates.h"
-#include "spheremorph/repair.h"
-#include "spheremorph/sphere_init.h"
+#include "spheremorph/core/errors.h"
+#include "spheremorph/io/io.h"
+#include "spheremorph/core/predicates.h"
+#include "spheremorph/prepare/repair.h"
+#include "spheremorph/sphere/sphere_init.h"
 
 namespace spheremorph::test {
 namespace {

@@ -3,9 +3,9 @@
 #include <gtest/gtest.h>
 
 #include "helpers.h"
-#include "spheremorph/certificate.h"
-#include "spheremorph/normalise.h"
-#include "spheremorph/sphere_init.h"
+#include "spheremorph/sphere/certificate.h"
+#include "spheremorph/sphere/normalise.h"
+#include "spheremorph/sphere/sphere_init.h"
 
 namespace spheremorph {
 namespace {

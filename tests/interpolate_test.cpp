@@ -1,6 +1,6 @@
 // LinearInterpolator and frame_times: exact ends, the midpoint, linearity within rounding, the
 // range checks, and evenly spaced times that include 0 and 1.
-#include "spheremorph/interpolate.h"
+#include "spheremorph/morph/interpolate.h"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 
 #include "helpers.h"
 #include "merged_fixture.h"
-#include "spheremorph/errors.h"
+#include "spheremorph/core/errors.h"
 
 namespace spheremorph::test {
 namespace {

@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "detail/readers.h"
+#include "io/readers.h"
 #include "helpers.h"
-#include "spheremorph/errors.h"
-#include "spheremorph/io.h"
+#include "spheremorph/core/errors.h"
+#include "spheremorph/io/io.h"
 
 namespace spheremorph {
 namespace {

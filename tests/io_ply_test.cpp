@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "helpers.h"
-#include "spheremorph/errors.h"
-#include "spheremorph/io.h"
+#include "spheremorph/core/errors.h"
+#include "spheremorph/io/io.h"
 
 namespace {
 

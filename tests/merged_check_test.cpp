@@ -1,6 +1,6 @@
 // Tests of check_merged_mesh: merged meshes built by hand pass, and each kind of corruption
 // fails with the check that catches it named first.
-#include "spheremorph/merged_check.h"
+#include "spheremorph/overlay/merged_check.h"
 
 #include <gtest/gtest.h>
 

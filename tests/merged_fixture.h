@@ -7,8 +7,8 @@
 #include <cmath>
 #include <cstdint>
 
-#include "spheremorph/merged_mesh.h"
-#include "spheremorph/mesh.h"
+#include "spheremorph/overlay/merged_mesh.h"
+#include "spheremorph/core/mesh.h"
 
 namespace spheremorph::test {
 

@@ -18,9 +18,9 @@
 #include "gltf_validator.h"
 #include "helpers.h"
 #include "merged_fixture.h"
-#include "spheremorph/errors.h"
-#include "spheremorph/io.h"
-#include "spheremorph/morph_export.h"
+#include "spheremorph/core/errors.h"
+#include "spheremorph/io/io.h"
+#include "spheremorph/morph/morph_export.h"
 
 namespace spheremorph::test {
 namespace {

@@ -15,11 +15,11 @@
 
 #include "gltf_validator.h"
 #include "helpers.h"
-#include "spheremorph/io.h"
-#include "spheremorph/merged_check.h"
-#include "spheremorph/morph_export.h"
-#include "spheremorph/overlay.h"
-#include "spheremorph/sphere_map.h"
+#include "spheremorph/io/io.h"
+#include "spheremorph/overlay/merged_check.h"
+#include "spheremorph/morph/morph_export.h"
+#include "spheremorph/overlay/overlay.h"
+#include "spheremorph/sphere/sphere_map.h"
 
 namespace fs = std::filesystem;
 using namespace spheremorph;

@@ -1,6 +1,6 @@
 // morph_meshes and morph_json on small generated meshes: the stages in order, the refusals that
 // come before any work, the input frames kept, and the report's keys.
-#include "spheremorph/morph.h"
+#include "spheremorph/morph/morph.h"
 
 #include <gtest/gtest.h>
 
@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "helpers.h"
-#include "spheremorph/errors.h"
-#include "spheremorph/morph_json.h"
+#include "spheremorph/core/errors.h"
+#include "spheremorph/report/morph_json.h"
 
 using namespace spheremorph;
 using spheremorph::test::bent_ellipsoid;

@@ -1,6 +1,6 @@
 // Normalisation frame: invariance under translation and scale, the round trip, the unit ball,
 // area weighting (a cube tessellated unevenly), extreme scales, thread independence and errors.
-#include "spheremorph/normalise.h"
+#include "spheremorph/sphere/normalise.h"
 
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "helpers.h"
-#include "spheremorph/errors.h"
-#include "spheremorph/io.h"
-#include "spheremorph/repair.h"
+#include "spheremorph/core/errors.h"
+#include "spheremorph/io/io.h"
+#include "spheremorph/prepare/repair.h"
 
 namespace spheremorph {
 namespace {

@@ -12,13 +12,13 @@
 #include <vector>
 
 #include "helpers.h"
-#include "spheremorph/errors.h"
-#include "spheremorph/io.h"
-#include "spheremorph/normalise.h"
-#include "spheremorph/predicates.h"
-#include "spheremorph/repair.h"
-#include "spheremorph/sphere_init.h"
-#include "spheremorph/sphere_optimise.h"
+#include "spheremorph/core/errors.h"
+#include "spheremorph/io/io.h"
+#include "spheremorph/sphere/normalise.h"
+#include "spheremorph/core/predicates.h"
+#include "spheremorph/prepare/repair.h"
+#include "spheremorph/sphere/sphere_init.h"
+#include "spheremorph/sphere/sphere_optimise.h"
 
 namespace spheremorph {
 namespace {

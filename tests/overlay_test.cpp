@@ -7,7 +7,7 @@
 // Each case asserts the merged-mesh invariants (check_merged_mesh) and the counts that follow
 // from the construction, and checks the crossings against a brute-force search over all pairs of
 // edges with the exact predicates.
-#include "spheremorph/overlay.h"
+#include "spheremorph/overlay/overlay.h"
 
 #include <gtest/gtest.h>
 
@@ -18,8 +18,8 @@
 #include <string>
 
 #include "overlay_cases.h"
-#include "spheremorph/errors.h"
-#include "spheremorph/merged_check.h"
+#include "spheremorph/core/errors.h"
+#include "spheremorph/overlay/merged_check.h"
 
 namespace spheremorph::test {
 namespace {

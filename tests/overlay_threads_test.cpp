@@ -6,7 +6,7 @@
 #include <Eigen/Geometry>
 
 #include "helpers.h"
-#include "spheremorph/overlay.h"
+#include "spheremorph/overlay/overlay.h"
 
 namespace spheremorph {
 namespace {

@@ -18,8 +18,8 @@
 #include <random>
 #include <vector>
 
-#include "spheremorph/errors.h"
-#include "spheremorph/predicates.h"
+#include "spheremorph/core/errors.h"
+#include "spheremorph/core/predicates.h"
 
 namespace {
 

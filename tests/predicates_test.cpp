@@ -1,7 +1,7 @@
 // Exact predicates: signs on easy and exactly degenerate inputs, underflow and overflow, symmetry,
 // and agreement with a plain GMP evaluation (written here, independently) on near-degenerate
 // random inputs where floating point alone gets the sign wrong.
-#include "spheremorph/predicates.h"
+#include "spheremorph/core/predicates.h"
 
 #include <gmpxx.h>
 #include <gtest/gtest.h>
@@ -10,7 +10,7 @@
 #include <limits>
 #include <random>
 
-#include "spheremorph/errors.h"
+#include "spheremorph/core/errors.h"
 
 namespace {
 

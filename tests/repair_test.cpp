@@ -1,6 +1,6 @@
 // Tests of prepare(): each lossless fix and opt-in repair on tiny soups, the edge structure they
 // share, and the repairs on the real meshes of ../shared/meshes.
-#include "spheremorph/repair.h"
+#include "spheremorph/prepare/repair.h"
 
 #include <gtest/gtest.h>
 
@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
-#include "detail/prepare.h"
-#include "detail/soup_topology.h"
+#include "prepare/prepare.h"
+#include "prepare/soup_topology.h"
 #include "helpers.h"
-#include "spheremorph/io.h"
+#include "spheremorph/io/io.h"
 
 namespace spheremorph {
 namespace {

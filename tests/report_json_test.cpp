@@ -1,6 +1,6 @@
 // to_json(ValidationReport): the exact key set and order, values, nulls for undefined or
 // non-finite numbers, indentation, and bytes that are not UTF-8.
-#include "spheremorph/report_json.h"
+#include "spheremorph/report/report_json.h"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "helpers.h"
-#include "spheremorph/validate.h"
+#include "spheremorph/prepare/validate.h"
 
 namespace {
 

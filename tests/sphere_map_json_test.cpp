@@ -7,7 +7,7 @@
 #include <set>
 #include <string>
 
-#include "spheremorph/report_json.h"
+#include "spheremorph/report/report_json.h"
 
 using namespace spheremorph;
 using json = nlohmann::json;

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "helpers.h"
-#include "spheremorph/sphere_map.h"
+#include "spheremorph/sphere/sphere_map.h"
 
 namespace spheremorph::test {
 

@@ -1,6 +1,6 @@
 // Tests of subdivide_midpoint: counts, vertex and face order, orientation, usability, genus,
 // area, determinism, and a million-vertex level of detail.
-#include "spheremorph/subdivide.h"
+#include "spheremorph/core/subdivide.h"
 
 #include <gtest/gtest.h>
 
@@ -9,10 +9,10 @@
 #include <cstdio>
 #include <string>
 
-#include "detail/laplacian.h"
+#include "core/laplacian.h"
 #include "helpers.h"
-#include "spheremorph/repair.h"
-#include "spheremorph/validate.h"
+#include "spheremorph/prepare/repair.h"
+#include "spheremorph/prepare/validate.h"
 
 using namespace spheremorph;
 using spheremorph::test::shared_mesh;

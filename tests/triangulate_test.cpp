@@ -1,5 +1,5 @@
 // Tests of triangulate_polygon: fans of convex polygons, ear clipping, and refusals.
-#include "detail/triangulate.h"
+#include "prepare/triangulate.h"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 #include <cmath>
 #include <vector>
 
-#include "spheremorph/predicates.h"
+#include "spheremorph/core/predicates.h"
 
 namespace spheremorph::detail {
 namespace {

@@ -1,6 +1,6 @@
 // validate(): one tiny handwritten soup per problem kind (exact codes, counts and ids), and every
 // mesh of ../shared/meshes compared live with ../shared/tools/meshcheck.py.
-#include "spheremorph/validate.h"
+#include "spheremorph/prepare/validate.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -17,8 +17,8 @@
 #include <vector>
 
 #include "helpers.h"
-#include "spheremorph/errors.h"
-#include "spheremorph/io.h"
+#include "spheremorph/core/errors.h"
+#include "spheremorph/io/io.h"
 
 namespace {
 

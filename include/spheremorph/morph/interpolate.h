@@ -1,0 +1,39 @@
+// interpolate.h: in-between shapes of a merged mesh, P(t) for t in [0, 1].
+//
+// An Interpolator is built once from a merged mesh and then evaluated at any t; P(0) is PA and
+// P(1) is PB exactly. `LinearInterpolator` is the paper's scheme, P(t) = (1 - t)·PA + t·PB (§4);
+// better-than-linear schemes implement the same interface.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+
+#include "spheremorph/overlay/merged_mesh.h"
+
+namespace spheremorph {
+
+class Interpolator {
+ public:
+  virtual ~Interpolator() = default;
+  /// The name a report and the CLI use, e.g. "linear".
+  virtual std::string name() const = 0;
+  /// Positions at t (one row per merged vertex). \throw Error(InvalidArgument) unless 0 <= t <= 1.
+  virtual Eigen::MatrixX3d positions(double t) const = 0;
+};
+
+class LinearInterpolator final : public Interpolator {
+ public:
+  /// Keeps a reference: `merged` must outlive the interpolator.
+  explicit LinearInterpolator(const MergedMesh& merged) : merged_(merged) {}
+  std::string name() const override { return "linear"; }
+  Eigen::MatrixX3d positions(double t) const override;
+
+ private:
+  const MergedMesh& merged_;
+};
+
+/// Evenly spaced times: t_i = i / (n - 1), so 0 and 1 are included (n >= 2; n = 1 gives {0}).
+std::vector<double> frame_times(int n);
+
+}  // namespace spheremorph

@@ -1,0 +1,74 @@
+// overlay.h: the merged triangulation of two sphere maps (paper §4).
+//
+// Input: two meshes (faces and input positions) and their certified sphere maps (unit vectors
+// SA, SB, one per vertex, every face exactly positively oriented). Output: the merged mesh whose
+// vertices are the vertices of A, the vertices of B and every crossing of an edge of A with an
+// edge of B, and whose edges are the pieces of both edge sets (merged_mesh.h).
+//
+// Method: each edge of A is walked through the faces of B, face to face through shared edges,
+// starting from the location of its first vertex (the vertices are visited in breadth-first
+// order, so every walk starts where an earlier one ended), and each edge of B through A: O(E + K)
+// for E edges and K crossings. Every topological decision is the sign of an exact predicate
+// (predicates.h) on input points only, never on a constructed crossing point, so the two walks
+// cannot contradict each other. Degenerate configurations are exact, not perturbed away: a vertex
+// of B on an edge or a vertex of A (coincident vertices become one merged vertex), edges of A and
+// B overlapping along a common piece, A = B. Two vertices coincide when their sphere points are
+// the same ray (exactly proportional coordinates).
+//
+// Each merged face is a cell: the intersection of a face of A and a face of B, a strictly convex
+// spherical polygon of 3 to 6 corners, which is fanned into triangles.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "spheremorph/overlay/merged_mesh.h"
+#include "spheremorph/core/mesh.h"
+
+namespace spheremorph {
+
+/// The expected merged size of two near-uniform sphere maps of nA and nB vertices:
+/// crossings K = 6.6·sqrt(nA·nB), vertices nA + nB + K, faces 2·vertices - 4. Distorted maps
+/// give more crossings.
+struct OverlaySize {
+  std::int64_t crossings = 0, vertices = 0, faces = 0;
+};
+OverlaySize predict_overlay_size(std::int64_t vertices_a, std::int64_t vertices_b);
+
+struct OverlayOptions {
+  /// Refuse (Error TooLarge) when the merged mesh would have more faces than this; 0 = no limit.
+  /// Checked against the prediction before anything is allocated, and against the exact count
+  /// as soon as the crossings are known.
+  std::int64_t max_faces = 0;
+  /// Stage ("walk A", "walk B", "cells") and fraction done.
+  std::function<void(const std::string& stage, double fraction)> progress;
+};
+
+struct OverlayStats {
+  OverlaySize predicted;
+  OverlaySize actual;
+  std::int64_t coincident_vertices = 0;  ///< vertices of B at a vertex of A
+  std::int64_t b_on_a_edges = 0;         ///< vertices of B inside an edge of A
+  std::int64_t a_on_b_edges = 0;         ///< vertices of A inside an edge of B
+  std::int64_t overlapping_pieces = 0;   ///< merged edges that are pieces of both an A and a B edge
+  std::int64_t cells = 0;                ///< merged polygons before triangulation
+  int max_cell_corners = 0;              ///< at most 6
+  double seconds_walk_a = 0, seconds_walk_b = 0, seconds_cells = 0, seconds_attributes = 0;
+};
+
+struct Overlay {
+  MergedMesh merged;
+  OverlayStats stats;
+};
+
+/// The overlay of A (faces A.F, input positions A.V, sphere map SA) and B.
+/// Preconditions: SA, SB have one row per vertex, unit length within 1e-12; both maps certified
+/// (every face exactly positive, bijective). \throw Error(InvalidArgument) when sizes disagree,
+/// Error(TooLarge) over options.max_faces, Error(Internal) when the walk finds the maps are not
+/// bijective or contradicts itself (names the edge and face).
+Overlay overlay_sphere_maps(const Mesh& A, const Eigen::MatrixX3d& SA, const Mesh& B,
+                            const Eigen::MatrixX3d& SB, const OverlayOptions& options = {});
+
+}  // namespace spheremorph

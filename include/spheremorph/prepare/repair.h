@@ -1,0 +1,65 @@
+// repair.h: turning a soup into a usable triangle mesh — lossless fixes always, repairs on request.
+//
+// Lossless fixes (automatic, each reported): weld exactly equal positions, drop faces that repeat
+// an index, drop unreferenced vertices, triangulate polygons (fan when convex, ear clipping
+// otherwise), flip a mesh that validate() finds oriented inward (Orientation::Inward).
+// Opt-in repairs (RepairOptions): weld within a distance, split non-manifold vertices and edges,
+// remove zero-area faces, keep the largest component, make the orientation consistent, fill holes.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "spheremorph/core/errors.h"
+#include "spheremorph/core/mesh.h"
+#include "spheremorph/core/soup.h"
+#include "spheremorph/prepare/validate.h"
+
+namespace spheremorph {
+
+struct RepairOptions {
+  double weld_epsilon = 0;  ///< > 0: merge vertices closer than this (--weld EPS)
+  bool split_nonmanifold =
+      false;  ///< give each fan of a pinched vertex / non-manifold edge its own vertices
+  bool remove_degenerate = false;  ///< drop zero-area faces
+  bool largest_component = false;  ///< keep only the component with the most faces
+  bool reorient = false;           ///< flip faces so neighbours agree (then outward by volume)
+  bool fill_holes = false;         ///< triangulate each boundary loop
+};
+
+/// One thing a fix or repair did, for the log and the JSON report.
+struct FixNote {
+  std::string step;  ///< "weld", "drop_repeating", "drop_unreferenced", "triangulate", "flip", ...
+  std::int64_t count;   ///< how many elements it changed
+  std::string message;  ///< one line for people
+};
+
+struct PrepareResult {
+  PolygonSoup soup;         ///< the result: triangles, but for polygons that cannot be triangulated
+  ValidationReport before;  ///< the input as read
+  ValidationReport after;   ///< the result after fixes and repairs
+  std::vector<FixNote> fixes;  ///< in the order applied
+  /// The result is usable (what `repair` and the later stages need).
+  bool usable() const { return after.usable(); }
+  /// The input itself is usable: as read, and still after the lossless fixes (the verdict of
+  /// `check`, which agrees with meshcheck.py). A file that only the fixes make usable is not.
+  bool input_usable() const { return before.usable() && after.usable(); }
+};
+
+/// Validates the soup as read (`before`), applies the opt-in repairs of `options` (none by
+/// default), then the lossless fixes, and validates the result (`after`). Never throws for a
+/// readable soup: problems are in `after.problems`. A polygon that cannot be triangulated validly
+/// (collinear corners, or corners that overlap in its plane) stays in `soup` as it is, and a
+/// BAD_POLYGON problem names it (original face id and line or byte offset) and why, so `after`
+/// is not usable.
+/// \throw Error(InvalidArgument) for a negative or non-finite weld distance or a soup whose
+///        arrays disagree, Error(BadIndex) for an index out of range, Error(TooLarge) for more
+///        than 2^30 corners or vertices.
+PrepareResult prepare(const PolygonSoup& soup, const RepairOptions& options = {});
+
+/// prepare() and to_mesh(), for the stages that need a usable mesh.
+/// \throw Error with the code and message of the first problem when the result is not usable.
+Mesh prepare_usable_mesh(const PolygonSoup& soup, const RepairOptions& options = {},
+                         std::vector<FixNote>* fixes = nullptr);
+
+}  // namespace spheremorph

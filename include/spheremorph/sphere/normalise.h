@@ -1,0 +1,33 @@
+// normalise.h: the frame every sphere-map stage works in, and the way back to the input's frame.
+//
+// The centre is the area-weighted centroid of the surface (the centroid of the faces' centroids,
+// each weighted by its area), the scale the largest distance of a vertex from that centre, so the
+// centred mesh lies in the unit ball and touches its boundary. Every output that leaves the
+// library in the input's frame goes back through `from_frame`.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "spheremorph/core/mesh.h"
+
+namespace spheremorph {
+
+struct Frame {
+  Eigen::RowVector3d centre = Eigen::RowVector3d::Zero();
+  double scale = 1.0;  ///< centred = (V - centre) / scale
+};
+
+/// The frame of a mesh. \throw Error(ZeroArea) when the total area is zero,
+/// Error(InvalidArgument) when the mesh is empty or has non-finite coordinates.
+Frame normalisation_frame(const Mesh& mesh);
+
+/// (V - centre) / scale, row by row.
+Eigen::MatrixX3d to_frame(const Frame& frame, const Eigen::MatrixX3d& V);
+
+/// V * scale + centre, row by row (the inverse of to_frame up to rounding).
+Eigen::MatrixX3d from_frame(const Frame& frame, const Eigen::MatrixX3d& V);
+
+/// The mesh in its own frame: same faces, positions to_frame(normalisation_frame(mesh), V).
+Mesh centred_mesh(const Mesh& mesh, Frame* frame = nullptr);
+
+}  // namespace spheremorph

@@ -1,0 +1,68 @@
+// sphere_map.h: the whole sphere-map stage: normalise, initial map, optimisation, certificate.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "spheremorph/sphere/certificate.h"
+#include "spheremorph/core/mesh.h"
+#include "spheremorph/sphere/normalise.h"
+#include "spheremorph/sphere/sphere_init.h"
+#include "spheremorph/sphere/sphere_optimise.h"
+
+namespace spheremorph {
+
+enum class SphereInit { Laplace, Thermal, Tutte, Progressive };
+enum class SphereObjective { Paper, Area };
+
+const char* sphere_init_name(SphereInit init);  ///< "laplace", "thermal", "tutte"
+std::optional<SphereInit> parse_sphere_init(std::string_view name);  ///< nullopt when unknown
+const char* sphere_objective_name(SphereObjective objective);        ///< "paper", "area"
+std::optional<SphereObjective> parse_sphere_objective(std::string_view name);
+
+struct SphereMapOptions {
+  /// progressive: on the benchmark (bench/sphere_map) it certified every usable shared mesh,
+  /// fastest, with the best paper objective; thermal and tutte are harmonic maps that crowd long
+  /// limbs, laplace stalls on them.
+  SphereInit init = SphereInit::Progressive;
+  SphereObjective objective = SphereObjective::Paper;
+  OptimiseOptions optimise;  ///< max_iterations, tolerance, unit_targets
+  int laplace_max_iterations = 20000;
+  /// Stage name ("init", "optimise", "certify") and fraction done (-1 when unknown).
+  std::function<void(const std::string& stage, double fraction, const std::string& note)> progress;
+};
+
+struct SphereMapStats {
+  std::int64_t vertices = 0, faces = 0;
+  std::int64_t constraints = 0;  ///< #V + 3 #F
+  int init_iterations = 0;
+  int iterations = 0;  ///< optimisation sweeps
+  bool converged = false;
+  std::string init_detail;
+  std::int64_t folded_at_start = 0;  ///< folded faces of the initial map (the optimisation starts)
+  double objective_initial = 0;      ///< paper objective of the initial map (mean cosine)
+  double objective_final = 0;        ///< and of the result
+  double area_error_max = -1;        ///< objective area only: largest relative face-area deviation
+  double seconds_normalise = 0, seconds_init = 0, seconds_optimise = 0, seconds_certify = 0;
+};
+
+struct SphereMap {
+  Eigen::MatrixX3d S;  ///< #V x 3 unit vectors, same vertex order as the mesh
+  Frame frame;         ///< the normalisation of the input
+  SphereMapStats stats;
+  SphereCertificate certificate;
+  DistortionStats distortion;
+};
+
+/// Maps a usable mesh (closed, manifold, genus 0, outward, no zero-area face: what
+/// prepare_usable_mesh returns) onto the unit sphere and certifies the result.
+/// The optimisation starts from the initial map even when it has folded faces (it never makes
+/// them worse and usually unfolds them). \throw Error(MapFailed) when the initialiser fails or
+/// folded faces of its map remain, Error(NotCertified) when the result fails its certificate for
+/// another reason (the message names the faces).
+SphereMap map_to_sphere(const Mesh& mesh, const SphereMapOptions& options = {});
+
+}  // namespace spheremorph

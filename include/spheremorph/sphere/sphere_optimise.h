@@ -1,0 +1,65 @@
+// sphere_optimise.h: the paper's constrained optimisation of a sphere map (§3.2), and the
+// area/angle variant the paper rejected.
+//
+// Both keep the feasible set strictly: every vertex stays on the unit sphere (eq. 1) and no step
+// ever folds a positively oriented face (eq. 4: det[S0, S1, S2] > 0; each vertex move is clamped,
+// and every moved face's orientation is checked with the exact predicate). A start with folded
+// faces is accepted; those faces are never made worse, and the moves usually unfold them. Each
+// iteration is one sweep over all vertices, O(#V + #F); vertices are processed by colour classes of
+// a deterministic greedy colouring, so the result does not depend on the number of threads.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+
+#include "spheremorph/core/mesh.h"
+#include "spheremorph/sphere/sphere_init.h"
+
+namespace spheremorph {
+
+struct OptimiseOptions {
+  int max_iterations = 300;  ///< sweeps
+  double tolerance = 1e-5;   ///< stop when a sweep improves the mean cosine by less
+  /// Targets M(v) of eq. 5 normalised to unit length (default) or the centred positions as they
+  /// are (each vertex then weighs with its distance from the centre).
+  bool unit_targets = true;
+  /// No move takes a face's orientation det[S0, S1, S2] below this fraction of the mean over the
+  /// faces (8π / #F for small faces), unless it is already below: then it may only grow.
+  double floor_fraction = 1e-3;
+  /// Below the floor a positive face may still shrink to this fraction of its value per move
+  /// (0.5: crowded starts such as harmonic maps can spread out; 1: a face below the floor never
+  /// gets thinner, for starts that are not crowded, such as the progressive one).
+  double shrink = 0.5;
+  /// Start by rotating the map rigidly to maximise the objective (kept only if no face folds).
+  bool align_rotation = true;
+  ProgressFn progress;
+};
+
+struct OptimiseResult {
+  int iterations = 0;               ///< sweeps that moved at least one vertex
+  bool converged = false;           ///< stopped by the tolerance rather than the cap
+  std::int64_t constraints = 0;     ///< #V + 3 #F, as counted in the paper's tables
+  double objective_initial = 0;     ///< the objective before (see each function)
+  double objective_final = 0;       ///< and after
+  std::int64_t moved_vertices = 0;  ///< vertex moves over all sweeps
+};
+
+/// The paper's objective, eq. 5, as a mean: (1/#V) Σ S(v) · M(v), M(v) = v's centred position,
+/// unit length when `unit_targets`. 1 means every vertex sits in its own direction.
+double paper_objective(const Mesh& centred, const Eigen::MatrixX3d& S, bool unit_targets = true);
+
+/// Maximises paper_objective over feasible maps (see optimise_paper.cpp for why maximise).
+OptimiseResult optimise_paper(const Mesh& centred, Eigen::MatrixX3d& S,
+                              const OptimiseOptions& options = {});
+
+/// The variant of eqs. 2-3: equal face areas 4π/#F, angles in [0, π], maximise Σ cos(arc length)
+/// over the edges. The area equalities are enforced by a penalty that grows over the sweeps; the
+/// objective reported is the mean cosine of the edge arcs, and `area_error_max` the largest
+/// relative deviation of a face's area from 4π/#F at the end.
+struct AreaOptimiseResult : OptimiseResult {
+  double area_error_max = 0;
+};
+AreaOptimiseResult optimise_area(const Mesh& centred, Eigen::MatrixX3d& S,
+                                 const OptimiseOptions& options = {});
+
+}  // namespace spheremorph

@@ -1,0 +1,238 @@
+// io_write.cpp: the OBJ, OFF, PLY and STL encoders behind encode_mesh (GLB is in glb_write.cpp).
+//
+// Every encoder checks that the faces index existing vertices before it reads a position, writes
+// into one preallocated buffer (no streams, no locale), and formats doubles with std::to_chars,
+// whose shortest form reads back to the same double.
+#include <Eigen/Geometry>
+#include <bit>
+#include <cfloat>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "io/readers.h"
+
+namespace spheremorph::detail {
+namespace {
+
+/// Room for the shortest form of any double ("-2.2250738585072014e-308" is 24 characters).
+constexpr std::size_t kDoubleChars = 32;
+/// Room for any 64-bit integer.
+constexpr std::size_t kIntChars = 24;
+
+/// The most characters one position line or one face line takes, keyword included.
+constexpr std::size_t kPositionChars = 2 + 3 * (kDoubleChars + 1);
+constexpr std::size_t kFaceChars = 2 + 3 * (kIntChars + 1);
+
+/// Builds a large text through a small reused buffer, so that only the bytes actually written are
+/// touched in the result (the upper bound is only reserved; touching memory is what costs).
+class TextWriter {
+ public:
+  TextWriter(std::string& out, std::size_t upper_bound) : out_(out), buf_(kChunk) {
+    out_.reserve(upper_bound);
+  }
+  /// A place for up to n (<= kChunk) characters; end it with commit().
+  char* room(std::size_t n) {
+    if (kChunk - used_ < n) flush();
+    return buf_.data() + used_;
+  }
+  /// Marks the characters up to `end` (from the last room()) as written.
+  void commit(const char* end) { used_ = static_cast<std::size_t>(end - buf_.data()); }
+  /// Moves the buffered characters to the result.
+  void flush() {
+    out_.append(buf_.data(), used_);
+    used_ = 0;
+  }
+
+ private:
+  static constexpr std::size_t kChunk = std::size_t{1} << 18;
+  std::string& out_;
+  std::vector<char> buf_;
+  std::size_t used_ = 0;
+};
+
+/// Writes the shortest round-trip form of x at p; returns the end.
+char* put_double(char* p, double x) { return std::to_chars(p, p + kDoubleChars, x).ptr; }
+
+/// Writes the decimal form of i at p; returns the end.
+char* put_int(char* p, std::int64_t i) { return std::to_chars(p, p + kIntChars, i).ptr; }
+
+/// Writes "x y z\n" for vertex v at p; returns the end.
+char* put_position(char* p, const Mesh& mesh, Eigen::Index v) {
+  p = put_double(p, mesh.V(v, 0));
+  *p++ = ' ';
+  p = put_double(p, mesh.V(v, 1));
+  *p++ = ' ';
+  p = put_double(p, mesh.V(v, 2));
+  *p++ = '\n';
+  return p;
+}
+
+/// Writes the three corners of face f, each plus `base`, separated by spaces, then '\n'.
+char* put_face(char* p, const Mesh& mesh, Eigen::Index f, std::int64_t base) {
+  for (int k = 0; k < 3; ++k) {
+    *p++ = ' ';
+    p = put_int(p, std::int64_t{mesh.F(f, k)} + base);
+  }
+  *p++ = '\n';
+  return p;
+}
+
+/// Copies the little-endian bytes of a trivially copyable value to p; returns the end.
+template <typename T>
+char* put_le(char* p, T value) {
+  unsigned char b[sizeof(T)];
+  std::memcpy(b, &value, sizeof(T));
+  if constexpr (std::endian::native == std::endian::big) {
+    for (std::size_t i = 0; i < sizeof(T) / 2; ++i) std::swap(b[i], b[sizeof(T) - 1 - i]);
+  }
+  std::memcpy(p, b, sizeof(T));
+  return p + sizeof(T);
+}
+
+}  // namespace
+
+/// Checks that every face corner indexes a vertex of the mesh.
+/// \throw Error(InvalidArgument) naming the first bad face and corner.
+void check_faces(const Mesh& mesh, const char* format) {
+  const Eigen::Index nv = mesh.V.rows();
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const std::int64_t i = mesh.F(f, k);
+      if (i < 0 || i >= nv) {
+        throw Error(ErrorCode::InvalidArgument,
+                    std::string("cannot write ") + format + ": face " + std::to_string(f) +
+                        " corner " + std::to_string(k) + " has vertex index " + std::to_string(i) +
+                        ", outside [0, " + std::to_string(nv) + ")");
+      }
+    }
+  }
+}
+
+/// The float32 positions of a mesh, for the formats that store float32.
+/// \throw Error(NonFinite) naming the vertex when a coordinate is NaN, infinite, or outside the
+/// float32 range (it would be written as infinity).
+std::vector<float> float_positions(const Mesh& mesh, const char* format) {
+  std::vector<float> out(static_cast<std::size_t>(mesh.V.rows()) * 3);
+  for (Eigen::Index v = 0; v < mesh.V.rows(); ++v) {
+    for (int k = 0; k < 3; ++k) {
+      const double x = mesh.V(v, k);
+      if (!(std::fabs(x) <= static_cast<double>(FLT_MAX))) {
+        char buf[kDoubleChars];
+        const std::string text(buf, put_double(buf, x));
+        throw Error(ErrorCode::NonFinite, std::string("cannot write ") + format + ": vertex " +
+                                              std::to_string(v) + " has coordinate " + text +
+                                              ", which is not a finite float32");
+      }
+      out[static_cast<std::size_t>(v) * 3 + k] = static_cast<float>(x);
+    }
+  }
+  return out;
+}
+
+std::string encode_obj(const Mesh& mesh) {
+  check_faces(mesh, "OBJ");
+  std::string out;
+  TextWriter w(out, 16 + static_cast<std::size_t>(mesh.V.rows()) * kPositionChars +
+                        static_cast<std::size_t>(mesh.F.rows()) * kFaceChars);
+  char* p = w.room(16);
+  std::memcpy(p, "# spheremorph\n", 14);
+  w.commit(p + 14);
+  for (Eigen::Index v = 0; v < mesh.V.rows(); ++v) {
+    p = w.room(kPositionChars);
+    *p++ = 'v';
+    *p++ = ' ';
+    w.commit(put_position(p, mesh, v));
+  }
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
+    p = w.room(kFaceChars);
+    *p++ = 'f';
+    w.commit(put_face(p, mesh, f, 1));
+  }
+  w.flush();
+  return out;
+}
+
+std::string encode_off(const Mesh& mesh) {
+  check_faces(mesh, "OFF");
+  std::string out;
+  TextWriter w(out, 64 + static_cast<std::size_t>(mesh.V.rows()) * kPositionChars +
+                        static_cast<std::size_t>(mesh.F.rows()) * kFaceChars);
+  char* p = w.room(64);
+  std::memcpy(p, "OFF\n", 4);
+  p = put_int(p + 4, mesh.V.rows());
+  *p++ = ' ';
+  p = put_int(p, mesh.F.rows());
+  std::memcpy(p, " 0\n", 3);
+  w.commit(p + 3);
+  for (Eigen::Index v = 0; v < mesh.V.rows(); ++v) {
+    w.commit(put_position(w.room(kPositionChars), mesh, v));
+  }
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
+    p = w.room(kFaceChars);
+    *p++ = '3';
+    w.commit(put_face(p, mesh, f, 0));
+  }
+  w.flush();
+  return out;
+}
+
+std::string encode_ply(const Mesh& mesh) {
+  check_faces(mesh, "PLY");
+  const std::string header =
+      "ply\nformat binary_little_endian 1.0\ncomment spheremorph\nelement vertex " +
+      std::to_string(mesh.V.rows()) +
+      "\nproperty double x\nproperty double y\nproperty double z\n"
+      "element face " +
+      std::to_string(mesh.F.rows()) + "\nproperty list uchar int vertex_indices\nend_header\n";
+  const std::size_t nv = static_cast<std::size_t>(mesh.V.rows());
+  const std::size_t nf = static_cast<std::size_t>(mesh.F.rows());
+  std::string out;
+  out.resize(header.size() + nv * 24 + nf * 13);
+  char* p = out.data();
+  std::memcpy(p, header.data(), header.size());
+  p += header.size();
+  for (Eigen::Index v = 0; v < mesh.V.rows(); ++v) {
+    for (int k = 0; k < 3; ++k) p = put_le<double>(p, mesh.V(v, k));
+  }
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
+    *p++ = 3;
+    for (int k = 0; k < 3; ++k) p = put_le<std::int32_t>(p, mesh.F(f, k));
+  }
+  return out;
+}
+
+std::string encode_stl(const Mesh& mesh) {
+  check_faces(mesh, "STL");
+  if (mesh.F.rows() > static_cast<Eigen::Index>(UINT32_MAX)) {
+    throw Error(ErrorCode::InvalidArgument, "cannot write STL: " + std::to_string(mesh.F.rows()) +
+                                                " faces, more than a binary STL can count");
+  }
+  const std::vector<float> P = float_positions(mesh, "STL");
+  const std::size_t nf = static_cast<std::size_t>(mesh.F.rows());
+  std::string out(84 + nf * 50, '\0');
+  // The header must not start with "solid", or other readers may take the file for ASCII STL.
+  static constexpr std::string_view kHeader = "binary STL written by spheremorph";
+  std::memcpy(out.data(), kHeader.data(), kHeader.size());
+  char* p = put_le<std::uint32_t>(out.data() + 80, static_cast<std::uint32_t>(nf));
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
+    // The facet normal from the double positions: unit length, or zero for a degenerate facet.
+    const Eigen::RowVector3d a = mesh.V.row(mesh.F(f, 0));
+    const Eigen::RowVector3d n = (mesh.V.row(mesh.F(f, 1)) - a).cross(mesh.V.row(mesh.F(f, 2)) - a);
+    const double len = n.norm();
+    const bool usable = len > 0 && std::isfinite(len);
+    for (int k = 0; k < 3; ++k)
+      p = put_le<float>(p, usable ? static_cast<float>(n(k) / len) : 0.0f);
+    for (int c = 0; c < 3; ++c) {
+      const std::size_t v = static_cast<std::size_t>(mesh.F(f, c));
+      for (int k = 0; k < 3; ++k) p = put_le<float>(p, P[v * 3 + k]);
+    }
+    p = put_le<std::uint16_t>(p, 0);
+  }
+  return out;
+}
+
+}  // namespace spheremorph::detail

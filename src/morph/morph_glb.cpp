@@ -1,0 +1,441 @@
+// morph_glb.cpp: a merged mesh as a glTF 2.0 binary with one morph target and an animation that
+// plays it (encode_morph_glb, write_morph_glb), and the reader that gives it back
+// (read_morph_glb).
+//
+// Layout: buffer 0 holds, each in its own view, POSITION (PA), NORMAL (of PA), the uint32
+// indices, the target's POSITION and NORMAL deltas (all ARRAY_BUFFER / ELEMENT_ARRAY_BUFFER
+// views), then the animation's key times and weights (views without a target, as glTF requires
+// for animation data). One mesh, one node, one scene, one animation: nothing is left unused.
+#include <tiny_gltf.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "io/glb_builder.h"
+#include "spheremorph/core/errors.h"
+#include "spheremorph/io/io.h"
+#include "spheremorph/morph/morph_export.h"
+
+namespace spheremorph {
+
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Encoding
+// ---------------------------------------------------------------------------------------------
+
+/// Checks what the encoder relies on: a non-empty mesh, PA and PB of one size, faces indexing
+/// existing vertices, and every coordinate a finite float32. \throw Error(InvalidArgument).
+void check_merged(const MergedMesh& merged) {
+  const Eigen::Index n = merged.PA.rows();
+  if (n == 0 || merged.F.rows() == 0) {
+    throw Error(ErrorCode::InvalidArgument, "morph GLB: the merged mesh is empty (" +
+                                                std::to_string(n) + " vertices, " +
+                                                std::to_string(merged.F.rows()) + " faces)");
+  }
+  if (merged.PB.rows() != n) {
+    throw Error(ErrorCode::InvalidArgument, "morph GLB: the merged mesh has " + std::to_string(n) +
+                                                " positions on A but " +
+                                                std::to_string(merged.PB.rows()) + " on B");
+  }
+  for (Eigen::Index f = 0; f < merged.F.rows(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const int v = merged.F(f, k);
+      if (v < 0 || v >= n) {
+        throw Error(ErrorCode::InvalidArgument, "morph GLB: face " + std::to_string(f) +
+                                                    " refers to vertex " + std::to_string(v) +
+                                                    " of " + std::to_string(n));
+      }
+    }
+  }
+  for (const auto* P : {&merged.PA, &merged.PB}) {
+    for (Eigen::Index v = 0; v < n; ++v) {
+      for (int k = 0; k < 3; ++k) {
+        // Compared before converting: a double outside the float range has no float32 value.
+        if (!(std::fabs((*P)(v, k)) <= double{FLT_MAX})) {
+          throw Error(ErrorCode::InvalidArgument,
+                      std::string("morph GLB: vertex ") + std::to_string(v) + " on " +
+                          (P == &merged.PA ? "A" : "B") +
+                          " has a coordinate that is not a finite float32");
+        }
+      }
+    }
+  }
+}
+
+/// The positions as float32 xyz (already checked to be in range).
+std::vector<float> float_xyz(const Eigen::MatrixX3d& P) {
+  std::vector<float> out(static_cast<std::size_t>(P.rows()) * 3);
+  for (Eigen::Index v = 0; v < P.rows(); ++v) {
+    for (int k = 0; k < 3; ++k)
+      out[static_cast<std::size_t>(v) * 3 + k] = static_cast<float>(P(v, k));
+  }
+  return out;
+}
+
+/// Scales n to unit length; false (n unchanged) when it is zero or not finite. Dividing by the
+/// largest component first keeps tiny and huge vectors from underflowing or overflowing.
+bool normalise(Eigen::Vector3d& n) {
+  const double m = n.cwiseAbs().maxCoeff();
+  if (!(m > 0) || !std::isfinite(m)) return false;
+  n /= m;
+  n.normalize();
+  return true;
+}
+
+/// Unit vertex normals of the mesh (F, P), as float32 xyz. Area-weighted (the sum of the faces'
+/// cross products). glTF requires unit normals, so a vertex whose faces all have zero area or
+/// whose normals cancel falls back to the corner-angle-weighted sum of its faces' unit normals,
+/// then to the direction from the centroid of all vertices, then to +z.
+std::vector<float> unit_vertex_normals(const Eigen::MatrixX3d& P, const Eigen::MatrixX3i& F) {
+  const auto n = static_cast<std::size_t>(P.rows());
+  std::vector<Eigen::Vector3d> N(n, Eigen::Vector3d::Zero());
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Eigen::Vector3d a = P.row(F(f, 0)), b = P.row(F(f, 1)), c = P.row(F(f, 2));
+    const Eigen::Vector3d cross = (b - a).cross(c - a);  // length = twice the area
+    for (int k = 0; k < 3; ++k) N[static_cast<std::size_t>(F(f, k))] += cross;
+  }
+  std::vector<char> fallback(n, 0);
+  bool any_fallback = false;
+  for (std::size_t v = 0; v < n; ++v) {
+    if (!normalise(N[v])) fallback[v] = 1, any_fallback = true;
+  }
+  if (any_fallback) {
+    std::vector<Eigen::Vector3d> angled(n, Eigen::Vector3d::Zero());
+    for (Eigen::Index f = 0; f < F.rows(); ++f) {
+      if (!fallback[F(f, 0)] && !fallback[F(f, 1)] && !fallback[F(f, 2)]) continue;
+      const Eigen::Vector3d a = P.row(F(f, 0)), b = P.row(F(f, 1)), c = P.row(F(f, 2));
+      Eigen::Vector3d unit = (b - a).cross(c - a);
+      if (!normalise(unit)) continue;  // a zero-area face has no direction to give
+      for (int k = 0; k < 3; ++k) {
+        const auto v = static_cast<std::size_t>(F(f, k));
+        if (!fallback[v]) continue;
+        const Eigen::Vector3d p = P.row(F(f, k));
+        const Eigen::Vector3d e1 = Eigen::Vector3d(P.row(F(f, (k + 1) % 3))) - p;
+        const Eigen::Vector3d e2 = Eigen::Vector3d(P.row(F(f, (k + 2) % 3))) - p;
+        angled[v] += std::atan2(e1.cross(e2).norm(), e1.dot(e2)) * unit;
+      }
+    }
+    const Eigen::Vector3d centroid = P.colwise().mean().transpose();
+    for (std::size_t v = 0; v < n; ++v) {
+      if (!fallback[v]) continue;
+      Eigen::Vector3d outward = P.row(static_cast<Eigen::Index>(v)).transpose() - centroid;
+      if (normalise(angled[v])) {
+        N[v] = angled[v];
+      } else if (normalise(outward)) {
+        N[v] = outward;
+      } else {
+        N[v] = Eigen::Vector3d::UnitZ();
+      }
+    }
+  }
+  std::vector<float> out(n * 3);
+  for (std::size_t v = 0; v < n; ++v) {
+    for (int k = 0; k < 3; ++k) out[v * 3 + k] = static_cast<float>(N[v](k));
+  }
+  return out;
+}
+
+/// Per component, the float32 delta taking `base` to `target`: their difference (exact in double
+/// for float32 inputs of similar magnitude) rounded once to float32, the float nearest to the
+/// exact delta, so that base + delta is as close to target as a float32 delta allows. A viewer's
+/// float32 sum base + delta is then target itself whenever the difference is a float32 (e.g.
+/// whenever base and target lie within a factor of 2 of each other), else within an ulp of it.
+/// \throw Error(InvalidArgument) naming the vertex when a difference is out of the float32 range.
+std::vector<float> deltas(const std::vector<float>& base, const std::vector<float>& target,
+                          const char* what) {
+  std::vector<float> out(base.size());
+  for (std::size_t i = 0; i < base.size(); ++i) {
+    const double diff = static_cast<double>(target[i]) - static_cast<double>(base[i]);
+    if (!(std::fabs(diff) <= double{FLT_MAX})) {
+      throw Error(ErrorCode::InvalidArgument, std::string("morph GLB: the ") + what +
+                                                  " delta of vertex " + std::to_string(i / 3) +
+                                                  " is outside the float32 range");
+    }
+    out[i] = static_cast<float>(diff);
+  }
+  return out;
+}
+
+/// Adds a float32 SCALAR accessor (animation data: its view has no target) with min/max.
+int add_scalar_accessor(tinygltf::Model& model, const std::vector<float>& values) {
+  tinygltf::Accessor acc;
+  acc.bufferView = detail::add_buffer_view(model, values.data(), values.size() * sizeof(float), 0);
+  acc.byteOffset = 0;
+  acc.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+  acc.type = TINYGLTF_TYPE_SCALAR;
+  acc.count = values.size();
+  double lo = values[0], hi = values[0];
+  for (const float x : values) lo = std::min<double>(lo, x), hi = std::max<double>(hi, x);
+  acc.minValues = {lo};
+  acc.maxValues = {hi};
+  model.accessors.push_back(acc);
+  return static_cast<int>(model.accessors.size()) - 1;
+}
+
+/// The key times 0, seconds/2, seconds as float32. \throw Error(InvalidArgument) unless they are
+/// finite and strictly increasing (a glTF animation requires it).
+std::vector<float> key_times(double seconds) {
+  const bool in_range = seconds > 0 && seconds <= double{FLT_MAX};
+  const std::vector<float> times = {0.0f, in_range ? static_cast<float>(seconds / 2) : 0.0f,
+                                    in_range ? static_cast<float>(seconds) : 0.0f};
+  if (!(times[0] < times[1] && times[1] < times[2])) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.17g", seconds);
+    throw Error(ErrorCode::InvalidArgument,
+                std::string("morph GLB: the animation length ") + buf +
+                    " s is not a positive float32 whose half is smaller");
+  }
+  return times;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Reading
+// ---------------------------------------------------------------------------------------------
+
+[[noreturn]] void bad(const std::string& path, const std::string& message) {
+  throw Error(ErrorCode::BadHeader, "morph GLB: " + message, Location{path});
+}
+
+/// Accepts any image without decoding it (a morph GLB has none; only geometry is read).
+bool ignore_image(tinygltf::Image*, const int, std::string*, std::string*, int, int,
+                  const unsigned char*, int, void*) {
+  return true;
+}
+/// The reader touches no file but the one it was given: every external URI is refused.
+bool no_file_exists(const std::string&, void*) { return false; }
+std::string same_path(const std::string& path, void*) { return path; }
+bool no_read(std::vector<unsigned char>*, std::string* err, const std::string&, void*) {
+  if (err) *err += "external files are not read";
+  return false;
+}
+bool no_write(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+  if (err) *err += "writing is not allowed";
+  return false;
+}
+
+/// The elements of one accessor after checking that it exists, has `type` and an allowed
+/// component type, is dense, and lies inside its view and the view inside its buffer.
+struct AccessorBytes {
+  const unsigned char* first = nullptr;
+  std::size_t stride = 0;
+  std::size_t count = 0;
+  int component_type = 0;
+};
+
+AccessorBytes checked_accessor(const tinygltf::Model& model, int index, int type,
+                               const std::vector<int>& component_types, const std::string& what,
+                               const std::string& path) {
+  if (index < 0 || static_cast<std::size_t>(index) >= model.accessors.size())
+    bad(path, what + " refers to accessor " + std::to_string(index) + ", which does not exist");
+  const tinygltf::Accessor& acc = model.accessors[static_cast<std::size_t>(index)];
+  const std::string name = what + " (accessor " + std::to_string(index) + ")";
+  if (acc.type != type) bad(path, name + " has the wrong type");
+  std::size_t component = 0;
+  for (const int ct : component_types) {
+    if (acc.componentType == ct)
+      component = static_cast<std::size_t>(
+          tinygltf::GetComponentSizeInBytes(static_cast<std::uint32_t>(ct)));
+  }
+  if (component == 0 || acc.normalized) bad(path, name + " has the wrong component type");
+  if (acc.sparse.isSparse) bad(path, name + " is sparse, which is not supported");
+  if (acc.bufferView < 0 || static_cast<std::size_t>(acc.bufferView) >= model.bufferViews.size())
+    bad(path, name + " has no buffer view");
+  const tinygltf::BufferView& view = model.bufferViews[static_cast<std::size_t>(acc.bufferView)];
+  if (view.buffer < 0 || static_cast<std::size_t>(view.buffer) >= model.buffers.size())
+    bad(path, name + ": its buffer view has no buffer");
+  const std::vector<unsigned char>& buffer =
+      model.buffers[static_cast<std::size_t>(view.buffer)].data;
+  if (view.byteOffset > buffer.size() || view.byteLength > buffer.size() - view.byteOffset)
+    bad(path, name + ": its buffer view lies outside the buffer");
+  const std::size_t element =
+      component *
+      static_cast<std::size_t>(tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(type)));
+  const std::size_t stride = view.byteStride == 0 ? element : view.byteStride;
+  if (stride < element) bad(path, name + ": the byte stride is smaller than an element");
+  AccessorBytes out{buffer.data() + view.byteOffset + acc.byteOffset, stride, acc.count,
+                    acc.componentType};
+  if (acc.count == 0) return out;
+  // Each step is checked before the next is computed, so nothing can overflow.
+  if (acc.byteOffset > view.byteLength || element > view.byteLength - acc.byteOffset ||
+      acc.count - 1 > (view.byteLength - acc.byteOffset - element) / stride) {
+    bad(path, name + ": " + std::to_string(acc.count) + " elements do not fit in its buffer view");
+  }
+  return out;
+}
+
+/// Reads a float32 VEC3 accessor as #count by 3 doubles.
+Eigen::MatrixX3d read_vec3(const tinygltf::Model& model, int index, const std::string& what,
+                           const std::string& path) {
+  const AccessorBytes a = checked_accessor(model, index, TINYGLTF_TYPE_VEC3,
+                                           {TINYGLTF_COMPONENT_TYPE_FLOAT}, what, path);
+  if (a.count > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
+    bad(path, what + " has more vertices than a 32-bit index can name");
+  Eigen::MatrixX3d out(static_cast<Eigen::Index>(a.count), 3);
+  for (std::size_t i = 0; i < a.count; ++i) {
+    float xyz[3];
+    std::memcpy(xyz, a.first + i * a.stride, sizeof xyz);
+    for (int k = 0; k < 3; ++k) out(static_cast<Eigen::Index>(i), k) = xyz[k];
+  }
+  return out;
+}
+
+/// Reads the triangle indices (any unsigned component type), each checked against `vertices`.
+Eigen::MatrixX3i read_triangles(const tinygltf::Model& model, int index, Eigen::Index vertices,
+                                const std::string& path) {
+  const AccessorBytes a = checked_accessor(
+      model, index, TINYGLTF_TYPE_SCALAR,
+      {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
+       TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT},
+      "the indices", path);
+  if (a.count % 3 != 0) bad(path, std::to_string(a.count) + " indices are not whole triangles");
+  Eigen::MatrixX3i F(static_cast<Eigen::Index>(a.count / 3), 3);
+  for (std::size_t i = 0; i < a.count; ++i) {
+    const unsigned char* p = a.first + i * a.stride;
+    std::uint64_t v = 0;
+    if (a.component_type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE) {
+      v = *p;
+    } else if (a.component_type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) {
+      std::uint16_t x;
+      std::memcpy(&x, p, sizeof x);
+      v = x;
+    } else {
+      std::uint32_t x;
+      std::memcpy(&x, p, sizeof x);
+      v = x;
+    }
+    if (v >= static_cast<std::uint64_t>(vertices)) {
+      throw Error(ErrorCode::BadIndex,
+                  "morph GLB: index " + std::to_string(i) + " is " + std::to_string(v) + ", of " +
+                      std::to_string(vertices) + " vertices",
+                  Location{path});
+    }
+    F(static_cast<Eigen::Index>(i / 3), static_cast<Eigen::Index>(i % 3)) = static_cast<int>(v);
+  }
+  return F;
+}
+
+}  // namespace
+
+std::vector<unsigned char> encode_morph_glb(const MergedMesh& merged,
+                                            const MorphGlbOptions& options) {
+  check_merged(merged);
+  const std::vector<float> times = key_times(options.seconds);
+  const std::vector<float> pa = float_xyz(merged.PA);
+  const std::vector<float> pb = float_xyz(merged.PB);
+  const std::vector<float> na = unit_vertex_normals(merged.PA, merged.F);
+  const std::vector<float> nb = unit_vertex_normals(merged.PB, merged.F);
+  const std::vector<float> position_delta = deltas(pa, pb, "position");
+  const std::vector<float> normal_delta = deltas(na, nb, "normal");
+
+  const auto n = static_cast<std::size_t>(merged.PA.rows());
+  tinygltf::Model model =
+      detail::new_glb_model(n * 4 * 12 + static_cast<std::size_t>(merged.F.rows()) * 12 + 64);
+  const int position = detail::add_vec3_accessor(model, pa, TINYGLTF_TARGET_ARRAY_BUFFER);
+  const int normal = detail::add_vec3_accessor(model, na, TINYGLTF_TARGET_ARRAY_BUFFER);
+  const int indices = detail::add_index_accessor(model, merged.F);
+  const int target_position =
+      detail::add_vec3_accessor(model, position_delta, TINYGLTF_TARGET_ARRAY_BUFFER);
+  const int target_normal =
+      detail::add_vec3_accessor(model, normal_delta, TINYGLTF_TARGET_ARRAY_BUFFER);
+  const int mesh_index = detail::add_mesh_node(model, position, normal, indices);
+
+  tinygltf::Mesh& mesh = model.meshes[static_cast<std::size_t>(mesh_index)];
+  mesh.name = options.mesh_name;
+  mesh.weights = {0.0};  // the node shows A until the animation (or a user) moves the weight
+  mesh.primitives[0].targets = {{{"POSITION", target_position}, {"NORMAL", target_normal}}};
+  // Where three.js (GLTFLoader) and Blender's importer look for the names of morph targets.
+  tinygltf::Value::Object extras;
+  extras["targetNames"] =
+      tinygltf::Value(tinygltf::Value::Array{tinygltf::Value(options.target_name)});
+  mesh.extras = tinygltf::Value(std::move(extras));
+  const int node = static_cast<int>(model.nodes.size()) - 1;
+  model.nodes[static_cast<std::size_t>(node)].name = options.mesh_name;
+
+  // The weight goes 0 -> 1 -> 0, linearly, so that a viewer's looping playback is seamless.
+  tinygltf::AnimationSampler sampler;
+  sampler.input = add_scalar_accessor(model, times);
+  sampler.output = add_scalar_accessor(model, {0.0f, 1.0f, 0.0f});
+  sampler.interpolation = "LINEAR";
+  tinygltf::AnimationChannel channel;
+  channel.sampler = 0;
+  channel.target_node = node;
+  channel.target_path = "weights";
+  tinygltf::Animation animation;
+  animation.name = options.mesh_name;
+  animation.samplers.push_back(sampler);
+  animation.channels.push_back(channel);
+  model.animations.push_back(std::move(animation));
+
+  const std::string glb = detail::serialize_glb(model);
+  return std::vector<unsigned char>(glb.begin(), glb.end());
+}
+
+void write_morph_glb(const std::string& path, const MergedMesh& merged,
+                     const MorphGlbOptions& options) {
+  const std::vector<unsigned char> bytes = encode_morph_glb(merged, options);
+  write_file_atomically(
+      path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+}
+
+MorphGlbContents read_morph_glb(const std::string& path) {
+  const std::string bytes = read_file(path);
+  // The library's glTF reader checks the container, the JSON and every accessor of the base
+  // mesh before tinygltf is trusted with the file (tinygltf checks little on its own).
+  parse_soup(bytes, Format::Glb, path);
+
+  tinygltf::TinyGLTF loader;
+  loader.SetImageLoader(&ignore_image, nullptr);
+  loader.SetFsCallbacks(
+      tinygltf::FsCallbacks{&no_file_exists, &same_path, &no_read, &no_write, nullptr});
+  tinygltf::Model model;
+  std::string err, warn;
+  if (!loader.LoadBinaryFromMemory(&model, &err, &warn,
+                                   reinterpret_cast<const unsigned char*>(bytes.data()),
+                                   static_cast<unsigned int>(bytes.size()), "")) {
+    bad(path, "tinygltf cannot load it: " + err.substr(0, 500));
+  }
+  if (model.meshes.empty()) bad(path, "the file has no mesh");
+  const tinygltf::Mesh& mesh = model.meshes[0];
+  if (mesh.primitives.size() != 1)
+    bad(path, "mesh 0 has " + std::to_string(mesh.primitives.size()) + " primitives, not 1");
+  const tinygltf::Primitive& prim = mesh.primitives[0];
+  if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1)
+    bad(path, "the primitive's mode is " + std::to_string(prim.mode) + ", not triangles");
+  if (prim.targets.size() != 1)
+    bad(path, "the primitive has " + std::to_string(prim.targets.size()) + " morph targets, not 1");
+  const auto base_it = prim.attributes.find("POSITION");
+  const auto delta_it = prim.targets[0].find("POSITION");
+  if (base_it == prim.attributes.end()) bad(path, "the primitive has no POSITION");
+  if (delta_it == prim.targets[0].end()) bad(path, "the morph target has no POSITION");
+  if (prim.indices < 0) bad(path, "the primitive has no indices");
+
+  MorphGlbContents out;
+  out.base = read_vec3(model, base_it->second, "POSITION", path);
+  const Eigen::MatrixX3d delta = read_vec3(model, delta_it->second, "the target's POSITION", path);
+  if (delta.rows() != out.base.rows()) {
+    bad(path, "the morph target has " + std::to_string(delta.rows()) + " positions, the base " +
+                  std::to_string(out.base.rows()));
+  }
+  out.target = out.base + delta;
+  out.F = read_triangles(model, prim.indices, out.base.rows(), path);
+  if (mesh.extras.IsObject()) {
+    const tinygltf::Value& names = mesh.extras.Get("targetNames");
+    if (names.IsArray() && names.ArrayLen() >= 1 && names.Get(0).IsString())
+      out.target_name = names.Get(0).Get<std::string>();
+  }
+  out.animations = static_cast<int>(model.animations.size());
+  return out;
+}
+
+}  // namespace spheremorph

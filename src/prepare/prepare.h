@@ -1,0 +1,51 @@
+// The repairs and fixes of prepare(), without the validation around them, and the weld they use.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "spheremorph/prepare/repair.h"
+
+namespace spheremorph::detail {
+
+/// Checks what prepare() needs of its arguments before it reads anything.
+/// \throw Error(InvalidArgument) for a weld distance that is negative or not finite, or arrays
+///        of the soup that disagree; Error(BadIndex) for an index out of range; Error(TooLarge)
+///        for more corners or vertices than the repairs' 32-bit ids hold.
+void check_input(const PolygonSoup& soup, const RepairOptions& options);
+
+/// Applies the opt-in repairs of `options` and the lossless fixes to a copy of `soup`, appending
+/// a note per step that changed something to `fixes`, and returns the result: all triangles but
+/// the polygons that cannot be triangulated, which stay as they are, get a "triangulate" note
+/// with count 0, and a BAD_POLYGON Diagnostic in `problems` (when not null).
+/// Order: weld within weld_epsilon, weld exactly equal positions, collapse or drop faces that
+/// repeat an index, split non-manifold, remove degenerate, keep the largest patch, reorient, fill
+/// holes, drop unreferenced vertices, triangulate polygons. (The last lossless fix, flipping an
+/// inward mesh, needs the validation of the result: prepare() does it with flip_if_inward.)
+/// \throw what check_input throws.
+PolygonSoup apply_fixes(const PolygonSoup& soup, const RepairOptions& options,
+                        std::vector<FixNote>& fixes, std::vector<Diagnostic>* problems = nullptr);
+
+/// The lossless flip: when `report` (validate(soup)) says Orientation::Inward, reverses every
+/// face of `soup`, appends a "flip" note and replaces `report` by the validation of the flipped
+/// soup, so the decision and the report use one criterion. Returns whether it flipped.
+bool flip_if_inward(PolygonSoup& soup, ValidationReport& report, std::vector<FixNote>& fixes);
+
+/// Puts the BAD_POLYGON problems of apply_fixes into `report` (the validation of its result) at
+/// their place in validate()'s order, replacing the BAD_POLYGON problem validate() found for the
+/// same polygons.
+void add_polygon_problems(ValidationReport& report, const std::vector<Diagnostic>& problems);
+
+/// The test of the weld within a distance: the squared distance of a and b below eps squared,
+/// both scaled by a power of two near 1 / eps (exactly), so that neither overflows nor
+/// underflows. eps must be finite and > 0.
+bool weld_close(const std::array<double, 3>& a, const std::array<double, 3>& b, double eps);
+
+/// The classes of the closure of weld_close over the vertices with eligible[v] != 0 (the others
+/// stay alone): per vertex, the smallest vertex of its class. O(n) expected for meshes; see
+/// repair.cpp for the grid and its bound. eps must be finite and > 0.
+std::vector<std::int32_t> weld_classes(const std::vector<std::array<double, 3>>& positions,
+                                       const std::vector<std::uint8_t>& eligible, double eps);
+
+}  // namespace spheremorph::detail

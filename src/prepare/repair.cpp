@@ -1,0 +1,1017 @@
+// repair.cpp: prepare() — the opt-in repairs and the lossless fixes, in order, each reported.
+//
+// The work happens on a copy of the soup whose vertex_original / face_original are explicit, so
+// every step can drop, merge, split or replace elements and the result still names the file's
+// own ids (and, through vertex_source / face_source, its lines or byte offsets). Each step is a
+// pass over flat arrays (sorting, union-find, breadth-first search with an explicit queue): no
+// recursion, no per-face allocation.
+#include "spheremorph/prepare/repair.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <limits>
+
+#include "prepare/fill_holes.h"
+#include "core/numeric.h"
+#include "prepare/prepare.h"
+#include "prepare/soup_topology.h"
+#include "prepare/triangulate.h"
+#include "spheremorph/core/predicates.h"
+
+namespace spheremorph {
+
+namespace {
+
+using detail::build_edges;
+using detail::count_of;
+using detail::DisjointSets;
+using detail::finite;
+using detail::Id;
+using detail::shortest;
+using detail::SoupEdges;
+using Point = std::array<double, 3>;
+
+// "face 12 (line 20)": an element of the working soup by its original id and source.
+std::string face_name(const PolygonSoup& s, std::int64_t f) {
+  return "face " + std::to_string(s.original_face(f)) + source_suffix(s, false, f);
+}
+
+// Fills vertex_original / face_original with the identity where they are empty.
+void make_ids_explicit(PolygonSoup& s) {
+  if (s.vertex_original.empty()) {
+    s.vertex_original.resize(s.positions.size());
+    for (std::size_t v = 0; v < s.positions.size(); ++v) {
+      s.vertex_original[v] = static_cast<std::int64_t>(v);
+    }
+  }
+  if (s.face_original.empty()) {
+    s.face_original.resize(static_cast<std::size_t>(s.face_count()));
+    for (std::int64_t f = 0; f < s.face_count(); ++f) s.face_original[f] = f;
+  }
+}
+
+// Per vertex: 1 when some face uses it.
+std::vector<std::uint8_t> referenced(const PolygonSoup& s) {
+  std::vector<std::uint8_t> used(s.positions.size(), 0);
+  for (std::int32_t v : s.indices) used[v] = 1;
+  return used;
+}
+
+// Keeps the vertices v with rep[v] == v, in order, and points every index at the kept vertex
+// rep[index] (rep[v] <= v and rep[rep[v]] == rep[v]; rep[v] == -1 drops an unused vertex).
+void renumber_vertices(PolygonSoup& s, const std::vector<std::int32_t>& rep) {
+  const auto nv = static_cast<std::int32_t>(s.positions.size());
+  std::vector<std::int32_t> new_id(static_cast<std::size_t>(nv), -1);
+  std::int32_t kept = 0;
+  for (std::int32_t v = 0; v < nv; ++v) {
+    if (rep[v] != v) continue;
+    new_id[v] = kept;
+    s.positions[kept] = s.positions[v];
+    s.vertex_original[kept] = s.vertex_original[v];
+    if (!s.vertex_source.empty()) s.vertex_source[kept] = s.vertex_source[v];
+    ++kept;
+  }
+  s.positions.resize(kept);
+  s.vertex_original.resize(kept);
+  if (!s.vertex_source.empty()) s.vertex_source.resize(kept);
+  for (std::int32_t& i : s.indices) i = new_id[rep[i]];
+}
+
+// Rewrites the faces of a soup in place and in order: emit() each face that stays (face f >= every
+// face emitted before, its corners read before they can be overwritten), then finish().
+struct FaceCompaction {
+  PolygonSoup& s;
+  std::int64_t out_face = 0;
+  std::int64_t out_corner = 0;
+
+  template <typename It>
+  void emit(std::int64_t f, It first, It last) {
+    for (; first != last; ++first) s.indices[out_corner++] = *first;
+    s.face_original[out_face] = s.face_original[f];
+    if (!s.face_source.empty()) s.face_source[out_face] = s.face_source[f];
+    ++out_face;
+    s.offsets[out_face] = out_corner;
+  }
+  void finish() {
+    s.indices.resize(out_corner);
+    s.offsets.resize(out_face + 1);
+    s.face_original.resize(out_face);
+    if (!s.face_source.empty()) s.face_source.resize(out_face);
+  }
+};
+
+// Keeps the faces f with keep[f] != 0, in order.
+void keep_faces(PolygonSoup& s, const std::vector<std::uint8_t>& keep) {
+  FaceCompaction out{s};
+  const std::int64_t nf = s.face_count();
+  std::int64_t e = 0;  // offsets[f + 1] as read, before the compaction overwrites it
+  for (std::int64_t f = 0; f < nf; ++f) {
+    const std::int64_t b = e;
+    e = s.offsets[f + 1];
+    if (keep[f]) out.emit(f, s.indices.begin() + b, s.indices.begin() + e);
+  }
+  out.finish();
+}
+
+// Reverses face f, keeping its first corner: (a, b, c, d) becomes (a, d, c, b).
+void reverse_face(PolygonSoup& s, std::int64_t f) {
+  std::reverse(s.indices.begin() + s.offsets[f] + 1, s.indices.begin() + s.offsets[f + 1]);
+}
+
+// ---- opt-in: weld within a distance ----------------------------------------------------------
+//
+// Vertices closer than eps are merged, transitively, each class into its smallest id. "Closer"
+// is the test weld_close() (the squared distance, scaled by a power of two so that it neither
+// overflows nor underflows, below eps squared), so the result is exactly the closure of that
+// test over all pairs, for every finite eps > 0 and every finite coordinates.
+//
+// Grid. With H the smallest power of two >= eps, coarse cells have side H and fine cells side
+// h = H / 4 (< eps / 2), both aligned at the origin. Because h is a power of two, a cell number
+// floor(x / h) is computed exactly (a scaling by 2^-k and a floor), whatever eps is: no rounding
+// puts a point in the wrong cell, and tiny or subnormal eps needs no special case. A coordinate
+// whose cell number would reach 2^62 (eps tiny against it) is "far": its neighbouring doubles are
+// more than 128 eps apart, so only an exactly equal coordinate can be within eps of it; a far
+// coordinate is keyed by its own value, and only that key is searched on that axis. So cell
+// numbers never overflow, and a huge eps (larger than the whole mesh) just gives a handful of
+// cells: everything then merges through the rules below in O(n).
+//
+// Work. (1) A fine cell has diameter sqrt(3) h < 0.87 eps, so its vertices are all within eps of
+// each other: they are united at once, without a test. (2) Two points within eps lie in the same
+// or neighbouring coarse cells (coordinates differ by less than H), so each coarse cell is
+// compared with itself and its 26 neighbours (one of each pair), fine cell against fine cell:
+// a fine pair already in one class is skipped; one whose bounding boxes are at least eps apart is
+// skipped; one whose boxes are entirely within eps is united; only the others compare their
+// points, stopping at the first pair within eps. The box tests use the same rounded operations
+// in the same order as weld_close(), so they agree with it exactly.
+//
+// Bound. Hashing and sorting the cells is O(n) expected (O(n log n) in a cell sort when one coarse
+// cell holds most vertices). A fine cell meets the fine cells of 27 coarse cells, at most 64 in
+// each, so there are at most 27 * 64 = 1728 box tests per fine cell, hence per vertex: O(n), and
+// about 14 hash look-ups and box tests per vertex on a mesh whose edges are longer than eps. The
+// one super-linear term is the point comparison of two fine cells whose boxes straddle eps and
+// whose vertices are not joined yet: it costs |A| |B| only when no pair of them is within eps
+// although their boxes come within eps, i.e. two dense clusters that face each other at almost
+// exactly eps (the exact decision for such a pair, bichromatic closest pair, has no linear-time
+// algorithm in 3D). Every other comparison either ends with a union (at most n - 1 of them) or is
+// bounded by the vertices of neighbouring fine cells.
+
+// A vertex's cell, at one of the two levels: per axis a cell number, or for a far coordinate its
+// bits (flagged in `far`).
+struct WeldCell {
+  std::int64_t c[3];
+  std::uint8_t far;
+  bool operator==(const WeldCell& o) const {
+    return c[0] == o.c[0] && c[1] == o.c[1] && c[2] == o.c[2] && far == o.far;
+  }
+};
+
+std::uint64_t hash_cell(const WeldCell& cell) {
+  std::uint64_t h = 0x9E3779B97F4A7C15ull ^ cell.far;
+  for (const std::int64_t x : cell.c) {
+    h = (h ^ static_cast<std::uint64_t>(x)) * 0xBF58476D1CE4E5B9ull;
+    h ^= h >> 31;
+  }
+  return h;
+}
+
+// Numbers the distinct coarse cells in order of first appearance (open addressing).
+class CellIndex {
+ public:
+  explicit CellIndex(std::size_t expected) {
+    std::size_t capacity = 16;
+    while (capacity < 2 * expected) capacity *= 2;
+    slots_.assign(capacity, -1);
+    mask_ = capacity - 1;
+  }
+  // The number of `cell`, adding it when new.
+  std::int32_t insert(const WeldCell& cell) {
+    std::size_t i = hash_cell(cell) & mask_;
+    for (; slots_[i] >= 0; i = (i + 1) & mask_) {
+      if (cells_[slots_[i]] == cell) return slots_[i];
+    }
+    slots_[i] = static_cast<std::int32_t>(cells_.size());
+    cells_.push_back(cell);
+    return slots_[i];
+  }
+  // The number of `cell`, or -1.
+  std::int32_t find(const WeldCell& cell) const {
+    for (std::size_t i = hash_cell(cell) & mask_; slots_[i] >= 0; i = (i + 1) & mask_) {
+      if (cells_[slots_[i]] == cell) return slots_[i];
+    }
+    return -1;
+  }
+  const WeldCell& cell(std::int32_t id) const { return cells_[id]; }
+  std::int32_t size() const { return static_cast<std::int32_t>(cells_.size()); }
+
+ private:
+  std::vector<std::int32_t> slots_;
+  std::vector<WeldCell> cells_;
+  std::size_t mask_ = 0;
+};
+
+// The exponent e of H = 2^e, the smallest power of two >= eps (eps finite and > 0).
+int weld_exponent(double eps) {
+  int e = 0;
+  const double m = std::frexp(eps, &e);  // eps = m 2^e, 0.5 <= m < 1
+  return m == 0.5 ? e - 1 : e;
+}
+
+// The squared distance of a and b and eps squared, both scaled by 2^(-2 e), compared.
+bool close_scaled(const Point& a, const Point& b, double eps_scaled, int e) {
+  const double d0 = std::ldexp(a[0] - b[0], -e);
+  const double d1 = std::ldexp(a[1] - b[1], -e);
+  const double d2 = std::ldexp(a[2] - b[2], -e);
+  return d0 * d0 + d1 * d1 + d2 * d2 < eps_scaled * eps_scaled;
+}
+
+// A fine cell: its vertices order[begin, end) and their bounding box.
+struct FineCell {
+  std::int32_t begin, end;
+  Point lo, hi;
+};
+
+// The squared gap and span of two boxes, scaled like close_scaled and summed in its order: each
+// rounded step is monotone, so gap2 <= the scaled squared distance of every pair of their points
+// <= span2, exactly as close_scaled computes it.
+void box_distances(const FineCell& a, const FineCell& b, int e, double& gap2, double& span2) {
+  gap2 = 0;
+  span2 = 0;
+  for (int k = 0; k < 3; ++k) {
+    const double gap = std::max({0.0, b.lo[k] - a.hi[k], a.lo[k] - b.hi[k]});
+    const double span = std::max(b.hi[k] - a.lo[k], a.hi[k] - b.lo[k]);
+    const double g = std::ldexp(gap, -e);
+    const double s = std::ldexp(span, -e);
+    gap2 += g * g;
+    span2 += s * s;
+  }
+}
+
+}  // namespace
+
+namespace detail {
+
+bool weld_close(const Point& a, const Point& b, double eps) {
+  const int e = weld_exponent(eps);
+  return close_scaled(a, b, std::ldexp(eps, -e), e);
+}
+
+std::vector<std::int32_t> weld_classes(const std::vector<Point>& positions,
+                                       const std::vector<std::uint8_t>& eligible, double eps) {
+  const auto nv = static_cast<std::int32_t>(positions.size());
+  DisjointSets<Id> sets(nv);
+  const int e = weld_exponent(eps);
+  const double eps_scaled = std::ldexp(eps, -e);
+  const int k = e - 2;  // fine cells of side 2^k
+  constexpr double kFar = 0x1p62;
+
+  // Fine cell numbers (or far bits) per eligible vertex, and the coarse cells.
+  std::vector<std::int32_t> members;
+  for (std::int32_t v = 0; v < nv; ++v) {
+    if (eligible[v]) members.push_back(v);
+  }
+  std::vector<WeldCell> fine(members.size());
+  std::vector<std::int32_t> coarse(members.size());
+  CellIndex index(members.size());
+  for (std::size_t i = 0; i < members.size(); ++i) {
+    const Point& p = positions[members[i]];
+    WeldCell f{{0, 0, 0}, 0};
+    WeldCell c{{0, 0, 0}, 0};
+    for (int a = 0; a < 3; ++a) {
+      const double t = std::ldexp(p[a], -k);  // exact unless it overflows or underflows
+      if (!(std::fabs(t) < kFar)) {
+        std::int64_t bits = 0;
+        std::memcpy(&bits, &p[a], sizeof bits);
+        f.c[a] = c.c[a] = bits;
+        f.far |= static_cast<std::uint8_t>(1 << a);
+        c.far = f.far;
+        continue;
+      }
+      auto cell = static_cast<std::int64_t>(std::floor(t));
+      if (cell == 0 && p[a] < 0) cell = -1;  // a negative coordinate that underflowed to -0
+      f.c[a] = cell;
+      c.c[a] = cell >> 2;  // floor(cell / 4): an arithmetic shift
+    }
+    fine[i] = f;
+    coarse[i] = index.insert(c);
+  }
+
+  // Vertices by coarse cell (counting sort), then by fine cell within it (by vertex id within a
+  // fine cell), and the fine cells of each coarse cell.
+  const std::int32_t cells = index.size();
+  std::vector<std::int32_t> start(static_cast<std::size_t>(cells) + 1, 0);
+  for (const std::int32_t c : coarse) ++start[c + 1];
+  for (std::int32_t c = 0; c < cells; ++c) start[c + 1] += start[c];
+  std::vector<std::int32_t> order(members.size());  // positions in `members`
+  {
+    std::vector<std::int32_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t i = 0; i < members.size(); ++i) {
+      order[fill[coarse[i]]++] = static_cast<std::int32_t>(i);
+    }
+  }
+  const auto fine_less = [&fine](std::int32_t x, std::int32_t y) {
+    const WeldCell& a = fine[x];
+    const WeldCell& b = fine[y];
+    for (int i = 0; i < 3; ++i) {
+      if (a.c[i] != b.c[i]) return a.c[i] < b.c[i];
+    }
+    return x < y;
+  };
+  std::vector<FineCell> fines;
+  std::vector<std::int32_t> fine_start(static_cast<std::size_t>(cells) + 1, 0);
+  for (std::int32_t c = 0; c < cells; ++c) {
+    std::sort(order.begin() + start[c], order.begin() + start[c + 1], fine_less);
+    fine_start[c] = static_cast<std::int32_t>(fines.size());
+    for (std::int32_t i = start[c]; i < start[c + 1]; ++i) {
+      const Point& p = positions[members[order[i]]];
+      if (i == start[c] || !(fine[order[i]] == fine[order[i - 1]])) {
+        fines.push_back(FineCell{i, i + 1, p, p});
+        continue;
+      }
+      FineCell& cell = fines.back();
+      cell.end = i + 1;
+      for (int a = 0; a < 3; ++a) {
+        cell.lo[a] = std::min(cell.lo[a], p[a]);
+        cell.hi[a] = std::max(cell.hi[a], p[a]);
+      }
+      sets.unite(members[order[cell.begin]], members[order[i]]);  // (1): within one fine cell
+    }
+  }
+  fine_start[cells] = static_cast<std::int32_t>(fines.size());
+
+  // (2): fine cells of neighbouring coarse cells.
+  const auto compare = [&](const FineCell& a, const FineCell& b) {
+    const std::int32_t ra = members[order[a.begin]];
+    const std::int32_t rb = members[order[b.begin]];
+    if (sets.find(ra) == sets.find(rb)) return;
+    double gap2 = 0, span2 = 0;
+    box_distances(a, b, e, gap2, span2);
+    const double limit = eps_scaled * eps_scaled;
+    if (!(gap2 < limit)) return;
+    if (span2 < limit) {
+      sets.unite(ra, rb);
+      return;
+    }
+    for (std::int32_t i = a.begin; i < a.end; ++i) {
+      const Point& p = positions[members[order[i]]];
+      for (std::int32_t j = b.begin; j < b.end; ++j) {
+        if (close_scaled(p, positions[members[order[j]]], eps_scaled, e)) {
+          sets.unite(ra, rb);
+          return;
+        }
+      }
+    }
+  };
+  for (std::int32_t c = 0; c < cells; ++c) {
+    const WeldCell& here = index.cell(c);
+    for (int m = 0; m < 27; ++m) {
+      const int offset[3] = {m % 3 - 1, m / 3 % 3 - 1, m / 9 - 1};
+      WeldCell there = here;
+      bool valid = true;
+      for (int a = 0; a < 3 && valid; ++a) {
+        if (here.far & (1 << a)) {
+          valid = offset[a] == 0;  // a far coordinate: only its own value is within eps
+        } else {
+          there.c[a] += offset[a];
+        }
+      }
+      const std::int32_t d = valid ? index.find(there) : -1;
+      if (d < c) continue;  // absent, or the pair was handled from d
+      for (std::int32_t x = fine_start[c]; x < fine_start[c + 1]; ++x) {
+        for (std::int32_t y = d == c ? x + 1 : fine_start[d]; y < fine_start[d + 1]; ++y) {
+          compare(fines[x], fines[y]);
+        }
+      }
+    }
+  }
+  return std::move(sets).take_roots();
+}
+
+}  // namespace detail
+
+namespace {
+
+// Merges referenced, finite vertices closer than eps (weld_classes). Returns the number of
+// vertices merged away.
+std::int64_t weld_within(PolygonSoup& s, double eps) {
+  std::vector<std::uint8_t> eligible = referenced(s);
+  for (std::size_t v = 0; v < eligible.size(); ++v) {
+    eligible[v] = eligible[v] && finite(s.positions[v]);
+  }
+  const std::vector<std::int32_t> rep = detail::weld_classes(s.positions, eligible, eps);
+  std::int64_t merged = 0;
+  for (std::size_t v = 0; v < rep.size(); ++v) merged += rep[v] != static_cast<std::int32_t>(v);
+  if (merged) renumber_vertices(s, rep);
+  return merged;
+}
+
+// ---- lossless: weld exactly equal positions -------------------------------------------------
+
+// Merges referenced vertices at exactly equal positions (-0.0 == 0.0, NaN equal to nothing) into
+// the smallest id. Returns the number of vertices merged away.
+std::int64_t weld_exact(PolygonSoup& s) {
+  const auto nv = static_cast<std::int32_t>(s.positions.size());
+  const std::vector<std::uint8_t> used = referenced(s);
+  std::vector<std::int32_t> order;
+  order.reserve(s.positions.size());
+  for (std::int32_t v = 0; v < nv; ++v) {
+    const Point& p = s.positions[v];
+    if (used[v] && !std::isnan(p[0]) && !std::isnan(p[1]) && !std::isnan(p[2])) order.push_back(v);
+  }
+  const auto& P = s.positions;
+  std::sort(order.begin(), order.end(), [&P](std::int32_t a, std::int32_t b) {
+    for (int k = 0; k < 3; ++k) {
+      if (P[a][k] != P[b][k]) return P[a][k] < P[b][k];  // == treats -0.0 as 0.0
+    }
+    return a < b;
+  });
+  std::vector<std::int32_t> rep(static_cast<std::size_t>(nv));
+  for (std::int32_t v = 0; v < nv; ++v) rep[v] = v;
+  std::int64_t merged = 0;
+  for (std::size_t i = 1; i < order.size(); ++i) {
+    const Point& a = P[order[i - 1]];
+    const Point& b = P[order[i]];
+    if (a[0] == b[0] && a[1] == b[1] && a[2] == b[2]) {
+      rep[order[i]] = rep[order[i - 1]];
+      ++merged;
+    }
+  }
+  if (merged) renumber_vertices(s, rep);
+  return merged;
+}
+
+// ---- lossless: faces that repeat an index ---------------------------------------------------
+
+struct RepeatCounts {
+  std::int64_t collapsed = 0;  // faces that lost consecutive repeats and were kept
+  std::int64_t dropped = 0;    // faces with < 3 distinct corners or a non-consecutive repeat
+};
+
+// Removes cyclically consecutive repeated corners; drops a face left with fewer than 3 corners
+// or with a repeat that is not consecutive (and any face that had fewer than 3 corners).
+RepeatCounts fix_repeats(PolygonSoup& s) {
+  RepeatCounts counts;
+  const std::int64_t nf = s.face_count();
+  std::vector<std::int32_t> ring, sorted;
+  FaceCompaction out{s};
+  std::int64_t e = 0;  // offsets[f + 1] as read, before the compaction overwrites it
+  for (std::int64_t f = 0; f < nf; ++f) {
+    const std::int64_t b = e;
+    e = s.offsets[f + 1];
+    ring.clear();
+    for (std::int64_t c = b; c < e; ++c) {
+      if (ring.empty() || ring.back() != s.indices[c]) ring.push_back(s.indices[c]);
+    }
+    while (ring.size() > 1 && ring.back() == ring.front()) ring.pop_back();
+    bool keep = ring.size() >= 3;
+    if (keep && ring.size() <= 16) {
+      for (std::size_t i = 0; i < ring.size() && keep; ++i) {
+        for (std::size_t j = i + 1; j < ring.size() && keep; ++j) keep = ring[i] != ring[j];
+      }
+    } else if (keep) {
+      sorted = ring;
+      std::sort(sorted.begin(), sorted.end());
+      keep = std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end();
+    }
+    if (!keep) {
+      ++counts.dropped;
+      continue;
+    }
+    if (static_cast<std::int64_t>(ring.size()) != e - b) ++counts.collapsed;
+    out.emit(f, ring.begin(), ring.end());
+  }
+  out.finish();
+  return counts;
+}
+
+// ---- opt-in: split non-manifold vertices and edges ------------------------------------------
+
+struct SplitCounts {
+  std::int64_t vertices = 0;  // vertices with more than one fan
+  std::int64_t copies = 0;    // vertices added
+  std::int64_t nonmanifold_edges = 0;
+};
+
+// Gives every fan (corners joined across edges with exactly two faces) but the first of each
+// vertex a copy of the vertex. Since no corner is joined across an edge with three or more
+// faces, afterwards no edge has more than two faces.
+SplitCounts split_nonmanifold(PolygonSoup& s) {
+  SplitCounts counts;
+  const SoupEdges edges = build_edges(s);
+  for (std::int64_t e = 0; e < edges.edge_count(); ++e)
+    counts.nonmanifold_edges += edges.edge_size(e) > 2;
+  const std::vector<detail::Id> fan = detail::corner_fans(s, edges);
+  const auto nc = static_cast<detail::Id>(s.indices.size());
+  std::vector<std::uint8_t> has_fan(s.positions.size(), 0);
+  std::vector<std::uint8_t> was_split(s.positions.size(), 0);
+  std::vector<std::int32_t> fan_vertex(static_cast<std::size_t>(nc), -1);
+  for (detail::Id c = 0; c < nc; ++c) {
+    if (fan[c] != c) {  // the fan's smallest corner came first
+      s.indices[c] = fan_vertex[fan[c]];
+      continue;
+    }
+    const std::int32_t v = s.indices[c];
+    if (!has_fan[v]) {
+      has_fan[v] = 1;
+      fan_vertex[c] = v;
+      continue;
+    }
+    const auto copy = static_cast<std::int32_t>(s.positions.size());
+    s.positions.push_back(s.positions[v]);
+    s.vertex_original.push_back(s.vertex_original[v]);
+    if (!s.vertex_source.empty()) s.vertex_source.push_back(s.vertex_source[v]);
+    fan_vertex[c] = copy;
+    s.indices[c] = copy;
+    ++counts.copies;
+    if (!was_split[v]) {
+      was_split[v] = 1;
+      ++counts.vertices;
+    }
+  }
+  return counts;
+}
+
+// ---- opt-in: remove zero-area faces ---------------------------------------------------------
+
+// True when every corner of face f is exactly collinear with its first two distinct positions
+// (a face with a non-finite corner is left to validation).
+bool zero_area(const PolygonSoup& s, std::int64_t f) {
+  const std::int32_t* c = s.face_begin(f);
+  const std::int64_t n = s.face_size(f);
+  for (std::int64_t k = 0; k < n; ++k) {
+    if (!finite(s.positions[c[k]])) return false;
+  }
+  const Point& p0 = s.positions[c[0]];
+  std::int64_t j = 1;
+  while (j < n && s.positions[c[j]] == p0) ++j;
+  for (std::int64_t k = j + 1; k < n; ++k) {
+    if (!collinear(p0, s.positions[c[j]], s.positions[c[k]])) return false;
+  }
+  return true;
+}
+
+std::int64_t remove_degenerate(PolygonSoup& s) {
+  const std::int64_t nf = s.face_count();
+  std::vector<std::uint8_t> keep(static_cast<std::size_t>(nf), 1);
+  std::int64_t dropped = 0;
+  for (std::int64_t f = 0; f < nf; ++f) {
+    if (zero_area(s, f)) {
+      keep[f] = 0;
+      ++dropped;
+    }
+  }
+  if (dropped) keep_faces(s, keep);
+  return dropped;
+}
+
+// ---- opt-in: keep the largest patch ---------------------------------------------------------
+
+struct PatchCounts {
+  std::int64_t patches = 0;
+  std::int64_t kept = 0;
+  std::int64_t dropped = 0;
+};
+
+// Keeps the edge-connected patch with the most faces (ties: the one with the smallest face).
+PatchCounts keep_largest_patch(PolygonSoup& s) {
+  PatchCounts counts;
+  const SoupEdges edges = build_edges(s);
+  const std::vector<detail::Id> patch = detail::face_patches(s, edges);
+  const std::int64_t nf = s.face_count();
+  std::vector<std::int64_t> size(static_cast<std::size_t>(nf), 0);
+  std::int64_t best = -1;
+  for (std::int64_t f = 0; f < nf; ++f) {
+    counts.patches += patch[f] == f;
+    ++size[patch[f]];
+  }
+  for (std::int64_t f = 0; f < nf; ++f) {
+    if (patch[f] == f && (best < 0 || size[f] > size[best])) best = f;
+  }
+  if (counts.patches <= 1) return counts;
+  std::vector<std::uint8_t> keep(static_cast<std::size_t>(nf), 0);
+  for (std::int64_t f = 0; f < nf; ++f) keep[f] = patch[f] == best;
+  counts.kept = size[best];
+  counts.dropped = nf - size[best];
+  keep_faces(s, keep);
+  return counts;
+}
+
+// ---- opt-in: consistent orientation ---------------------------------------------------------
+
+struct ReorientCounts {
+  std::int64_t flipped = 0;
+  std::int64_t nonorientable = 0;  // patches left as they were
+  std::int64_t first_bad_face = -1;
+};
+
+// Breadth-first search over edges with exactly two faces; every face of a patch is turned to
+// agree with the patch's first face. A non-orientable patch is left unchanged.
+ReorientCounts reorient(PolygonSoup& s) {
+  ReorientCounts counts;
+  const SoupEdges edges = build_edges(s);
+  const std::int64_t nf = s.face_count();
+  std::vector<std::int8_t> flip(static_cast<std::size_t>(nf), -1);
+  std::vector<detail::Id> queue;
+  queue.reserve(static_cast<std::size_t>(nf));
+  for (detail::Id seed = 0; seed < nf; ++seed) {
+    if (flip[seed] >= 0) continue;
+    const std::size_t begin = queue.size();
+    bool orientable = true;
+    flip[seed] = 0;
+    queue.push_back(seed);
+    for (std::size_t head = begin; head < queue.size(); ++head) {
+      const detail::Id f = queue[head];
+      for (auto c = static_cast<detail::Id>(s.offsets[f]); c < s.offsets[f + 1]; ++c) {
+        const detail::Id e = edges.corner_edge[c];
+        if (edges.edge_size(e) != 2) continue;
+        const detail::Id other =
+            edges.edge_corner(e, 0) == c ? edges.edge_corner(e, 1) : edges.edge_corner(e, 0);
+        const detail::Id g = edges.corner_face[other];
+        const bool same_way = s.indices[other] == s.indices[c];
+        const std::int8_t want = static_cast<std::int8_t>(flip[f] ^ (same_way ? 1 : 0));
+        if (flip[g] < 0) {
+          flip[g] = want;
+          queue.push_back(g);
+        } else if (flip[g] != want) {
+          orientable = false;
+        }
+      }
+    }
+    if (!orientable) {
+      for (std::size_t k = begin; k < queue.size(); ++k) flip[queue[k]] = 0;
+      if (counts.nonorientable++ == 0) counts.first_bad_face = seed;
+    }
+  }
+  for (std::int64_t f = 0; f < nf; ++f) {
+    if (flip[f] == 1) {
+      reverse_face(s, f);
+      ++counts.flipped;
+    }
+  }
+  return counts;
+}
+
+// ---- lossless: unreferenced vertices --------------------------------------------------------
+
+std::int64_t drop_unreferenced(PolygonSoup& s) {
+  const std::vector<std::uint8_t> used = referenced(s);
+  const auto nv = static_cast<std::int32_t>(s.positions.size());
+  std::vector<std::int32_t> rep(static_cast<std::size_t>(nv));
+  std::int64_t dropped = 0;
+  for (std::int32_t v = 0; v < nv; ++v) {
+    rep[v] = used[v] ? v : -1;
+    dropped += !used[v];
+  }
+  if (dropped) renumber_vertices(s, rep);
+  return dropped;
+}
+
+// ---- lossless: triangulate polygons ---------------------------------------------------------
+
+struct TriangulateCounts {
+  std::int64_t polygons = 0;          // polygons triangulated
+  std::int64_t triangles = 0;         // triangles they gave
+  std::int64_t failed = 0;            // polygons left as they are
+  std::vector<std::string> failures;  // the first few, "face 12 (line 20), a polygon of ..."
+};
+
+// At most this many polygons that cannot be triangulated are named in the BAD_POLYGON problem.
+constexpr std::size_t kMaxPolygonFailures = 5;
+
+// Replaces every face of more than 3 corners by its triangles, which keep the face's original
+// id and source. Diagonals that are already edges of the mesh, or of an earlier polygon's
+// triangles, are avoided where possible, so that no edge gets more than two faces (two quads
+// folded onto each other across two sides, as in suzanne_open.obj, would otherwise both take
+// the diagonal they share). A polygon without a valid triangulation stays as it is and is
+// counted in `failed`.
+TriangulateCounts triangulate_all(PolygonSoup& s) {
+  TriangulateCounts counts;
+  const std::int64_t nf = s.face_count();
+  std::int64_t extra = 0;
+  for (std::int64_t f = 0; f < nf; ++f) {
+    if (s.face_size(f) > 3) extra += s.face_size(f) - 3;
+  }
+  if (extra == 0) return counts;
+  PolygonSoup out;
+  out.indices.reserve(static_cast<std::size_t>(3 * nf + 3 * extra));
+  out.offsets.reserve(static_cast<std::size_t>(nf + extra + 1));
+  out.face_original.reserve(static_cast<std::size_t>(nf + extra));
+  if (!s.face_source.empty()) out.face_source.reserve(static_cast<std::size_t>(nf + extra));
+  detail::PolygonScratch scratch;
+  std::vector<std::array<std::int32_t, 3>> tris;
+  const SoupEdges edges = build_edges(s);
+  detail::EdgeKeySet diagonals(static_cast<std::size_t>(extra));
+  const std::function<bool(std::int32_t, std::int32_t)> diagonal_ok = [&](std::int32_t a,
+                                                                          std::int32_t b) {
+    return !edges.has_edge(a, b) && !diagonals.contains(detail::edge_key(a, b));
+  };
+  for (std::int64_t f = 0; f < nf; ++f) {
+    const auto n = static_cast<std::int32_t>(s.face_size(f));
+    const std::int32_t* c = s.face_begin(f);
+    tris.clear();
+    if (n == 3) {
+      tris.push_back({c[0], c[1], c[2]});
+    } else {
+      const detail::PolygonFailure why =
+          detail::triangulate_polygon(s.positions, c, n, tris, scratch, diagonal_ok);
+      if (why != detail::PolygonFailure::None) {
+        ++counts.failed;
+        if (counts.failures.size() < kMaxPolygonFailures) {
+          counts.failures.push_back(
+              face_name(s, f) + ", a polygon of " + std::to_string(n) + " corners: " +
+              (why == detail::PolygonFailure::NoPlane
+                   ? "its corners are collinear or its shape cancels out (no plane)"
+                   : "its corners overlap in its plane"));
+        }
+        out.add_face(c, n);  // left as it is
+        out.face_original.push_back(s.face_original[f]);
+        if (!s.face_source.empty()) out.face_source.push_back(s.face_source[f]);
+        continue;
+      }
+      ++counts.polygons;
+      counts.triangles += n - 2;
+      for (const auto& t : tris) {
+        for (int k = 0; k < 3; ++k) {
+          const std::int32_t a = t[k];
+          const std::int32_t b = t[(k + 1) % 3];
+          if (!edges.has_edge(a, b)) diagonals.insert(detail::edge_key(a, b));
+        }
+      }
+    }
+    for (const auto& t : tris) {
+      out.add_face(t.data(), 3);
+      out.face_original.push_back(s.face_original[f]);
+      if (!s.face_source.empty()) out.face_source.push_back(s.face_source[f]);
+    }
+  }
+  s.indices = std::move(out.indices);
+  s.offsets = std::move(out.offsets);
+  s.face_original = std::move(out.face_original);
+  s.face_source = std::move(out.face_source);
+  return counts;
+}
+
+// The BAD_POLYGON problem for the polygons triangulate_all left as they are.
+Diagnostic polygon_problem(const TriangulateCounts& r) {
+  const char* what = " cannot be split into triangles of non-zero area (left untriangulated): ";
+  std::string m;
+  if (r.failed == 1) {
+    const std::size_t colon = r.failures.front().find(": ");
+    m = r.failures.front().substr(0, colon) + "," + what + r.failures.front().substr(colon + 2);
+  } else {
+    m = std::to_string(r.failed) + " polygons" + what;
+    for (std::size_t i = 0; i < r.failures.size(); ++i) {
+      if (i) m += "; ";
+      m += r.failures[i];
+    }
+    if (r.failed > static_cast<std::int64_t>(r.failures.size())) {
+      m += "; ... (" + std::to_string(r.failed) + " in all)";
+    }
+  }
+  return Diagnostic{ErrorCode::BadPolygon, m};
+}
+
+// A hint naming the repair that may fix a problem, when it was not asked for.
+std::string repair_hint(ErrorCode code, const RepairOptions& o) {
+  switch (code) {
+    case ErrorCode::NotClosed:
+      return o.fill_holes ? "" : " (the repair --fill-holes may close it)";
+    case ErrorCode::NonManifoldEdge:
+    case ErrorCode::NonManifoldVertex:
+      return o.split_nonmanifold ? "" : " (the repair --split-nonmanifold may fix it)";
+    case ErrorCode::Components:
+      return o.largest_component ? "" : " (the repair --largest-component keeps the largest piece)";
+    case ErrorCode::InconsistentOrientation:
+      return o.reorient ? "" : " (the repair --reorient may fix it)";
+    case ErrorCode::ZeroArea:
+      return o.remove_degenerate ? "" : " (the repair --remove-degenerate drops such faces)";
+    default:
+      break;
+  }
+  return "";
+}
+
+}  // namespace
+
+namespace detail {
+
+void check_input(const PolygonSoup& soup, const RepairOptions& options) {
+  if (std::isnan(options.weld_epsilon) || options.weld_epsilon < 0 ||
+      std::isinf(options.weld_epsilon)) {
+    throw Error(ErrorCode::InvalidArgument, "the weld distance must be a finite number >= 0, not " +
+                                                shortest(options.weld_epsilon));
+  }
+  if (soup.offsets.empty() || soup.offsets.front() != 0 ||
+      soup.offsets.back() != static_cast<std::int64_t>(soup.indices.size()) ||
+      !std::is_sorted(soup.offsets.begin(), soup.offsets.end())) {
+    throw Error(ErrorCode::InvalidArgument, "prepare: the soup's face offsets are inconsistent",
+                Location{soup.name});
+  }
+  const auto sized = [](std::size_t got, std::size_t want) { return got == 0 || got == want; };
+  const auto nf = static_cast<std::size_t>(soup.face_count());
+  if (!sized(soup.vertex_source.size(), soup.positions.size()) ||
+      !sized(soup.vertex_original.size(), soup.positions.size()) ||
+      !sized(soup.face_source.size(), nf) || !sized(soup.face_original.size(), nf)) {
+    throw Error(ErrorCode::InvalidArgument,
+                "prepare: the soup's per-vertex or per-face source or original-id arrays do not "
+                "match its " +
+                    std::to_string(soup.positions.size()) + " vertices and " + std::to_string(nf) +
+                    " faces",
+                Location{soup.name});
+  }
+  for (std::size_t c = 0; c < soup.indices.size(); ++c) {
+    if (soup.indices[c] < 0 || soup.indices[c] >= soup.vertex_count()) {
+      throw Error(ErrorCode::BadIndex,
+                  "prepare: corner " + std::to_string(c) + " has vertex index " +
+                      std::to_string(soup.indices[c]) + ", out of range [0, " +
+                      std::to_string(soup.vertex_count()) + ")",
+                  Location{soup.name});
+    }
+  }
+  // The topology arrays use 32-bit ids; splitting may add up to one vertex per corner.
+  constexpr std::size_t kMaxIds = std::numeric_limits<std::int32_t>::max() / 2;
+  if (soup.indices.size() > kMaxIds || soup.positions.size() > kMaxIds ||
+      soup.offsets.size() > kMaxIds) {
+    throw Error(ErrorCode::TooLarge,
+                "prepare: " + std::to_string(soup.indices.size()) + " corners and " +
+                    std::to_string(soup.positions.size()) + " vertices are more than " +
+                    std::to_string(kMaxIds) + " (the most the repairs handle)",
+                Location{soup.name});
+  }
+}
+
+PolygonSoup apply_fixes(const PolygonSoup& soup, const RepairOptions& options,
+                        std::vector<FixNote>& fixes, std::vector<Diagnostic>* problems) {
+  check_input(soup, options);
+  PolygonSoup s = soup;
+  make_ids_explicit(s);
+  const auto note = [&fixes](const char* step, std::int64_t count, std::string message) {
+    fixes.push_back(FixNote{step, count, std::move(message)});
+  };
+
+  // Welding first, so that the topological repairs see the connectivity the positions mean.
+  if (options.weld_epsilon > 0) {
+    if (const std::int64_t n = weld_within(s, options.weld_epsilon)) {
+      note("weld_epsilon", n,
+           "welded " + count_of(n, "vertex", "vertices") + " closer than " +
+               shortest(options.weld_epsilon) + " to another");
+    }
+  }
+  if (const std::int64_t n = weld_exact(s)) {
+    note("weld", n, "welded " + std::to_string(n) + " exactly equal positions");
+  }
+  {
+    const RepeatCounts r = fix_repeats(s);
+    if (r.collapsed) {
+      note("collapse_repeating", r.collapsed,
+           "removed consecutive repeated corners from " + count_of(r.collapsed, "face"));
+    }
+    if (r.dropped) {
+      note("drop_repeating", r.dropped,
+           "dropped " + count_of(r.dropped, "face") +
+               " with fewer than 3 distinct corners or a repeated corner");
+    }
+  }
+  if (options.split_nonmanifold) {
+    const SplitCounts r = split_nonmanifold(s);
+    if (r.copies) {
+      std::string m =
+          "split " + count_of(r.vertices, "non-manifold vertex", "non-manifold vertices");
+      if (r.nonmanifold_edges) {
+        m += " (" + count_of(r.nonmanifold_edges, "non-manifold edge") + ")";
+      }
+      note("split_nonmanifold", r.copies,
+           m + " into fans of their own: " + count_of(r.copies, "new vertex", "new vertices"));
+    }
+  }
+  if (options.remove_degenerate) {
+    if (const std::int64_t n = remove_degenerate(s)) {
+      note("remove_degenerate", n, "dropped " + count_of(n, "zero-area face"));
+    }
+  }
+  if (options.largest_component) {
+    const PatchCounts r = keep_largest_patch(s);
+    if (r.dropped) {
+      note("largest_component", r.dropped,
+           "kept the largest of " + std::to_string(r.patches) + " edge-connected patches (" +
+               count_of(r.kept, "face") + "); dropped " + count_of(r.dropped, "face"));
+    }
+  }
+  if (options.reorient) {
+    const ReorientCounts r = reorient(s);
+    if (r.flipped) {
+      note("reorient", r.flipped,
+           "flipped " + count_of(r.flipped, "face") + " to agree with their neighbours");
+    }
+    if (r.nonorientable) {
+      note("reorient", 0,
+           "could not reorient " +
+               count_of(r.nonorientable, "non-orientable patch", "non-orientable patches") +
+               " (the first has " + face_name(s, r.first_bad_face) + ")");
+    }
+  }
+  if (options.fill_holes) {
+    const detail::HoleFillReport r = detail::fill_holes(s);
+    if (r.filled) {
+      std::string m = "filled " + count_of(r.filled, "hole") + " (" +
+                      count_of(r.filled_edges, "boundary edge") + ") with " +
+                      count_of(r.triangles, "triangle");
+      if (r.centroids) m += " and " + count_of(r.centroids, "centroid vertex", "centroid vertices");
+      note("fill_holes", r.triangles, m);
+    }
+    if (r.failed) {
+      std::string m = "left " + count_of(r.failed, "hole") + " open: " + r.failures.front();
+      if (r.failed > 1) m += "; ...";
+      note("fill_holes", 0, m);
+    }
+  }
+
+  if (const std::int64_t n = drop_unreferenced(s)) {
+    note("drop_unreferenced", n,
+         "dropped " + count_of(n, "unreferenced vertex", "unreferenced vertices"));
+  }
+  {
+    const TriangulateCounts r = triangulate_all(s);
+    if (r.polygons) {
+      note("triangulate", r.polygons,
+           "triangulated " + count_of(r.polygons, "polygon") + " into " +
+               count_of(r.triangles, "triangle"));
+    }
+    if (r.failed) {
+      note("triangulate", 0,
+           "left " + count_of(r.failed, "polygon") + " untriangulated: " + r.failures.front());
+      if (problems) problems->push_back(polygon_problem(r));
+    }
+  }
+  return s;
+}
+
+bool flip_if_inward(PolygonSoup& soup, ValidationReport& report, std::vector<FixNote>& fixes) {
+  if (report.orientation != Orientation::Inward) return false;
+  for (std::int64_t f = 0; f < soup.face_count(); ++f) reverse_face(soup, f);
+  fixes.push_back(FixNote{
+      "flip", soup.face_count(),
+      "flipped all " + std::to_string(soup.face_count()) + " faces: the mesh was oriented inward"});
+  // Validated again rather than patched: whatever the flip changes (the volume's sign, the
+  // orientation and its warning, the direction of sampled edges) is then exactly what validate()
+  // says about the flipped soup.
+  report = validate(soup);
+  return true;
+}
+
+void add_polygon_problems(ValidationReport& report, const std::vector<Diagnostic>& problems) {
+  if (problems.empty()) return;
+  auto& list = report.problems;
+  // validate() names the untriangulated polygons that have no fan too: the fix's own problem,
+  // with the reason and location of each, replaces it.
+  list.erase(std::remove_if(list.begin(), list.end(),
+                            [](const Diagnostic& d) { return d.code == ErrorCode::BadPolygon; }),
+             list.end());
+  // BAD_POLYGON comes before the topological problems in validate()'s order.
+  const auto later = [](const Diagnostic& d) {
+    switch (d.code) {
+      case ErrorCode::Components:
+      case ErrorCode::NotClosed:
+      case ErrorCode::NonManifoldEdge:
+      case ErrorCode::NonManifoldVertex:
+      case ErrorCode::NonOrientable:
+      case ErrorCode::InconsistentOrientation:
+      case ErrorCode::Genus:
+      case ErrorCode::ZeroVolume:
+        return true;
+      default:
+        return false;
+    }
+  };
+  list.insert(std::find_if(list.begin(), list.end(), later), problems.begin(), problems.end());
+}
+
+}  // namespace detail
+
+PrepareResult prepare(const PolygonSoup& soup, const RepairOptions& options) {
+  detail::check_input(soup, options);  // the one place where prepare() throws
+  PrepareResult result;
+  result.before = validate(soup);
+  std::vector<Diagnostic> polygon_problems;
+  result.soup = detail::apply_fixes(soup, options, result.fixes, &polygon_problems);
+  result.after = validate(result.soup);
+  detail::flip_if_inward(result.soup, result.after, result.fixes);
+  detail::add_polygon_problems(result.after, polygon_problems);
+  return result;
+}
+
+Mesh prepare_usable_mesh(const PolygonSoup& soup, const RepairOptions& options,
+                         std::vector<FixNote>* fixes) {
+  PrepareResult result = prepare(soup, options);
+  if (fixes) *fixes = result.fixes;
+  if (!result.usable()) {
+    const Diagnostic& first = result.after.problems.front();
+    throw Error(first.code,
+                "not usable after the fixes: " + first.message + repair_hint(first.code, options),
+                Location{soup.name});
+  }
+  return to_mesh(result.soup);
+}
+
+}  // namespace spheremorph

@@ -1,0 +1,1007 @@
+// validate.cpp: the validation report of a polygon soup.
+//
+// The definitions follow ../shared/tools/meshcheck.py's analyse() exactly (see validate.h):
+//   - an edge is an unordered pair of distinct vertices that consecutive corners of a face join
+//     (a corner pair with equal indices makes no edge); a half-edge is one such traversal;
+//   - corners of one vertex form a fan when their faces meet across edges with >= 2 faces (at
+//     the corners' ends of the edge); a vertex with more than one fan is non-manifold;
+//   - patches are faces joined through shared edges; each patch's V counts its fans (pinched
+//     vertices pulled apart), and boundary loops join fans through boundary edges;
+//   - components are the classes of referenced vertices joined through faces.
+// Everything is flat arrays of 32-bit ids where the soup allows (64-bit otherwise): half-edges
+// bucketed by their smaller vertex (a counting sort), union-find with path halving, iterative
+// traversals, and a radix sort of hashed keys for duplicate faces and positions. No recursion,
+// no per-element containers, few passes over memory that is touched for the first time.
+#include "spheremorph/prepare/validate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <limits>
+#include <numeric>
+#include <string>
+#include <utility>
+
+#include "core/numeric.h"
+#include "prepare/soup_topology.h"
+#include "spheremorph/core/predicates.h"
+
+namespace spheremorph {
+namespace {
+
+using i64 = std::int64_t;
+using u64 = std::uint64_t;
+using Vec3 = std::array<double, 3>;
+using detail::count_of;
+using detail::DisjointSets;
+using detail::finite;
+
+constexpr std::size_t kSampleLimit = 20;
+
+/// Stable sort of 64-bit keys by their bits [lo, hi): least-significant-digit radix sort with
+/// 11-bit digits; bits outside the range keep their input order (the sort is stable).
+void radix_sort(std::vector<u64>& keys, int lo, int hi) {
+  const std::size_t n = keys.size();
+  const u64 range_mask = (hi - lo >= 64 ? ~u64{0} : (u64{1} << (hi - lo)) - 1) << lo;
+  if (n < 1024) {
+    std::stable_sort(keys.begin(), keys.end(),
+                     [&](u64 x, u64 y) { return (x & range_mask) < (y & range_mask); });
+    return;
+  }
+  constexpr int kBits = 11;
+  constexpr std::size_t kBuckets = std::size_t{1} << kBits;
+  const int digits = (hi - lo + kBits - 1) / kBits;
+  std::vector<std::size_t> counts(digits * kBuckets, 0);
+  auto digit = [&](u64 k, int d) {
+    return static_cast<std::size_t>(((k & range_mask) >> (lo + kBits * d)) & (kBuckets - 1));
+  };
+  for (u64 k : keys) {
+    for (int d = 0; d < digits; ++d) ++counts[d * kBuckets + digit(k, d)];
+  }
+  std::vector<u64> buffer(n);
+  for (int d = 0; d < digits; ++d) {
+    std::size_t* c = counts.data() + d * kBuckets;
+    if (c[digit(keys[0], d)] == n) continue;  // every key has this digit
+    std::size_t sum = 0;
+    for (std::size_t b = 0; b < kBuckets; ++b) sum += std::exchange(c[b], sum);
+    for (u64 k : keys) buffer[c[digit(k, d)]++] = k;
+    keys.swap(buffer);
+  }
+}
+
+/// A strong 64-bit mix (the splitmix64 finaliser).
+u64 mix64(u64 x) {
+  x ^= x >> 30;
+  x *= 0xbf58476d1ce4e5b9ULL;
+  x ^= x >> 27;
+  x *= 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+/// Calls repeat(i, j) for every item i in [0, n) with include(i) that equals (by `same`) an
+/// earlier such item, j being the smallest such earlier item; in no particular order of i.
+/// hash(i) only groups the candidates.
+template <class Include, class Hash, class Same, class Repeat>
+void find_repeats(i64 n, Include include, Hash hash, Same same, Repeat repeat) {
+  // Keys: the top hash bits above the id. About 13 more hash bits than id bits keep unequal
+  // items with equal truncated hashes rare (about n / 8000 pairs), and a stable sort on the hash
+  // bits alone keeps ids ascending within each run of equal hashes.
+  int id_bits = 1;
+  while (id_bits < 62 && (i64{1} << id_bits) < n) ++id_bits;
+  const int hash_bits = std::min(64 - id_bits, std::max(22, id_bits + 13));
+  std::vector<u64> keys;
+  keys.reserve(static_cast<std::size_t>(n));
+  for (i64 i = 0; i < n; ++i) {
+    if (include(i)) keys.push_back((hash(i) >> (64 - hash_bits) << id_bits) | static_cast<u64>(i));
+  }
+  radix_sort(keys, id_bits, id_bits + hash_bits);
+  const u64 id_mask = (u64{1} << id_bits) - 1;
+  std::vector<i64> reps;  // one item per distinct value seen in the current run
+  for (std::size_t k = 0; k < keys.size();) {
+    std::size_t end = k + 1;
+    while (end < keys.size() && (keys[end] >> id_bits) == (keys[k] >> id_bits)) ++end;
+    if (end - k > 1) {
+      reps.clear();
+      for (std::size_t q = k; q < end; ++q) {
+        const i64 id = static_cast<i64>(keys[q] & id_mask);
+        bool found = false;
+        for (i64 rep : reps) {
+          if (same(id, rep)) {
+            repeat(id, rep);
+            found = true;
+            break;
+          }
+        }
+        if (!found) reps.push_back(id);
+      }
+    }
+    k = end;
+  }
+}
+
+/// Keeps the kSampleLimit items with the smallest keys seen (a bounded max-heap).
+template <class T>
+class FirstK {
+ public:
+  void offer(i64 key, const T& item) {
+    if (heap_.size() < kSampleLimit) {
+      heap_.emplace_back(key, item);
+      std::push_heap(heap_.begin(), heap_.end(), by_key);
+    } else if (key < heap_.front().first) {
+      std::pop_heap(heap_.begin(), heap_.end(), by_key);
+      heap_.back() = {key, item};
+      std::push_heap(heap_.begin(), heap_.end(), by_key);
+    }
+  }
+  /// The items kept, by increasing key.
+  std::vector<T> sorted() const {
+    auto h = heap_;
+    std::sort_heap(h.begin(), h.end(), by_key);
+    std::vector<T> out;
+    for (const auto& kv : h) out.push_back(kv.second);
+    return out;
+  }
+
+ private:
+  static bool by_key(const std::pair<i64, T>& x, const std::pair<i64, T>& y) {
+    return x.first < y.first;
+  }
+  std::vector<std::pair<i64, T>> heap_;
+};
+
+Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+Vec3 cross(const Vec3& a, const Vec3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+/// meshcheck's fan test: true when, for some corner s, every triangle (s, e, e + 1) over the
+/// edges e not at s faces the normal's way (each test in meshcheck's floating-point steps).
+/// The result is that of trying every s with every edge, but the tests run in another order:
+/// each corner first meets the few edges that rejected the corners before it (most recent
+/// first), so that a polygon whose fans all fail at a few reflex places (a star, a comb, a
+/// notch) costs O(n) tests instead of O(n^2); only a corner that passes them all scans its
+/// edges in order, adding the edge that rejects it to that list.
+bool has_fan(const std::vector<Vec3>& P, const std::int32_t* f, i64 n, const Vec3& nrm) {
+  constexpr int kKillers = 8;
+  i64 killers[kKillers];
+  int known = 0;
+  auto faces_its_way = [&](i64 s, i64 e) {  // the triangle (s, e, e + 1), e + 1 wrapping
+    const Vec3& p0 = P[f[s]];
+    return dot(cross(sub(P[f[e]], p0), sub(P[f[e + 1 == n ? 0 : e + 1]], p0)), nrm) > 0.0;
+  };
+  auto remember = [&](int at, i64 e) {  // moves or inserts e at the front of the list
+    if (at == known && known < kKillers) ++known;
+    for (int i = std::min(at, known - 1); i > 0; --i) killers[i] = killers[i - 1];
+    killers[0] = e;
+  };
+  for (i64 s = 0; s < n; ++s) {
+    const i64 before = s == 0 ? n - 1 : s - 1;  // the edges (before, s) and (s, s + 1) have no test
+    bool rejected = false;
+    for (int i = 0; i < known && !rejected; ++i) {
+      const i64 e = killers[i];
+      if (e != s && e != before && !faces_its_way(s, e)) {
+        remember(i, e);
+        rejected = true;
+      }
+    }
+    for (i64 k = 1; k < n - 1 && !rejected; ++k) {
+      const i64 e = s + k < n ? s + k : s + k - n;
+      if (!faces_its_way(s, e)) {
+        remember(known, e);
+        rejected = true;
+      }
+    }
+    if (!rejected) return true;
+  }
+  return false;
+}
+
+struct PolyShape {
+  bool fan_ok = false, convex = false, planar = false;
+};
+
+/// meshcheck's _poly_shape, in the same floating-point steps: judged against the Newell normal,
+/// `fan_ok` when a fan from some corner makes triangles that all face the normal's way.
+PolyShape poly_shape(const std::vector<Vec3>& P, const std::int32_t* f, i64 n) {
+  auto at = [&](i64 i) -> const Vec3& { return P[f[((i % n) + n) % n]]; };
+  double nx = 0, ny = 0, nz = 0;
+  for (i64 i = 0; i < n; ++i) {
+    const Vec3 &a = at(i), &b = at(i + 1);
+    nx += (a[1] - b[1]) * (a[2] + b[2]);
+    ny += (a[2] - b[2]) * (a[0] + b[0]);
+    nz += (a[0] - b[0]) * (a[1] + b[1]);
+  }
+  const double ln = std::sqrt(nx * nx + ny * ny + nz * nz);
+  PolyShape shape;
+  if (ln == 0) return shape;
+  const Vec3 nrm{nx / ln, ny / ln, nz / ln};
+  double scale = 0;
+  for (i64 i = 0; i < n; ++i) {
+    const Vec3 d = sub(at(i), at(i + 1));
+    const double len = std::sqrt(dot(d, d));
+    if (i == 0 || len > scale) scale = len;  // Python's max(): the first, then any larger
+  }
+  if (scale == 0) scale = 1.0;
+  Vec3 c{0, 0, 0};
+  for (int k = 0; k < 3; ++k) {
+    double sum = 0;
+    for (i64 i = 0; i < n; ++i) sum += at(i)[k];
+    c[k] = sum / static_cast<double>(n);
+  }
+  shape.planar = true;
+  for (i64 i = 0; i < n && shape.planar; ++i) {
+    shape.planar = std::fabs(dot(sub(at(i), c), nrm)) <= 0.01 * scale;
+  }
+  shape.convex = true;
+  for (i64 i = 0; i < n; ++i) {
+    if (dot(cross(sub(at(i), at(i - 1)), sub(at(i + 1), at(i))), nrm) <= 0.0) {
+      shape.convex = false;
+      break;
+    }
+  }
+  shape.fan_ok = shape.convex || has_fan(P, f, n, nrm);
+  return shape;
+}
+
+/// Rejects a soup whose arrays disagree (the one case where validate throws).
+void check_structure(const PolygonSoup& soup) {
+  const auto& O = soup.offsets;
+  if (O.empty() || O.front() != 0 || O.back() != static_cast<i64>(soup.indices.size())) {
+    throw Error(ErrorCode::InvalidArgument,
+                "validate: the face offsets of '" + soup.name + "' do not span its index array");
+  }
+  for (std::size_t f = 0; f + 1 < O.size(); ++f) {
+    if (O[f + 1] < O[f]) {
+      throw Error(ErrorCode::InvalidArgument,
+                  "validate: face offsets decrease at face " + std::to_string(f));
+    }
+  }
+  const i64 nv = soup.vertex_count();
+  for (std::size_t c = 0; c < soup.indices.size(); ++c) {
+    if (soup.indices[c] < 0 || soup.indices[c] >= nv) {
+      throw Error(ErrorCode::InvalidArgument, "validate: corner " + std::to_string(c) +
+                                                  " has index " + std::to_string(soup.indices[c]) +
+                                                  " out of range [0, " + std::to_string(nv) + ")");
+    }
+  }
+}
+
+/// An edge named in a message: its vertices as first traversed, and that half-edge's face.
+struct EdgeRef {
+  i64 corner, a, b, face;
+  i64 faces;  // half-edges on the edge
+};
+
+/// What the messages need beyond the report: soup ids of the samples, and a few counts.
+struct Details {
+  std::vector<i64> nonfinite, few, zero_area, duplicate, duplicate_of, no_fan;
+  std::vector<i64> duplicate_positions, unreferenced, nonmanifold_vertices;
+  i64 few_count = 0;
+  std::vector<EdgeRef> boundary, nonmanifold, misoriented;  // first in corner order
+  std::vector<i64> component_first_face;                    // in report order
+  std::vector<i64> patch_first_face;                        // in report order
+  std::vector<std::uint8_t> half_genus;                     // 2 - chi - loops odd, per patch
+  i64 referenced = 0, near_zero = 0, nonplanar = 0;
+  bool zero_volume = false;
+};
+
+/// Adds an element to a report sample (by original id) and, unless null, its soup id to `ids`.
+void add_sample(const PolygonSoup& soup, bool vertex, i64 id, IdSample& sample,
+                std::vector<i64>* ids) {
+  sample.add(vertex ? soup.original_vertex(id) : soup.original_face(id), kSampleLimit);
+  if (ids && ids->size() < kSampleLimit) ids->push_back(id);
+}
+
+/// One half-edge in the bucket of its smaller vertex.
+template <class Id>
+struct HalfEdge {
+  std::uint32_t other_up;  // the larger vertex, | 1 << 31 when traversed smaller -> larger
+  Id cmin, cmax;           // its corners at the smaller and at the larger vertex
+  Id face;
+  std::int32_t other() const { return static_cast<std::int32_t>(other_up & 0x7fffffffu); }
+  bool up() const { return other_up >> 31; }
+  Id start() const { return up() ? cmin : cmax; }  // the corner it leaves from
+};
+
+/// The analysis with ids of type Id (std::uint32_t when every count fits, else std::uint64_t).
+template <class Id>
+void analyse(const PolygonSoup& soup, ValidationReport& r, Details& d) {
+  const auto& P = soup.positions;
+  const auto& I = soup.indices;
+  const auto& O = soup.offsets;
+  const Id nv = static_cast<Id>(soup.vertex_count());
+  const Id nf = static_cast<Id>(soup.face_count());
+  const Id nc = static_cast<Id>(I.size());
+  constexpr Id kNone = std::numeric_limits<Id>::max();
+  r.vertices = soup.vertex_count();
+  r.faces = soup.face_count();
+
+  // ---- Faces: sizes, short faces, repeated indices.
+  std::vector<std::uint8_t> repeats(nf, 0);
+  {
+    std::vector<i64> small_sizes(17, 0);
+    std::vector<std::int32_t> scratch;
+    IdSample few;
+    for (Id f = 0; f < nf; ++f) {
+      const i64 n = O[f + 1] - O[f];
+      const std::int32_t* c = I.data() + O[f];
+      if (n < 17) {
+        ++small_sizes[n];
+      } else {
+        ++r.faces_by_size[n];
+      }
+      bool rep = false;
+      if (n <= 16) {
+        for (i64 i = 1; i < n && !rep; ++i) {
+          for (i64 j = 0; j < i && !rep; ++j) rep = c[i] == c[j];
+        }
+      } else {
+        scratch.assign(c, c + n);
+        std::sort(scratch.begin(), scratch.end());
+        rep = std::adjacent_find(scratch.begin(), scratch.end()) != scratch.end();
+      }
+      repeats[f] = rep;
+      if (n < 3) add_sample(soup, false, f, r.faces_fewer_than_3, nullptr);
+      if (rep) add_sample(soup, false, f, r.faces_repeating_index, nullptr);
+      if (n < 3 || rep) add_sample(soup, false, f, few, &d.few);
+    }
+    d.few_count = few.count;
+    for (i64 n = 0; n < 17; ++n) {
+      if (small_sizes[n]) r.faces_by_size[n] = small_sizes[n];
+    }
+  }
+
+  // ---- Vertices: referenced, non-finite.
+  std::vector<std::uint8_t> used(nv, 0);
+  for (std::int32_t v : I) used[v] = 1;
+  for (Id v = 0; v < nv; ++v) {
+    if (used[v]) {
+      ++d.referenced;
+    } else {
+      add_sample(soup, true, v, r.unreferenced_vertices, &d.unreferenced);
+    }
+    if (!finite(P[v])) add_sample(soup, true, v, r.nonfinite_vertices, &d.nonfinite);
+  }
+
+  // ---- Duplicate faces: the same sorted corner list (with multiplicity) as an earlier face.
+  {
+    std::vector<std::int32_t> a, b;
+    auto sorted_corners = [&](i64 f, std::vector<std::int32_t>& out) {
+      out.assign(I.begin() + O[f], I.begin() + O[f + 1]);
+      std::sort(out.begin(), out.end());
+    };
+    auto hash = [&](i64 f) {
+      const i64 n = O[f + 1] - O[f];
+      u64 h = mix64(static_cast<u64>(n) + 0x51ed270b27a1f0c5ULL);
+      if (n == 3) {
+        std::int32_t x = I[O[f]], y = I[O[f] + 1], z = I[O[f] + 2];
+        if (x > y) std::swap(x, y);
+        if (y > z) std::swap(y, z);
+        if (x > y) std::swap(x, y);
+        for (std::int32_t v : {x, y, z}) h = mix64(h ^ static_cast<u64>(v));
+      } else {
+        sorted_corners(f, a);
+        for (std::int32_t v : a) h = mix64(h ^ static_cast<u64>(v));
+      }
+      return h;
+    };
+    auto same = [&](i64 f, i64 g) {
+      if (O[f + 1] - O[f] != O[g + 1] - O[g]) return false;
+      sorted_corners(f, a);
+      sorted_corners(g, b);
+      return a == b;
+    };
+    i64 count = 0;
+    FirstK<std::pair<i64, i64>> first;
+    find_repeats(
+        static_cast<i64>(nf), [](i64) { return true; }, hash, same,
+        [&](i64 f, i64 g) {
+          ++count;
+          first.offer(f, {f, g});
+        });
+    for (const auto& [f, g] : first.sorted()) {
+      add_sample(soup, false, f, r.duplicate_faces, &d.duplicate);
+      d.duplicate_of.push_back(g);
+    }
+    r.duplicate_faces.count = count;
+  }
+
+  // ---- Duplicate positions among referenced vertices (== on doubles: -0 equals 0, NaN nothing).
+  {
+    auto include = [&](i64 v) {
+      return used[v] && !std::isnan(P[v][0]) && !std::isnan(P[v][1]) && !std::isnan(P[v][2]);
+    };
+    auto hash = [&](i64 v) {
+      u64 h = 0x243f6a8885a308d3ULL;
+      for (int k = 0; k < 3; ++k) {
+        const double x = P[v][k] + 0.0;  // -0 becomes +0
+        u64 bits;
+        std::memcpy(&bits, &x, sizeof bits);
+        h = mix64(h ^ bits);
+      }
+      return h;
+    };
+    auto same = [&](i64 v, i64 w) { return P[v] == P[w]; };
+    i64 count = 0;
+    FirstK<i64> first;
+    find_repeats(static_cast<i64>(nv), include, hash, same, [&](i64 v, i64) {
+      ++count;
+      first.offer(v, v);
+    });
+    for (i64 v : first.sorted()) {
+      add_sample(soup, true, v, r.duplicate_positions, &d.duplicate_positions);
+    }
+    r.duplicate_positions.count = count;
+  }
+
+  // ---- Half-edges, bucketed by their smaller vertex, in corner order within equal vertices.
+  std::vector<Id> bucket(static_cast<std::size_t>(nv) + 1, 0);
+  for (Id f = 0; f < nf; ++f) {
+    for (i64 c = O[f], end = O[f + 1]; c < end; ++c) {
+      const std::int32_t a = I[c], b = I[c + 1 < end ? c + 1 : O[f]];
+      if (a != b) ++bucket[std::min(a, b) + 1];
+    }
+  }
+  for (Id v = 0; v < nv; ++v) bucket[v + 1] += bucket[v];
+  const Id nh = bucket[nv];
+  std::vector<HalfEdge<Id>> half_edges(nh);
+  {
+    std::vector<Id> fill(bucket.begin(), bucket.end() - 1);
+    for (Id f = 0; f < nf; ++f) {
+      for (i64 c = O[f], end = O[f + 1]; c < end; ++c) {
+        const i64 next = c + 1 < end ? c + 1 : O[f];
+        const std::int32_t a = I[c], b = I[next];
+        if (a == b) continue;
+        const bool up = a < b;
+        half_edges[fill[up ? a : b]++] = {
+            static_cast<std::uint32_t>(up ? b : a) | (up ? 0x80000000u : 0u),
+            static_cast<Id>(up ? c : next), static_cast<Id>(up ? next : c), f};
+      }
+    }
+  }
+  for (Id v = 0; v < nv; ++v) {  // stable sort by the larger vertex keeps corner order
+    HalfEdge<Id>* first = half_edges.data() + bucket[v];
+    HalfEdge<Id>* last = half_edges.data() + bucket[v + 1];
+    auto less = [](const HalfEdge<Id>& x, const HalfEdge<Id>& y) { return x.other() < y.other(); };
+    if (last - first < 2) continue;  // also keeps first + 1 off a null data() when empty
+    if (last - first <= 32) {
+      for (HalfEdge<Id>* i = first + 1; i < last; ++i) {
+        const HalfEdge<Id> x = *i;
+        HalfEdge<Id>* j = i;
+        for (; j > first && less(x, *(j - 1)); --j) *j = *(j - 1);
+        *j = x;
+      }
+    } else {
+      std::stable_sort(first, last, less);
+    }
+  }
+  // Calls visit(first, last) for the half-edges of every edge, in bucket order.
+  auto for_each_edge = [&](auto visit) {
+    for (Id v = 0; v < nv; ++v) {
+      for (Id i = bucket[v], end = bucket[v + 1]; i < end;) {
+        Id j = i + 1;
+        while (j < end && half_edges[j].other() == half_edges[i].other()) ++j;
+        visit(half_edges.data() + i, half_edges.data() + j);
+        i = j;
+      }
+    }
+  };
+
+  // ---- Edges, first pass: fans (corner unions), patches (face unions), and for every manifold
+  // edge the neighbour across it, stored at the corner each half-edge leaves from.
+  DisjointSets<Id> fans(nc), patches(nf);
+  std::vector<Id> across(nc, kNone);  // neighbour face << 1 | (both traverse the edge alike)
+  i64 edge_count = 0;
+  for_each_edge([&](const HalfEdge<Id>* h, const HalfEdge<Id>* end) {
+    ++edge_count;
+    for (const HalfEdge<Id>* k = h + 1; k < end; ++k) {
+      fans.unite(h->cmin, k->cmin);
+      fans.unite(h->cmax, k->cmax);
+      patches.unite(h->face, k->face);
+    }
+    if (end - h == 2) {
+      const Id same = h[0].up() == h[1].up();
+      across[h[0].start()] = static_cast<Id>(h[1].face << 1 | same);
+      across[h[1].start()] = static_cast<Id>(h[0].face << 1 | same);
+    }
+  });
+  r.edges = edge_count;
+  std::vector<Id> fan = std::move(fans).take_roots();
+  std::vector<Id> patch = std::move(patches).take_roots();
+
+  // ---- Non-manifold vertices: more than one fan.
+  {
+    std::vector<std::uint8_t> fan_count(nv, 0);
+    for (Id c = 0; c < nc; ++c) {
+      if (fan[c] == c && fan_count[I[c]] < 2) ++fan_count[I[c]];
+    }
+    for (Id v = 0; v < nv; ++v) {
+      if (fan_count[v] > 1)
+        add_sample(soup, true, v, r.nonmanifold_vertices, &d.nonmanifold_vertices);
+    }
+  }
+
+  // ---- Components: referenced vertices joined through faces, numbered by first face.
+  {
+    DisjointSets<Id> vertices(nv);
+    for (Id f = 0; f < nf; ++f) {
+      for (i64 c = O[f] + 1; c < O[f + 1]; ++c) {
+        vertices.unite(static_cast<Id>(I[O[f]]), static_cast<Id>(I[c]));
+      }
+    }
+    std::vector<Id> component_of_root(nv, kNone);
+    std::vector<i64> faces_per_component, first_face;
+    for (Id f = 0; f < nf; ++f) {
+      if (O[f + 1] == O[f]) continue;
+      Id& k = component_of_root[vertices.find(static_cast<Id>(I[O[f]]))];
+      if (k == kNone) {
+        k = static_cast<Id>(faces_per_component.size());
+        faces_per_component.push_back(0);
+        first_face.push_back(f);
+      }
+      ++faces_per_component[k];
+    }
+    r.components = static_cast<i64>(faces_per_component.size());
+    std::vector<std::size_t> order(faces_per_component.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
+      return faces_per_component[x] > faces_per_component[y];
+    });
+    for (std::size_t k : order) {
+      r.component_faces.push_back(faces_per_component[k]);
+      d.component_first_face.push_back(first_face[k]);
+    }
+  }
+
+  // ---- Patches: the root of a face set is its smallest face, so numbering in face order can
+  // overwrite the roots in place: patch[f] becomes the patch index of face f.
+  std::vector<PatchInfo> info;
+  std::vector<i64> first_face;
+  {
+    std::size_t roots = 0;
+    for (Id f = 0; f < nf; ++f) roots += patch[f] == f;
+    info.reserve(roots);
+    first_face.reserve(roots);
+  }
+  for (Id f = 0; f < nf; ++f) {
+    if (patch[f] == f) {
+      patch[f] = static_cast<Id>(info.size());
+      info.emplace_back();
+      first_face.push_back(f);
+    } else {
+      patch[f] = patch[patch[f]];
+    }
+    ++info[patch[f]].faces;
+  }
+  for (Id f = 0; f < nf; ++f) {
+    for (i64 c = O[f]; c < O[f + 1]; ++c) {
+      if (fan[c] == static_cast<Id>(c)) ++info[patch[f]].vertices;
+    }
+  }
+
+  // ---- Edges, second pass: kinds per patch and overall, the boundary edges for the loops.
+  std::vector<HalfEdge<Id>> boundary;
+  FirstK<EdgeRef> first_boundary, first_nonmanifold, first_misoriented;  // by starting corner
+  auto ref = [&](const HalfEdge<Id>& h, i64 count) {
+    const std::int32_t lo = I[h.cmin], hi = I[h.cmax];
+    return EdgeRef{static_cast<i64>(h.start()), h.up() ? lo : hi, h.up() ? hi : lo,
+                   static_cast<i64>(h.face), count};
+  };
+  for_each_edge([&](const HalfEdge<Id>* h, const HalfEdge<Id>* end) {
+    PatchInfo& p = info[patch[h->face]];
+    ++p.edges;
+    const i64 count = end - h;
+    if (count == 1) {
+      ++p.boundary_edges;
+      boundary.push_back(*h);
+      first_boundary.offer(h->start(), ref(*h, count));
+    } else if (count > 2) {
+      ++p.nonmanifold_edges;
+      ++r.nonmanifold_edges;
+      first_nonmanifold.offer(h->start(), ref(*h, count));
+    } else if (h[0].up() == h[1].up()) {
+      ++r.misoriented_edges;
+      first_misoriented.offer(h->start(), ref(*h, count));
+    }
+  });
+  std::vector<HalfEdge<Id>>().swap(half_edges);
+  std::vector<Id>().swap(bucket);
+  r.boundary_edges = static_cast<i64>(boundary.size());
+  d.boundary = first_boundary.sorted();
+  d.nonmanifold = first_nonmanifold.sorted();
+  d.misoriented = first_misoriented.sorted();
+  auto pair_of = [&](const EdgeRef& e) {
+    return std::array<i64, 2>{soup.original_vertex(e.a), soup.original_vertex(e.b)};
+  };
+  for (const EdgeRef& e : d.boundary) r.boundary_edge_sample.push_back(pair_of(e));
+  for (const EdgeRef& e : d.nonmanifold) r.nonmanifold_edge_sample.push_back(pair_of(e));
+  for (const EdgeRef& e : d.misoriented) r.misoriented_edge_sample.push_back(pair_of(e));
+
+  // ---- Orientability: two-colour the faces across manifold edges (flip or not), iteratively.
+  {
+    std::vector<std::int8_t> flip(nf, -1);
+    std::vector<Id> stack;
+    for (Id s = 0; s < nf; ++s) {
+      if (flip[s] >= 0) continue;
+      flip[s] = 0;
+      stack.push_back(s);
+      while (!stack.empty()) {
+        const Id x = stack.back();
+        stack.pop_back();
+        for (i64 c = O[x]; c < O[x + 1]; ++c) {
+          if (across[c] == kNone) continue;
+          const Id y = across[c] >> 1;
+          const std::int8_t want = static_cast<std::int8_t>(flip[x] ^ (across[c] & 1));
+          if (flip[y] < 0) {
+            flip[y] = want;
+            stack.push_back(y);
+          } else if (flip[y] != want) {
+            r.orientable = false;
+            info[patch[s]].orientable = false;
+          }
+        }
+      }
+    }
+  }
+  r.consistently_oriented = r.misoriented_edges == 0;
+
+  // ---- Boundary loops on the pinch-split surface: fans joined through boundary edges. The
+  // union-find reuses `across` (only the fans that boundary edges touch are initialised), then
+  // `fan` numbers the loops by their roots.
+  if (!boundary.empty()) {
+    DisjointSets<Id> loops(std::move(across));
+    for (const HalfEdge<Id>& h : boundary) {
+      loops.make_set(fan[h.cmin]);
+      loops.make_set(fan[h.cmax]);
+    }
+    for (const HalfEdge<Id>& h : boundary) loops.unite(fan[h.cmin], fan[h.cmax]);
+    std::vector<Id> root(boundary.size());
+    for (std::size_t i = 0; i < boundary.size(); ++i) root[i] = loops.find(fan[boundary[i].cmin]);
+    Id* loop_of_root = fan.data();  // fan roots are not needed any more
+    for (Id x : root) loop_of_root[x] = kNone;
+    for (std::size_t i = 0; i < boundary.size(); ++i) {
+      Id& k = loop_of_root[root[i]];
+      if (k == kNone) {
+        k = static_cast<Id>(r.boundary_loop_lengths.size());
+        r.boundary_loop_lengths.push_back(0);
+        ++info[patch[boundary[i].face]].boundary_loops;
+      }
+      ++r.boundary_loop_lengths[k];
+    }
+    std::sort(r.boundary_loop_lengths.begin(), r.boundary_loop_lengths.end(), std::greater<>());
+  }
+  std::vector<Id>().swap(across);
+  std::vector<Id>().swap(fan);
+
+  // ---- Euler characteristic and genus per patch; patches largest first (ties: first face).
+  r.euler_characteristic = d.referenced - r.edges + r.faces;
+  std::vector<std::uint8_t> half_genus(info.size(), 0);
+  for (std::size_t k = 0; k < info.size(); ++k) {
+    PatchInfo& p = info[k];
+    p.euler_characteristic = p.vertices - p.edges + p.faces;
+    if (p.nonmanifold_edges != 0 || !p.orientable) continue;
+    const i64 g2 = 2 - p.euler_characteristic - p.boundary_loops;
+    if (g2 % 2 == 0) {
+      p.genus = g2 / 2;
+    } else {
+      half_genus[k] = 1;
+    }
+  }
+  {
+    std::vector<std::size_t> order(info.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t x, std::size_t y) { return info[x].faces > info[y].faces; });
+    for (std::size_t k : order) {
+      r.patches.push_back(info[k]);
+      d.patch_first_face.push_back(first_face[k]);
+      d.half_genus.push_back(half_genus[k]);
+    }
+  }
+  if (r.patches.size() == 1) r.genus = r.patches[0].genus;
+
+  // ---- Geometry: bbox, area, signed volume, exact zero-area faces, polygon fans.
+  {
+    bool any[3] = {false, false, false};
+    for (const Vec3& p : P) {
+      for (int k = 0; k < 3; ++k) {
+        if (std::isnan(p[k])) continue;
+        if (!any[k] || p[k] < r.bbox_min[k]) r.bbox_min[k] = p[k];
+        if (!any[k] || p[k] > r.bbox_max[k]) r.bbox_max[k] = p[k];
+        any[k] = true;
+      }
+    }
+  }
+  const Vec3 diagonal = sub(r.bbox_max, r.bbox_min);
+  const double diag = std::sqrt(dot(diagonal, diagonal));
+  const Vec3 centre{0.5 * (r.bbox_min[0] + r.bbox_max[0]), 0.5 * (r.bbox_min[1] + r.bbox_max[1]),
+                    0.5 * (r.bbox_min[2] + r.bbox_max[2])};
+  long double volume_origin = 0, volume_centred = 0;
+  const double tiny = 1e-14 * diag * diag;
+  for (Id f = 0; f < nf; ++f) {
+    const i64 n = O[f + 1] - O[f];
+    if (n < 3) continue;
+    const std::int32_t* c = I.data() + O[f];
+    bool all_finite = true;
+    for (i64 k = 0; k < n && all_finite; ++k) all_finite = finite(P[c[k]]);
+    const Vec3& p0 = P[c[0]];
+    double fa = 0;
+    bool degenerate = !repeats[f] && all_finite;
+    for (i64 k = 1; k + 1 < n; ++k) {
+      const Vec3 &p1 = P[c[k]], &p2 = P[c[k + 1]];
+      const Vec3 cr = cross(sub(p1, p0), sub(p2, p0));
+      fa += std::sqrt(dot(cr, cr)) * 0.5;
+      volume_origin += static_cast<long double>(dot(p0, cross(p1, p2)));
+      long double q[3][3];
+      for (int j = 0; j < 3; ++j) {
+        q[0][j] = static_cast<long double>(p0[j]) - centre[j];
+        q[1][j] = static_cast<long double>(p1[j]) - centre[j];
+        q[2][j] = static_cast<long double>(p2[j]) - centre[j];
+      }
+      volume_centred += q[0][0] * (q[1][1] * q[2][2] - q[1][2] * q[2][1]) +
+                        q[0][1] * (q[1][2] * q[2][0] - q[1][0] * q[2][2]) +
+                        q[0][2] * (q[1][0] * q[2][1] - q[1][1] * q[2][0]);
+      degenerate = degenerate && collinear(p0, p1, p2);
+    }
+    r.surface_area += fa;
+    if (degenerate) {
+      add_sample(soup, false, f, r.zero_area_faces, &d.zero_area);
+    } else if (!repeats[f] && fa < tiny) {  // including fa == 0 where rounding hides the area
+      ++d.near_zero;
+    }
+    if (n > 3) {
+      const PolyShape shape = poly_shape(P, c, n);
+      if (!shape.fan_ok) add_sample(soup, false, f, r.polygons_without_fan, &d.no_fan);
+      if (!shape.planar) ++d.nonplanar;
+    }
+  }
+  // Where every edge has two opposite half-edges the surface is a cycle and its volume does not
+  // depend on the origin: the sum about the bbox centre is then the accurate one.
+  const bool oriented = r.closed() && r.orientable && r.misoriented_edges == 0;
+  const bool cycle = oriented && r.nonmanifold_edges == 0;
+  r.signed_volume = static_cast<double>((cycle ? volume_centred : volume_origin) / 6.0L);
+  // Zero volume to within a tight bound. The terms are summed in long double about the centre,
+  // so arithmetic adds little; what remains is the rounding of the coordinates themselves: a
+  // sheet whose vertices are flat up to rounding (at most ulp(max |coordinate|) off its plane)
+  // encloses at most about area * that. Hence area * (1e-12 diagonal + 16 eps max |coordinate|).
+  double max_abs = 0;
+  for (int k = 0; k < 3; ++k) {
+    max_abs = std::max({max_abs, std::fabs(r.bbox_min[k]), std::fabs(r.bbox_max[k])});
+  }
+  const double flat_bound = r.surface_area * (1e-12 * diag + 16 * 0x1p-53 * max_abs);
+  d.zero_volume = oriented && r.manifold() && nf > 0 && std::fabs(r.signed_volume) <= flat_bound;
+  if (oriented && !d.zero_volume && std::isfinite(r.signed_volume) && r.signed_volume != 0) {
+    r.orientation = r.signed_volume > 0 ? Orientation::Outward : Orientation::Inward;
+  }
+}
+
+/// "3 (line 5), 7 (line 9), ... (N in all)" for soup ids, named by their original ids.
+std::string list_ids(const PolygonSoup& soup, bool vertex, const std::vector<i64>& ids, i64 total) {
+  std::string s;
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    if (i) s += ", ";
+    s += std::to_string(vertex ? soup.original_vertex(ids[i]) : soup.original_face(ids[i]));
+    s += source_suffix(soup, vertex, ids[i]);
+  }
+  if (total > static_cast<i64>(ids.size())) s += ", ... (" + std::to_string(total) + " in all)";
+  return s;
+}
+
+/// "(1,2) in face 7 (line 9), ..." for edges, with original ids.
+std::string list_edges(const PolygonSoup& soup, const std::vector<EdgeRef>& edges, i64 total,
+                       bool with_counts) {
+  std::string s;
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    const EdgeRef& e = edges[i];
+    if (i) s += ", ";
+    s += '(';
+    s += std::to_string(soup.original_vertex(e.a));
+    s += ',';
+    s += std::to_string(soup.original_vertex(e.b));
+    s += ')';
+    if (with_counts) s += " on " + std::to_string(e.faces) + " faces,";
+    s += " in face ";
+    s += std::to_string(soup.original_face(e.face));
+    s += source_suffix(soup, false, e.face);
+  }
+  if (total > static_cast<i64>(edges.size())) s += ", ... (" + std::to_string(total) + " in all)";
+  return s;
+}
+
+std::string join_counts(const std::vector<i64>& values) {
+  std::string s;
+  for (std::size_t i = 0; i < values.size() && i < kSampleLimit; ++i) {
+    if (i) s += ", ";
+    s += std::to_string(values[i]);
+  }
+  if (values.size() > kSampleLimit) s += ", ...";
+  return s;
+}
+
+/// The problems (in the order of validate.h) and warnings of an analysed soup.
+void describe(const PolygonSoup& soup, const Details& d, ValidationReport& r) {
+  auto problem = [&](ErrorCode code, std::string message) {
+    r.problems.push_back({code, std::move(message)});
+  };
+  if (d.referenced < 4 || r.faces < 4) {
+    problem(ErrorCode::TooFew, count_of(d.referenced, "referenced vertex", "referenced vertices") +
+                                   " and " + count_of(r.faces, "face", "faces") +
+                                   ": a closed surface needs at least 4 of each");
+  }
+  if (r.nonfinite_vertices.count) {
+    problem(ErrorCode::NonFinite,
+            count_of(r.nonfinite_vertices.count, "vertex has", "vertices have") +
+                " a NaN or infinite coordinate: " +
+                list_ids(soup, true, d.nonfinite, r.nonfinite_vertices.count));
+  }
+  if (d.few_count) {
+    problem(ErrorCode::FewIndices,
+            count_of(d.few_count, "face has", "faces have") +
+                " fewer than 3 corners or a repeated index (" +
+                std::to_string(r.faces_fewer_than_3.count) + " with < 3 corners, " +
+                std::to_string(r.faces_repeating_index.count) +
+                " repeating an index): " + list_ids(soup, false, d.few, d.few_count));
+  }
+  if (r.zero_area_faces.count) {
+    problem(ErrorCode::ZeroArea, count_of(r.zero_area_faces.count, "face has", "faces have") +
+                                     " exactly zero area (distinct but collinear corners): " +
+                                     list_ids(soup, false, d.zero_area, r.zero_area_faces.count));
+  }
+  if (r.duplicate_faces.count) {
+    std::string s;
+    for (std::size_t i = 0; i < d.duplicate.size(); ++i) {
+      const i64 f = d.duplicate[i], g = d.duplicate_of[i];
+      if (i) s += ", ";
+      s += std::to_string(soup.original_face(f));
+      s += source_suffix(soup, false, f);
+      s += " repeats ";
+      s += std::to_string(soup.original_face(g));
+      s += source_suffix(soup, false, g);
+    }
+    if (r.duplicate_faces.count > static_cast<i64>(d.duplicate.size())) {
+      s += ", ... (" + std::to_string(r.duplicate_faces.count) + " in all)";
+    }
+    problem(ErrorCode::DuplicateFace, count_of(r.duplicate_faces.count, "face uses", "faces use") +
+                                          " the same vertices as an earlier face: " + s);
+  }
+  if (r.polygons_without_fan.count) {
+    problem(ErrorCode::BadPolygon,
+            count_of(r.polygons_without_fan.count, "polygon has", "polygons have") +
+                " no fan from a corner that splits it into triangles facing its way: " +
+                list_ids(soup, false, d.no_fan, r.polygons_without_fan.count));
+  }
+  if (r.components > 1) {
+    std::vector<i64> first(
+        d.component_first_face.begin(),
+        d.component_first_face.begin() + std::min(d.component_first_face.size(), kSampleLimit));
+    problem(ErrorCode::Components,
+            std::to_string(r.components) +
+                " components (faces joined through shared vertices); faces per component: " +
+                join_counts(r.component_faces) +
+                "; first face of each: " + list_ids(soup, false, first, r.components));
+  }
+  if (r.boundary_edges) {
+    problem(ErrorCode::NotClosed,
+            count_of(r.boundary_edges, "boundary edge", "boundary edges") + " in " +
+                count_of(static_cast<i64>(r.boundary_loop_lengths.size()), "loop", "loops") +
+                " (edges per loop: " + join_counts(r.boundary_loop_lengths) +
+                "); first edges: " + list_edges(soup, d.boundary, r.boundary_edges, false));
+  }
+  if (r.nonmanifold_edges) {
+    problem(ErrorCode::NonManifoldEdge,
+            count_of(r.nonmanifold_edges, "edge has", "edges have") + " more than two faces: " +
+                list_edges(soup, d.nonmanifold, r.nonmanifold_edges, true));
+  }
+  if (r.nonmanifold_vertices.count) {
+    problem(ErrorCode::NonManifoldVertex,
+            count_of(r.nonmanifold_vertices.count, "vertex has", "vertices have") +
+                " more than one fan of faces (pinched): " +
+                list_ids(soup, true, d.nonmanifold_vertices, r.nonmanifold_vertices.count));
+  }
+  if (!r.orientable) {
+    std::vector<i64> first;
+    i64 count = 0;
+    for (std::size_t k = 0; k < r.patches.size(); ++k) {
+      if (r.patches[k].orientable) continue;
+      ++count;
+      if (first.size() < kSampleLimit) first.push_back(d.patch_first_face[k]);
+    }
+    problem(ErrorCode::NonOrientable,
+            "the surface cannot be oriented: " +
+                count_of(count, "edge-connected patch is", "edge-connected patches are") +
+                " one-sided (like a Moebius strip); first face of each: " +
+                list_ids(soup, false, first, count));
+  } else if (r.misoriented_edges) {
+    problem(ErrorCode::InconsistentOrientation,
+            count_of(r.misoriented_edges, "edge is", "edges are") +
+                " traversed the same way by both of its faces (neighbours disagree): " +
+                list_edges(soup, d.misoriented, r.misoriented_edges, false));
+  }
+  {
+    auto genus_text = [&](std::size_t k) {
+      const PatchInfo& p = r.patches[k];
+      if (p.genus) return std::to_string(*p.genus);
+      if (d.half_genus[k]) {
+        return std::to_string(2 - p.euler_characteristic - p.boundary_loops) + "/2";
+      }
+      return std::string("undefined");
+    };
+    bool bad = false;
+    for (std::size_t k = 0; k < r.patches.size(); ++k) {
+      bad = bad || d.half_genus[k] || (r.patches[k].genus && *r.patches[k].genus != 0);
+    }
+    if (bad && r.patches.size() == 1) {
+      const PatchInfo& p = r.patches[0];
+      problem(ErrorCode::Genus, "genus " + genus_text(0) + " (Euler characteristic " +
+                                    std::to_string(p.euler_characteristic) + ", " +
+                                    count_of(p.boundary_loops, "boundary loop", "boundary loops") +
+                                    "); only genus 0 maps to a sphere");
+    } else if (bad) {
+      std::string s;
+      for (std::size_t k = 0; k < r.patches.size() && k < kSampleLimit; ++k) {
+        if (k) s += ", ";
+        s += genus_text(k);
+      }
+      if (r.patches.size() > kSampleLimit) s += ", ...";
+      problem(ErrorCode::Genus, "genera of the " + std::to_string(r.patches.size()) +
+                                    " edge-connected patches (largest first): " + s);
+    }
+  }
+  if (d.zero_volume) {
+    problem(ErrorCode::ZeroVolume, "the closed surface encloses no volume (signed volume " +
+                                       detail::six_digits(r.signed_volume) + ", area " +
+                                       detail::six_digits(r.surface_area) +
+                                       "): a flat or folded sheet");
+  }
+
+  if (r.orientation == Orientation::Inward) {
+    r.warnings.push_back("faces oriented inward (negative signed volume)");
+  }
+  std::string sizes;
+  bool polygons = false;
+  for (const auto& [n, count] : r.faces_by_size) {
+    polygons = polygons || n != 3;
+    if (!sizes.empty()) sizes += ", ";
+    sizes += std::to_string(n) + ":" + std::to_string(count);
+  }
+  if (polygons) r.warnings.push_back("not all triangles (face sizes " + sizes + ")");
+  if (d.nonplanar) {
+    r.warnings.push_back(count_of(d.nonplanar, "non-planar polygon", "non-planar polygons"));
+  }
+  if (d.near_zero) {
+    r.warnings.push_back(count_of(d.near_zero, "near-zero-area face", "near-zero-area faces") +
+                         " (area below 1e-14 diagonal^2)");
+  }
+  if (r.duplicate_positions.count) {
+    r.warnings.push_back(count_of(r.duplicate_positions.count, "vertex shares", "vertices share") +
+                         " the position of an earlier vertex: " +
+                         list_ids(soup, true, d.duplicate_positions, r.duplicate_positions.count));
+  }
+  if (r.unreferenced_vertices.count) {
+    r.warnings.push_back(
+        count_of(r.unreferenced_vertices.count, "unreferenced vertex", "unreferenced vertices") +
+        ": " + list_ids(soup, true, d.unreferenced, r.unreferenced_vertices.count));
+  }
+}
+
+}  // namespace
+
+ValidationReport validate(const PolygonSoup& soup) {
+  check_structure(soup);
+  ValidationReport r;
+  Details d;
+  // 32-bit ids when corners, faces (shifted left once) and vertices fit, with room for kNone.
+  constexpr i64 kSmall = (i64{1} << 31) - 2;
+  if (static_cast<i64>(soup.indices.size()) <= kSmall && soup.face_count() <= kSmall &&
+      soup.vertex_count() <= kSmall) {
+    analyse<std::uint32_t>(soup, r, d);
+  } else {
+    analyse<std::uint64_t>(soup, r, d);
+  }
+  describe(soup, d, r);
+  return r;
+}
+
+}  // namespace spheremorph

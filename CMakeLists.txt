@@ -52,8 +52,9 @@ target_include_directories(spheremorph PUBLIC
   $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(spheremorph
-  PUBLIC Eigen3::Eigen
-  PRIVATE TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json PkgConfig::GMP OpenMP::OpenMP_CXX)
+  # Reports are nlohmann::ordered_json values (report/json.h), so the JSON headers are public.
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE TinyGLTF::TinyGLTF PkgConfig::GMP OpenMP::OpenMP_CXX)
 target_compile_options(spheremorph PRIVATE -Wall -Wextra)
 target_compile_definitions(spheremorph PRIVATE SPHEREMORPH_VERSION="${PROJECT_VERSION}")
 

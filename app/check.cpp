@@ -5,7 +5,7 @@
 #include "commands.h"
 #include "describe.h"
 #include "exit_codes.h"
-#include "spheremorph/report/report_json.h"
+#include "spheremorph/report/check_json.h"
 
 namespace spheremorph::cli {
 
@@ -18,7 +18,7 @@ int run_check(const CheckArgs& args, const ReadOptions& read, const Log& log) {
     } catch (const Error& e) {
       worst = std::max(worst, static_cast<int>(kUnreadable));
       if (args.json) {
-        std::printf("%s\n", check_failure_json(file, e).c_str());
+        std::printf("%s\n", json_text(check_failure_json(file, e)).c_str());
       } else {
         std::printf("%s: unreadable\n", file.c_str());
         log.error(e.what());
@@ -29,7 +29,7 @@ int run_check(const CheckArgs& args, const ReadOptions& read, const Log& log) {
     const PrepareResult prepared = prepare(soup);
     if (!prepared.input_usable()) worst = std::max(worst, static_cast<int>(kNotUsable));
     if (args.json) {
-      std::printf("%s\n", check_json(file, soup, prepared).c_str());
+      std::printf("%s\n", json_text(check_json(file, soup, prepared)).c_str());
     } else {
       std::printf("%s: %s\n  %s\n", file.c_str(), prepared.input_usable() ? "usable" : "NOT usable",
                   describe_counts(prepared.before).c_str());

@@ -40,12 +40,13 @@ void add_repair_flags(CLI::App* cmd, RepairOptions& o) {
 void add_sphere_map_flags(CLI::App* cmd, std::string& init, std::string& objective,
                           int& max_iterations) {
   cmd->add_option("--init", init,
-                  "Initial map: laplace, thermal, tutte or progressive (default " + init + ")")
-      ->check(CLI::IsMember({"laplace", "thermal", "tutte", "progressive"}))
+                  "Initial map: " + kSphereInitNames.list() + " (default " + init + ")")
+      ->check(CLI::IsMember(kSphereInitNames.names()))
       ->type_name("NAME");
-  cmd->add_option("--objective", objective,
-                  "Optimisation objective: paper or area (default " + objective + ")")
-      ->check(CLI::IsMember({"paper", "area"}))
+  cmd->add_option(
+         "--objective", objective,
+         "Optimisation objective: " + kSphereObjectiveNames.list() + " (default " + objective + ")")
+      ->check(CLI::IsMember(kSphereObjectiveNames.names()))
       ->type_name("NAME");
   cmd->add_option("--max-iterations", max_iterations,
                   "Cap on optimisation sweeps (default " + std::to_string(max_iterations) +
@@ -181,7 +182,7 @@ A one-line summary goes to stderr; progress too for runs longer than half a seco
   morph_cmd
       ->add_option("--features", morph.features,
                    "Feature alignment: off (the default; 'auto' comes with the feature stage)")
-      ->check(CLI::IsMember({"auto", "off"}))
+      ->check(CLI::IsMember(kFeatureModeNames.names()))
       ->type_name("MODE");
   morph_cmd
       ->add_option("--frames", morph.frames,

@@ -4,7 +4,6 @@
 // as positions. OUT is written only for a certified map; the report (when asked for) is written
 // in every case after the input was read, so a failed run leaves its reason on disk.
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <string>
 
 #include "commands.h"
@@ -15,13 +14,11 @@
 #include "progress.h"
 #include "report_file.h"
 #include "spheremorph/io/io.h"
-#include "spheremorph/report/report_json.h"
+#include "spheremorph/report/sphere_map_json.h"
 #include "spheremorph/sphere/sphere_map.h"
 
 namespace spheremorph::cli {
 namespace {
-
-using json = nlohmann::ordered_json;
 
 /// The times the command measured itself; negative = not reached.
 struct Seconds {
@@ -30,28 +27,23 @@ struct Seconds {
 
 /// The whole report: file and output, the map part (with the command's own times merged into
 /// `seconds`), then the lossless fixes.
-json report_object(const std::string& input, const std::string* output, const std::string& map_part,
+Json report_object(const std::string& input, const std::string* output, const Json& map_part,
                    const Seconds& sec, const std::vector<FixNote>& fixes) {
-  const json m = json::parse(map_part);
-  json r;
+  Json r;
   r["file"] = input;
-  r["output"] = output ? json(*output) : json(nullptr);
-  for (const auto& [key, value] : m.items()) {
+  r["output"] = output ? Json(*output) : Json(nullptr);
+  for (const auto& [key, value] : map_part.items()) {
     if (key != "seconds") {
       r[key] = value;
       continue;
     }
     r["seconds"] =
-        json{{"read", number_or_null(sec.read)},   {"prepare", number_or_null(sec.prepare)},
+        Json{{"read", number_or_null(sec.read)},   {"prepare", number_or_null(sec.prepare)},
              {"normalise", value["normalise"]},    {"init", value["init"]},
              {"optimise", value["optimise"]},      {"certify", value["certify"]},
              {"write", number_or_null(sec.write)}, {"total", number_or_null(sec.total)}};
   }
-  json f = json::array();
-  for (const FixNote& n : fixes) {
-    f.push_back({{"step", n.step}, {"count", n.count}, {"message", n.message}});
-  }
-  r["fixes"] = f;
+  r["fixes"] = fixes_json(fixes);
   return r;
 }
 
@@ -101,19 +93,14 @@ int run_map(const MapArgs& args, const ReadOptions& read, const Log& log) {
 
   SphereMap map;
   try {
-    map = map_to_sphere(mesh, options);
-    if (!map.certificate.certified) {
-      throw Error(ErrorCode::NotCertified, map.certificate.failure.empty()
-                                               ? std::string("the map failed its certificate")
-                                               : map.certificate.failure);
-    }
+    map = map_to_sphere(mesh, options);  // certified, or it throws
   } catch (const Error& e) {
     sec.total = seconds_since(t_start);
-    // A certificate failure keeps the map's figures in the report; a thrown failure has none.
-    const std::string part =
-        map.stats.vertices > 0 ? sphere_map_json(map, options)
-                               : sphere_map_failure_json(mesh.V.rows(), mesh.F.rows(), options, e);
-    write_report(args.report, report_object(args.input, nullptr, part, sec, prepared.fixes), log);
+    write_report(args.report,
+                 report_object(args.input, nullptr,
+                               sphere_map_failure_json(mesh.V.rows(), mesh.F.rows(), options, e),
+                               sec, prepared.fixes),
+                 log);
     log.error(args.input + ": " + e.what() + "; " + args.output + " not written");
     const int code = exit_code_for(e.code());
     return code == kNotUsable || code == kUsage ? kMapFailed : code;
@@ -153,9 +140,9 @@ int run_map(const MapArgs& args, const ReadOptions& read, const Log& log) {
   log.info("wrote " + args.output + ": " + std::to_string(s.vertices) +
            " vertices on the sphere (init " + sphere_init_name(options.init) + ", " +
            std::to_string(s.iterations) + " iterations, " + fixed(sec.total, 3) + " s); " +
-           (c.certified ? "certified" : "NOT certified") + ", " + std::to_string(c.flipped_faces) +
-           " flipped faces, area sum " + fixed(c.area_sum_over_4pi, 12) +
-           " x 4pi, min face area ratio " + general(c.min_face_area_ratio));
+           "certified, " + std::to_string(c.flipped_faces) + " flipped faces, area sum " +
+           fixed(c.area_sum_over_4pi, 12) + " x 4pi, min face area ratio " +
+           general(c.min_face_area_ratio));
   return kOk;
 }
 

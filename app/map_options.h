@@ -15,8 +15,9 @@ inline bool parse_map_options(const std::string& init, const std::string& object
   const auto i = parse_sphere_init(init);
   const auto o = parse_sphere_objective(objective);
   if (!i || !o) {
-    log.error(!i ? "unknown --init " + init + " (use laplace, thermal, tutte or progressive)"
-                 : "unknown --objective " + objective + " (use paper or area)");
+    log.error(!i ? "unknown --init " + init + " (use " + kSphereInitNames.list() + ")"
+                 : "unknown --objective " + objective + " (use " + kSphereObjectiveNames.list() +
+                       ")");
     return false;
   }
   options.init = *i;

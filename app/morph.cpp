@@ -7,11 +7,9 @@
 // were read, so a failed run leaves its reason on disk.
 #include "spheremorph/morph/morph.h"
 
-#include <atomic>
 #include <filesystem>
 #include <memory>
 #include <new>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -22,31 +20,17 @@
 #include "numbers.h"
 #include "progress.h"
 #include "report_file.h"
-#include "spheremorph/morph/interpolate.h"
 #include "spheremorph/io/io.h"
+#include "spheremorph/morph/interpolate.h"
 #include "spheremorph/morph/morph_export.h"
-#include "spheremorph/report/morph_json.h"
 #include "spheremorph/prepare/repair.h"
-#include "spheremorph/report/report_json.h"
+#include "spheremorph/report/morph_json.h"
+#include "spheremorph/report/sphere_map_json.h"
 
 namespace spheremorph::cli {
 namespace {
 
-using json = nlohmann::ordered_json;
-
-/// The stages of the command, in order; the report's `failed_stage` is one of these names.
-enum Stage : int { kRead, kValidate, kMapA, kMapB, kOverlay, kCheck, kExport };
-const char* const kStageNames[] = {"read",    "validate", "map A", "map B",
-                                   "overlay", "check",    "export"};
-
-/// The stage morph_meshes reports it is in (its progress callback names it).
-int library_stage(const std::string& name) {
-  if (name == "map A") return kMapA;
-  if (name == "map B") return kMapB;
-  if (name == "overlay") return kOverlay;
-  if (name == "check") return kCheck;
-  return -1;
-}
+using json = Json;
 
 /// The times the command measured itself; negative = not reached.
 struct Seconds {
@@ -60,38 +44,28 @@ struct InputPart {
   std::vector<FixNote> fixes;
 };
 
-json count_or_null(std::int64_t n) { return n >= 0 ? json(n) : json(nullptr); }
-
-json fixes_json(const std::vector<FixNote>& fixes) {
-  json f = json::array();
-  for (const FixNote& n : fixes) {
-    f.push_back({{"step", n.step}, {"count", n.count}, {"message", n.message}});
-  }
-  return f;
-}
-
 /// Everything a report holds, filled as far as the run got.
 struct Report {
   const MorphArgs* args = nullptr;
   InputPart a, b;
   Seconds sec;
-  const std::string* library_part = nullptr;  ///< morph_json of a successful morph
-  json map_a = nullptr, map_b = nullptr;      ///< a failed map's sphere_map_failure_json
+  json library_part = nullptr;            ///< morph_json of a successful morph
+  json map_a = nullptr, map_b = nullptr;  ///< a failed map's sphere_map_failure_json
   std::int64_t max_faces = 0;
   bool written = false;               ///< the .glb was written
   std::vector<std::string> frames;    ///< frame files written
   std::string failure, failure_code;  ///< "" on success
-  int failed_stage = -1;
+  Stage failed_stage = Stage::None;
 };
 
 /// The report: inputs and outputs, then the library's part (maps, overlay, merged mesh,
 /// invariants) with the command's own times merged into `seconds`, then the failure and fixes.
 json report_json(const Report& r) {
   const MorphArgs& args = *r.args;
-  json lib = r.library_part ? json::parse(*r.library_part) : json(nullptr);
-  auto lib_key = [&](const char* k) { return lib.is_null() ? json(nullptr) : lib[k]; };
+  const json& lib = r.library_part;
+  auto lib_key = [&](const char* k) { return lib.is_null() ? json(nullptr) : lib.at(k); };
   auto lib_second = [&](const char* k) {
-    return lib.is_null() ? json(nullptr) : lib["seconds"][k];
+    return lib.is_null() ? json(nullptr) : lib.at("seconds").at(k);
   };
   json j;
   j["file_a"] = r.a.path;
@@ -102,10 +76,10 @@ json report_json(const Report& r) {
                     : json(nullptr);
   j["features"] = args.features;
   j["max_faces"] = r.max_faces > 0 ? json(r.max_faces) : json(nullptr);
-  j["vertices_a"] = count_or_null(r.a.vertices);
-  j["faces_a"] = count_or_null(r.a.faces);
-  j["vertices_b"] = count_or_null(r.b.vertices);
-  j["faces_b"] = count_or_null(r.b.faces);
+  j["vertices_a"] = json_count(r.a.vertices);
+  j["faces_a"] = json_count(r.a.faces);
+  j["vertices_b"] = json_count(r.b.vertices);
+  j["faces_b"] = json_count(r.b.faces);
   j["seconds"] = json{{"read", number_or_null(r.sec.read)},
                       {"validate", number_or_null(r.sec.validate)},
                       {"map_a", lib_second("map_a")},
@@ -114,14 +88,15 @@ json report_json(const Report& r) {
                       {"check", lib_second("check")},
                       {"export", number_or_null(r.sec.export_)},
                       {"total", number_or_null(r.sec.total)}};
-  j["map_a"] = lib.is_null() ? r.map_a : lib["map_a"];
-  j["map_b"] = lib.is_null() ? r.map_b : lib["map_b"];
+  j["map_a"] = lib.is_null() ? r.map_a : lib.at("map_a");
+  j["map_b"] = lib.is_null() ? r.map_b : lib.at("map_b");
   j["overlay"] = lib_key("overlay");
   j["merged"] = lib_key("merged");
   j["invariants"] = lib_key("invariants");
   j["failure"] = r.failure.empty() ? json(nullptr) : json(r.failure);
   j["failure_code"] = r.failure_code.empty() ? json(nullptr) : json(r.failure_code);
-  j["failed_stage"] = r.failed_stage >= 0 ? json(kStageNames[r.failed_stage]) : json(nullptr);
+  j["failed_stage"] =
+      r.failed_stage != Stage::None ? json(stage_name(r.failed_stage)) : json(nullptr);
   j["fixes_a"] = fixes_json(r.a.fixes);
   j["fixes_b"] = fixes_json(r.b.fixes);
   return j;
@@ -129,7 +104,8 @@ json report_json(const Report& r) {
 
 /// Records a failure in the report and writes it (whatever the outcome of that, the failure's
 /// own exit code stands).
-int fail(Report& r, int stage, const Error& e, int code, const Log& log, Clock::time_point start) {
+int fail(Report& r, Stage stage, const Error& e, int code, const Log& log,
+         Clock::time_point start) {
   r.failure = e.message();
   r.failure_code = error_code_name(e.code());
   r.failed_stage = stage;
@@ -139,11 +115,11 @@ int fail(Report& r, int stage, const Error& e, int code, const Log& log, Clock::
 }
 
 /// The exit code of an error thrown by morph_meshes in `stage` (exit_codes.h).
-int morph_exit_code(int stage, ErrorCode code) {
+int morph_exit_code(Stage stage, ErrorCode code) {
   if (code == ErrorCode::Internal) return kInternal;
   if (code == ErrorCode::Io) return kWriteFailed;
   if (code == ErrorCode::TooLarge || code == ErrorCode::OverlayFailed) return kOverlayFailed;
-  if (stage == kMapA || stage == kMapB) return kMapFailed;
+  if (stage == Stage::MapA || stage == Stage::MapB) return kMapFailed;
   // Anything else from the overlay or the check (a size mismatch, a walk that contradicts
   // itself) is a broken invariant of ours, not a property of the inputs.
   return kInternal;
@@ -241,14 +217,9 @@ int run_morph(const MorphArgs& args, const ReadOptions& read, const Log& log) {
     return kUsage;
   }
   options.overlay.max_faces = args.max_faces;
-  // The stage morph_meshes is in, as its progress says (the maps may call from worker threads).
-  auto stage = std::make_shared<std::atomic<int>>(kMapA);
   auto printer = std::make_shared<ProgressPrinter>(!log.quiet, "morph");
-  options.progress = [stage, printer](const std::string& name, double fraction,
-                                      const std::string& note) {
-    const int s = library_stage(name);
-    if (s >= 0) stage->store(s);
-    (*printer)(name, fraction, note);
+  options.progress = [printer](const std::string& stage, double fraction, const std::string& note) {
+    (*printer)(stage, fraction, note);
   };
 
   Report report;
@@ -281,8 +252,8 @@ int run_morph(const MorphArgs& args, const ReadOptions& read, const Log& log) {
     const Diagnostic& first = p->after.problems.front();
     log.error(path + ": not usable, so it cannot be morphed (see 'spheremorph check'; " +
               "'spheremorph repair' may fix it); " + args.output + " not written");
-    return fail(report, kValidate, Error(first.code, path + ": " + first.message), kNotUsable, log,
-                t_start);
+    return fail(report, Stage::Validate, Error(first.code, path + ": " + first.message), kNotUsable,
+                log, t_start);
   }
   const Mesh A = to_mesh(prepared_a.soup);
   const Mesh B = to_mesh(prepared_b.soup);
@@ -291,25 +262,20 @@ int run_morph(const MorphArgs& args, const ReadOptions& read, const Log& log) {
   try {
     morph = morph_meshes(A, B, options);
   } catch (const Error& e) {
-    const int s = stage->load();
-    if (e.code() != ErrorCode::TooLarge && (s == kMapA || s == kMapB)) {
-      report.map_a =
-          s == kMapA ? json::parse(sphere_map_failure_json(A.V.rows(), A.F.rows(), options.map, e))
-                     : json(nullptr);
-      report.map_b =
-          s == kMapB ? json::parse(sphere_map_failure_json(B.V.rows(), B.F.rows(), options.map, e))
-                     : json(nullptr);
+    const Stage failed = e.stage();
+    if (failed == Stage::MapA) {
+      report.map_a = sphere_map_failure_json(A.V.rows(), A.F.rows(), options.map, e);
     }
-    // The budget is the overlay's, checked from the vertex counts before the maps are made.
-    const int failed = e.code() == ErrorCode::TooLarge ? kOverlay : s;
-    const std::string which = failed == kMapA   ? args.input_a + ": "
-                              : failed == kMapB ? args.input_b + ": "
-                                                : std::string();
+    if (failed == Stage::MapB) {
+      report.map_b = sphere_map_failure_json(B.V.rows(), B.F.rows(), options.map, e);
+    }
+    const std::string which = failed == Stage::MapA   ? args.input_a + ": "
+                              : failed == Stage::MapB ? args.input_b + ": "
+                                                      : std::string();
     log.error(which + e.what() + "; " + args.output + " not written");
     return fail(report, failed, e, morph_exit_code(failed, e.code()), log, t_start);
   }
-  const std::string library_part = morph_json(morph, options);
-  report.library_part = &library_part;
+  report.library_part = morph_json(morph, options);
 
   // Frames first, the .glb last: a failed export never leaves a .glb that looks complete.
   t0 = Clock::now();
@@ -324,7 +290,7 @@ int run_morph(const MorphArgs& args, const ReadOptions& read, const Log& log) {
   } catch (const Error& e) {
     log.error(e.what() + std::string("; ") + args.output + " not written");
     const int code = e.code() == ErrorCode::Io ? kWriteFailed : kInternal;
-    return fail(report, kExport, e, code, log, t_start);
+    return fail(report, Stage::Export, e, code, log, t_start);
   }
   report.written = true;
   report.sec.export_ = seconds_since(t0);

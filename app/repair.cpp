@@ -4,7 +4,7 @@
 #include "commands.h"
 #include "describe.h"
 #include "exit_codes.h"
-#include "spheremorph/report/report_json.h"
+#include "spheremorph/report/check_json.h"
 
 namespace spheremorph::cli {
 
@@ -20,7 +20,7 @@ int run_repair(const RepairArgs& args, const ReadOptions& read, const Log& log) 
     const std::string written = prepared.usable() ? args.output : "";
     try {
       write_file_atomically(args.report,
-                            check_json(args.input, soup, prepared, 2, &written) + "\n");
+                            json_text(check_json(args.input, soup, prepared, &written), 2) + "\n");
     } catch (const Error& e) {
       log.error(e.what());
       return kWriteFailed;

@@ -32,13 +32,13 @@
 #include <thread>
 #include <vector>
 
-#include "spheremorph/sphere/certificate.h"
 #include "spheremorph/core/errors.h"
+#include "spheremorph/core/subdivide.h"
 #include "spheremorph/io/io.h"
 #include "spheremorph/overlay/merged_check.h"
 #include "spheremorph/prepare/repair.h"
+#include "spheremorph/sphere/certificate.h"
 #include "spheremorph/sphere/sphere_map.h"
-#include "spheremorph/core/subdivide.h"
 
 #ifndef SPHEREMORPH_SHARED_DIR
 #define SPHEREMORPH_SHARED_DIR "../shared"

@@ -39,9 +39,9 @@
 
 #include "core/laplacian.h"
 #include "spheremorph/core/errors.h"
+#include "spheremorph/core/subdivide.h"
 #include "spheremorph/io/io.h"
 #include "spheremorph/prepare/repair.h"
-#include "spheremorph/core/subdivide.h"
 
 #ifndef SPHEREMORPH_SHARED_DIR
 #define SPHEREMORPH_SHARED_DIR "../shared"

@@ -21,3 +21,8 @@ foreach(src ${SPHEREMORPH_TEST_SOURCES})
   add_dependencies(${name} spheremorph_cli)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
+
+# The layout itself: stage folders, no stage including a later one, no include cycle.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME layering COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check_layers.py
+  ${PROJECT_SOURCE_DIR})

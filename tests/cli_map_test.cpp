@@ -9,9 +9,9 @@
 #include <string>
 
 #include "helpers.h"
-#include "spheremorph/sphere/certificate.h"
 #include "spheremorph/io/io.h"
 #include "spheremorph/prepare/repair.h"
+#include "spheremorph/sphere/certificate.h"
 #include "spheremorph/sphere/sphere_map.h"
 
 namespace fs = std::filesystem;

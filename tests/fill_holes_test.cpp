@@ -7,8 +7,8 @@
 #include <cmath>
 #include <vector>
 
-#include "prepare/soup_topology.h"
 #include "helpers.h"
+#include "prepare/soup_topology.h"
 
 namespace spheremorph::detail {
 namespace {

@@ -12,8 +12,8 @@
 #include "helpers.h"
 #include "merged_fixture.h"
 #include "spheremorph/core/errors.h"
-#include "spheremorph/morph/interpolate.h"
 #include "spheremorph/io/io.h"
+#include "spheremorph/morph/interpolate.h"
 #include "spheremorph/morph/morph_export.h"
 
 namespace spheremorph::test {

@@ -18,12 +18,12 @@
 #include <vector>
 
 #include "spheremorph/core/errors.h"
-#include "spheremorph/io/io.h"
 #include "spheremorph/core/mesh.h"
-#include "spheremorph/sphere/normalise.h"
-#include "spheremorph/prepare/repair.h"
 #include "spheremorph/core/soup.h"
 #include "spheremorph/core/subdivide.h"
+#include "spheremorph/io/io.h"
+#include "spheremorph/prepare/repair.h"
+#include "spheremorph/sphere/normalise.h"
 
 namespace spheremorph::test {
 

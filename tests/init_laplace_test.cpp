@@ -12,10 +12,10 @@
 
 #include "helpers.h"
 #include "spheremorph/core/errors.h"
-#include "spheremorph/io/io.h"
-#include "spheremorph/sphere/normalise.h"
 #include "spheremorph/core/predicates.h"
+#include "spheremorph/io/io.h"
 #include "spheremorph/prepare/repair.h"
+#include "spheremorph/sphere/normalise.h"
 #include "spheremorph/sphere/sphere_init.h"
 
 namespace spheremorph {
@@ -155,7 +155,8 @@ TEST(LaplaceInit, ProgressAtMostEveryPercent) {
   LaplaceInitOptions o;
   o.max_iterations = 1000;
   std::vector<double> fractions;
-  o.progress = [&](double f, const std::string& note) {
+  o.progress = [&](const std::string& stage, double f, const std::string& note) {
+    EXPECT_EQ(stage, "init");
     fractions.push_back(f);
     EXPECT_EQ(note.rfind("laplace: ", 0), 0u) << note;
   };

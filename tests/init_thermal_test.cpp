@@ -15,11 +15,11 @@
 #include <string>
 #include <vector>
 
-#include "sphere/diameter.h"
 #include "helpers.h"
+#include "sphere/diameter.h"
 #include "spheremorph/core/errors.h"
-#include "spheremorph/io/io.h"
 #include "spheremorph/core/predicates.h"
+#include "spheremorph/io/io.h"
 #include "spheremorph/prepare/repair.h"
 #include "spheremorph/sphere/sphere_init.h"
 
@@ -227,7 +227,8 @@ TEST(ThermalInit, DeterministicAndReportsProgress) {
   const Mesh mesh = load("bunny_small.obj");
   std::vector<double> fractions;
   ThermalInitOptions options;
-  options.progress = [&](double f, const std::string& note) {
+  options.progress = [&](const std::string& stage, double f, const std::string& note) {
+    EXPECT_EQ(stage, "init");
     fractions.push_back(f);
     EXPECT_FALSE(note.empty());
   };

@@ -94,8 +94,26 @@ TEST(LinearInterpolator, TimesOutsideZeroOneAreRefused) {
 TEST(LinearInterpolator, MismatchedPositionsAreRefused) {
   MergedMesh m = sample_merged();
   m.PB.conservativeResize(m.PB.rows() - 1, 3);
-  const LinearInterpolator lin(m);
-  EXPECT_EQ(error_of(lin, 0.5), ErrorCode::InvalidArgument);
+  try {
+    const LinearInterpolator lin(m);
+    ADD_FAILURE() << "mismatched ends were accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::InvalidArgument);
+  }
+}
+
+TEST(LinearInterpolator, OwnsItsEndsAndOutlivesTheMergedMesh) {
+  std::unique_ptr<Interpolator> in;
+  Eigen::MatrixX3d a, b;
+  {
+    const MergedMesh m = sample_merged();
+    a = m.PA;
+    b = m.PB;
+    in = std::make_unique<LinearInterpolator>(m);
+  }
+  EXPECT_EQ(in->positions(0.0), a);
+  EXPECT_EQ(in->positions(1.0), b);
+  EXPECT_EQ(in->positions(0.5), 0.5 * a + 0.5 * b);
 }
 
 TEST(FrameTimes, EvenlySpacedFromZeroToOne) {

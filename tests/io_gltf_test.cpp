@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "io/readers.h"
 #include "helpers.h"
+#include "io/readers.h"
 #include "spheremorph/core/errors.h"
 #include "spheremorph/io/io.h"
 

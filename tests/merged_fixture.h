@@ -7,8 +7,8 @@
 #include <cmath>
 #include <cstdint>
 
-#include "spheremorph/overlay/merged_mesh.h"
 #include "spheremorph/core/mesh.h"
+#include "spheremorph/overlay/merged_mesh.h"
 
 namespace spheremorph::test {
 

@@ -16,8 +16,8 @@
 #include "gltf_validator.h"
 #include "helpers.h"
 #include "spheremorph/io/io.h"
-#include "spheremorph/overlay/merged_check.h"
 #include "spheremorph/morph/morph_export.h"
+#include "spheremorph/overlay/merged_check.h"
 #include "spheremorph/overlay/overlay.h"
 #include "spheremorph/sphere/sphere_map.h"
 

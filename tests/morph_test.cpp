@@ -58,9 +58,28 @@ TEST(Morph, OverTheBudgetIsRefusedBeforeMapping) {
     FAIL() << "no error";
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), ErrorCode::TooLarge);
+    EXPECT_EQ(e.stage(), Stage::Overlay);  // the budget is the overlay's
     EXPECT_NE(std::string(e.what()).find("100"), std::string::npos) << e.what();
   }
   EXPECT_TRUE(stages.empty());
+}
+
+// The error says which stage failed; nobody needs to follow the progress to know. Laplace
+// smoothing collapses on the wingnut (see cli_map_test), so the map of B fails.
+TEST(Morph, AFailedMapIsMarkedWithItsStage) {
+  MorphOptions o;
+  o.map.init = SphereInit::Laplace;
+  const Mesh wingnut = spheremorph::test::usable_mesh("wingnut.obj");
+  for (const bool b_fails : {true, false}) {
+    try {
+      if (b_fails) morph_meshes(shape_a(), wingnut, o);
+      if (!b_fails) morph_meshes(wingnut, shape_a(), o);
+      FAIL() << "no error";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::MapFailed) << e.what();
+      EXPECT_EQ(e.stage(), b_fails ? Stage::MapB : Stage::MapA) << e.what();
+    }
+  }
 }
 
 TEST(Morph, SmallPairRunsEveryStageInOrderAndKeepsTheInputFrames) {
@@ -93,7 +112,7 @@ TEST(Morph, SmallPairRunsEveryStageInOrderAndKeepsTheInputFrames) {
   EXPECT_LE((m.PB.colwise().maxCoeff() - B.V.colwise().maxCoeff()).norm(), 1e-9 * scale_b);
   EXPECT_LE((m.PB.colwise().minCoeff() - B.V.colwise().minCoeff()).norm(), 1e-9 * scale_b);
 
-  const nlohmann::json j = nlohmann::json::parse(morph_json(r, o));
+  const nlohmann::json j = nlohmann::json::parse(json_text(morph_json(r, o)));
   for (const char* k :
        {"features", "map_a", "map_b", "overlay", "merged", "invariants", "seconds"}) {
     EXPECT_TRUE(j.contains(k)) << k;

@@ -13,10 +13,10 @@
 
 #include "helpers.h"
 #include "spheremorph/core/errors.h"
-#include "spheremorph/io/io.h"
-#include "spheremorph/sphere/normalise.h"
 #include "spheremorph/core/predicates.h"
+#include "spheremorph/io/io.h"
 #include "spheremorph/prepare/repair.h"
+#include "spheremorph/sphere/normalise.h"
 #include "spheremorph/sphere/sphere_init.h"
 #include "spheremorph/sphere/sphere_optimise.h"
 

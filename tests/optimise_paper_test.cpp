@@ -7,11 +7,11 @@
 #include <cstring>
 
 #include "helpers.h"
+#include "spheremorph/core/subdivide.h"
 #include "spheremorph/sphere/certificate.h"
 #include "spheremorph/sphere/normalise.h"
 #include "spheremorph/sphere/sphere_init.h"
 #include "spheremorph/sphere/sphere_optimise.h"
-#include "spheremorph/core/subdivide.h"
 
 namespace spheremorph {
 namespace {

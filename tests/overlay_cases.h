@@ -18,10 +18,10 @@
 #include <vector>
 
 #include "helpers.h"
-#include "spheremorph/overlay/merged_mesh.h"
 #include "spheremorph/core/mesh.h"
 #include "spheremorph/core/predicates.h"
 #include "spheremorph/core/subdivide.h"
+#include "spheremorph/overlay/merged_mesh.h"
 
 namespace spheremorph::test {
 

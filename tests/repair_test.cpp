@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "helpers.h"
 #include "prepare/prepare.h"
 #include "prepare/soup_topology.h"
-#include "helpers.h"
 #include "spheremorph/io/io.h"
 
 namespace spheremorph {

@@ -1,7 +1,5 @@
-// to_json(ValidationReport): the exact key set and order, values, nulls for undefined or
+// validation_json(ValidationReport): the exact key set and order, values, nulls for undefined or
 // non-finite numbers, indentation, and bytes that are not UTF-8.
-#include "spheremorph/report/report_json.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,17 +10,19 @@
 
 #include "helpers.h"
 #include "spheremorph/prepare/validate.h"
+#include "spheremorph/report/check_json.h"
 
 namespace {
 
 using nlohmann::ordered_json;
-using spheremorph::to_json;
+using spheremorph::json_text;
 using spheremorph::validate;
+using spheremorph::validation_json;
 using spheremorph::test::soup_of;
 using spheremorph::test::tetrahedron;
 
 ordered_json parsed(const spheremorph::ValidationReport& r) {
-  return ordered_json::parse(to_json(r));
+  return ordered_json::parse(json_text(validation_json(r)));
 }
 
 TEST(ReportJson, KeysInOrder) {
@@ -143,7 +143,8 @@ TEST(ReportJson, NonFiniteNumbersAreNull) {
   auto s = tetrahedron();
   s.positions[1][0] = std::numeric_limits<double>::infinity();
   const auto r = validate(s);
-  const auto j = ordered_json::parse(to_json(r));  // strict JSON: no NaN or Infinity tokens
+  const auto j =
+      ordered_json::parse(json_text(validation_json(r)));  // strict JSON: no NaN or Infinity tokens
   EXPECT_TRUE(j["bbox_max"][0].is_null());
   EXPECT_EQ(j["bbox_max"][1], 1.0);
   EXPECT_TRUE(j["surface_area"].is_null());
@@ -154,10 +155,10 @@ TEST(ReportJson, NonFiniteNumbersAreNull) {
 
 TEST(ReportJson, IndentAndCompact) {
   const auto r = validate(tetrahedron());
-  const std::string compact = to_json(r);
+  const std::string compact = json_text(validation_json(r));
   EXPECT_EQ(compact.find('\n'), std::string::npos);
   EXPECT_EQ(compact.rfind("{\"vertices\":4,\"faces\":4,", 0), 0u);
-  const std::string pretty = to_json(r, 2);
+  const std::string pretty = json_text(validation_json(r), 2);
   EXPECT_EQ(pretty.rfind("{\n  \"vertices\": 4,\n  \"faces\": 4,", 0), 0u);
   EXPECT_EQ(ordered_json::parse(pretty), ordered_json::parse(compact));
 }
@@ -166,7 +167,7 @@ TEST(ReportJson, BytesThatAreNotUtf8AreReplaced) {
   spheremorph::ValidationReport r;
   r.problems.push_back({spheremorph::ErrorCode::NotClosed, "file \xff\xfe.obj: 2 loops"});
   r.warnings.push_back("bad \xc3");
-  const std::string text = to_json(r);
+  const std::string text = json_text(validation_json(r));
   const auto j = ordered_json::parse(text);  // valid JSON
   EXPECT_EQ(j["problems"][0]["code"], "NOT_CLOSED");
   EXPECT_EQ(j["problems"][0]["message"], "file \xef\xbf\xbd\xef\xbf\xbd.obj: 2 loops");

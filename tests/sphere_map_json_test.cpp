@@ -1,4 +1,6 @@
 // Tests of sphere_map_json and sphere_map_failure_json on maps built by hand (no mapping run).
+#include "spheremorph/report/sphere_map_json.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -6,8 +8,6 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
-
-#include "spheremorph/report/report_json.h"
 
 using namespace spheremorph;
 using json = nlohmann::json;
@@ -66,7 +66,7 @@ TEST(SphereMapJson, HasEveryDocumentedKeyWithTheMapsValues) {
   const SphereMap m = hand_made_map();
   SphereMapOptions o;
   o.init = SphereInit::Tutte;
-  const json j = json::parse(sphere_map_json(m, o));
+  const json j = json::parse(json_text(sphere_map_json(m, o)));
   for (const char* k : {"vertices",
                         "faces",
                         "constraints",
@@ -127,7 +127,7 @@ TEST(SphereMapJson, OptionsNameInitAndObjectiveAndAreaErrorAppearsForArea) {
   SphereMapOptions o;
   o.init = SphereInit::Thermal;
   o.objective = SphereObjective::Area;
-  const json j = json::parse(sphere_map_json(hand_made_map(), o));
+  const json j = json::parse(json_text(sphere_map_json(hand_made_map(), o)));
   EXPECT_EQ(j["init"], "thermal");
   EXPECT_EQ(j["objective"], "area");
   EXPECT_EQ(j["area_error_max"], 0.125);
@@ -137,7 +137,7 @@ TEST(SphereMapJson, NonFiniteNumbersBecomeNull) {
   SphereMap m = hand_made_map();
   m.stats.objective_final = std::numeric_limits<double>::quiet_NaN();
   m.distortion.conformal_mean = std::numeric_limits<double>::infinity();
-  const json j = json::parse(sphere_map_json(m, SphereMapOptions{}));
+  const json j = json::parse(json_text(sphere_map_json(m, SphereMapOptions{})));
   EXPECT_TRUE(j["objective_final"].is_null());
   EXPECT_TRUE(j["distortion"]["conformal_mean"].is_null());
   EXPECT_EQ(j["objective_initial"], 0.25);
@@ -149,7 +149,7 @@ TEST(SphereMapJson, UncertifiedMapCarriesTheCertificatesFailure) {
   m.certificate.flipped_faces = 2;
   m.certificate.failing_faces = {1, 3};
   m.certificate.failure = "2 faces not positively oriented: 1, 3";
-  const json j = json::parse(sphere_map_json(m, SphereMapOptions{}));
+  const json j = json::parse(json_text(sphere_map_json(m, SphereMapOptions{})));
   EXPECT_EQ(j["certified"], false);
   EXPECT_EQ(j["flipped_faces"], 2);
   EXPECT_EQ(j["failing_faces"], json::array({1, 3}));
@@ -161,8 +161,8 @@ TEST(SphereMapJson, FailureHasTheSameKeysWithNulls) {
   SphereMapOptions o;
   o.init = SphereInit::Laplace;
   const Error e(ErrorCode::MapFailed, "laplace: collapsed after 40 iterations, 12 faces folded");
-  const json f = json::parse(sphere_map_failure_json(829, 1654, o, e));
-  const json ok = json::parse(sphere_map_json(hand_made_map(), o));
+  const json f = json::parse(json_text(sphere_map_failure_json(829, 1654, o, e)));
+  const json ok = json::parse(json_text(sphere_map_json(hand_made_map(), o)));
   EXPECT_EQ(keys_of(f), keys_of(ok));
   EXPECT_EQ(f["vertices"], 829);
   EXPECT_EQ(f["faces"], 1654);
@@ -177,14 +177,14 @@ TEST(SphereMapJson, FailureHasTheSameKeysWithNulls) {
   }
   EXPECT_TRUE(f["seconds"]["init"].is_null());
   // Unknown counts are null, not negative.
-  const json u = json::parse(sphere_map_failure_json(-1, -1, o, e));
+  const json u = json::parse(json_text(sphere_map_failure_json(-1, -1, o, e)));
   EXPECT_TRUE(u["vertices"].is_null());
   EXPECT_TRUE(u["constraints"].is_null());
 }
 
 TEST(SphereMapJson, IndentPrettyPrints) {
-  const std::string compact = sphere_map_json(hand_made_map(), SphereMapOptions{});
-  const std::string pretty = sphere_map_json(hand_made_map(), SphereMapOptions{}, 2);
+  const std::string compact = json_text(sphere_map_json(hand_made_map(), SphereMapOptions{}));
+  const std::string pretty = json_text(sphere_map_json(hand_made_map(), SphereMapOptions{}), 2);
   EXPECT_EQ(compact.find('\n'), std::string::npos);
   EXPECT_NE(pretty.find("\n  \"vertices\": 4"), std::string::npos);
   EXPECT_EQ(json::parse(compact), json::parse(pretty));

@@ -18,26 +18,6 @@
 
 namespace spheremorph {
 
-const char* format_name(Format format) {
-  switch (format) {
-    case Format::Obj:
-      return "obj";
-    case Format::Off:
-      return "off";
-    case Format::Ply:
-      return "ply";
-    case Format::Stl:
-      return "stl";
-    case Format::Gltf:
-      return "gltf";
-    case Format::Glb:
-      return "glb";
-    case Format::Unknown:
-      break;
-  }
-  return "unknown";
-}
-
 Format format_from_extension(std::string_view path) {
   const auto dot = path.find_last_of('.');
   const auto slash = path.find_last_of("/\\");

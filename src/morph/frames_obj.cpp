@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "spheremorph/core/errors.h"
-#include "spheremorph/io/io.h"
 #include "spheremorph/core/mesh.h"
+#include "spheremorph/io/io.h"
 #include "spheremorph/morph/morph_export.h"
 
 namespace spheremorph {

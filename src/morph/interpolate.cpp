@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "spheremorph/core/errors.h"
@@ -21,21 +22,28 @@ std::string number_text(double t) {
 
 }  // namespace
 
+LinearInterpolator::LinearInterpolator(const MergedMesh& merged)
+    : LinearInterpolator(merged.PA, merged.PB) {}
+
+LinearInterpolator::LinearInterpolator(Eigen::MatrixX3d PA, Eigen::MatrixX3d PB)
+    : PA_(std::move(PA)), PB_(std::move(PB)) {
+  if (PA_.rows() != PB_.rows()) {
+    throw Error(ErrorCode::InvalidArgument,
+                "interpolate: the merged mesh has " + std::to_string(PA_.rows()) +
+                    " positions on A but " + std::to_string(PB_.rows()) + " on B");
+  }
+}
+
 Eigen::MatrixX3d LinearInterpolator::positions(double t) const {
   if (!(t >= 0.0 && t <= 1.0)) {  // also refuses NaN
     throw Error(ErrorCode::InvalidArgument,
                 "interpolate: t = " + number_text(t) + " is outside [0, 1]");
   }
-  if (merged_.PA.rows() != merged_.PB.rows()) {
-    throw Error(ErrorCode::InvalidArgument,
-                "interpolate: the merged mesh has " + std::to_string(merged_.PA.rows()) +
-                    " positions on A but " + std::to_string(merged_.PB.rows()) + " on B");
-  }
   // The ends are copies, not evaluations of the formula: 1·a + 0·b is not bit-exactly a when
   // a = -0.0 (the sum is +0.0), and a fused multiply-add could round differently.
-  if (t == 0.0) return merged_.PA;
-  if (t == 1.0) return merged_.PB;
-  return (1.0 - t) * merged_.PA + t * merged_.PB;
+  if (t == 0.0) return PA_;
+  if (t == 1.0) return PB_;
+  return (1.0 - t) * PA_ + t * PB_;
 }
 
 std::vector<double> frame_times(int n) {

@@ -8,6 +8,7 @@
 
 #include "core/stopwatch.h"
 #include "spheremorph/core/errors.h"
+#include "spheremorph/core/progress.h"
 
 namespace spheremorph {
 namespace {
@@ -16,34 +17,32 @@ using detail::Clock;
 using detail::seconds_since;
 
 /// The map options for one mesh: the caller's, with progress reported as stage "map A" (or B)
-/// to the morph's callback and, prefixed the same way, to the map options' own callback.
+/// to the morph's callback (the map's own stage leads the note) and, prefixed the same way
+/// ("map A init"), to the map options' own callback.
 SphereMapOptions map_options_for(const MorphOptions& options, const std::string& stage) {
   SphereMapOptions o = options.map;
   if (!options.progress && !options.map.progress) return o;
-  o.progress = [&options, stage](const std::string& map_stage, double fraction,
-                                 const std::string& note) {
-    const std::string what = note.empty() ? map_stage : map_stage + ": " + note;
-    if (options.progress) options.progress(stage, fraction, what);
+  o.progress = [&options, stage, nested = nested_progress(options.progress, stage)](
+                   const std::string& map_stage, double fraction, const std::string& note) {
+    if (nested) nested(map_stage, fraction, note);
     if (options.map.progress) options.map.progress(stage + " " + map_stage, fraction, note);
   };
   return o;
 }
 
-/// Maps one mesh and insists on a certified map: the overlay's walk is only correct on
-/// bijective maps, so an uncertified one stops the morph here, with the certificate's reason.
-SphereMap certified_map(const Mesh& mesh, const MorphOptions& options, const std::string& stage,
-                        const char* which) {
-  SphereMap map = map_to_sphere(mesh, map_options_for(options, stage));
-  if (!map.certificate.certified) {
-    throw Error(ErrorCode::NotCertified,
-                std::string("the sphere map of ") + which + " failed its certificate" +
-                    (map.certificate.failure.empty() ? "" : ": " + map.certificate.failure));
+/// Runs one stage of the morph; an Error it throws leaves marked with that stage, so the caller
+/// can tell which stage failed without following the progress.
+template <class Step>
+auto run_stage(Stage stage, Step&& step) -> decltype(step()) {
+  try {
+    return step();
+  } catch (const Error& e) {
+    throw e.in_stage(stage);
   }
-  return map;
 }
 
-void notify(const MorphOptions& options, const std::string& stage) {
-  if (options.progress) options.progress(stage, -1, "");
+void notify(const MorphOptions& options, Stage stage) {
+  report_progress(options.progress, stage_name(stage), -1);
 }
 
 /// Refuses, before any map is made, a pair whose merged mesh cannot fit the budget: the
@@ -65,63 +64,55 @@ void check_budget(const Mesh& A, const Mesh& B, std::int64_t max_faces) {
 
 }  // namespace
 
-const char* feature_mode_name(FeatureMode mode) {
-  switch (mode) {
-    case FeatureMode::Off:
-      return "off";
-    case FeatureMode::Auto:
-      return "auto";
-  }
-  return "unknown";
-}
-
-std::optional<FeatureMode> parse_feature_mode(std::string_view name) {
-  if (name == "off") return FeatureMode::Off;
-  if (name == "auto") return FeatureMode::Auto;
-  return std::nullopt;
-}
-
 MorphResult morph_meshes(const Mesh& A, const Mesh& B, const MorphOptions& options) {
   if (options.features == FeatureMode::Auto) {
     throw Error(ErrorCode::InvalidArgument,
                 "feature detection is not built yet (use --features off)");
   }
-  check_budget(A, B, options.overlay.max_faces);
+  // The budget is the overlay's, checked from the vertex counts before the maps are made.
+  run_stage(Stage::Overlay, [&] { check_budget(A, B, options.overlay.max_faces); });
 
   MorphResult result;
   Clock::time_point t0 = Clock::now();
-  notify(options, "map A");
-  result.map_a = certified_map(A, options, "map A", "A");
+  notify(options, Stage::MapA);
+  // map_to_sphere certifies every map it returns: the overlay's walk is only correct on
+  // bijective maps, and an uncertified one has already stopped the morph here.
+  result.map_a =
+      run_stage(Stage::MapA, [&] { return map_to_sphere(A, map_options_for(options, "map A")); });
   result.seconds.map_a = seconds_since(t0);
 
   t0 = Clock::now();
-  notify(options, "map B");
-  result.map_b = certified_map(B, options, "map B", "B");
+  notify(options, Stage::MapB);
+  result.map_b =
+      run_stage(Stage::MapB, [&] { return map_to_sphere(B, map_options_for(options, "map B")); });
   result.seconds.map_b = seconds_since(t0);
 
   // The maps were made on normalised copies; the overlay takes the input positions (the merged
   // mesh's PA, PB are in the input frames) and the unit vectors, which do not depend on the frame.
   t0 = Clock::now();
-  notify(options, "overlay");
+  notify(options, Stage::Overlay);
   OverlayOptions overlay = options.overlay;
   if (options.progress || options.overlay.progress) {
-    overlay.progress = [&options](const std::string& stage, double fraction) {
+    overlay.progress = [&options](const std::string& stage, double fraction) {  // TEMP-B
       if (options.progress) options.progress("overlay", fraction, stage);
       if (options.overlay.progress) options.overlay.progress(stage, fraction);
     };
   }
-  result.overlay = overlay_sphere_maps(A, result.map_a.S, B, result.map_b.S, overlay);
+  result.overlay = run_stage(Stage::Overlay, [&] {
+    return overlay_sphere_maps(A, result.map_a.S, B, result.map_b.S, overlay);
+  });
   result.seconds.overlay = seconds_since(t0);
 
   t0 = Clock::now();
-  notify(options, "check");
+  notify(options, Stage::Check);
   result.invariants = check_merged_mesh(result.overlay.merged, A, B);
   result.seconds.check = seconds_since(t0);
   if (!result.invariants.ok) {
     throw Error(ErrorCode::OverlayFailed,
                 result.invariants.failure.empty()
                     ? std::string("the merged mesh failed an invariant check")
-                    : result.invariants.failure);
+                    : result.invariants.failure)
+        .in_stage(Stage::Check);
   }
   return result;
 }

@@ -25,8 +25,8 @@
 #include <vector>
 
 #include "core/numeric.h"
-#include "spheremorph/sphere/certificate.h"
 #include "spheremorph/core/errors.h"
+#include "spheremorph/sphere/certificate.h"
 
 namespace spheremorph {
 namespace {

@@ -25,8 +25,8 @@
 #include <string>
 
 #include "core/mesh_adjacency.h"
-#include "overlay/overlay_walk.h"
 #include "core/stopwatch.h"
+#include "overlay/overlay_walk.h"
 #include "spheremorph/core/errors.h"
 
 namespace spheremorph {
@@ -224,20 +224,6 @@ void build_cells(std::vector<Side>& sides, const std::vector<std::int64_t>& buck
 }
 
 }  // namespace
-
-const char* merged_origin_name(MergedOrigin origin) {
-  switch (origin) {
-    case MergedOrigin::VertexA:
-      return "vertex_a";
-    case MergedOrigin::VertexB:
-      return "vertex_b";
-    case MergedOrigin::VertexAB:
-      return "vertex_ab";
-    case MergedOrigin::Crossing:
-      return "crossing";
-  }
-  return "unknown";
-}
 
 OverlaySize predict_overlay_size(std::int64_t vertices_a, std::int64_t vertices_b) {
   OverlaySize s;

@@ -13,8 +13,8 @@
 #include <functional>
 #include <limits>
 
-#include "prepare/fill_holes.h"
 #include "core/numeric.h"
+#include "prepare/fill_holes.h"
 #include "prepare/prepare.h"
 #include "prepare/soup_topology.h"
 #include "prepare/triangulate.h"

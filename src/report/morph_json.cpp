@@ -3,19 +3,14 @@
 // invariant check (docs/morph.md lists the keys).
 #include "spheremorph/report/morph_json.h"
 
-#include <cmath>
-#include <nlohmann/json.hpp>
 #include <string>
 
-#include "spheremorph/report/report_json.h"
+#include "spheremorph/report/sphere_map_json.h"
 
 namespace spheremorph {
 namespace {
 
-using json = nlohmann::ordered_json;
-
-/// A double, or null when it is NaN or infinite (JSON has no such numbers).
-json number(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+using json = Json;
 
 json size_json(const OverlaySize& s) {
   return json{{"crossings", s.crossings}, {"vertices", s.vertices}, {"faces", s.faces}};
@@ -23,7 +18,7 @@ json size_json(const OverlaySize& s) {
 
 /// actual / predicted, null when nothing was predicted (an empty input).
 json ratio(std::int64_t actual, std::int64_t predicted) {
-  return predicted > 0 ? number(static_cast<double>(actual) / static_cast<double>(predicted))
+  return predicted > 0 ? json_number(static_cast<double>(actual) / static_cast<double>(predicted))
                        : json(nullptr);
 }
 
@@ -40,10 +35,10 @@ json overlay_json(const OverlayStats& s, const OverlayOptions& options) {
   j["overlapping_pieces"] = s.overlapping_pieces;
   j["cells"] = s.cells;
   j["max_cell_corners"] = s.max_cell_corners;
-  j["seconds"] = json{{"walk_a", number(s.seconds_walk_a)},
-                      {"walk_b", number(s.seconds_walk_b)},
-                      {"cells", number(s.seconds_cells)},
-                      {"attributes", number(s.seconds_attributes)}};
+  j["seconds"] = json{{"walk_a", json_number(s.seconds_walk_a)},
+                      {"walk_b", json_number(s.seconds_walk_b)},
+                      {"cells", json_number(s.seconds_cells)},
+                      {"attributes", json_number(s.seconds_attributes)}};
   return j;
 }
 
@@ -72,12 +67,12 @@ json invariants_json(const MergedInvariants& v) {
   j["connected"] = v.connected;
   j["euler"] = v.euler;
   j["genus0"] = v.genus0;
-  j["bary_min_a"] = number(v.bary_min_a);
-  j["bary_min_b"] = number(v.bary_min_b);
-  j["bary_sum_error"] = number(v.bary_sum_error);
-  j["surface_distance_a"] = number(v.surface_distance_a);
-  j["surface_distance_b"] = number(v.surface_distance_b);
-  j["sphere_area_sum_over_4pi"] = number(v.sphere_area_sum_over_4pi);
+  j["bary_min_a"] = json_number(v.bary_min_a);
+  j["bary_min_b"] = json_number(v.bary_min_b);
+  j["bary_sum_error"] = json_number(v.bary_sum_error);
+  j["surface_distance_a"] = json_number(v.surface_distance_a);
+  j["surface_distance_b"] = json_number(v.surface_distance_b);
+  j["sphere_area_sum_over_4pi"] = json_number(v.sphere_area_sum_over_4pi);
   j["negative_sphere_faces"] = v.negative_sphere_faces;
   j["inexact_input_vertices"] = v.inexact_input_vertices;
   return j;
@@ -85,20 +80,19 @@ json invariants_json(const MergedInvariants& v) {
 
 }  // namespace
 
-std::string morph_json(const MorphResult& result, const MorphOptions& options) {
+Json morph_json(const MorphResult& result, const MorphOptions& options) {
   json j;
   j["features"] = feature_mode_name(options.features);
-  j["map_a"] = json::parse(sphere_map_json(result.map_a, options.map));
-  j["map_b"] = json::parse(sphere_map_json(result.map_b, options.map));
+  j["map_a"] = sphere_map_json(result.map_a, options.map);
+  j["map_b"] = sphere_map_json(result.map_b, options.map);
   j["overlay"] = overlay_json(result.overlay.stats, options.overlay);
   j["merged"] = merged_json(result.overlay.merged);
   j["invariants"] = invariants_json(result.invariants);
-  j["seconds"] = json{{"map_a", number(result.seconds.map_a)},
-                      {"map_b", number(result.seconds.map_b)},
-                      {"overlay", number(result.seconds.overlay)},
-                      {"check", number(result.seconds.check)}};
-  // Invalid UTF-8 (file names inside messages) is replaced, never an exception.
-  return j.dump(-1, ' ', false, json::error_handler_t::replace);
+  j["seconds"] = json{{"map_a", json_number(result.seconds.map_a)},
+                      {"map_b", json_number(result.seconds.map_b)},
+                      {"overlay", json_number(result.seconds.overlay)},
+                      {"check", json_number(result.seconds.check)}};
+  return j;
 }
 
 }  // namespace spheremorph

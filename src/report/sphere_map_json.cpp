@@ -2,27 +2,20 @@
 //
 // Both functions fill one skeleton, so a failed map has exactly the keys of a certified one, with
 // null where a figure does not exist: readers of the report need not branch on the shape.
-#include <cmath>
-#include <nlohmann/json.hpp>
-#include <string>
+#include "spheremorph/report/sphere_map_json.h"
 
-#include "spheremorph/report/report_json.h"
+#include <string>
 
 namespace spheremorph {
 namespace {
 
-using json = nlohmann::ordered_json;
-
-/// A double, or null when it is NaN or infinite (JSON has no such numbers).
-json number(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
-
-json count(std::int64_t n) { return n >= 0 ? json(n) : json(nullptr); }
+using json = Json;
 
 /// Every key, in the documented order, with the counts and options filled in and null elsewhere.
 json skeleton(std::int64_t vertices, std::int64_t faces, const SphereMapOptions& options) {
   json j;
-  j["vertices"] = count(vertices);
-  j["faces"] = count(faces);
+  j["vertices"] = json_count(vertices);
+  j["faces"] = json_count(faces);
   j["constraints"] = vertices >= 0 && faces >= 0 ? json(vertices + 3 * faces) : json(nullptr);
   j["init"] = sphere_init_name(options.init);
   j["objective"] = sphere_objective_name(options.objective);
@@ -40,14 +33,9 @@ json skeleton(std::int64_t vertices, std::int64_t faces, const SphereMapOptions&
   return j;
 }
 
-// Invalid UTF-8 (file names in messages) is replaced, never an exception.
-std::string dump(const json& j, int indent) {
-  return j.dump(indent, ' ', false, json::error_handler_t::replace);
-}
-
 }  // namespace
 
-std::string sphere_map_json(const SphereMap& map, const SphereMapOptions& options, int indent) {
+Json sphere_map_json(const SphereMap& map, const SphereMapOptions& options) {
   const SphereMapStats& s = map.stats;
   const SphereCertificate& c = map.certificate;
   json j = skeleton(s.vertices, s.faces, options);
@@ -55,49 +43,49 @@ std::string sphere_map_json(const SphereMap& map, const SphereMapOptions& option
   j["iterations"] = s.iterations;
   j["init_iterations"] = s.init_iterations;
   j["converged"] = s.converged;
-  j["seconds"] = json{{"normalise", number(s.seconds_normalise)},
-                      {"init", number(s.seconds_init)},
-                      {"optimise", number(s.seconds_optimise)},
-                      {"certify", number(s.seconds_certify)}};
+  j["seconds"] = json{{"normalise", json_number(s.seconds_normalise)},
+                      {"init", json_number(s.seconds_init)},
+                      {"optimise", json_number(s.seconds_optimise)},
+                      {"certify", json_number(s.seconds_certify)}};
   j["certified"] = c.certified;
   j["flipped_faces"] = c.flipped_faces;
   j["failing_faces"] = c.failing_faces;
   j["off_sphere_vertices"] = c.off_sphere_vertices;
   j["off_sphere_ids"] = c.off_sphere_ids;
-  j["area_sum_over_4pi"] = number(c.area_sum_over_4pi);
-  j["min_face_area_ratio"] = number(c.min_face_area_ratio);
-  j["max_norm_error"] = number(c.max_norm_error);
-  j["objective_initial"] = number(s.objective_initial);
-  j["objective_final"] = number(s.objective_final);
+  j["area_sum_over_4pi"] = json_number(c.area_sum_over_4pi);
+  j["min_face_area_ratio"] = json_number(c.min_face_area_ratio);
+  j["max_norm_error"] = json_number(c.max_norm_error);
+  j["objective_initial"] = json_number(s.objective_initial);
+  j["objective_final"] = json_number(s.objective_final);
   j["area_error_max"] =
-      options.objective == SphereObjective::Area ? number(s.area_error_max) : json(nullptr);
+      options.objective == SphereObjective::Area ? json_number(s.area_error_max) : json(nullptr);
   const DistortionStats& d = map.distortion;
-  j["distortion"] = json{{"area_ratio_min", number(d.area_ratio_min)},
-                         {"area_ratio_max", number(d.area_ratio_max)},
-                         {"area_log2_mean_abs", number(d.area_log2_mean_abs)},
-                         {"angle_error_mean_deg", number(d.angle_error_mean_deg)},
-                         {"angle_error_max_deg", number(d.angle_error_max_deg)},
-                         {"conformal_mean", number(d.conformal_mean)},
-                         {"direction_mean_deg", number(d.direction_mean_deg)}};
-  j["frame"] =
-      json{{"centre", json::array({number(map.frame.centre(0)), number(map.frame.centre(1)),
-                                   number(map.frame.centre(2))})},
-           {"scale", number(map.frame.scale)}};
+  j["distortion"] = json{{"area_ratio_min", json_number(d.area_ratio_min)},
+                         {"area_ratio_max", json_number(d.area_ratio_max)},
+                         {"area_log2_mean_abs", json_number(d.area_log2_mean_abs)},
+                         {"angle_error_mean_deg", json_number(d.angle_error_mean_deg)},
+                         {"angle_error_max_deg", json_number(d.angle_error_max_deg)},
+                         {"conformal_mean", json_number(d.conformal_mean)},
+                         {"direction_mean_deg", json_number(d.direction_mean_deg)}};
+  j["frame"] = json{
+      {"centre", json::array({json_number(map.frame.centre(0)), json_number(map.frame.centre(1)),
+                              json_number(map.frame.centre(2))})},
+      {"scale", json_number(map.frame.scale)}};
   j["init_detail"] = s.init_detail;
   j["folded_at_start"] = s.folded_at_start;
   if (!c.certified) {
     j["failure"] = c.failure.empty() ? std::string("the map failed its certificate") : c.failure;
     j["failure_code"] = error_code_name(ErrorCode::NotCertified);
   }
-  return dump(j, indent);
+  return j;
 }
 
-std::string sphere_map_failure_json(std::int64_t vertices, std::int64_t faces,
-                                    const SphereMapOptions& options, const Error& e, int indent) {
+Json sphere_map_failure_json(std::int64_t vertices, std::int64_t faces,
+                             const SphereMapOptions& options, const Error& e) {
   json j = skeleton(vertices, faces, options);
   j["failure"] = e.message();
   j["failure_code"] = error_code_name(e.code());
-  return dump(j, indent);
+  return j;
 }
 
 }  // namespace spheremorph

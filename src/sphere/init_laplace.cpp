@@ -223,7 +223,7 @@ InitResult laplace_init(const Mesh& centred, const LaplaceInitOptions& options) 
     if (iteration >= options.max_iterations)
       fail(iteration, "iteration cap " + std::to_string(options.max_iterations) + " reached");
     if (options.progress && iteration % report_every == 0)
-      options.progress(static_cast<double>(iteration) / std::max(1, options.max_iterations),
+      options.progress("init", static_cast<double>(iteration) / std::max(1, options.max_iterations),
                        "laplace: iteration " + std::to_string(iteration) + ", " +
                            std::to_string(folds) + " folded faces");
     vertex_pass();
@@ -252,7 +252,7 @@ InitResult laplace_init(const Mesh& centred, const LaplaceInitOptions& options) 
     }
   }
   if (options.progress)
-    options.progress(1.0,
+    options.progress("init", 1.0,
                      "laplace: no folded faces after " + std::to_string(iteration) + " iterations");
   result.S.resize(static_cast<Eigen::Index>(nv), 3);
   for (std::size_t v = 0; v < nv; ++v) result.S.row(static_cast<Eigen::Index>(v)) = P[v];

@@ -240,7 +240,7 @@ InitResult progressive_init(const Mesh& centred, const ProgressiveInitOptions& o
     h.neighbours(v, ring);
     for (int x : ring) push(v, x);
     if (options.progress && alive % 65536 == 0) {
-      options.progress(0.5 * (n - alive) / n,
+      options.progress("init", 0.5 * (n - alive) / n,
                        "simplified to " + std::to_string(alive) + " vertices");
     }
   }
@@ -338,7 +338,7 @@ InitResult progressive_init(const Mesh& centred, const ProgressiveInitOptions& o
     detail::move_towards(u, targets.row(u).transpose(), S, pairs_u.data(), pairs_u.size(), floor,
                          nullptr, 1.0);
     if (options.progress && i % 65536 == 0) {
-      options.progress(0.5 + 0.5 * (collapses.size() - i) / collapses.size(),
+      options.progress("init", 0.5 + 0.5 * (collapses.size() - i) / collapses.size(),
                        "refined to " + std::to_string(n - static_cast<int>(i)) + " vertices");
     }
   }

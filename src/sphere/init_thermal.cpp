@@ -23,8 +23,8 @@
 #include <sstream>
 #include <vector>
 
-#include "sphere/diameter.h"
 #include "core/laplacian.h"
+#include "sphere/diameter.h"
 #include "sphere/sphere_rings.h"
 #include "spheremorph/core/errors.h"
 #include "spheremorph/sphere/sphere_init.h"
@@ -36,7 +36,7 @@ using detail::SparseMatrix;
 constexpr double kPi = std::numbers::pi;
 
 void report(const ThermalInitOptions& options, double fraction, const std::string& note) {
-  if (options.progress) options.progress(fraction, note);
+  if (options.progress) options.progress("init", fraction, note);
 }
 
 // Solves A x = b by sparse LDLT; throws MapFailed naming the stage when the factorisation fails or

@@ -24,8 +24,8 @@
 
 #include "sphere/radial.h"
 #include "sphere/sphere_rings.h"
-#include "spheremorph/sphere/certificate.h"
 #include "spheremorph/core/errors.h"
+#include "spheremorph/sphere/certificate.h"
 #include "spheremorph/sphere/sphere_init.h"
 
 namespace spheremorph {
@@ -105,7 +105,7 @@ InitResult tutte_init(const Mesh& centred, const TutteInitOptions& options) {
     if (u == 0) u = m++;
   }
   if (options.progress)
-    options.progress(0.1, "Tutte system with " + std::to_string(m) + " unknowns");
+    options.progress("init", 0.1, "Tutte system with " + std::to_string(m) + " unknowns");
 
   std::vector<Eigen::Triplet<double>> triplets;
   triplets.reserve(static_cast<std::size_t>(rings.pairs.size() + static_cast<std::size_t>(m)));
@@ -133,7 +133,7 @@ InitResult tutte_init(const Mesh& centred, const TutteInitOptions& options) {
     throw Error(ErrorCode::MapFailed, "tutte: the Laplace system could not be factorised (" +
                                           std::to_string(m) + " unknowns)");
   }
-  if (options.progress) options.progress(0.6, "Tutte system factorised");
+  if (options.progress) options.progress("init", 0.6, "Tutte system factorised");
   const Eigen::MatrixX2d x = solver.solve(rhs);
   if (solver.info() != Eigen::Success || !x.allFinite()) {
     throw Error(ErrorCode::MapFailed, "tutte: the Laplace solve failed");

@@ -231,7 +231,7 @@ AreaOptimiseResult optimise_area(const Mesh& centred, Eigen::MatrixX3d& S,
     if (moved > 0) ++result.iterations;
     result.moved_vertices += moved;
     if (options.progress && (sweep + 1) % report_every == 0)
-      options.progress(static_cast<double>(sweep + 1) / options.max_iterations,
+      options.progress("optimise", static_cast<double>(sweep + 1) / options.max_iterations,
                        "area sweep " + std::to_string(sweep + 1) + ": mean cos " +
                            std::to_string(mean_cos(e)) + ", max area error " +
                            std::to_string(e.error_max) + ", " + std::to_string(moved) +

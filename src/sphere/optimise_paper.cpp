@@ -28,8 +28,8 @@
 #include <vector>
 
 #include "sphere/sphere_rings.h"
-#include "spheremorph/sphere/certificate.h"
 #include "spheremorph/core/errors.h"
+#include "spheremorph/sphere/certificate.h"
 #include "spheremorph/sphere/sphere_optimise.h"
 
 namespace spheremorph {
@@ -142,7 +142,7 @@ OptimiseResult optimise_paper(const Mesh& centred, Eigen::MatrixX3d& S,
     const double gain = next - objective;
     objective = next;
     if (options.progress) {
-      options.progress(static_cast<double>(sweep + 1) / options.max_iterations,
+      options.progress("optimise", static_cast<double>(sweep + 1) / options.max_iterations,
                        "sweep " + std::to_string(sweep + 1) + ": objective " +
                            std::to_string(objective) + ", " + std::to_string(moved_count) +
                            " vertices moved");

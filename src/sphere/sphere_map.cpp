@@ -14,37 +14,29 @@ namespace {
 
 using detail::seconds_since;
 
-/// The progress callback of one stage, forwarding to the stage-aware one of the options.
-ProgressFn stage_progress(const SphereMapOptions& options, const char* stage) {
-  if (!options.progress) return {};
-  return [&options, stage](double fraction, const std::string& note) {
-    options.progress(stage, fraction, note);
-  };
-}
-
 InitResult initial_map(const Mesh& centred, const SphereMapOptions& options) {
   switch (options.init) {
     case SphereInit::Laplace: {
       LaplaceInitOptions o;
       o.max_iterations = options.laplace_max_iterations;
-      o.progress = stage_progress(options, "init");
+      o.progress = options.progress;
       return laplace_init(centred, o);
     }
     case SphereInit::Thermal: {
       ThermalInitOptions o;
-      o.progress = stage_progress(options, "init");
+      o.progress = options.progress;
       return thermal_init(centred, o);
     }
     case SphereInit::Progressive: {
       ProgressiveInitOptions o;
-      o.progress = stage_progress(options, "init");
+      o.progress = options.progress;
       return progressive_init(centred, o);
     }
     case SphereInit::Tutte:
       break;
   }
   TutteInitOptions o;
-  o.progress = stage_progress(options, "init");
+  o.progress = options.progress;
   return tutte_init(centred, o);
 }
 
@@ -65,39 +57,6 @@ std::string folded_faces_summary(const Eigen::MatrixX3i& F, const Eigen::MatrixX
 }
 
 }  // namespace
-
-const char* sphere_init_name(SphereInit init) {
-  switch (init) {
-    case SphereInit::Laplace:
-      return "laplace";
-    case SphereInit::Thermal:
-      return "thermal";
-    case SphereInit::Progressive:
-      return "progressive";
-    case SphereInit::Tutte:
-      break;
-  }
-  return "tutte";
-}
-
-std::optional<SphereInit> parse_sphere_init(std::string_view name) {
-  for (auto i :
-       {SphereInit::Laplace, SphereInit::Thermal, SphereInit::Tutte, SphereInit::Progressive}) {
-    if (name == sphere_init_name(i)) return i;
-  }
-  return std::nullopt;
-}
-
-const char* sphere_objective_name(SphereObjective objective) {
-  return objective == SphereObjective::Area ? "area" : "paper";
-}
-
-std::optional<SphereObjective> parse_sphere_objective(std::string_view name) {
-  for (auto o : {SphereObjective::Paper, SphereObjective::Area}) {
-    if (name == sphere_objective_name(o)) return o;
-  }
-  return std::nullopt;
-}
 
 SphereMap map_to_sphere(const Mesh& mesh, const SphereMapOptions& options) {
   SphereMap map;
@@ -123,7 +82,7 @@ SphereMap map_to_sphere(const Mesh& mesh, const SphereMapOptions& options) {
 
   start = std::chrono::steady_clock::now();
   OptimiseOptions optimise = options.optimise;
-  optimise.progress = stage_progress(options, "optimise");
+  optimise.progress = options.progress;
   // A progressive start is not crowded: keep its faces from being thinned below the floor.
   if (options.init == SphereInit::Progressive) optimise.shrink = 1;
   if (options.objective == SphereObjective::Area) {
@@ -140,7 +99,7 @@ SphereMap map_to_sphere(const Mesh& mesh, const SphereMapOptions& options) {
   stats.objective_final = paper_objective(centred, map.S, options.optimise.unit_targets);
 
   start = std::chrono::steady_clock::now();
-  if (options.progress) options.progress("certify", -1, "exact orientation of every face");
+  report_progress(options.progress, "certify", -1, "exact orientation of every face");
   map.certificate = certify_sphere_map(mesh.F, map.S);
   map.distortion = map_distortion(centred, map.S);
   stats.seconds_certify = seconds_since(start);

@@ -9,9 +9,13 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
+
+#include "spheremorph/core/names.h"
 
 namespace spheremorph {
 
@@ -48,8 +52,61 @@ enum class ErrorCode : int {
   OverlayFailed = 29,    ///< OVERLAY_FAILED: a merged mesh failed an invariant check (names it)
 };
 
-/// The stable upper-case name of a code, e.g. "NOT_CLOSED".
-const char* error_code_name(ErrorCode code);
+/// The stable upper-case names of the codes, e.g. "NOT_CLOSED".
+inline constexpr auto kErrorCodeNames = make_name_table<ErrorCode>({
+    {ErrorCode::Io, "IO"},
+    {ErrorCode::UnknownFormat, "UNKNOWN_FORMAT"},
+    {ErrorCode::Empty, "EMPTY"},
+    {ErrorCode::Truncated, "TRUNCATED"},
+    {ErrorCode::TooLarge, "TOO_LARGE"},
+    {ErrorCode::BadNumber, "BAD_NUMBER"},
+    {ErrorCode::BadHeader, "BAD_HEADER"},
+    {ErrorCode::NonFinite, "NONFINITE"},
+    {ErrorCode::BadIndex, "BAD_INDEX"},
+    {ErrorCode::IndexOverflow, "INDEX_OVERFLOW"},
+    {ErrorCode::FewIndices, "FEW_INDICES"},
+    {ErrorCode::BadPolygon, "BAD_POLYGON"},
+    {ErrorCode::TooFew, "TOO_FEW"},
+    {ErrorCode::NotClosed, "NOT_CLOSED"},
+    {ErrorCode::NonManifoldEdge, "NONMANIFOLD_EDGE"},
+    {ErrorCode::NonManifoldVertex, "NONMANIFOLD_VERTEX"},
+    {ErrorCode::Components, "COMPONENTS"},
+    {ErrorCode::Genus, "GENUS"},
+    {ErrorCode::NonOrientable, "NON_ORIENTABLE"},
+    {ErrorCode::InconsistentOrientation, "INCONSISTENT_ORIENTATION"},
+    {ErrorCode::DuplicateFace, "DUPLICATE_FACE"},
+    {ErrorCode::ZeroArea, "ZERO_AREA"},
+    {ErrorCode::ZeroVolume, "ZERO_VOLUME"},
+    {ErrorCode::RepairFailed, "REPAIR_FAILED"},
+    {ErrorCode::InvalidArgument, "INVALID_ARGUMENT"},
+    {ErrorCode::Internal, "INTERNAL"},
+    {ErrorCode::MapFailed, "MAP_FAILED"},
+    {ErrorCode::NotCertified, "NOT_CERTIFIED"},
+    {ErrorCode::OverlayFailed, "OVERLAY_FAILED"},
+});
+
+/// The stable upper-case name of a code, e.g. "NOT_CLOSED" ("UNKNOWN" for a value the enum does
+/// not name).
+inline const char* error_code_name(ErrorCode code) { return kErrorCodeNames.name(code, "UNKNOWN"); }
+
+/// The stages of the pipeline, in the order a morph runs them. An error thrown by a function that
+/// runs several stages (morph_meshes) says which one failed; a caller that runs the first and
+/// last stages itself (the CLI reads, validates and exports) uses the same names.
+enum class Stage { None, Read, Validate, MapA, MapB, Overlay, Check, Export };
+
+/// "read", "validate", "map A", "map B", "overlay", "check", "export" (and "" for None): the
+/// names reports use (`failed_stage`) and progress callbacks receive.
+inline constexpr auto kStageNames = make_name_table<Stage>({
+    {Stage::None, ""},
+    {Stage::Read, "read"},
+    {Stage::Validate, "validate"},
+    {Stage::MapA, "map A"},
+    {Stage::MapB, "map B"},
+    {Stage::Overlay, "overlay"},
+    {Stage::Check, "check"},
+    {Stage::Export, "export"},
+});
+inline const char* stage_name(Stage stage) { return kStageNames.name(stage); }
 
 /// Where something is. Fields that are unknown stay at their defaults.
 struct Location {
@@ -76,11 +133,20 @@ class Error : public std::runtime_error {
   const Location& where() const { return where_; }
   /// The message without the location and code prefix.
   const std::string& message() const { return message_; }
+  /// The pipeline stage that failed, when the thrower ran several (Stage::None otherwise).
+  Stage stage() const { return stage_; }
+  /// The same error, marked as coming from `stage` (what() does not change).
+  Error in_stage(Stage stage) const {
+    Error e = *this;
+    e.stage_ = stage;
+    return e;
+  }
 
  private:
   ErrorCode code_;
   Location where_;
   std::string message_;
+  Stage stage_ = Stage::None;
 };
 
 /// Formats up to `limit` ids as "a, b, c, ... (N in all)".

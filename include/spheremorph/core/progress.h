@@ -26,8 +26,8 @@ inline void report_progress(const ProgressFn& progress, const std::string& stage
 /// when `outer` is. The result refers to `outer`, which must outlive it.
 inline ProgressFn nested_progress(const ProgressFn& outer, std::string outer_stage) {
   if (!outer) return {};
-  return [&outer, outer_stage = std::move(outer_stage)](
-             const std::string& stage, double fraction, const std::string& note) {
+  return [&outer, outer_stage = std::move(outer_stage)](const std::string& stage, double fraction,
+                                                        const std::string& note) {
     outer(outer_stage, fraction, note.empty() ? stage : stage + ": " + note);
   };
 }

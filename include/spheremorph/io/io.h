@@ -12,14 +12,25 @@
 #include <string_view>
 
 #include "spheremorph/core/mesh.h"
+#include "spheremorph/core/names.h"
 #include "spheremorph/core/soup.h"
 
 namespace spheremorph {
 
 enum class Format { Unknown, Obj, Off, Ply, Stl, Gltf, Glb };
 
+inline constexpr auto kFormatNames = make_name_table<Format>({
+    {Format::Obj, "obj"},
+    {Format::Off, "off"},
+    {Format::Ply, "ply"},
+    {Format::Stl, "stl"},
+    {Format::Gltf, "gltf"},
+    {Format::Glb, "glb"},
+    {Format::Unknown, "unknown"},
+});
+
 /// "obj", "off", "ply", "stl", "gltf", "glb", or "unknown".
-const char* format_name(Format format);
+inline const char* format_name(Format format) { return kFormatNames.name(format); }
 
 /// The format named by a path's extension (case-insensitive), or Unknown.
 Format format_from_extension(std::string_view path);

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "spheremorph/overlay/merged_mesh.h"
 
@@ -24,16 +25,23 @@ class Interpolator {
 
 class LinearInterpolator final : public Interpolator {
  public:
-  /// Keeps a reference: `merged` must outlive the interpolator.
-  explicit LinearInterpolator(const MergedMesh& merged) : merged_(merged) {}
+  /// Owns copies of the two ends (`merged.PA`, `merged.PB`, #V × 3 each), so it may outlive
+  /// `merged`. \throw Error(InvalidArgument) when PA and PB do not have the same rows.
+  explicit LinearInterpolator(const MergedMesh& merged);
+  /// The same from the two ends directly (moved in). \pre PA and PB are #V × 3 (the same #V).
+  /// \throw Error(InvalidArgument) when their rows differ.
+  LinearInterpolator(Eigen::MatrixX3d PA, Eigen::MatrixX3d PB);
   std::string name() const override { return "linear"; }
+  /// (1 − t)·PA + t·PB; exactly PA at t = 0 and PB at t = 1.
+  /// \throw Error(InvalidArgument) unless 0 <= t <= 1.
   Eigen::MatrixX3d positions(double t) const override;
 
  private:
-  const MergedMesh& merged_;
+  Eigen::MatrixX3d PA_, PB_;
 };
 
 /// Evenly spaced times: t_i = i / (n - 1), so 0 and 1 are included (n >= 2; n = 1 gives {0}).
+/// \throw Error(InvalidArgument) for n < 1.
 std::vector<double> frame_times(int n);
 
 }  // namespace spheremorph

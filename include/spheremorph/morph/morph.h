@@ -8,8 +8,9 @@
 #include <string>
 #include <string_view>
 
-#include "spheremorph/overlay/merged_check.h"
 #include "spheremorph/core/mesh.h"
+#include "spheremorph/core/names.h"
+#include "spheremorph/overlay/merged_check.h"
 #include "spheremorph/overlay/overlay.h"
 #include "spheremorph/sphere/sphere_map.h"
 
@@ -20,15 +21,25 @@ namespace spheremorph {
 /// (the paper's "no alignment" baseline; kept forever). Auto: feature detection, alignment and
 /// pairing (not built yet: asking for it is Error(InvalidArgument)).
 enum class FeatureMode { Off, Auto };
-const char* feature_mode_name(FeatureMode mode);                       ///< "off", "auto"
-std::optional<FeatureMode> parse_feature_mode(std::string_view name);  ///< nullopt when unknown
+
+inline constexpr auto kFeatureModeNames = make_name_table<FeatureMode>({
+    {FeatureMode::Off, "off"},
+    {FeatureMode::Auto, "auto"},
+});
+/// "off", "auto".
+inline const char* feature_mode_name(FeatureMode mode) { return kFeatureModeNames.name(mode); }
+/// nullopt when `name` is none of them.
+inline std::optional<FeatureMode> parse_feature_mode(std::string_view name) {
+  return kFeatureModeNames.parse(name);
+}
 
 struct MorphOptions {
   FeatureMode features = FeatureMode::Off;
   SphereMapOptions map;  ///< used for both meshes (its progress callback is wrapped per mesh)
   OverlayOptions overlay;
-  /// Stage ("map A", "map B", "overlay", "check"), fraction done (-1 unknown), note.
-  std::function<void(const std::string& stage, double fraction, const std::string& note)> progress;
+  /// Reported under the stages "map A", "map B" (the map's own stage leads the note: "init: ..."),
+  /// "overlay" (the note names the overlay's stage) and "check".
+  ProgressFn progress;
 };
 
 struct MorphSeconds {

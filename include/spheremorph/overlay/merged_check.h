@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <string>
 
-#include "spheremorph/overlay/merged_mesh.h"
 #include "spheremorph/core/mesh.h"
+#include "spheremorph/overlay/merged_mesh.h"
 
 namespace spheremorph {
 

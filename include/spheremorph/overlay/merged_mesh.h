@@ -14,6 +14,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "spheremorph/core/names.h"
+
 namespace spheremorph {
 
 enum class MergedOrigin : std::uint8_t {
@@ -23,8 +25,16 @@ enum class MergedOrigin : std::uint8_t {
   Crossing = 3,  ///< the crossing of the interiors of an edge of A and an edge of B
 };
 
+inline constexpr auto kMergedOriginNames = make_name_table<MergedOrigin>({
+    {MergedOrigin::VertexA, "vertex_a"},
+    {MergedOrigin::VertexB, "vertex_b"},
+    {MergedOrigin::VertexAB, "vertex_ab"},
+    {MergedOrigin::Crossing, "crossing"},
+});
 /// "vertex_a", "vertex_b", "vertex_ab", "crossing".
-const char* merged_origin_name(MergedOrigin origin);
+inline const char* merged_origin_name(MergedOrigin origin) {
+  return kMergedOriginNames.name(origin);
+}
 
 struct MergedMesh {
   Eigen::MatrixX3i F;   ///< merged triangles, counter-clockwise seen from outside

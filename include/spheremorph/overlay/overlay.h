@@ -24,8 +24,8 @@
 #include <functional>
 #include <string>
 
-#include "spheremorph/overlay/merged_mesh.h"
 #include "spheremorph/core/mesh.h"
+#include "spheremorph/overlay/merged_mesh.h"
 
 namespace spheremorph {
 

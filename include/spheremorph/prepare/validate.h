@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "spheremorph/core/errors.h"
+#include "spheremorph/core/names.h"
 #include "spheremorph/core/soup.h"
 
 namespace spheremorph {
@@ -37,6 +38,12 @@ struct PatchInfo {
 };
 
 enum class Orientation { Outward, Inward, Undefined };
+
+/// "outward", "inward"; Undefined has no name (reports write null).
+inline constexpr auto kOrientationNames = make_name_table<Orientation>({
+    {Orientation::Outward, "outward"},
+    {Orientation::Inward, "inward"},
+});
 
 struct ValidationReport {
   // Counts.

@@ -1,14 +1,15 @@
-// morph_json.h: the JSON report of a morph (`spheremorph morph --report`).
+// morph_json.h: the library's part of the morph report (`spheremorph morph --report`) as a JSON
+// value.
 #pragma once
 
-#include <string>
-
 #include "spheremorph/morph/morph.h"
+#include "spheremorph/report/json.h"
 
 namespace spheremorph {
 
-/// The library's part of the morph report: both maps (sphere_map_json), the overlay's counts and
-/// seconds, predicted vs actual merged size, and every invariant check, as a JSON object.
-std::string morph_json(const MorphResult& result, const MorphOptions& options);
+/// `features`, both maps (sphere_map_json), the overlay's counts and seconds with predicted
+/// against actual merged size, the merged mesh's counts by vertex origin, every invariant, and
+/// `seconds` {map_a, map_b, overlay, check} (docs/morph.md lists the keys). Never throws.
+Json morph_json(const MorphResult& result, const MorphOptions& options);
 
 }  // namespace spheremorph

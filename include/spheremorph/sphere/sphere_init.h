@@ -8,15 +8,14 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <functional>
 #include <string>
 
 #include "spheremorph/core/mesh.h"
+#include "spheremorph/core/progress.h"
 
 namespace spheremorph {
 
-/// Progress of a long stage: `fraction` in [0, 1] (or -1 when unknown), a short note.
-using ProgressFn = std::function<void(double fraction, const std::string& note)>;
+// Every initialiser reports its progress under the stage "init".
 
 struct InitResult {
   Eigen::MatrixX3d S;  ///< #V x 3 unit vectors

@@ -7,21 +7,45 @@
 #include <string>
 #include <string_view>
 
-#include "spheremorph/sphere/certificate.h"
 #include "spheremorph/core/mesh.h"
+#include "spheremorph/core/names.h"
+#include "spheremorph/sphere/certificate.h"
 #include "spheremorph/sphere/normalise.h"
 #include "spheremorph/sphere/sphere_init.h"
 #include "spheremorph/sphere/sphere_optimise.h"
 
 namespace spheremorph {
 
+/// The initial map (paper §3.1: laplace, thermal; ours: tutte, progressive).
 enum class SphereInit { Laplace, Thermal, Tutte, Progressive };
+/// The optimisation's objective (paper eq. 5, or the area variant of eqs. 2–3).
 enum class SphereObjective { Paper, Area };
 
-const char* sphere_init_name(SphereInit init);  ///< "laplace", "thermal", "tutte"
-std::optional<SphereInit> parse_sphere_init(std::string_view name);  ///< nullopt when unknown
-const char* sphere_objective_name(SphereObjective objective);        ///< "paper", "area"
-std::optional<SphereObjective> parse_sphere_objective(std::string_view name);
+inline constexpr auto kSphereInitNames = make_name_table<SphereInit>({
+    {SphereInit::Laplace, "laplace"},
+    {SphereInit::Thermal, "thermal"},
+    {SphereInit::Tutte, "tutte"},
+    {SphereInit::Progressive, "progressive"},
+});
+inline constexpr auto kSphereObjectiveNames = make_name_table<SphereObjective>({
+    {SphereObjective::Paper, "paper"},
+    {SphereObjective::Area, "area"},
+});
+
+/// "laplace", "thermal", "tutte", "progressive".
+inline const char* sphere_init_name(SphereInit init) { return kSphereInitNames.name(init); }
+/// nullopt when `name` is none of them.
+inline std::optional<SphereInit> parse_sphere_init(std::string_view name) {
+  return kSphereInitNames.parse(name);
+}
+/// "paper", "area".
+inline const char* sphere_objective_name(SphereObjective objective) {
+  return kSphereObjectiveNames.name(objective);
+}
+/// nullopt when `name` is none of them.
+inline std::optional<SphereObjective> parse_sphere_objective(std::string_view name) {
+  return kSphereObjectiveNames.parse(name);
+}
 
 struct SphereMapOptions {
   /// progressive: on the benchmark (bench/sphere_map) it certified every usable shared mesh,
@@ -31,8 +55,8 @@ struct SphereMapOptions {
   SphereObjective objective = SphereObjective::Paper;
   OptimiseOptions optimise;  ///< max_iterations, tolerance, unit_targets
   int laplace_max_iterations = 20000;
-  /// Stage name ("init", "optimise", "certify") and fraction done (-1 when unknown).
-  std::function<void(const std::string& stage, double fraction, const std::string& note)> progress;
+  /// Reported under the stages "init", "optimise" and "certify".
+  ProgressFn progress;
 };
 
 struct SphereMapStats {

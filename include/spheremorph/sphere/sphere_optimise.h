@@ -32,7 +32,7 @@ struct OptimiseOptions {
   double shrink = 0.5;
   /// Start by rotating the map rigidly to maximise the objective (kept only if no face folds).
   bool align_rotation = true;
-  ProgressFn progress;
+  ProgressFn progress;  ///< reported under the stage "optimise"
 };
 
 struct OptimiseResult {

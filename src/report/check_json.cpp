@@ -1,20 +1,15 @@
-// report_json.cpp: the validation report as JSON (nlohmann::json, linked privately).
-#include "spheremorph/report/report_json.h"
+// check_json.cpp: the validation report and the check / repair object as JSON values.
+#include "spheremorph/report/check_json.h"
 
-#include <cmath>
-#include <nlohmann/json.hpp>
 #include <string>
 
 namespace spheremorph {
 namespace {
 
-using json = nlohmann::ordered_json;
-
-/// A double, or null when it is NaN or infinite (JSON has no such numbers).
-json number(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+using json = Json;
 
 json point(const std::array<double, 3>& p) {
-  return json::array({number(p[0]), number(p[1]), number(p[2])});
+  return json::array({json_number(p[0]), json_number(p[1]), json_number(p[2])});
 }
 
 json sample(const IdSample& s) { return json{{"count", s.count}, {"first", s.first}}; }
@@ -37,18 +32,6 @@ json patch(const PatchInfo& p) {
               {"euler_characteristic", p.euler_characteristic},
               {"orientable", p.orientable},
               {"genus", genus(p.genus)}};
-}
-
-const char* orientation_name(Orientation o) {
-  switch (o) {
-    case Orientation::Outward:
-      return "outward";
-    case Orientation::Inward:
-      return "inward";
-    case Orientation::Undefined:
-      break;
-  }
-  return nullptr;
 }
 
 json report_object(const ValidationReport& report) {
@@ -91,11 +74,11 @@ json report_object(const ValidationReport& report) {
   j["closed"] = report.closed();
   j["manifold"] = report.manifold();
 
-  j["surface_area"] = number(report.surface_area);
-  j["signed_volume"] = number(report.signed_volume);
+  j["surface_area"] = json_number(report.surface_area);
+  j["signed_volume"] = json_number(report.signed_volume);
   j["bbox_min"] = point(report.bbox_min);
   j["bbox_max"] = point(report.bbox_max);
-  const char* orientation = orientation_name(report.orientation);
+  const char* orientation = kOrientationNames.name(report.orientation, nullptr);
   j["orientation"] = orientation ? json(orientation) : json(nullptr);
 
   j["usable"] = report.usable();
@@ -105,7 +88,6 @@ json report_object(const ValidationReport& report) {
   }
   j["problems"] = problems;
   j["warnings"] = report.warnings;
-  // Messages carry file names, which need not be UTF-8: replace bad bytes instead of throwing.
   return j;
 }
 
@@ -115,19 +97,12 @@ json diagnostics(const std::vector<Diagnostic>& ds) {
   return a;
 }
 
-// Invalid UTF-8 (file names, tokens from a file) is replaced, never an exception.
-std::string dump(const json& j, int indent) {
-  return j.dump(indent, ' ', false, json::error_handler_t::replace);
-}
-
 }  // namespace
 
-std::string to_json(const ValidationReport& report, int indent) {
-  return dump(report_object(report), indent);
-}
+Json validation_json(const ValidationReport& report) { return report_object(report); }
 
-std::string check_json(const std::string& file, const PolygonSoup& as_read, const PrepareResult& p,
-                       int indent, const std::string* output) {
+Json check_json(const std::string& file, const PolygonSoup& as_read, const PrepareResult& p,
+                const std::string* output) {
   const ValidationReport& r = p.before;  // the file as read: comparable with meshcheck.py
   json j;
   j["file"] = file;
@@ -149,18 +124,14 @@ std::string check_json(const std::string& file, const PolygonSoup& as_read, cons
   json warnings = as_read.warnings;
   for (const auto& w : p.after.warnings) warnings.push_back(w);
   j["warnings"] = warnings;
-  json fixes = json::array();
-  for (const auto& f : p.fixes) {
-    fixes.push_back({{"step", f.step}, {"count", f.count}, {"message", f.message}});
-  }
-  j["fixes"] = fixes;
+  j["fixes"] = fixes_json(p.fixes);
   if (output) j["output"] = output->empty() ? json(nullptr) : json(*output);
   j["as_read"] = report_object(p.before);
   j["after_fixes"] = report_object(p.after);
-  return dump(j, indent);
+  return j;
 }
 
-std::string check_failure_json(const std::string& file, const Error& e, int indent) {
+Json check_failure_json(const std::string& file, const Error& e) {
   json j;
   j["file"] = file;
   j["format"] = nullptr;
@@ -179,7 +150,7 @@ std::string check_failure_json(const std::string& file, const Error& e, int inde
   j["fixes"] = json::array();
   j["as_read"] = nullptr;
   j["after_fixes"] = nullptr;
-  return dump(j, indent);
+  return j;
 }
 
 }  // namespace spheremorph

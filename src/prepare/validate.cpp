@@ -305,139 +305,187 @@ struct HalfEdge {
   Id start() const { return up() ? cmin : cmax; }  // the corner it leaves from
 };
 
-/// The analysis with ids of type Id (std::uint32_t when every count fits, else std::uint64_t).
+/// What the passes of analyse() share: the soup and its arrays, the report and details they
+/// fill, and the arrays one pass leaves for later ones (each comment names the pass that fills
+/// it). Id is std::uint32_t when every count fits, else std::uint64_t.
 template <class Id>
-void analyse(const PolygonSoup& soup, ValidationReport& r, Details& d) {
-  const auto& P = soup.positions;
-  const auto& I = soup.indices;
-  const auto& O = soup.offsets;
+struct Analysis {
+  static constexpr Id kNone = std::numeric_limits<Id>::max();
+
+  Analysis(const PolygonSoup& s, ValidationReport& report, Details& details)
+      : soup(s), r(report), d(details) {}
+
+  const PolygonSoup& soup;
+  ValidationReport& r;
+  Details& d;
+  const std::vector<Vec3>& P = soup.positions;
+  const std::vector<std::int32_t>& I = soup.indices;
+  const std::vector<i64>& O = soup.offsets;
   const Id nv = static_cast<Id>(soup.vertex_count());
   const Id nf = static_cast<Id>(soup.face_count());
   const Id nc = static_cast<Id>(I.size());
-  constexpr Id kNone = std::numeric_limits<Id>::max();
-  r.vertices = soup.vertex_count();
-  r.faces = soup.face_count();
 
-  // ---- Faces: sizes, short faces, repeated indices.
-  std::vector<std::uint8_t> repeats(nf, 0);
-  {
-    std::vector<i64> small_sizes(17, 0);
-    std::vector<std::int32_t> scratch;
-    IdSample few;
-    for (Id f = 0; f < nf; ++f) {
-      const i64 n = O[f + 1] - O[f];
-      const std::int32_t* c = I.data() + O[f];
-      if (n < 17) {
-        ++small_sizes[n];
-      } else {
-        ++r.faces_by_size[n];
-      }
-      bool rep = false;
-      if (n <= 16) {
-        for (i64 i = 1; i < n && !rep; ++i) {
-          for (i64 j = 0; j < i && !rep; ++j) rep = c[i] == c[j];
-        }
-      } else {
-        scratch.assign(c, c + n);
-        std::sort(scratch.begin(), scratch.end());
-        rep = std::adjacent_find(scratch.begin(), scratch.end()) != scratch.end();
-      }
-      repeats[f] = rep;
-      if (n < 3) add_sample(soup, false, f, r.faces_fewer_than_3, nullptr);
-      if (rep) add_sample(soup, false, f, r.faces_repeating_index, nullptr);
-      if (n < 3 || rep) add_sample(soup, false, f, few, &d.few);
-    }
-    d.few_count = few.count;
-    for (i64 n = 0; n < 17; ++n) {
-      if (small_sizes[n]) r.faces_by_size[n] = small_sizes[n];
-    }
-  }
+  std::vector<std::uint8_t> repeats;  // count_face_sizes: per face, 1 when an index repeats
+  std::vector<std::uint8_t> used;     // check_vertices: per vertex, 1 when a face uses it
+  // bucket_half_edges: the half-edges of smaller vertex v are half_edges[bucket[v], bucket[v + 1])
+  // (both freed by classify_edges).
+  std::vector<Id> bucket;
+  std::vector<HalfEdge<Id>> half_edges;
+  // join_across_edges: at the corner each half-edge of a manifold edge leaves from, the
+  // neighbour face << 1 | (both traverse the edge alike); kNone elsewhere. count_boundary_loops
+  // reuses it, and `fan`, for its own union-find, then frees both.
+  std::vector<Id> across;
+  std::vector<Id> fan;    // join_across_edges: per corner, the root (smallest corner) of its fan
+  std::vector<Id> patch;  // join_across_edges: per face, its patch's root; number_patches: index
+  std::vector<PatchInfo> info;         // number_patches: per patch, in order of first face
+  std::vector<i64> first_face;         // number_patches: per patch, its first face
+  std::vector<HalfEdge<Id>> boundary;  // classify_edges: the boundary edges, in bucket order
+  double diag = 0;                     // bounding_box: the length of the bbox diagonal
+  long double volume_origin = 0;       // face_geometry: 6 x the signed volume about the origin
+  long double volume_centred = 0;      // face_geometry: the same about the bbox centre
+};
 
-  // ---- Vertices: referenced, non-finite.
-  std::vector<std::uint8_t> used(nv, 0);
-  for (std::int32_t v : I) used[v] = 1;
-  for (Id v = 0; v < nv; ++v) {
-    if (used[v]) {
-      ++d.referenced;
+/// Face sizes, faces with fewer than 3 corners and faces that repeat an index (`repeats`).
+template <class Id>
+void count_face_sizes(Analysis<Id>& ctx) {
+  const auto& I = ctx.I;
+  const auto& O = ctx.O;
+  ValidationReport& r = ctx.r;
+  ctx.repeats.assign(ctx.nf, 0);
+  std::vector<i64> small_sizes(17, 0);
+  std::vector<std::int32_t> scratch;
+  IdSample few;
+  for (Id f = 0; f < ctx.nf; ++f) {
+    const i64 n = O[f + 1] - O[f];
+    const std::int32_t* c = I.data() + O[f];
+    if (n < 17) {
+      ++small_sizes[n];
     } else {
-      add_sample(soup, true, v, r.unreferenced_vertices, &d.unreferenced);
+      ++r.faces_by_size[n];
     }
-    if (!finite(P[v])) add_sample(soup, true, v, r.nonfinite_vertices, &d.nonfinite);
-  }
-
-  // ---- Duplicate faces: the same sorted corner list (with multiplicity) as an earlier face.
-  {
-    std::vector<std::int32_t> a, b;
-    auto sorted_corners = [&](i64 f, std::vector<std::int32_t>& out) {
-      out.assign(I.begin() + O[f], I.begin() + O[f + 1]);
-      std::sort(out.begin(), out.end());
-    };
-    auto hash = [&](i64 f) {
-      const i64 n = O[f + 1] - O[f];
-      u64 h = mix64(static_cast<u64>(n) + 0x51ed270b27a1f0c5ULL);
-      if (n == 3) {
-        std::int32_t x = I[O[f]], y = I[O[f] + 1], z = I[O[f] + 2];
-        if (x > y) std::swap(x, y);
-        if (y > z) std::swap(y, z);
-        if (x > y) std::swap(x, y);
-        for (std::int32_t v : {x, y, z}) h = mix64(h ^ static_cast<u64>(v));
-      } else {
-        sorted_corners(f, a);
-        for (std::int32_t v : a) h = mix64(h ^ static_cast<u64>(v));
+    bool rep = false;
+    if (n <= 16) {
+      for (i64 i = 1; i < n && !rep; ++i) {
+        for (i64 j = 0; j < i && !rep; ++j) rep = c[i] == c[j];
       }
-      return h;
-    };
-    auto same = [&](i64 f, i64 g) {
-      if (O[f + 1] - O[f] != O[g + 1] - O[g]) return false;
+    } else {
+      scratch.assign(c, c + n);
+      std::sort(scratch.begin(), scratch.end());
+      rep = std::adjacent_find(scratch.begin(), scratch.end()) != scratch.end();
+    }
+    ctx.repeats[f] = rep;
+    if (n < 3) add_sample(ctx.soup, false, f, r.faces_fewer_than_3, nullptr);
+    if (rep) add_sample(ctx.soup, false, f, r.faces_repeating_index, nullptr);
+    if (n < 3 || rep) add_sample(ctx.soup, false, f, few, &ctx.d.few);
+  }
+  ctx.d.few_count = few.count;
+  for (i64 n = 0; n < 17; ++n) {
+    if (small_sizes[n]) r.faces_by_size[n] = small_sizes[n];
+  }
+}
+
+/// Referenced (`used`), unreferenced and non-finite vertices.
+template <class Id>
+void check_vertices(Analysis<Id>& ctx) {
+  ctx.used.assign(ctx.nv, 0);
+  for (std::int32_t v : ctx.I) ctx.used[v] = 1;
+  for (Id v = 0; v < ctx.nv; ++v) {
+    if (ctx.used[v]) {
+      ++ctx.d.referenced;
+    } else {
+      add_sample(ctx.soup, true, v, ctx.r.unreferenced_vertices, &ctx.d.unreferenced);
+    }
+    if (!finite(ctx.P[v])) {
+      add_sample(ctx.soup, true, v, ctx.r.nonfinite_vertices, &ctx.d.nonfinite);
+    }
+  }
+}
+
+/// Duplicate faces: the same sorted corner list (with multiplicity) as an earlier face.
+template <class Id>
+void find_duplicate_faces(Analysis<Id>& ctx) {
+  const auto& I = ctx.I;
+  const auto& O = ctx.O;
+  std::vector<std::int32_t> a, b;
+  auto sorted_corners = [&](i64 f, std::vector<std::int32_t>& out) {
+    out.assign(I.begin() + O[f], I.begin() + O[f + 1]);
+    std::sort(out.begin(), out.end());
+  };
+  auto hash = [&](i64 f) {
+    const i64 n = O[f + 1] - O[f];
+    u64 h = mix64(static_cast<u64>(n) + 0x51ed270b27a1f0c5ULL);
+    if (n == 3) {
+      std::int32_t x = I[O[f]], y = I[O[f] + 1], z = I[O[f] + 2];
+      if (x > y) std::swap(x, y);
+      if (y > z) std::swap(y, z);
+      if (x > y) std::swap(x, y);
+      for (std::int32_t v : {x, y, z}) h = mix64(h ^ static_cast<u64>(v));
+    } else {
       sorted_corners(f, a);
-      sorted_corners(g, b);
-      return a == b;
-    };
-    i64 count = 0;
-    FirstK<std::pair<i64, i64>> first;
-    find_repeats(
-        static_cast<i64>(nf), [](i64) { return true; }, hash, same,
-        [&](i64 f, i64 g) {
-          ++count;
-          first.offer(f, {f, g});
-        });
-    for (const auto& [f, g] : first.sorted()) {
-      add_sample(soup, false, f, r.duplicate_faces, &d.duplicate);
-      d.duplicate_of.push_back(g);
+      for (std::int32_t v : a) h = mix64(h ^ static_cast<u64>(v));
     }
-    r.duplicate_faces.count = count;
+    return h;
+  };
+  auto same = [&](i64 f, i64 g) {
+    if (O[f + 1] - O[f] != O[g + 1] - O[g]) return false;
+    sorted_corners(f, a);
+    sorted_corners(g, b);
+    return a == b;
+  };
+  i64 count = 0;
+  FirstK<std::pair<i64, i64>> first;
+  find_repeats(
+      static_cast<i64>(ctx.nf), [](i64) { return true; }, hash, same,
+      [&](i64 f, i64 g) {
+        ++count;
+        first.offer(f, {f, g});
+      });
+  for (const auto& [f, g] : first.sorted()) {
+    add_sample(ctx.soup, false, f, ctx.r.duplicate_faces, &ctx.d.duplicate);
+    ctx.d.duplicate_of.push_back(g);
   }
+  ctx.r.duplicate_faces.count = count;
+}
 
-  // ---- Duplicate positions among referenced vertices (== on doubles: -0 equals 0, NaN nothing).
-  {
-    auto include = [&](i64 v) {
-      return used[v] && !std::isnan(P[v][0]) && !std::isnan(P[v][1]) && !std::isnan(P[v][2]);
-    };
-    auto hash = [&](i64 v) {
-      u64 h = 0x243f6a8885a308d3ULL;
-      for (int k = 0; k < 3; ++k) {
-        const double x = P[v][k] + 0.0;  // -0 becomes +0
-        u64 bits;
-        std::memcpy(&bits, &x, sizeof bits);
-        h = mix64(h ^ bits);
-      }
-      return h;
-    };
-    auto same = [&](i64 v, i64 w) { return P[v] == P[w]; };
-    i64 count = 0;
-    FirstK<i64> first;
-    find_repeats(static_cast<i64>(nv), include, hash, same, [&](i64 v, i64) {
-      ++count;
-      first.offer(v, v);
-    });
-    for (i64 v : first.sorted()) {
-      add_sample(soup, true, v, r.duplicate_positions, &d.duplicate_positions);
+/// Duplicate positions among referenced vertices (== on doubles: -0 equals 0, NaN nothing).
+template <class Id>
+void find_duplicate_positions(Analysis<Id>& ctx) {
+  const auto& P = ctx.P;
+  auto include = [&](i64 v) {
+    return ctx.used[v] && !std::isnan(P[v][0]) && !std::isnan(P[v][1]) && !std::isnan(P[v][2]);
+  };
+  auto hash = [&](i64 v) {
+    u64 h = 0x243f6a8885a308d3ULL;
+    for (int k = 0; k < 3; ++k) {
+      const double x = P[v][k] + 0.0;  // -0 becomes +0
+      u64 bits;
+      std::memcpy(&bits, &x, sizeof bits);
+      h = mix64(h ^ bits);
     }
-    r.duplicate_positions.count = count;
+    return h;
+  };
+  auto same = [&](i64 v, i64 w) { return P[v] == P[w]; };
+  i64 count = 0;
+  FirstK<i64> first;
+  find_repeats(static_cast<i64>(ctx.nv), include, hash, same, [&](i64 v, i64) {
+    ++count;
+    first.offer(v, v);
+  });
+  for (i64 v : first.sorted()) {
+    add_sample(ctx.soup, true, v, ctx.r.duplicate_positions, &ctx.d.duplicate_positions);
   }
+  ctx.r.duplicate_positions.count = count;
+}
 
-  // ---- Half-edges, bucketed by their smaller vertex, in corner order within equal vertices.
-  std::vector<Id> bucket(static_cast<std::size_t>(nv) + 1, 0);
+/// Half-edges (`half_edges`), bucketed by their smaller vertex (`bucket`), in corner order
+/// within equal vertices.
+template <class Id>
+void bucket_half_edges(Analysis<Id>& ctx) {
+  const auto& I = ctx.I;
+  const auto& O = ctx.O;
+  const Id nv = ctx.nv, nf = ctx.nf;
+  std::vector<Id>& bucket = ctx.bucket;
+  bucket.assign(static_cast<std::size_t>(nv) + 1, 0);
   for (Id f = 0; f < nf; ++f) {
     for (i64 c = O[f], end = O[f + 1]; c < end; ++c) {
       const std::int32_t a = I[c], b = I[c + 1 < end ? c + 1 : O[f]];
@@ -445,8 +493,8 @@ void analyse(const PolygonSoup& soup, ValidationReport& r, Details& d) {
     }
   }
   for (Id v = 0; v < nv; ++v) bucket[v + 1] += bucket[v];
-  const Id nh = bucket[nv];
-  std::vector<HalfEdge<Id>> half_edges(nh);
+  std::vector<HalfEdge<Id>>& half_edges = ctx.half_edges;
+  half_edges.resize(bucket[nv]);
   {
     std::vector<Id> fill(bucket.begin(), bucket.end() - 1);
     for (Id f = 0; f < nf; ++f) {
@@ -477,24 +525,31 @@ void analyse(const PolygonSoup& soup, ValidationReport& r, Details& d) {
       std::stable_sort(first, last, less);
     }
   }
-  // Calls visit(first, last) for the half-edges of every edge, in bucket order.
-  auto for_each_edge = [&](auto visit) {
-    for (Id v = 0; v < nv; ++v) {
-      for (Id i = bucket[v], end = bucket[v + 1]; i < end;) {
-        Id j = i + 1;
-        while (j < end && half_edges[j].other() == half_edges[i].other()) ++j;
-        visit(half_edges.data() + i, half_edges.data() + j);
-        i = j;
-      }
-    }
-  };
+}
 
-  // ---- Edges, first pass: fans (corner unions), patches (face unions), and for every manifold
-  // edge the neighbour across it, stored at the corner each half-edge leaves from.
-  DisjointSets<Id> fans(nc), patches(nf);
-  std::vector<Id> across(nc, kNone);  // neighbour face << 1 | (both traverse the edge alike)
+/// Calls visit(first, last) for the half-edges of every edge, in bucket order.
+template <class Id, class Visit>
+void for_each_edge(const Analysis<Id>& ctx, Visit visit) {
+  const auto& half_edges = ctx.half_edges;
+  for (Id v = 0; v < ctx.nv; ++v) {
+    for (Id i = ctx.bucket[v], end = ctx.bucket[v + 1]; i < end;) {
+      Id j = i + 1;
+      while (j < end && half_edges[j].other() == half_edges[i].other()) ++j;
+      visit(half_edges.data() + i, half_edges.data() + j);
+      i = j;
+    }
+  }
+}
+
+/// Edges, first pass: their number, fans (corner unions), patches (face unions), and for every
+/// manifold edge the neighbour across it (`across`).
+template <class Id>
+void join_across_edges(Analysis<Id>& ctx) {
+  DisjointSets<Id> fans(ctx.nc), patches(ctx.nf);
+  std::vector<Id>& across = ctx.across;
+  across.assign(ctx.nc, Analysis<Id>::kNone);
   i64 edge_count = 0;
-  for_each_edge([&](const HalfEdge<Id>* h, const HalfEdge<Id>* end) {
+  for_each_edge(ctx, [&](const HalfEdge<Id>* h, const HalfEdge<Id>* end) {
     ++edge_count;
     for (const HalfEdge<Id>* k = h + 1; k < end; ++k) {
       fans.unite(h->cmin, k->cmin);
@@ -507,69 +562,82 @@ void analyse(const PolygonSoup& soup, ValidationReport& r, Details& d) {
       across[h[1].start()] = static_cast<Id>(h[0].face << 1 | same);
     }
   });
-  r.edges = edge_count;
-  std::vector<Id> fan = std::move(fans).take_roots();
-  std::vector<Id> patch = std::move(patches).take_roots();
+  ctx.r.edges = edge_count;
+  ctx.fan = std::move(fans).take_roots();
+  ctx.patch = std::move(patches).take_roots();
+}
 
-  // ---- Non-manifold vertices: more than one fan.
-  {
-    std::vector<std::uint8_t> fan_count(nv, 0);
-    for (Id c = 0; c < nc; ++c) {
-      if (fan[c] == c && fan_count[I[c]] < 2) ++fan_count[I[c]];
-    }
-    for (Id v = 0; v < nv; ++v) {
-      if (fan_count[v] > 1)
-        add_sample(soup, true, v, r.nonmanifold_vertices, &d.nonmanifold_vertices);
+/// Non-manifold vertices: more than one fan.
+template <class Id>
+void find_nonmanifold_vertices(Analysis<Id>& ctx) {
+  std::vector<std::uint8_t> fan_count(ctx.nv, 0);
+  for (Id c = 0; c < ctx.nc; ++c) {
+    if (ctx.fan[c] == c && fan_count[ctx.I[c]] < 2) ++fan_count[ctx.I[c]];
+  }
+  for (Id v = 0; v < ctx.nv; ++v) {
+    if (fan_count[v] > 1)
+      add_sample(ctx.soup, true, v, ctx.r.nonmanifold_vertices, &ctx.d.nonmanifold_vertices);
+  }
+}
+
+/// Components: referenced vertices joined through faces, numbered by first face, reported
+/// largest first.
+template <class Id>
+void count_components(Analysis<Id>& ctx) {
+  const auto& I = ctx.I;
+  const auto& O = ctx.O;
+  const Id nv = ctx.nv, nf = ctx.nf;
+  DisjointSets<Id> vertices(nv);
+  for (Id f = 0; f < nf; ++f) {
+    for (i64 c = O[f] + 1; c < O[f + 1]; ++c) {
+      vertices.unite(static_cast<Id>(I[O[f]]), static_cast<Id>(I[c]));
     }
   }
-
-  // ---- Components: referenced vertices joined through faces, numbered by first face.
-  {
-    DisjointSets<Id> vertices(nv);
-    for (Id f = 0; f < nf; ++f) {
-      for (i64 c = O[f] + 1; c < O[f + 1]; ++c) {
-        vertices.unite(static_cast<Id>(I[O[f]]), static_cast<Id>(I[c]));
-      }
+  constexpr Id kNone = Analysis<Id>::kNone;
+  std::vector<Id> component_of_root(nv, kNone);
+  std::vector<i64> faces_per_component, first_face;
+  for (Id f = 0; f < nf; ++f) {
+    if (O[f + 1] == O[f]) continue;
+    Id& k = component_of_root[vertices.find(static_cast<Id>(I[O[f]]))];
+    if (k == kNone) {
+      k = static_cast<Id>(faces_per_component.size());
+      faces_per_component.push_back(0);
+      first_face.push_back(f);
     }
-    std::vector<Id> component_of_root(nv, kNone);
-    std::vector<i64> faces_per_component, first_face;
-    for (Id f = 0; f < nf; ++f) {
-      if (O[f + 1] == O[f]) continue;
-      Id& k = component_of_root[vertices.find(static_cast<Id>(I[O[f]]))];
-      if (k == kNone) {
-        k = static_cast<Id>(faces_per_component.size());
-        faces_per_component.push_back(0);
-        first_face.push_back(f);
-      }
-      ++faces_per_component[k];
-    }
-    r.components = static_cast<i64>(faces_per_component.size());
-    std::vector<std::size_t> order(faces_per_component.size());
-    std::iota(order.begin(), order.end(), std::size_t{0});
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
-      return faces_per_component[x] > faces_per_component[y];
-    });
-    for (std::size_t k : order) {
-      r.component_faces.push_back(faces_per_component[k]);
-      d.component_first_face.push_back(first_face[k]);
-    }
+    ++faces_per_component[k];
   }
+  ctx.r.components = static_cast<i64>(faces_per_component.size());
+  std::vector<std::size_t> order(faces_per_component.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
+    return faces_per_component[x] > faces_per_component[y];
+  });
+  for (std::size_t k : order) {
+    ctx.r.component_faces.push_back(faces_per_component[k]);
+    ctx.d.component_first_face.push_back(first_face[k]);
+  }
+}
 
-  // ---- Patches: the root of a face set is its smallest face, so numbering in face order can
-  // overwrite the roots in place: patch[f] becomes the patch index of face f.
-  std::vector<PatchInfo> info;
-  std::vector<i64> first_face;
+/// Patches (`info`, `first_face`) with their faces and vertices (fans). The root of a face set
+/// is its smallest face, so numbering in face order can overwrite the roots in place: `patch[f]`
+/// becomes the patch index of face f.
+template <class Id>
+void number_patches(Analysis<Id>& ctx) {
+  const auto& O = ctx.O;
+  const Id nf = ctx.nf;
+  std::vector<Id>& patch = ctx.patch;
+  std::vector<PatchInfo>& info = ctx.info;
   {
     std::size_t roots = 0;
     for (Id f = 0; f < nf; ++f) roots += patch[f] == f;
     info.reserve(roots);
-    first_face.reserve(roots);
+    ctx.first_face.reserve(roots);
   }
   for (Id f = 0; f < nf; ++f) {
     if (patch[f] == f) {
       patch[f] = static_cast<Id>(info.size());
       info.emplace_back();
-      first_face.push_back(f);
+      ctx.first_face.push_back(f);
     } else {
       patch[f] = patch[patch[f]];
     }
@@ -577,25 +645,31 @@ void analyse(const PolygonSoup& soup, ValidationReport& r, Details& d) {
   }
   for (Id f = 0; f < nf; ++f) {
     for (i64 c = O[f]; c < O[f + 1]; ++c) {
-      if (fan[c] == static_cast<Id>(c)) ++info[patch[f]].vertices;
+      if (ctx.fan[c] == static_cast<Id>(c)) ++info[patch[f]].vertices;
     }
   }
+}
 
-  // ---- Edges, second pass: kinds per patch and overall, the boundary edges for the loops.
-  std::vector<HalfEdge<Id>> boundary;
+/// Edges, second pass: kinds per patch and overall, their samples, and the boundary edges for
+/// the loops (`boundary`). Frees the half-edges.
+template <class Id>
+void classify_edges(Analysis<Id>& ctx) {
+  const auto& I = ctx.I;
+  ValidationReport& r = ctx.r;
+  Details& d = ctx.d;
   FirstK<EdgeRef> first_boundary, first_nonmanifold, first_misoriented;  // by starting corner
   auto ref = [&](const HalfEdge<Id>& h, i64 count) {
     const std::int32_t lo = I[h.cmin], hi = I[h.cmax];
     return EdgeRef{static_cast<i64>(h.start()), h.up() ? lo : hi, h.up() ? hi : lo,
                    static_cast<i64>(h.face), count};
   };
-  for_each_edge([&](const HalfEdge<Id>* h, const HalfEdge<Id>* end) {
-    PatchInfo& p = info[patch[h->face]];
+  for_each_edge(ctx, [&](const HalfEdge<Id>* h, const HalfEdge<Id>* end) {
+    PatchInfo& p = ctx.info[ctx.patch[h->face]];
     ++p.edges;
     const i64 count = end - h;
     if (count == 1) {
       ++p.boundary_edges;
-      boundary.push_back(*h);
+      ctx.boundary.push_back(*h);
       first_boundary.offer(h->start(), ref(*h, count));
     } else if (count > 2) {
       ++p.nonmanifold_edges;
@@ -606,52 +680,65 @@ void analyse(const PolygonSoup& soup, ValidationReport& r, Details& d) {
       first_misoriented.offer(h->start(), ref(*h, count));
     }
   });
-  std::vector<HalfEdge<Id>>().swap(half_edges);
-  std::vector<Id>().swap(bucket);
-  r.boundary_edges = static_cast<i64>(boundary.size());
+  std::vector<HalfEdge<Id>>().swap(ctx.half_edges);
+  std::vector<Id>().swap(ctx.bucket);
+  r.boundary_edges = static_cast<i64>(ctx.boundary.size());
   d.boundary = first_boundary.sorted();
   d.nonmanifold = first_nonmanifold.sorted();
   d.misoriented = first_misoriented.sorted();
   auto pair_of = [&](const EdgeRef& e) {
-    return std::array<i64, 2>{soup.original_vertex(e.a), soup.original_vertex(e.b)};
+    return std::array<i64, 2>{ctx.soup.original_vertex(e.a), ctx.soup.original_vertex(e.b)};
   };
   for (const EdgeRef& e : d.boundary) r.boundary_edge_sample.push_back(pair_of(e));
   for (const EdgeRef& e : d.nonmanifold) r.nonmanifold_edge_sample.push_back(pair_of(e));
   for (const EdgeRef& e : d.misoriented) r.misoriented_edge_sample.push_back(pair_of(e));
+}
 
-  // ---- Orientability: two-colour the faces across manifold edges (flip or not), iteratively.
-  {
-    std::vector<std::int8_t> flip(nf, -1);
-    std::vector<Id> stack;
-    for (Id s = 0; s < nf; ++s) {
-      if (flip[s] >= 0) continue;
-      flip[s] = 0;
-      stack.push_back(s);
-      while (!stack.empty()) {
-        const Id x = stack.back();
-        stack.pop_back();
-        for (i64 c = O[x]; c < O[x + 1]; ++c) {
-          if (across[c] == kNone) continue;
-          const Id y = across[c] >> 1;
-          const std::int8_t want = static_cast<std::int8_t>(flip[x] ^ (across[c] & 1));
-          if (flip[y] < 0) {
-            flip[y] = want;
-            stack.push_back(y);
-          } else if (flip[y] != want) {
-            r.orientable = false;
-            info[patch[s]].orientable = false;
-          }
+/// Orientability, overall and per patch: two-colours the faces across manifold edges (flip or
+/// not), iteratively.
+template <class Id>
+void check_orientability(Analysis<Id>& ctx) {
+  const auto& O = ctx.O;
+  const auto& across = ctx.across;
+  constexpr Id kNone = Analysis<Id>::kNone;
+  std::vector<std::int8_t> flip(ctx.nf, -1);
+  std::vector<Id> stack;
+  for (Id s = 0; s < ctx.nf; ++s) {
+    if (flip[s] >= 0) continue;
+    flip[s] = 0;
+    stack.push_back(s);
+    while (!stack.empty()) {
+      const Id x = stack.back();
+      stack.pop_back();
+      for (i64 c = O[x]; c < O[x + 1]; ++c) {
+        if (across[c] == kNone) continue;
+        const Id y = across[c] >> 1;
+        const std::int8_t want = static_cast<std::int8_t>(flip[x] ^ (across[c] & 1));
+        if (flip[y] < 0) {
+          flip[y] = want;
+          stack.push_back(y);
+        } else if (flip[y] != want) {
+          ctx.r.orientable = false;
+          ctx.info[ctx.patch[s]].orientable = false;
         }
       }
     }
   }
-  r.consistently_oriented = r.misoriented_edges == 0;
+  ctx.r.consistently_oriented = ctx.r.misoriented_edges == 0;
+}
 
-  // ---- Boundary loops on the pinch-split surface: fans joined through boundary edges. The
-  // union-find reuses `across` (only the fans that boundary edges touch are initialised), then
-  // `fan` numbers the loops by their roots.
+/// Boundary loops on the pinch-split surface: fans joined through boundary edges, their lengths
+/// (longest first) and their number per patch. The union-find reuses `across` (only the fans
+/// that boundary edges touch are initialised), then `fan` numbers the loops by their roots; both
+/// are freed.
+template <class Id>
+void count_boundary_loops(Analysis<Id>& ctx) {
+  const std::vector<HalfEdge<Id>>& boundary = ctx.boundary;
+  std::vector<Id>& fan = ctx.fan;
   if (!boundary.empty()) {
-    DisjointSets<Id> loops(std::move(across));
+    constexpr Id kNone = Analysis<Id>::kNone;
+    std::vector<i64>& lengths = ctx.r.boundary_loop_lengths;
+    DisjointSets<Id> loops(std::move(ctx.across));
     for (const HalfEdge<Id>& h : boundary) {
       loops.make_set(fan[h.cmin]);
       loops.make_set(fan[h.cmax]);
@@ -664,19 +751,25 @@ void analyse(const PolygonSoup& soup, ValidationReport& r, Details& d) {
     for (std::size_t i = 0; i < boundary.size(); ++i) {
       Id& k = loop_of_root[root[i]];
       if (k == kNone) {
-        k = static_cast<Id>(r.boundary_loop_lengths.size());
-        r.boundary_loop_lengths.push_back(0);
-        ++info[patch[boundary[i].face]].boundary_loops;
+        k = static_cast<Id>(lengths.size());
+        lengths.push_back(0);
+        ++ctx.info[ctx.patch[boundary[i].face]].boundary_loops;
       }
-      ++r.boundary_loop_lengths[k];
+      ++lengths[k];
     }
-    std::sort(r.boundary_loop_lengths.begin(), r.boundary_loop_lengths.end(), std::greater<>());
+    std::sort(lengths.begin(), lengths.end(), std::greater<>());
   }
-  std::vector<Id>().swap(across);
+  std::vector<Id>().swap(ctx.across);
   std::vector<Id>().swap(fan);
+}
 
-  // ---- Euler characteristic and genus per patch; patches largest first (ties: first face).
-  r.euler_characteristic = d.referenced - r.edges + r.faces;
+/// Euler characteristic overall and per patch, genus per patch (and overall for one patch);
+/// the patches reported largest first (ties: first face).
+template <class Id>
+void patch_genera(Analysis<Id>& ctx) {
+  ValidationReport& r = ctx.r;
+  std::vector<PatchInfo>& info = ctx.info;
+  r.euler_characteristic = ctx.d.referenced - r.edges + r.faces;
   std::vector<std::uint8_t> half_genus(info.size(), 0);
   for (std::size_t k = 0; k < info.size(); ++k) {
     PatchInfo& p = info[k];
@@ -689,38 +782,48 @@ void analyse(const PolygonSoup& soup, ValidationReport& r, Details& d) {
       half_genus[k] = 1;
     }
   }
-  {
-    std::vector<std::size_t> order(info.size());
-    std::iota(order.begin(), order.end(), std::size_t{0});
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t x, std::size_t y) { return info[x].faces > info[y].faces; });
-    for (std::size_t k : order) {
-      r.patches.push_back(info[k]);
-      d.patch_first_face.push_back(first_face[k]);
-      d.half_genus.push_back(half_genus[k]);
-    }
+  std::vector<std::size_t> order(info.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t x, std::size_t y) { return info[x].faces > info[y].faces; });
+  for (std::size_t k : order) {
+    r.patches.push_back(info[k]);
+    ctx.d.patch_first_face.push_back(ctx.first_face[k]);
+    ctx.d.half_genus.push_back(half_genus[k]);
   }
   if (r.patches.size() == 1) r.genus = r.patches[0].genus;
+}
 
-  // ---- Geometry: bbox, area, signed volume, exact zero-area faces, polygon fans.
-  {
-    bool any[3] = {false, false, false};
-    for (const Vec3& p : P) {
-      for (int k = 0; k < 3; ++k) {
-        if (std::isnan(p[k])) continue;
-        if (!any[k] || p[k] < r.bbox_min[k]) r.bbox_min[k] = p[k];
-        if (!any[k] || p[k] > r.bbox_max[k]) r.bbox_max[k] = p[k];
-        any[k] = true;
-      }
+/// The bounding box of the positions (NaN coordinates left out) and its diagonal (`diag`).
+template <class Id>
+void bounding_box(Analysis<Id>& ctx) {
+  ValidationReport& r = ctx.r;
+  bool any[3] = {false, false, false};
+  for (const Vec3& p : ctx.P) {
+    for (int k = 0; k < 3; ++k) {
+      if (std::isnan(p[k])) continue;
+      if (!any[k] || p[k] < r.bbox_min[k]) r.bbox_min[k] = p[k];
+      if (!any[k] || p[k] > r.bbox_max[k]) r.bbox_max[k] = p[k];
+      any[k] = true;
     }
   }
   const Vec3 diagonal = sub(r.bbox_max, r.bbox_min);
-  const double diag = std::sqrt(dot(diagonal, diagonal));
+  ctx.diag = std::sqrt(dot(diagonal, diagonal));
+}
+
+/// Per face: its area (summed), its share of the two volume sums, whether it has exactly zero
+/// or near-zero area, and for a polygon whether it has a fan and is planar.
+template <class Id>
+void face_geometry(Analysis<Id>& ctx) {
+  const auto& P = ctx.P;
+  const auto& I = ctx.I;
+  const auto& O = ctx.O;
+  ValidationReport& r = ctx.r;
+  Details& d = ctx.d;
   const Vec3 centre{0.5 * (r.bbox_min[0] + r.bbox_max[0]), 0.5 * (r.bbox_min[1] + r.bbox_max[1]),
                     0.5 * (r.bbox_min[2] + r.bbox_max[2])};
-  long double volume_origin = 0, volume_centred = 0;
-  const double tiny = 1e-14 * diag * diag;
-  for (Id f = 0; f < nf; ++f) {
+  const double tiny = 1e-14 * ctx.diag * ctx.diag;
+  for (Id f = 0; f < ctx.nf; ++f) {
     const i64 n = O[f + 1] - O[f];
     if (n < 3) continue;
     const std::int32_t* c = I.data() + O[f];
@@ -728,40 +831,46 @@ void analyse(const PolygonSoup& soup, ValidationReport& r, Details& d) {
     for (i64 k = 0; k < n && all_finite; ++k) all_finite = finite(P[c[k]]);
     const Vec3& p0 = P[c[0]];
     double fa = 0;
-    bool degenerate = !repeats[f] && all_finite;
+    bool degenerate = !ctx.repeats[f] && all_finite;
     for (i64 k = 1; k + 1 < n; ++k) {
       const Vec3 &p1 = P[c[k]], &p2 = P[c[k + 1]];
       const Vec3 cr = cross(sub(p1, p0), sub(p2, p0));
       fa += std::sqrt(dot(cr, cr)) * 0.5;
-      volume_origin += static_cast<long double>(dot(p0, cross(p1, p2)));
+      ctx.volume_origin += static_cast<long double>(dot(p0, cross(p1, p2)));
       long double q[3][3];
       for (int j = 0; j < 3; ++j) {
         q[0][j] = static_cast<long double>(p0[j]) - centre[j];
         q[1][j] = static_cast<long double>(p1[j]) - centre[j];
         q[2][j] = static_cast<long double>(p2[j]) - centre[j];
       }
-      volume_centred += q[0][0] * (q[1][1] * q[2][2] - q[1][2] * q[2][1]) +
-                        q[0][1] * (q[1][2] * q[2][0] - q[1][0] * q[2][2]) +
-                        q[0][2] * (q[1][0] * q[2][1] - q[1][1] * q[2][0]);
+      ctx.volume_centred += q[0][0] * (q[1][1] * q[2][2] - q[1][2] * q[2][1]) +
+                            q[0][1] * (q[1][2] * q[2][0] - q[1][0] * q[2][2]) +
+                            q[0][2] * (q[1][0] * q[2][1] - q[1][1] * q[2][0]);
       degenerate = degenerate && collinear(p0, p1, p2);
     }
     r.surface_area += fa;
     if (degenerate) {
-      add_sample(soup, false, f, r.zero_area_faces, &d.zero_area);
-    } else if (!repeats[f] && fa < tiny) {  // including fa == 0 where rounding hides the area
+      add_sample(ctx.soup, false, f, r.zero_area_faces, &d.zero_area);
+    } else if (!ctx.repeats[f] && fa < tiny) {  // including fa == 0 where rounding hides the area
       ++d.near_zero;
     }
     if (n > 3) {
       const PolyShape shape = poly_shape(P, c, n);
-      if (!shape.fan_ok) add_sample(soup, false, f, r.polygons_without_fan, &d.no_fan);
+      if (!shape.fan_ok) add_sample(ctx.soup, false, f, r.polygons_without_fan, &d.no_fan);
       if (!shape.planar) ++d.nonplanar;
     }
   }
+}
+
+/// The signed volume, whether it is zero (a flat or folded sheet), and the orientation.
+template <class Id>
+void enclosed_volume(Analysis<Id>& ctx) {
+  ValidationReport& r = ctx.r;
   // Where every edge has two opposite half-edges the surface is a cycle and its volume does not
   // depend on the origin: the sum about the bbox centre is then the accurate one.
   const bool oriented = r.closed() && r.orientable && r.misoriented_edges == 0;
   const bool cycle = oriented && r.nonmanifold_edges == 0;
-  r.signed_volume = static_cast<double>((cycle ? volume_centred : volume_origin) / 6.0L);
+  r.signed_volume = static_cast<double>((cycle ? ctx.volume_centred : ctx.volume_origin) / 6.0L);
   // Zero volume to within a tight bound. The terms are summed in long double about the centre,
   // so arithmetic adds little; what remains is the rounding of the coordinates themselves: a
   // sheet whose vertices are flat up to rounding (at most ulp(max |coordinate|) off its plane)
@@ -770,11 +879,36 @@ void analyse(const PolygonSoup& soup, ValidationReport& r, Details& d) {
   for (int k = 0; k < 3; ++k) {
     max_abs = std::max({max_abs, std::fabs(r.bbox_min[k]), std::fabs(r.bbox_max[k])});
   }
-  const double flat_bound = r.surface_area * (1e-12 * diag + 16 * 0x1p-53 * max_abs);
-  d.zero_volume = oriented && r.manifold() && nf > 0 && std::fabs(r.signed_volume) <= flat_bound;
-  if (oriented && !d.zero_volume && std::isfinite(r.signed_volume) && r.signed_volume != 0) {
+  const double flat_bound = r.surface_area * (1e-12 * ctx.diag + 16 * 0x1p-53 * max_abs);
+  ctx.d.zero_volume =
+      oriented && r.manifold() && ctx.nf > 0 && std::fabs(r.signed_volume) <= flat_bound;
+  if (oriented && !ctx.d.zero_volume && std::isfinite(r.signed_volume) && r.signed_volume != 0) {
     r.orientation = r.signed_volume > 0 ? Orientation::Outward : Orientation::Inward;
   }
+}
+
+/// The analysis, pass by pass (each pass reads only what the passes before it computed).
+template <class Id>
+void analyse(const PolygonSoup& soup, ValidationReport& r, Details& d) {
+  r.vertices = soup.vertex_count();
+  r.faces = soup.face_count();
+  Analysis<Id> ctx(soup, r, d);
+  count_face_sizes(ctx);
+  check_vertices(ctx);
+  find_duplicate_faces(ctx);
+  find_duplicate_positions(ctx);
+  bucket_half_edges(ctx);
+  join_across_edges(ctx);
+  find_nonmanifold_vertices(ctx);
+  count_components(ctx);
+  number_patches(ctx);
+  classify_edges(ctx);
+  check_orientability(ctx);
+  count_boundary_loops(ctx);
+  patch_genera(ctx);
+  bounding_box(ctx);
+  face_geometry(ctx);
+  enclosed_volume(ctx);
 }
 
 /// "3 (line 5), 7 (line 9), ... (N in all)" for soup ids, named by their original ids.

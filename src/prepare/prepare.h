@@ -1,10 +1,10 @@
-// The repairs and fixes of prepare(), without the validation around them, and the weld they use.
+// The repairs and fixes of prepare(), without the validation around them. The weld they start
+// with is declared in weld.h, included here so that users of the steps see all of them.
 #pragma once
 
-#include <array>
-#include <cstdint>
 #include <vector>
 
+#include "prepare/weld.h"
 #include "spheremorph/prepare/repair.h"
 
 namespace spheremorph::detail {
@@ -36,16 +36,5 @@ bool flip_if_inward(PolygonSoup& soup, ValidationReport& report, std::vector<Fix
 /// their place in validate()'s order, replacing the BAD_POLYGON problem validate() found for the
 /// same polygons.
 void add_polygon_problems(ValidationReport& report, const std::vector<Diagnostic>& problems);
-
-/// The test of the weld within a distance: the squared distance of a and b below eps squared,
-/// both scaled by a power of two near 1 / eps (exactly), so that neither overflows nor
-/// underflows. eps must be finite and > 0.
-bool weld_close(const std::array<double, 3>& a, const std::array<double, 3>& b, double eps);
-
-/// The classes of the closure of weld_close over the vertices with eligible[v] != 0 (the others
-/// stay alone): per vertex, the smallest vertex of its class. O(n) expected for meshes; see
-/// repair.cpp for the grid and its bound. eps must be finite and > 0.
-std::vector<std::int32_t> weld_classes(const std::vector<std::array<double, 3>>& positions,
-                                       const std::vector<std::uint8_t>& eligible, double eps);
 
 }  // namespace spheremorph::detail

@@ -86,7 +86,7 @@ inline constexpr auto kErrorCodeNames = make_name_table<ErrorCode>({
 });
 
 /// The stable upper-case name of a code, e.g. "NOT_CLOSED" ("UNKNOWN" for a value the enum does
-/// not name).
+/// not name). Never throws.
 inline const char* error_code_name(ErrorCode code) { return kErrorCodeNames.name(code, "UNKNOWN"); }
 
 /// The stages of the pipeline, in the order a morph runs them. An error thrown by a function that
@@ -106,6 +106,7 @@ inline constexpr auto kStageNames = make_name_table<Stage>({
     {Stage::Check, "check"},
     {Stage::Export, "export"},
 });
+/// The name of `stage` in kStageNames. Never throws.
 inline const char* stage_name(Stage stage) { return kStageNames.name(stage); }
 
 /// Where something is. Fields that are unknown stay at their defaults.
@@ -115,7 +116,7 @@ struct Location {
   std::int64_t byte = -1;  ///< 0-based byte offset in the file, or -1
 };
 
-/// "file:12", "file (byte 4096)", "file", or "" — the prefix used in messages.
+/// "file:12", "file (byte 4096)", "file", or "" — the prefix used in messages. Never throws.
 std::string format_location(const Location& where);
 
 /// A problem found in a mesh that was read successfully (validation), or a warning.
@@ -128,14 +129,19 @@ struct Diagnostic {
 /// The exception every library function throws on failure.
 class Error : public std::runtime_error {
  public:
+  /// what() is "<location>: <CODE>: <message>" (no location prefix when `where` is empty).
+  /// Never throws.
   Error(ErrorCode code, const std::string& message, Location where = {});
+  /// The code. Never throws.
   ErrorCode code() const { return code_; }
+  /// Where the problem is (defaults when unknown). Never throws.
   const Location& where() const { return where_; }
-  /// The message without the location and code prefix.
+  /// The message without the location and code prefix. Never throws.
   const std::string& message() const { return message_; }
   /// The pipeline stage that failed, when the thrower ran several (Stage::None otherwise).
+  /// Never throws.
   Stage stage() const { return stage_; }
-  /// The same error, marked as coming from `stage` (what() does not change).
+  /// The same error, marked as coming from `stage` (what() does not change). Never throws.
   Error in_stage(Stage stage) const {
     Error e = *this;
     e.stage_ = stage;
@@ -149,7 +155,8 @@ class Error : public std::runtime_error {
   Stage stage_ = Stage::None;
 };
 
-/// Formats up to `limit` ids as "a, b, c, ... (N in all)".
+/// Formats up to `limit` ids as "a, b, c, ... (N in all)"; the tail appears only when `total`
+/// exceeds the ids shown. Never throws.
 std::string format_ids(const std::vector<std::int64_t>& ids, std::int64_t total,
                        std::size_t limit = 20);
 

@@ -26,7 +26,7 @@ struct NameTable {
   std::array<NamedValue<E>, N> rows;
 
   /// The name of `value`; `fallback` when the table does not have it (a value cast from an
-  /// integer that names no enumerator).
+  /// integer that names no enumerator). Never throws.
   constexpr const char* name(E value, const char* fallback = "unknown") const {
     for (const NamedValue<E>& r : rows) {
       if (r.value == value) return r.name;
@@ -34,7 +34,7 @@ struct NameTable {
     return fallback;
   }
 
-  /// The value named `name` (exact, case-sensitive); nullopt when no row has it.
+  /// The value named `name` (exact, case-sensitive); nullopt when no row has it. Never throws.
   constexpr std::optional<E> parse(std::string_view name) const {
     for (const NamedValue<E>& r : rows) {
       if (name == r.name) return r.value;
@@ -42,7 +42,7 @@ struct NameTable {
     return std::nullopt;
   }
 
-  /// Every name, in table order (for CLI validators).
+  /// Every name, in table order (for CLI validators). Never throws.
   std::vector<std::string> names() const {
     std::vector<std::string> out;
     out.reserve(N);
@@ -50,7 +50,7 @@ struct NameTable {
     return out;
   }
 
-  /// The names as prose: "a, b or c" (`last` joins the last two).
+  /// The names as prose: "a, b or c" (`last` joins the last two). Never throws.
   std::string list(std::string_view last = " or ") const {
     std::string s;
     for (std::size_t i = 0; i < N; ++i) {
@@ -61,7 +61,7 @@ struct NameTable {
   }
 };
 
-/// Deduces N: `make_name_table<E>({{{E::A, "a"}, {E::B, "b"}}})`.
+/// Deduces N: `make_name_table<E>({{{E::A, "a"}, {E::B, "b"}}})`. Never throws.
 template <class E, std::size_t N>
 constexpr NameTable<E, N> make_name_table(const NamedValue<E> (&rows)[N]) {
   NameTable<E, N> t{};

@@ -15,7 +15,7 @@ namespace spheremorph {
 using ProgressFn =
     std::function<void(const std::string& stage, double fraction, const std::string& note)>;
 
-/// Calls `progress` when it is set.
+/// Calls `progress` when it is set. Never throws (a callback must not throw).
 inline void report_progress(const ProgressFn& progress, const std::string& stage, double fraction,
                             const std::string& note = {}) {
   if (progress) progress(stage, fraction, note);
@@ -23,7 +23,9 @@ inline void report_progress(const ProgressFn& progress, const std::string& stage
 
 /// `outer` seen from inside one of its stages: a callee's (stage, fraction, note) reaches `outer`
 /// as (`outer_stage`, fraction, "stage: note"), or "stage" alone when the note is empty. Empty
-/// when `outer` is. The result refers to `outer`, which must outlive it.
+/// when `outer` is.
+/// \pre `outer` outlives the result (the result refers to it).
+/// Never throws.
 inline ProgressFn nested_progress(const ProgressFn& outer, std::string outer_stage) {
   if (!outer) return {};
   return [&outer, outer_stage = std::move(outer_stage)](const std::string& stage, double fraction,

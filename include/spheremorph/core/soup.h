@@ -40,18 +40,24 @@ struct PolygonSoup {
   /// Things the reader ignored or changed losslessly (at most one line per kind), for the log.
   std::vector<std::string> warnings;
 
+  /// #V. Never throws.
   std::int64_t vertex_count() const { return static_cast<std::int64_t>(positions.size()); }
+  /// #F. Never throws.
   std::int64_t face_count() const { return static_cast<std::int64_t>(offsets.size()) - 1; }
+  /// The number of corners of face f. \pre 0 <= f < face_count(). Never throws.
   std::int64_t face_size(std::int64_t f) const { return offsets[f + 1] - offsets[f]; }
+  /// The first of face f's face_size(f) corners. \pre 0 <= f < face_count(). Never throws.
   const std::int32_t* face_begin(std::int64_t f) const { return indices.data() + offsets[f]; }
 
-  /// Appends a face (indices must already be in range).
+  /// Appends a face of `n` corners.
+  /// \pre `corners` holds n indices in [0, vertex_count()) (not checked). Never throws.
   void add_face(const std::int32_t* corners, std::int64_t n) {
     indices.insert(indices.end(), corners, corners + n);
     offsets.push_back(static_cast<std::int64_t>(indices.size()));
   }
 
   /// The original id of vertex v / face f (identity when no mapping is stored).
+  /// \pre 0 <= v < vertex_count(), 0 <= f < face_count(). Never throws.
   std::int64_t original_vertex(std::int64_t v) const {
     return vertex_original.empty() ? v : vertex_original[v];
   }
@@ -60,7 +66,8 @@ struct PolygonSoup {
   }
 };
 
-/// " (line 12)", " (byte 4096)" or "" for an element, used in messages.
+/// " (line 12)", " (byte 4096)" or "" for an element, used in messages ("" also for an id
+/// without a source). Never throws.
 std::string source_suffix(const PolygonSoup& soup, bool vertex, std::int64_t id);
 
 }  // namespace spheremorph

@@ -29,14 +29,14 @@ inline constexpr auto kFormatNames = make_name_table<Format>({
     {Format::Unknown, "unknown"},
 });
 
-/// "obj", "off", "ply", "stl", "gltf", "glb", or "unknown".
+/// "obj", "off", "ply", "stl", "gltf", "glb", or "unknown". Never throws.
 inline const char* format_name(Format format) { return kFormatNames.name(format); }
 
-/// The format named by a path's extension (case-insensitive), or Unknown.
+/// The format named by a path's extension (case-insensitive), or Unknown. Never throws.
 Format format_from_extension(std::string_view path);
 
 /// The format recognised from the first bytes of a file (magic numbers, headers, the binary-STL
-/// size rule 84 + 50·n), or Unknown when the content does not decide it.
+/// size rule 84 + 50·n), or Unknown when the content does not decide it. Never throws.
 Format sniff_format(std::string_view bytes);
 
 /// Limits on what a reader accepts; anything over a limit is TOO_LARGE, reported before the
@@ -51,28 +51,51 @@ struct ReadOptions {
   std::int64_t max_face_corners = 10000;
 };
 
-/// Reads a file: the format comes from the content, else from the extension.
-/// \throw Error(Io, UnknownFormat, Empty, Truncated, TooLarge, BadNumber, BadHeader, BadIndex, ...)
+/// Reads a file: the format comes from the content, else from the extension. Every error names
+/// the file and, where it applies, the line or byte offset.
+/// \throw Error(Io) when the file is a folder or cannot be opened or read, or a .gltf's external
+///        buffer is missing or lies outside the file's folder.
+/// \throw Error(UnknownFormat) when neither the content nor the extension names a format.
+/// \throw Error(Empty) for an empty file, or one without vertices or faces.
+/// \throw Error(TooLarge) for a file or a count over a limit of `options`, or larger than the file.
+/// \throw Error(Truncated), Error(BadHeader), Error(BadNumber), Error(BadIndex),
+///        Error(IndexOverflow) or Error(FewIndices) for malformed content (errors.h says which).
 PolygonSoup read_soup(const std::string& path, const ReadOptions& options = {});
 
 /// Parses bytes in memory. `name` is used in messages only; `base_dir` resolves external buffers
 /// of a .gltf (empty: none allowed). Format::Unknown sniffs the content.
+/// \throw Error(UnknownFormat) when `format` is Unknown and sniffing does not decide it.
+/// \throw Error(Io) for a .gltf external buffer that is missing, not allowed or outside
+///        `base_dir`.
+/// \throw Error(Empty), Error(TooLarge), Error(Truncated), Error(BadHeader), Error(BadNumber),
+///        Error(BadIndex), Error(IndexOverflow) or Error(FewIndices) as read_soup does.
 PolygonSoup parse_soup(std::string_view bytes, Format format, const std::string& name,
                        const ReadOptions& options = {}, const std::string& base_dir = "");
 
 /// Encodes a mesh: OBJ (text), OFF (text), PLY (binary little-endian), STL (binary), GLB.
-/// \throw Error(InvalidArgument) for Format::Unknown or Format::Gltf.
+/// OBJ, OFF and PLY write non-finite coordinates as they are.
+/// \throw Error(InvalidArgument) for Format::Unknown or Format::Gltf, a face index that is not a
+///        row of V, more faces than a binary STL can count, or a GLB over 4 GiB.
+/// \throw Error(NonFinite) (STL, GLB) for a coordinate that is not a finite float32.
+/// \throw Error(Empty) (GLB) for a mesh without vertices or faces.
+/// \throw Error(Internal) (GLB) when tinygltf cannot serialise the model.
 std::string encode_mesh(const Mesh& mesh, Format format);
 
 /// Writes a mesh atomically; the format comes from the extension unless given.
-/// \throw Error(UnknownFormat) for an unknown extension, Error(Io) when writing fails.
+/// \throw Error(UnknownFormat) when `format` is Unknown and the extension names no writable
+///        format, or for Format::Gltf.
+/// \throw Error(InvalidArgument), Error(NonFinite), Error(Empty) or Error(Internal) as
+///        encode_mesh, located at `path`.
+/// \throw Error(Io) when writing fails.
 void write_mesh(const std::string& path, const Mesh& mesh, Format format = Format::Unknown);
 
 /// Writes bytes to `path` through a temporary file in the same folder and a rename.
 /// \throw Error(Io) naming the path; the temporary file is removed on failure.
 void write_file_atomically(const std::string& path, std::string_view bytes);
 
-/// Reads a whole file. \throw Error(Io) or Error(TooLarge).
+/// Reads a whole file.
+/// \throw Error(Io) when `path` is a folder or cannot be opened, sized or read.
+/// \throw Error(TooLarge) when the file has more than `max_bytes` bytes.
 std::string read_file(const std::string& path, std::uint64_t max_bytes = std::uint64_t{1} << 34);
 
 }  // namespace spheremorph

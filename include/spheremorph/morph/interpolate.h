@@ -17,23 +17,28 @@ namespace spheremorph {
 class Interpolator {
  public:
   virtual ~Interpolator() = default;
-  /// The name a report and the CLI use, e.g. "linear".
+  /// The name a report and the CLI use, e.g. "linear". Never throws.
   virtual std::string name() const = 0;
-  /// Positions at t (one row per merged vertex). \throw Error(InvalidArgument) unless 0 <= t <= 1.
+  /// Positions at t, #V × 3 (one row per merged vertex).
+  /// \pre 0 <= t <= 1.
+  /// \throw Error(InvalidArgument) unless 0 <= t <= 1 (NaN included).
   virtual Eigen::MatrixX3d positions(double t) const = 0;
 };
 
 class LinearInterpolator final : public Interpolator {
  public:
   /// Owns copies of the two ends (`merged.PA`, `merged.PB`, #V × 3 each), so it may outlive
-  /// `merged`. \throw Error(InvalidArgument) when PA and PB do not have the same rows.
+  /// `merged`. \pre `merged.PA` and `merged.PB` have the same #V.
+  /// \throw Error(InvalidArgument) when PA and PB do not have the same rows.
   explicit LinearInterpolator(const MergedMesh& merged);
   /// The same from the two ends directly (moved in). \pre PA and PB are #V × 3 (the same #V).
   /// \throw Error(InvalidArgument) when their rows differ.
   LinearInterpolator(Eigen::MatrixX3d PA, Eigen::MatrixX3d PB);
+  /// "linear". Never throws.
   std::string name() const override { return "linear"; }
   /// (1 − t)·PA + t·PB; exactly PA at t = 0 and PB at t = 1.
-  /// \throw Error(InvalidArgument) unless 0 <= t <= 1.
+  /// \pre 0 <= t <= 1.
+  /// \throw Error(InvalidArgument) unless 0 <= t <= 1 (NaN included).
   Eigen::MatrixX3d positions(double t) const override;
 
  private:
@@ -41,6 +46,7 @@ class LinearInterpolator final : public Interpolator {
 };
 
 /// Evenly spaced times: t_i = i / (n - 1), so 0 and 1 are included (n >= 2; n = 1 gives {0}).
+/// \pre n >= 1.
 /// \throw Error(InvalidArgument) for n < 1.
 std::vector<double> frame_times(int n);
 

@@ -26,9 +26,9 @@ inline constexpr auto kFeatureModeNames = make_name_table<FeatureMode>({
     {FeatureMode::Off, "off"},
     {FeatureMode::Auto, "auto"},
 });
-/// "off", "auto".
+/// "off", "auto". Never throws.
 inline const char* feature_mode_name(FeatureMode mode) { return kFeatureModeNames.name(mode); }
-/// nullopt when `name` is none of them.
+/// nullopt when `name` is none of them. Never throws.
 inline std::optional<FeatureMode> parse_feature_mode(std::string_view name) {
   return kFeatureModeNames.parse(name);
 }
@@ -53,10 +53,20 @@ struct MorphResult {
   MorphSeconds seconds;
 };
 
-/// Maps A and B onto the sphere, overlays the maps and checks the merged mesh.
-/// \throw Error(MapFailed / NotCertified) when a map fails, Error(TooLarge) over the face budget,
-/// Error(OverlayFailed) when the merged mesh fails an invariant (the message names it),
-/// Error(InvalidArgument) for FeatureMode::Auto (until the feature stage exists).
+/// Maps A and B onto the sphere, overlays the maps and checks the merged mesh. Every Error but
+/// the one for FeatureMode::Auto says in stage() where it came from (MapA, MapB, Overlay, Check).
+/// \pre A and B are usable meshes (closed, manifold, genus 0, outward, no zero-area face: what
+///      prepare_usable_mesh returns).
+/// \throw Error(InvalidArgument) for FeatureMode::Auto (until the feature stage exists; no
+///        stage), or from a map (stage MapA / MapB) for bad options or a mesh that is not usable.
+/// \throw Error(TooLarge) (stage Overlay) when the merged mesh is over the face budget: predicted
+///        before the maps are made, or found while the overlay runs.
+/// \throw Error(MapFailed), Error(NotCertified) or Error(ZeroArea) (stage MapA / MapB) as
+///        map_to_sphere.
+/// \throw Error(OverlayFailed) (stage Check) when the merged mesh fails an invariant (the message
+///        names it).
+/// \throw Error(Internal) when a map or the overlay breaks an invariant of its own (a bug, or a
+///        mesh that is not usable).
 MorphResult morph_meshes(const Mesh& A, const Mesh& B, const MorphOptions& options = {});
 
 }  // namespace spheremorph

@@ -23,11 +23,16 @@ struct MorphGlbOptions {
   double seconds = 4.0;  ///< length of the 0 -> 1 -> 0 weight animation
 };
 
-/// The GLB bytes of the morph. \throw Error(InvalidArgument) on an empty mesh or non-finite
-/// positions.
+/// The GLB bytes of the morph.
+/// \throw Error(InvalidArgument) on an empty mesh, PA and PB of different rows, a face index
+///        that is not a row of PA, a position or a B − A delta that is not a finite float32,
+///        `options.seconds` that is not a positive float32 (with a smaller half), or over 4 GiB.
+/// \throw Error(Internal) when tinygltf cannot serialise the model.
 std::vector<unsigned char> encode_morph_glb(const MergedMesh& merged,
                                             const MorphGlbOptions& options = {});
-/// Writes encode_morph_glb to `path` atomically. \throw Error(Io).
+/// Writes encode_morph_glb to `path` atomically.
+/// \throw Error(InvalidArgument) or Error(Internal) as encode_morph_glb.
+/// \throw Error(Io) when writing fails.
 void write_morph_glb(const std::string& path, const MergedMesh& merged,
                      const MorphGlbOptions& options = {});
 
@@ -39,12 +44,22 @@ struct MorphGlbContents {
   std::string target_name;
   int animations = 0;
 };
-/// \throw Error(...) from the glTF reader, Error(BadHeader) when it is not a one-target morph.
+/// Reads a morph GLB written by write_morph_glb (or any one-mesh, one-target glTF binary).
+/// \throw Error(Io), Error(Empty), Error(Truncated), Error(TooLarge), Error(BadHeader) or
+///        Error(BadIndex) from read_file and the glTF reader (which refuses external buffers).
+/// \throw Error(BadHeader) when it is not a one-primitive, one-target triangle morph with
+///        POSITION and indices in valid accessors.
+/// \throw Error(BadIndex) for an index that is not a vertex.
 MorphGlbContents read_morph_glb(const std::string& path);
 
 /// Writes `count` OBJ files DIR/<stem>_<i>.obj (i zero-padded) at frame_times(count), one per
 /// in-between shape of `interpolator` on the faces of `merged`. Creates DIR when missing.
-/// Returns the paths written. \throw Error(InvalidArgument) when count < 2, Error(Io).
+/// Returns the paths written.
+/// \pre count >= 2; `stem` is a non-empty name without '/'; `interpolator` has a row per vertex
+///      of `merged` (e.g. LinearInterpolator(merged)).
+/// \throw Error(InvalidArgument) when count < 2, `stem` is empty or has a '/', or a face of
+///        `merged` names a row the interpolator's positions lack.
+/// \throw Error(Io) when DIR cannot be created or a frame cannot be written.
 std::vector<std::string> write_frames_obj(const std::string& dir, const std::string& stem,
                                           const MergedMesh& merged,
                                           const Interpolator& interpolator, int count);

@@ -35,6 +35,8 @@ struct MergedInvariants {
 };
 
 /// Checks every invariant of `merged` against the inputs A and B (input frames).
+/// \pre A and B are the meshes `merged` was made from (every index of their F a row of their V).
+/// Never throws: sizes, ids and indices of `merged` that do not fit are reported in `failure`.
 MergedInvariants check_merged_mesh(const MergedMesh& merged, const Mesh& A, const Mesh& B);
 
 }  // namespace spheremorph

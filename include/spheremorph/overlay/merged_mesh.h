@@ -31,7 +31,7 @@ inline constexpr auto kMergedOriginNames = make_name_table<MergedOrigin>({
     {MergedOrigin::VertexAB, "vertex_ab"},
     {MergedOrigin::Crossing, "crossing"},
 });
-/// "vertex_a", "vertex_b", "vertex_ab", "crossing".
+/// "vertex_a", "vertex_b", "vertex_ab", "crossing". Never throws.
 inline const char* merged_origin_name(MergedOrigin origin) {
   return kMergedOriginNames.name(origin);
 }
@@ -57,7 +57,9 @@ struct MergedMesh {
   /// Per merged face: the face of A and the face of B it lies inside.
   std::vector<std::int32_t> cell_face_a, cell_face_b;
 
+  /// #V (the rows of PA). Never throws.
   std::int64_t vertex_count() const { return PA.rows(); }
+  /// #F. Never throws.
   std::int64_t face_count() const { return F.rows(); }
 };
 

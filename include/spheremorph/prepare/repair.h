@@ -39,10 +39,11 @@ struct PrepareResult {
   ValidationReport before;  ///< the input as read
   ValidationReport after;   ///< the result after fixes and repairs
   std::vector<FixNote> fixes;  ///< in the order applied
-  /// The result is usable (what `repair` and the later stages need).
+  /// The result is usable (what `repair` and the later stages need). Never throws.
   bool usable() const { return after.usable(); }
   /// The input itself is usable: as read, and still after the lossless fixes (the verdict of
   /// `check`, which agrees with meshcheck.py). A file that only the fixes make usable is not.
+  /// Never throws.
   bool input_usable() const { return before.usable() && after.usable(); }
 };
 
@@ -52,13 +53,22 @@ struct PrepareResult {
 /// (collinear corners, or corners that overlap in its plane) stays in `soup` as it is, and a
 /// BAD_POLYGON problem names it (original face id and line or byte offset) and why, so `after`
 /// is not usable.
+/// \pre `options.weld_epsilon` is finite and >= 0; the soup's arrays agree and its indices are
+///      in range (as every reader's soup).
 /// \throw Error(InvalidArgument) for a negative or non-finite weld distance or a soup whose
-///        arrays disagree, Error(BadIndex) for an index out of range, Error(TooLarge) for more
-///        than 2^30 corners or vertices.
+///        arrays disagree (offsets, source or original-id arrays).
+/// \throw Error(BadIndex) for an index out of range.
+/// \throw Error(TooLarge) for about 2^30 or more corners, vertices or faces (the repairs use
+///        32-bit ids and may add a vertex per corner).
 PrepareResult prepare(const PolygonSoup& soup, const RepairOptions& options = {});
 
-/// prepare() and to_mesh(), for the stages that need a usable mesh.
-/// \throw Error with the code and message of the first problem when the result is not usable.
+/// prepare() and to_mesh(), for the stages that need a usable mesh. `fixes`, when given,
+/// receives the fixes applied (also when the result is not usable).
+/// \throw Error(InvalidArgument), Error(BadIndex) or Error(TooLarge) as prepare().
+/// \throw Error(code) with the code and message of the first problem of `after` when the result
+///        is not usable: TooFew, NonFinite, FewIndices, ZeroArea, DuplicateFace, BadPolygon,
+///        Components, NotClosed, NonManifoldEdge, NonManifoldVertex, NonOrientable,
+///        InconsistentOrientation, Genus or ZeroVolume (never RepairFailed).
 Mesh prepare_usable_mesh(const PolygonSoup& soup, const RepairOptions& options = {},
                          std::vector<FixNote>* fixes = nullptr);
 

@@ -22,6 +22,7 @@ namespace spheremorph {
 struct IdSample {
   std::int64_t count = 0;
   std::vector<std::int64_t> first;  ///< original ids (vertices or faces), in increasing order
+  /// Counts `id`, and keeps it while fewer than `limit` are kept. Never throws.
   void add(std::int64_t id, std::size_t limit = 20) {
     ++count;
     if (first.size() < limit) first.push_back(id);
@@ -91,15 +92,21 @@ struct ValidationReport {
   /// Things worth saying that do not make it unusable (inward faces, polygons, duplicates, ...).
   std::vector<std::string> warnings;
 
+  /// No boundary edges. Never throws.
   bool closed() const { return boundary_edges == 0; }
+  /// No non-manifold edges or vertices. Never throws.
   bool manifold() const { return nonmanifold_edges == 0 && nonmanifold_vertices.count == 0; }
   /// One component, closed, edge- and vertex-manifold, consistently oriented, genus 0, no
   /// zero-area, repeated-index or duplicate faces, every polygon triangulable, >= 4 vertices,
-  /// finite coordinates, non-zero volume.
+  /// finite coordinates, non-zero volume. Never throws.
   bool usable() const { return problems.empty(); }
 };
 
-/// Analyses a soup as it is. Never throws for a soup whose indices are in range.
+/// Analyses a soup as it is; every problem that makes it unusable is in `problems`.
+/// \pre The offsets span `indices` in order and every index is in [0, #V) (as every reader's
+///      soup).
+/// \throw Error(InvalidArgument) when the offsets do not span `indices` or decrease, or an index
+///        is out of range.
 ValidationReport validate(const PolygonSoup& soup);
 
 }  // namespace spheremorph

@@ -19,7 +19,9 @@ Json validation_json(const ValidationReport& report);
 /// The `spheremorph check --json` object of a file that was read: counts of the file as read,
 /// the verdict (`usable` = PrepareResult::input_usable(), `usable_after_fixes`), the errors,
 /// warnings and fixes, and both full reports. With `output`, also an "output" key (null when
-/// empty), as `repair --report` writes it. Never throws.
+/// empty), as `repair --report` writes it.
+/// \pre `p` is prepare(as_read, ...).
+/// Never throws.
 Json check_json(const std::string& file, const PolygonSoup& as_read, const PrepareResult& p,
                 const std::string* output = nullptr);
 

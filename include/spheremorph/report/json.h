@@ -15,13 +15,13 @@ namespace spheremorph {
 /// A JSON value whose object keys keep their insertion order (the documented key order).
 using Json = nlohmann::ordered_json;
 
-/// x, or null when it is NaN or infinite (JSON has no such numbers).
+/// x, or null when it is NaN or infinite (JSON has no such numbers). Never throws.
 Json json_number(double x);
 
-/// n, or null when it is negative (a count that is not known).
+/// n, or null when it is negative (a count that is not known). Never throws.
 Json json_count(std::int64_t n);
 
-/// The lossless fixes as `[{step, count, message}, ...]`.
+/// The lossless fixes as `[{step, count, message}, ...]`. Never throws.
 Json fixes_json(const std::vector<FixNote>& fixes);
 
 /// The text of a report: compact when indent < 0, else pretty-printed with `indent` spaces.

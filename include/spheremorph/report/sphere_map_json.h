@@ -16,7 +16,9 @@ namespace spheremorph {
 /// `flipped_faces`, `area_sum_over_4pi`, `min_face_area_ratio`, `max_norm_error`, ...),
 /// objectives, `area_error_max` (null unless the objective is area), `distortion`, `frame`
 /// {centre, scale}, `init_detail`, `folded_at_start`, and `failure`, `failure_code` (null for a
-/// certified map). Non-finite numbers are null. Never throws.
+/// certified map). Non-finite numbers are null.
+/// \pre `options` are those map_to_sphere made `map` with.
+/// Never throws.
 Json sphere_map_json(const SphereMap& map, const SphereMapOptions& options);
 
 /// The same keys for a map that could not be made (map_to_sphere threw `e`, or the mesh was not

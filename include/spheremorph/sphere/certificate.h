@@ -29,8 +29,10 @@ struct SphereCertificate {
   std::string failure;  ///< "" when certified; otherwise what failed, with face / vertex ids
 };
 
-/// Certifies S (unit vectors, #V x 3) as a map of the faces F. Never throws for well-formed input
-/// (indices in range); a failure is reported in the result.
+/// Certifies S (unit vectors, #V × 3) as a map of the faces F; a failure (non-finite or
+/// off-sphere rows included) is reported in the result.
+/// \pre Every index of F is a row of S.
+/// \throw Error(InvalidArgument) when an index of F is not a row of S.
 SphereCertificate certify_sphere_map(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& S);
 
 /// Distortion of the map from the mesh to the sphere. Areas are compared as fractions of the
@@ -46,14 +48,21 @@ struct DistortionStats {
 };
 
 /// Distortion statistics of S as a map of `centred` (a mesh in its normalisation frame).
+/// \pre S is #V × 3 unit vectors (a map of `centred`); every index of F is a row of V.
+/// \throw Error(InvalidArgument) when S does not have #V rows or an index of F is out of range.
 DistortionStats map_distortion(const Mesh& centred, const Eigen::MatrixX3d& S);
 
 /// Signed area of the spherical triangle a, b, c (unit vectors): positive when counter-clockwise
-/// seen from outside, in (-2π, 2π) (Van Oosterom-Strackee).
+/// seen from outside, in (-2π, 2π) (Van Oosterom-Strackee); NaN when a coordinate is not finite.
+/// \pre a, b, c are unit vectors.
+/// Never throws.
 double signed_spherical_area(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                              const Eigen::Vector3d& c);
 
-/// The number of faces whose orientation det[S0, S1, S2] is not exactly positive.
+/// The number of faces whose orientation det[S0, S1, S2] is not exactly positive (a face with a
+/// non-finite corner counts).
+/// \pre Every index of F is a row of S.
+/// \throw Error(InvalidArgument) when an index of F is not a row of S.
 std::int64_t count_folded_faces(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& S);
 
 }  // namespace spheremorph

@@ -17,17 +17,24 @@ struct Frame {
   double scale = 1.0;  ///< centred = (V - centre) / scale
 };
 
-/// The frame of a mesh. \throw Error(ZeroArea) when the total area is zero,
-/// Error(InvalidArgument) when the mesh is empty or has non-finite coordinates.
+/// The frame of a mesh.
+/// \pre The mesh has vertices and faces, finite coordinates, indices in range, non-zero area.
+/// \throw Error(InvalidArgument) when the mesh is empty (no vertex or no face), has a non-finite
+///        coordinate or an index of F that is not a row of V.
+/// \throw Error(ZeroArea) when the total area is zero.
 Frame normalisation_frame(const Mesh& mesh);
 
-/// (V - centre) / scale, row by row.
+/// (V - centre) / scale, row by row. \pre frame.scale > 0 (as normalisation_frame gives).
+/// Never throws.
 Eigen::MatrixX3d to_frame(const Frame& frame, const Eigen::MatrixX3d& V);
 
-/// V * scale + centre, row by row (the inverse of to_frame up to rounding).
+/// V * scale + centre, row by row (the inverse of to_frame up to rounding). Never throws.
 Eigen::MatrixX3d from_frame(const Frame& frame, const Eigen::MatrixX3d& V);
 
-/// The mesh in its own frame: same faces, positions to_frame(normalisation_frame(mesh), V).
+/// The mesh in its own frame: same faces, positions to_frame(normalisation_frame(mesh), V); the
+/// frame goes to `frame` when given.
+/// \pre As normalisation_frame.
+/// \throw Error(InvalidArgument) or Error(ZeroArea) as normalisation_frame.
 Mesh centred_mesh(const Mesh& mesh, Frame* frame = nullptr);
 
 }  // namespace spheremorph

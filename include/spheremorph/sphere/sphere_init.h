@@ -18,7 +18,7 @@ namespace spheremorph {
 // Every initialiser reports its progress under the stage "init".
 
 struct InitResult {
-  Eigen::MatrixX3d S;  ///< #V x 3 unit vectors
+  Eigen::MatrixX3d S;  ///< #V × 3 unit vectors
   int iterations = 0;  ///< smoothing iterations (laplace) or solver iterations; 0 when none
   std::string detail;  ///< one line on what was done (poles, cut vertex, ...)
 };
@@ -30,8 +30,12 @@ struct LaplaceInitOptions {
 
 /// Paper §3.1: radial projection S(V) = V / |V|; then, while any face is folded (exact test),
 /// every vertex moves to the normalised area-weighted sum of the centroids of its incident faces.
+/// \pre `centred` is usable (closed, manifold, genus 0, outward, no zero-area face) and in its
+///      normalisation frame (centred_mesh).
 /// \throw Error(MapFailed) on collapse (the vertices gather in a small cap), no progress, or the
-/// iteration cap, naming the number of folded faces left.
+///        iteration cap, naming the number of folded faces left.
+/// \throw Error(InvalidArgument) for fewer than 4 vertices or faces, a non-finite coordinate, an
+///        index out of range, or options.max_iterations < 0.
 InitResult laplace_init(const Mesh& centred, const LaplaceInitOptions& options = {});
 
 struct ThermalInitOptions {
@@ -42,7 +46,14 @@ struct ThermalInitOptions {
 /// latitude θ from the discrete Laplace equation (θ = 0 north, π south); longitude φ from a second
 /// Laplace solve with a date line from pole to pole (steepest latitude ascent) across which φ
 /// jumps by 2π; S = (sin θ cos φ, sin θ sin φ, cos θ). The result may have folded faces (the
-/// caller decides); \throw Error(MapFailed) only when the solves fail.
+/// caller decides).
+/// \pre `centred` is usable (closed, manifold, genus 0, outward, no zero-area face) and in its
+///      normalisation frame (centred_mesh).
+/// \throw Error(MapFailed) when a solve fails (factorisation, non-finite result, singular system).
+/// \throw Error(InvalidArgument) for fewer than 4 vertices or faces, an index out of range, a
+///        non-finite coordinate, no path between the poles, or faces around a vertex that are not
+///        one oriented fan.
+/// \throw Error(TooLarge) for 2^31 or more vertices.
 InitResult thermal_init(const Mesh& centred, const ThermalInitOptions& options = {});
 
 struct TutteInitOptions {
@@ -56,7 +67,13 @@ struct TutteInitOptions {
 /// polygon, lifted to the sphere by inverse gnomonic (central) projection, which maps straight
 /// edges to great-circle arcs and so keeps every face positively oriented; the removed vertex goes
 /// to the south pole. In crowded regions (long limbs) rounding can leave folded faces; the detail
-/// line counts them and the optimisation unfolds them. \throw Error(MapFailed) if a solve fails.
+/// line counts them and the optimisation unfolds them.
+/// \pre `centred` is usable (closed, manifold, genus 0, outward, no zero-area face) and in its
+///      normalisation frame (centred_mesh).
+///      Not checked: an index out of range is undefined behaviour.
+/// \throw Error(MapFailed) if a solve fails.
+/// \throw Error(Internal) when the link of the cut vertex is not one closed cycle (the mesh is not
+///        usable).
 InitResult tutte_init(const Mesh& centred, const TutteInitOptions& options = {});
 
 struct ProgressiveInitOptions {
@@ -69,7 +86,12 @@ struct ProgressiveInitOptions {
 /// by collapse: each restored vertex starts next to the vertex it was merged into, inside the wedge
 /// where all its faces are positive (checked exactly), and it and its neighbours then move towards
 /// their own directions as far as their faces allow. Fold-free by construction and close to the
-/// radial directions. \throw Error(MapFailed) if a vertex finds no valid place (never seen).
+/// radial directions.
+/// \pre `centred` is usable (closed, manifold, genus 0, outward, no zero-area face) and in its
+///      normalisation frame (centred_mesh).
+///      Not checked: an index out of range is undefined behaviour.
+/// \throw Error(MapFailed) if the simplification stops before a tetrahedron or a vertex finds no
+///        valid place (never seen on a usable mesh).
 InitResult progressive_init(const Mesh& centred, const ProgressiveInitOptions& options = {});
 
 }  // namespace spheremorph

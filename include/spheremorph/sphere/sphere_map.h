@@ -32,17 +32,17 @@ inline constexpr auto kSphereObjectiveNames = make_name_table<SphereObjective>({
     {SphereObjective::Area, "area"},
 });
 
-/// "laplace", "thermal", "tutte", "progressive".
+/// "laplace", "thermal", "tutte", "progressive". Never throws.
 inline const char* sphere_init_name(SphereInit init) { return kSphereInitNames.name(init); }
-/// nullopt when `name` is none of them.
+/// nullopt when `name` is none of them. Never throws.
 inline std::optional<SphereInit> parse_sphere_init(std::string_view name) {
   return kSphereInitNames.parse(name);
 }
-/// "paper", "area".
+/// "paper", "area". Never throws.
 inline const char* sphere_objective_name(SphereObjective objective) {
   return kSphereObjectiveNames.name(objective);
 }
-/// nullopt when `name` is none of them.
+/// nullopt when `name` is none of them. Never throws.
 inline std::optional<SphereObjective> parse_sphere_objective(std::string_view name) {
   return kSphereObjectiveNames.parse(name);
 }
@@ -74,19 +74,29 @@ struct SphereMapStats {
 };
 
 struct SphereMap {
-  Eigen::MatrixX3d S;  ///< #V x 3 unit vectors, same vertex order as the mesh
+  Eigen::MatrixX3d S;  ///< #V × 3 unit vectors, same vertex order as the mesh
   Frame frame;         ///< the normalisation of the input
   SphereMapStats stats;
   SphereCertificate certificate;
   DistortionStats distortion;
 };
 
-/// Maps a usable mesh (closed, manifold, genus 0, outward, no zero-area face: what
-/// prepare_usable_mesh returns) onto the unit sphere and certifies the result.
+/// Maps a usable mesh onto the unit sphere and certifies the result.
 /// The optimisation starts from the initial map even when it has folded faces (it never makes
-/// them worse and usually unfolds them). \throw Error(MapFailed) when the initialiser fails or
-/// folded faces of its map remain, Error(NotCertified) when the result fails its certificate for
-/// another reason (the message names the faces).
+/// them worse and usually unfolds them).
+/// \pre `mesh` is usable (closed, manifold, genus 0, outward, no zero-area face: what
+///      prepare_usable_mesh returns).
+/// \throw Error(MapFailed) when the initialiser fails, or its map had folded faces and the result
+///        still has some.
+/// \throw Error(NotCertified) when the result fails its certificate for another reason (the
+///        message names the faces).
+/// \throw Error(InvalidArgument) for an empty mesh, a non-finite coordinate, an index out of
+///        range, a mesh the initialiser finds unusable, or a negative option
+///        (laplace_max_iterations for the laplace init; optimise.max_iterations, tolerance or
+///        floor_fraction for the area objective).
+/// \throw Error(ZeroArea) when the total area is zero.
+/// \throw Error(Internal) when the tutte initialiser meets a mesh that is not usable.
+/// \throw Error(TooLarge) (thermal init) for 2^31 or more vertices.
 SphereMap map_to_sphere(const Mesh& mesh, const SphereMapOptions& options = {});
 
 }  // namespace spheremorph

@@ -46,9 +46,14 @@ struct OptimiseResult {
 
 /// The paper's objective, eq. 5, as a mean: (1/#V) Σ S(v) · M(v), M(v) = v's centred position,
 /// unit length when `unit_targets`. 1 means every vertex sits in its own direction.
+/// \pre S has #V rows.
+/// Never throws.
 double paper_objective(const Mesh& centred, const Eigen::MatrixX3d& S, bool unit_targets = true);
 
 /// Maximises paper_objective over feasible maps (see optimise_paper.cpp for why maximise).
+/// \pre `centred` is usable and in its normalisation frame; S is #V × 3 finite unit vectors.
+///      Not checked (unlike optimise_area): a wrong size or index is undefined behaviour.
+/// Never throws.
 OptimiseResult optimise_paper(const Mesh& centred, Eigen::MatrixX3d& S,
                               const OptimiseOptions& options = {});
 
@@ -59,6 +64,10 @@ OptimiseResult optimise_paper(const Mesh& centred, Eigen::MatrixX3d& S,
 struct AreaOptimiseResult : OptimiseResult {
   double area_error_max = 0;
 };
+/// \pre `centred` is usable and in its normalisation frame; S is #V × 3 finite unit vectors;
+///      options.max_iterations, tolerance and floor_fraction are >= 0.
+/// \throw Error(InvalidArgument) when S does not have #V rows, F has fewer than 4 faces or an
+///        index out of range, S has a non-finite coordinate, or one of those options is negative.
 AreaOptimiseResult optimise_area(const Mesh& centred, Eigen::MatrixX3d& S,
                                  const OptimiseOptions& options = {});
 

@@ -406,7 +406,8 @@ TEST(Overlay, ProgressNamesItsStagesInOrder) {
   const std::vector<std::string> order = {"walk A", "walk B", "cells"};
   std::vector<std::pair<std::size_t, double>> seen;
   OverlayOptions options;
-  options.progress = [&](const std::string& stage, double fraction) {
+  options.progress = [&](const std::string& stage, double fraction, const std::string& note) {
+    EXPECT_EQ(note, "") << "the overlay's notes are empty";
     const auto it = std::find(order.begin(), order.end(), stage);
     ASSERT_NE(it, order.end()) << "unknown stage " << stage;
     seen.emplace_back(static_cast<std::size_t>(it - order.begin()), fraction);

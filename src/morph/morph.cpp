@@ -105,9 +105,10 @@ MorphResult morph_meshes(const Mesh& A, const Mesh& B, const MorphOptions& optio
   notify(options, "overlay");
   OverlayOptions overlay = options.overlay;
   if (options.progress || options.overlay.progress) {
-    overlay.progress = [&options](const std::string& stage, double fraction) {
+    overlay.progress = [&options](const std::string& stage, double fraction,
+                                  const std::string& note) {
       if (options.progress) options.progress("overlay", fraction, stage);
-      if (options.overlay.progress) options.overlay.progress(stage, fraction);
+      if (options.overlay.progress) options.overlay.progress(stage, fraction, note);
     };
   }
   result.overlay = overlay_sphere_maps(A, result.map_a.S, B, result.map_b.S, overlay);

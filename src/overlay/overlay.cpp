@@ -23,13 +23,19 @@
 #include <cmath>
 #include <exception>
 #include <string>
+#include <type_traits>
 
 #include "core/mesh_adjacency.h"
-#include "overlay/overlay_walk.h"
 #include "core/stopwatch.h"
+#include "overlay/overlay_walk.h"
 #include "spheremorph/core/errors.h"
+#include "spheremorph/core/progress.h"
 
 namespace spheremorph {
+
+static_assert(std::is_same_v<decltype(OverlayOptions::progress), ProgressFn>,
+              "the overlay reports through the library's one progress type");
+
 namespace {
 
 using detail::Clock;
@@ -267,11 +273,6 @@ Overlay overlay_sphere_maps(const Mesh& A, const Eigen::MatrixX3d& SA, const Mes
   if (budget > 0 && st.predicted.faces > budget) over_budget(st.predicted.faces, "about");
   // Faces = 2 V - 4 and V >= nA + nB - (coincident) + K: K > budget / 2 is over it for sure.
   const std::int64_t max_crossings = budget > 0 ? budget / 2 + 1 : 0;
-  auto progress = [&](const char* stage) {
-    return [&options, stage](double f) {
-      if (options.progress) options.progress(stage, f);
-    };
-  };
 
   Clock::time_point t0 = Clock::now();
   const MeshAdjacency adjA = detail::mesh_adjacency(A.F, nA);
@@ -287,7 +288,7 @@ Overlay overlay_sphere_maps(const Mesh& A, const Eigen::MatrixX3d& SA, const Mes
     {
       try {
         const Clock::time_point t = Clock::now();
-        walksA = detail::walk_edges(wa, wb, max_crossings, progress("walk A"));
+        walksA = detail::walk_edges(wa, wb, max_crossings, options.progress, "walk A");
         st.seconds_walk_a = seconds_since(t);
       } catch (...) {
         walk_error[0] = std::current_exception();
@@ -297,7 +298,7 @@ Overlay overlay_sphere_maps(const Mesh& A, const Eigen::MatrixX3d& SA, const Mes
     {
       try {
         const Clock::time_point t = Clock::now();
-        walksB = detail::walk_edges(wb, wa, max_crossings, progress("walk B"));
+        walksB = detail::walk_edges(wb, wa, max_crossings, options.progress, "walk B");
         st.seconds_walk_b = seconds_since(t);
       } catch (...) {
         walk_error[1] = std::current_exception();
@@ -452,7 +453,7 @@ Overlay overlay_sphere_maps(const Mesh& A, const Eigen::MatrixX3d& SA, const Mes
            std::to_string(overlap_b) + " pieces)");
   }
   st.overlapping_pieces = overlap_a;
-  if (options.progress) options.progress("cells", 0.0);
+  report_progress(options.progress, "cells", 0.0);
 
   // Chain each (fa, fb) group into its boundary cycle and fan it.
   MergedMesh& M = result.merged;
@@ -526,7 +527,7 @@ Overlay overlay_sphere_maps(const Mesh& A, const Eigen::MatrixX3d& SA, const Mes
   }
   st.seconds_attributes = seconds_since(t0);
   st.actual = OverlaySize{K, nM, nF};
-  if (options.progress) options.progress("cells", 1.0);
+  report_progress(options.progress, "cells", 1.0);
   return result;
 }
 

@@ -282,7 +282,7 @@ MeshLocation locate_by_scan(const WalkMesh& ground, const Eigen::Vector3d& x) {
 }
 
 EdgeWalks walk_edges(const WalkMesh& walker, const WalkMesh& ground, std::int64_t max_crossings,
-                     const std::function<void(double)>& progress) {
+                     const ProgressFn& progress, const std::string& stage) {
   const std::int32_t nv = walker.adj.vertices, ne = walker.adj.edge_count;
   EdgeWalks out;
   out.event_start.assign(ne, -1);
@@ -303,7 +303,7 @@ EdgeWalks walk_edges(const WalkMesh& walker, const WalkMesh& ground, std::int64_
   located[0] = 1;
   queue.push_back(0);
   std::int64_t walked = 0;
-  if (progress) progress(0.0);
+  report_progress(progress, stage, 0.0);
   for (std::size_t head = 0; head < queue.size(); ++head) {
     const std::int32_t u = queue[head];
     const P3 pu = point(walker.S, u);
@@ -351,7 +351,9 @@ EdgeWalks walk_edges(const WalkMesh& walker, const WalkMesh& ground, std::int64_
           throw Error(ErrorCode::TooLarge, "overlay: more than " + std::to_string(max_crossings) +
                                                " edge crossings (over the merged-face budget)");
         }
-        if (progress && (++walked & 0xFFFF) == 0) progress(static_cast<double>(walked) / ne);
+        if (progress && (++walked & 0xFFFF) == 0) {
+          progress(stage, static_cast<double>(walked) / ne, "");
+        }
       }
       // Next face counter-clockwise around u: across local edge i + 2 (from the corner before u).
       const std::int32_t hn = 3 * f + (i + 2) % 3;
@@ -361,7 +363,7 @@ EdgeWalks walk_edges(const WalkMesh& walker, const WalkMesh& ground, std::int64_
   if (static_cast<std::int32_t>(queue.size()) != nv) {
     throw Error(ErrorCode::Internal, "overlay: the walker mesh is not connected");
   }
-  if (progress) progress(1.0);
+  report_progress(progress, stage, 1.0);
   return out;
 }
 

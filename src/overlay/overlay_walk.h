@@ -12,10 +12,11 @@
 
 #include <Eigen/Core>
 #include <cstdint>
-#include <functional>
+#include <string>
 #include <vector>
 
 #include "core/mesh_adjacency.h"
+#include "spheremorph/core/progress.h"
 
 namespace spheremorph::detail {
 
@@ -63,9 +64,10 @@ struct WalkMesh {
 /// walk starts where an earlier one ended (the first vertex is located by a scan of the ground
 /// faces). \throw Error(TooLarge) once more than `max_crossings` crossings are found (0 = no
 /// limit), Error(Internal) when the maps are not bijective or two walks disagree about where a
-/// vertex is. `progress(fraction)` is called now and then.
+/// vertex is. Progress goes to `progress` as (`stage`, fraction, ""): at 0, every 65536 edges, and
+/// at 1.
 EdgeWalks walk_edges(const WalkMesh& walker, const WalkMesh& ground, std::int64_t max_crossings,
-                     const std::function<void(double)>& progress);
+                     const ProgressFn& progress, const std::string& stage);
 
 /// The location of point x in `ground` by testing every face (linear; used once per walk set).
 MeshLocation locate_by_scan(const WalkMesh& ground, const Eigen::Vector3d& x);

@@ -24,8 +24,8 @@
 #include <functional>
 #include <string>
 
-#include "spheremorph/overlay/merged_mesh.h"
 #include "spheremorph/core/mesh.h"
+#include "spheremorph/overlay/merged_mesh.h"
 
 namespace spheremorph {
 
@@ -42,8 +42,11 @@ struct OverlayOptions {
   /// Checked against the prediction before anything is allocated, and against the exact count
   /// as soon as the crossings are known.
   std::int64_t max_faces = 0;
-  /// Stage ("walk A", "walk B", "cells") and fraction done.
-  std::function<void(const std::string& stage, double fraction)> progress;
+  /// Stages "walk A", "walk B" (reported concurrently when the walks run on two threads) and
+  /// "cells", with the fraction done; the note is always "". The type is ProgressFn
+  /// (core/progress.h), spelled out because sphere_init.h still declares another ProgressFn in
+  /// this namespace and morph.h includes both headers; overlay.cpp asserts the two are the same.
+  std::function<void(const std::string& stage, double fraction, const std::string& note)> progress;
 };
 
 struct OverlayStats {

@@ -38,6 +38,21 @@ int orient(const P3& a, const P3& b, const P3& c) { return orient_sphere(a, b, c
                                        " (are both sphere maps certified bijective?)");
 }
 
+/// Where x lies in face f of `ground`, given o[j] = orient(corner j, corner j + 1, x) for its
+/// three edges, none negative: inside f, at the corner between the two edges whose circles pass
+/// through x, or inside the one edge that does. The walk's end and the scan that starts each walk
+/// set must classify a point the same way, so both ask here.
+MeshLocation location_in_face(const WalkMesh& ground, std::int32_t f, const int o[3]) {
+  if (o[0] != 0 && o[1] != 0 && o[2] != 0) return {MeshLocation::Face, f};
+  for (int j = 0; j < 3; ++j) {
+    if (o[j] == 0 && o[(j + 1) % 3] == 0) return {MeshLocation::Vertex, ground.F(f, (j + 1) % 3)};
+  }
+  for (int j = 0; j < 3; ++j) {
+    if (o[j] == 0) return {MeshLocation::Edge, ground.adj.edge_of[3 * f + j]};
+  }
+  return {MeshLocation::Face, f};  // unreachable: some o[j] is 0
+}
+
 /// One arc r -> s through the ground mesh.
 class ArcWalk {
  public:
@@ -89,6 +104,23 @@ class ArcWalk {
   std::int32_t edge(std::int32_t f, int j) const { return g_.adj.edge_of[3 * f + j % 3]; }
   void span(std::int32_t left, std::int32_t right) { spans_.push_back({left, right}); }
   void event(WalkEvent::Kind kind, std::int32_t id) { events_.push_back({kind, id}); }
+  /// The arc leaves face f across the interior of its local edge j: a crossing, and the walk goes
+  /// on in the face beyond, entered across that edge.
+  Step cross(std::int32_t f, int j) {
+    event(WalkEvent::Crossing, edge(f, j));
+    const std::int32_t h = 3 * f + j % 3;
+    return go_enter(g_.adj.neighbour[h], g_.adj.neighbour_at[h]);
+  }
+  /// The arc runs along ground edge e up to its end `to`: it ends at `to`, or inside e when
+  /// `ends_short()` (asked only when s is not `to`), or passes through `to`, an event, and goes
+  /// on from there.
+  template <class EndsShort>
+  Step along_edge_to(std::int32_t to, const P3& pto, std::int32_t e, EndsShort ends_short) {
+    if (same_ray(s_, pto)) return done({MeshLocation::Vertex, to});
+    if (ends_short()) return done({MeshLocation::Edge, e});
+    event(WalkEvent::GroundVertex, to);
+    return go_vertex(to);
+  }
   void step() {
     // A bijective ground map is crossed in at most #F + #V steps by one arc.
     if (++steps_ > static_cast<std::int64_t>(g_.adj.faces) + g_.adj.vertices + 8) {
@@ -98,50 +130,39 @@ class ArcWalk {
 
   /// At ground vertex v (r itself, or a vertex inside the arc whose event is already recorded).
   Step at_vertex(std::int32_t v) {
+    step();
+    const P3 pv = pt(v);
+    const std::int32_t first = g_.adj.vertex_face[v];
+    std::int32_t h = first;  // 3 f + i with v at corner i of f
+    std::int64_t guard = 0;
     for (;;) {
-      step();
-      const P3 pv = pt(v);
-      const std::int32_t first = g_.adj.vertex_face[v];
-      std::int32_t h = first;  // 3 f + i with v at corner i of f
-      std::int32_t next_v = -1;
-      std::int64_t guard = 0;
-      for (;;) {
-        const std::int32_t f = h / 3;
-        const int i = h % 3;
-        const std::int32_t a = corner(f, i + 1), b = corner(f, i + 2);
-        const P3 pa = pt(a), pb = pt(b);
-        const int oa = orient(pv, pa, s_);
-        if (oa == 0 && orient(pv, s_, pb) > 0) {
-          // The arc runs along the edge v -> a (local edge i of f; f on its left).
-          span(f, g_.adj.neighbour[3 * f + i]);
-          if (same_ray(s_, pa)) return done({MeshLocation::Vertex, a});
-          if (orient(s_, pa, pb) > 0) return done({MeshLocation::Edge, edge(f, i)});
-          event(WalkEvent::GroundVertex, a);
-          next_v = a;
-          break;
-        }
-        if (oa > 0 && orient(pv, pb, s_) < 0) {
-          // Into the interior of f; it leaves f across the opposite edge a -> b, or ends in f.
-          span(f, f);
-          const int o = orient(pa, pb, s_);
-          if (o > 0) return done({MeshLocation::Face, f});
-          if (o == 0) return done({MeshLocation::Edge, edge(f, i + 1)});
-          event(WalkEvent::Crossing, edge(f, i + 1));
-          return go_enter(g_.adj.neighbour[3 * f + (i + 1) % 3],
-                          g_.adj.neighbour_at[3 * f + (i + 1) % 3]);
-        }
-        // The next face counter-clockwise around v shares the edge v -> b (local edge i + 2).
-        const std::int32_t hn = 3 * f + (i + 2) % 3;
-        const std::int32_t g = g_.adj.neighbour[hn];
-        const int at = g_.adj.neighbour_at[hn];  // in g the edge runs v -> b: v is corner `at`
-        h = 3 * g + at;
-        if (h == first || ++guard > g_.adj.faces) {
-          contradiction(
-              "no face around ground vertex " + std::to_string(v) + " holds its direction", rid_,
-              sid_);
-        }
+      const std::int32_t f = h / 3;
+      const int i = h % 3;
+      const std::int32_t a = corner(f, i + 1), b = corner(f, i + 2);
+      const P3 pa = pt(a), pb = pt(b);
+      const int oa = orient(pv, pa, s_);
+      if (oa == 0 && orient(pv, s_, pb) > 0) {
+        // The arc runs along the edge v -> a (local edge i of f; f on its left).
+        span(f, g_.adj.neighbour[3 * f + i]);
+        return along_edge_to(a, pa, edge(f, i), [&] { return orient(s_, pa, pb) > 0; });
       }
-      v = next_v;
+      if (oa > 0 && orient(pv, pb, s_) < 0) {
+        // Into the interior of f; it leaves f across the opposite edge a -> b, or ends in f.
+        span(f, f);
+        const int o = orient(pa, pb, s_);
+        if (o > 0) return done({MeshLocation::Face, f});
+        if (o == 0) return done({MeshLocation::Edge, edge(f, i + 1)});
+        return cross(f, i + 1);
+      }
+      // The next face counter-clockwise around v shares the edge v -> b (local edge i + 2).
+      const std::int32_t hn = 3 * f + (i + 2) % 3;
+      const std::int32_t g = g_.adj.neighbour[hn];
+      const int at = g_.adj.neighbour_at[hn];  // in g the edge runs v -> b: v is corner `at`
+      h = 3 * g + at;
+      if (h == first || ++guard > g_.adj.faces) {
+        contradiction("no face around ground vertex " + std::to_string(v) + " holds its direction",
+                      rid_, sid_);
+      }
     }
   }
 
@@ -180,24 +201,15 @@ class ArcWalk {
   Step in_face(std::int32_t f) {
     step();
     P3 p[3];
-    int o[3], zeros = 0, negative = 0;
+    int o[3], negative = 0;
     for (int j = 0; j < 3; ++j) p[j] = pt(corner(f, j));
     for (int j = 0; j < 3; ++j) {
       o[j] = orient(p[j], p[(j + 1) % 3], s_);
-      zeros += o[j] == 0;
       negative += o[j] < 0;
     }
-    if (negative == 0) {
+    if (negative == 0) {  // s is in f too (or on its boundary)
       span(f, f);
-      if (zeros == 0) return done({MeshLocation::Face, f});
-      if (zeros == 1) {
-        for (int j = 0; j < 3; ++j) {
-          if (o[j] == 0) return done({MeshLocation::Edge, edge(f, j)});
-        }
-      }
-      for (int j = 0; j < 3; ++j) {  // two edges through s: their common corner
-        if (o[j] == 0 && o[(j + 1) % 3] == 0) return done({MeshLocation::Vertex, corner(f, j + 1)});
-      }
+      return done(location_in_face(g_, f, o));
     }
     int side[3];
     for (int j = 0; j < 3; ++j) side[j] = orient(r_, s_, p[j]);
@@ -205,8 +217,7 @@ class ArcWalk {
       const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
       if (side[j] < 0 && side[j1] > 0) {
         span(f, f);
-        event(WalkEvent::Crossing, edge(f, j));
-        return go_enter(g_.adj.neighbour[3 * f + j], g_.adj.neighbour_at[3 * f + j]);
+        return cross(f, j);
       }
       if (side[j] == 0 && side[j1] > 0 && side[j2] < 0) {
         span(f, f);
@@ -230,16 +241,10 @@ class ArcWalk {
       // C is the edge's great circle: the arc runs along the edge, towards w or towards u.
       if (orient(r_, s_, pc) > 0) {
         span(f, g);
-        if (same_ray(s_, pw)) return done({MeshLocation::Vertex, w});
-        if (orient(s_, pw, pc) > 0) return done({MeshLocation::Edge, e});
-        event(WalkEvent::GroundVertex, w);
-        return go_vertex(w);
+        return along_edge_to(w, pw, e, [&] { return orient(s_, pw, pc) > 0; });
       }
       span(g, f);
-      if (same_ray(s_, pu)) return done({MeshLocation::Vertex, u});
-      if (orient(pu, s_, pc) > 0) return done({MeshLocation::Edge, e});
-      event(WalkEvent::GroundVertex, u);
-      return go_vertex(u);
+      return along_edge_to(u, pu, e, [&] { return orient(pu, s_, pc) > 0; });
     }
     const int o = orient(pu, pw, s_);
     if (o > 0) return go_enter(f, j);
@@ -261,21 +266,13 @@ class ArcWalk {
 MeshLocation locate_by_scan(const WalkMesh& ground, const Eigen::Vector3d& x) {
   const P3 px{x(0), x(1), x(2)};
   for (std::int32_t f = 0; f < ground.adj.faces; ++f) {
-    int o[3], zeros = 0;
+    int o[3];
     bool inside = true;
     for (int j = 0; j < 3 && inside; ++j) {
       o[j] = orient(point(ground.S, ground.F(f, j)), point(ground.S, ground.F(f, (j + 1) % 3)), px);
       inside = o[j] >= 0;
-      zeros += o[j] == 0;
     }
-    if (!inside) continue;
-    if (zeros == 0) return {MeshLocation::Face, f};
-    for (int j = 0; j < 3; ++j) {
-      if (o[j] == 0 && o[(j + 1) % 3] == 0) return {MeshLocation::Vertex, ground.F(f, (j + 1) % 3)};
-    }
-    for (int j = 0; j < 3; ++j) {
-      if (o[j] == 0) return {MeshLocation::Edge, ground.adj.edge_of[3 * f + j]};
-    }
+    if (inside) return location_in_face(ground, f, o);
   }
   throw Error(ErrorCode::Internal,
               "overlay: a point lies in no face of the other sphere map (is it certified?)");

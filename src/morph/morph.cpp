@@ -93,9 +93,10 @@ MorphResult morph_meshes(const Mesh& A, const Mesh& B, const MorphOptions& optio
   notify(options, Stage::Overlay);
   OverlayOptions overlay = options.overlay;
   if (options.progress || options.overlay.progress) {
-    overlay.progress = [&options](const std::string& stage, double fraction) {  // TEMP-B
-      if (options.progress) options.progress("overlay", fraction, stage);
-      if (options.overlay.progress) options.overlay.progress(stage, fraction);
+    overlay.progress = [&options, nested = nested_progress(options.progress, "overlay")](
+                           const std::string& stage, double fraction, const std::string& note) {
+      if (nested) nested(stage, fraction, note);
+      if (options.overlay.progress) options.overlay.progress(stage, fraction, note);
     };
   }
   result.overlay = run_stage(Stage::Overlay, [&] {

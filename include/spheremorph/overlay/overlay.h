@@ -21,10 +21,10 @@
 
 #include <Eigen/Core>
 #include <cstdint>
-#include <functional>
 #include <string>
 
 #include "spheremorph/core/mesh.h"
+#include "spheremorph/core/progress.h"
 #include "spheremorph/overlay/merged_mesh.h"
 
 namespace spheremorph {
@@ -42,8 +42,9 @@ struct OverlayOptions {
   /// Checked against the prediction before anything is allocated, and against the exact count
   /// as soon as the crossings are known.
   std::int64_t max_faces = 0;
-  /// Stage ("walk A", "walk B", "cells") and fraction done.
-  std::function<void(const std::string& stage, double fraction)> progress;
+  /// Stages "walk A", "walk B" (reported concurrently when the walks run on two threads) and
+  /// "cells", with the fraction done; the note is always "".
+  ProgressFn progress;
 };
 
 struct OverlayStats {

@@ -23,7 +23,6 @@
 #include <cmath>
 #include <exception>
 #include <string>
-#include <type_traits>
 #include <utility>
 #include <vector>
 

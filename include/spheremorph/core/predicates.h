@@ -6,8 +6,10 @@
 // The `_exact` variants skip the filter; they exist for tests and for predicates built on top of
 // these (symbolic perturbation needs the exact signs of sub-determinants).
 //
-// Preconditions: coordinates are finite. \throw Error(InvalidArgument) when a NaN or infinite
-// coordinate reaches the exact stage (a filter never certifies a sign for such input).
+// Every predicate below has the same contract:
+// \pre every coordinate is finite.
+// \throw Error(InvalidArgument) when a NaN or infinite coordinate reaches the exact stage (a
+// filter never certifies a sign for such input); otherwise it never throws.
 #pragma once
 
 #include <array>
@@ -44,7 +46,7 @@ int orient_sphere(const Point3& a, const Point3& b, const Point3& c);
 int orient_sphere_exact(const Point3& a, const Point3& b, const Point3& c);
 
 /// True when p and q are the same ray from the origin: q = λ·p exactly for some λ > 0 (every
-/// 2x2 minor of [p; q] exactly 0 and the signs agree). False when either is the zero vector. Two
+/// 2 × 2 minor of [p; q] exactly 0 and the signs agree). False when either is the zero vector. Two
 /// vertices of two sphere maps coincide exactly when their points are the same ray.
 bool same_ray(const Point3& p, const Point3& q);
 

@@ -29,12 +29,14 @@
 
 namespace spheremorph {
 
-/// The expected merged size of two near-uniform sphere maps of nA and nB vertices:
-/// crossings K = 6.6·sqrt(nA·nB), vertices nA + nB + K, faces 2·vertices - 4. Distorted maps
-/// give more crossings.
+/// Crossings, vertices and faces of a merged mesh (predicted or actual).
 struct OverlaySize {
   std::int64_t crossings = 0, vertices = 0, faces = 0;
 };
+
+/// The expected merged size of two near-uniform sphere maps of nA and nB vertices:
+/// crossings K = 6.6·sqrt(nA·nB), vertices nA + nB + K, faces 2·vertices − 4. Distorted maps
+/// give more crossings. \pre nA, nB >= 0. Never throws.
 OverlaySize predict_overlay_size(std::int64_t vertices_a, std::int64_t vertices_b);
 
 struct OverlayOptions {
@@ -65,10 +67,13 @@ struct Overlay {
 };
 
 /// The overlay of A (faces A.F, input positions A.V, sphere map SA) and B.
-/// Preconditions: SA, SB have one row per vertex, unit length within 1e-12; both maps certified
-/// (every face exactly positive, bijective). \throw Error(InvalidArgument) when sizes disagree,
-/// Error(TooLarge) over options.max_faces, Error(Internal) when the walk finds the maps are not
-/// bijective or contradicts itself (names the edge and face).
+/// \pre A and B are usable meshes; SA is #V_A × 3 and SB #V_B × 3 unit vectors (within 1e-12)
+/// of certified maps (every face exactly positive, bijective), as map_to_sphere returns them.
+/// \throw Error(InvalidArgument) when a map's rows differ from its mesh's vertices or a mesh has
+/// fewer than 4 faces.
+/// \throw Error(TooLarge) over options.max_faces (on the prediction, then on the exact count).
+/// \throw Error(Internal) when a walk finds the maps are not bijective or the two walk sets
+/// contradict each other (the message names the edge and face).
 Overlay overlay_sphere_maps(const Mesh& A, const Eigen::MatrixX3d& SA, const Mesh& B,
                             const Eigen::MatrixX3d& SB, const OverlayOptions& options = {});
 

@@ -24,9 +24,10 @@
 #include <string>
 #include <vector>
 
+#include "core/blocked.h"
 #include "core/numeric.h"
-#include "spheremorph/sphere/certificate.h"
 #include "spheremorph/core/errors.h"
+#include "spheremorph/sphere/certificate.h"
 
 namespace spheremorph {
 namespace {
@@ -35,6 +36,9 @@ constexpr double kBaryTolerance = 1e-12;
 constexpr double kSurfaceTolerance = 1e-9;
 constexpr double kAreaTolerance = 1e-9;
 constexpr std::size_t kMaxIds = 20;
+// Items per partial result: fixed, for determinism (it decides how the area sum is rounded).
+// Larger than the certificate's because these passes run on merged meshes of tens of millions of
+// faces and each partial result carries several id lists.
 constexpr std::int64_t kBlock = 1 << 16;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -116,8 +120,6 @@ struct Topology {
 
 constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 
-std::int64_t block_count(std::int64_t n) { return (n + kBlock - 1) / kBlock; }
-
 /// Half-edge h = 3f + i runs from corner i of face f to corner i + 1; the corner of a half-edge
 /// is its tail's.
 std::uint32_t next_of(std::uint32_t h) { return h - h % 3 + (h % 3 + 1) % 3; }
@@ -127,6 +129,12 @@ std::uint32_t prev_of(std::uint32_t h) { return h - h % 3 + (h % 3 + 2) % 3; }
 struct EdgeBlock {
   Tally boundary, nonmanifold, misoriented;
   std::int64_t edges = 0;
+  void add(const EdgeBlock& later) {
+    boundary.add(later.boundary);
+    nonmanifold.add(later.nonmanifold);
+    misoriented.add(later.misoriented);
+    edges += later.edges;
+  }
 };
 
 /// Edges, fans and components of F (indices already checked to lie in [0, n)).
@@ -163,73 +171,65 @@ Topology topology_of(const Eigen::MatrixX3i& F, std::uint32_t n) {
 
   // Each edge's uses; the opposite of each half-edge of an edge in exactly two faces.
   std::vector<std::uint32_t> opposite(halfedges, kNone);
-  const std::int64_t vblocks = block_count(n);
-  std::vector<EdgeBlock> eb(static_cast<std::size_t>(vblocks));
-#pragma omp parallel for schedule(static) if (vblocks > 1)
-  for (std::int64_t b = 0; b < vblocks; ++b) {
-    EdgeBlock& blk = eb[static_cast<std::size_t>(b)];
-    const std::uint32_t lo_end =
-        static_cast<std::uint32_t>(std::min<std::int64_t>(n, (b + 1) * kBlock));
-    for (std::uint32_t lo = static_cast<std::uint32_t>(b * kBlock); lo < lo_end; ++lo) {
-      std::uint64_t* const begin = bucket.data() + offset[lo];
-      std::uint64_t* const end = bucket.data() + offset[lo + 1];
-      // A vertex has a handful of edges: an insertion sort beats std::sort here.
-      for (std::uint64_t* i = begin + 1; i < end; ++i) {
-        const std::uint64_t key = *i;
-        std::uint64_t* j = i;
-        for (; j > begin && *(j - 1) > key; --j) *j = *(j - 1);
-        *j = key;
-      }
-      for (std::uint64_t* group = begin; group < end;) {
-        std::uint64_t* group_end = group + 1;
-        while (group_end < end && (*group_end >> 32) == (*group >> 32)) ++group_end;
-        ++blk.edges;
-        const auto uses = group_end - group;
-        const std::uint32_t h0 = static_cast<std::uint32_t>(group[0]);
-        if (uses == 1) {
-          blk.boundary.add(h0 / 3);
-        } else if (uses > 2) {
-          blk.nonmanifold.add(h0 / 3);
-        } else {
-          const std::uint32_t h1 = static_cast<std::uint32_t>(group[1]);
-          if ((tail(h0) == lo) == (tail(h1) == lo)) blk.misoriented.add(h1 / 3);
-          opposite[h0] = h1;
-          opposite[h1] = h0;
+  const EdgeBlock edge_figures = detail::blocked_reduce<EdgeBlock>(
+      n, kBlock, [&](EdgeBlock& blk, std::int64_t first, std::int64_t last) {
+        const auto lo_end = static_cast<std::uint32_t>(last);
+        for (auto lo = static_cast<std::uint32_t>(first); lo < lo_end; ++lo) {
+          std::uint64_t* const begin = bucket.data() + offset[lo];
+          std::uint64_t* const end = bucket.data() + offset[lo + 1];
+          // A vertex has a handful of edges: an insertion sort beats std::sort here.
+          for (std::uint64_t* i = begin + 1; i < end; ++i) {
+            const std::uint64_t key = *i;
+            std::uint64_t* j = i;
+            for (; j > begin && *(j - 1) > key; --j) *j = *(j - 1);
+            *j = key;
+          }
+          for (std::uint64_t* group = begin; group < end;) {
+            std::uint64_t* group_end = group + 1;
+            while (group_end < end && (*group_end >> 32) == (*group >> 32)) ++group_end;
+            ++blk.edges;
+            const auto uses = group_end - group;
+            const std::uint32_t h0 = static_cast<std::uint32_t>(group[0]);
+            if (uses == 1) {
+              blk.boundary.add(h0 / 3);
+            } else if (uses > 2) {
+              blk.nonmanifold.add(h0 / 3);
+            } else {
+              const std::uint32_t h1 = static_cast<std::uint32_t>(group[1]);
+              if ((tail(h0) == lo) == (tail(h1) == lo)) blk.misoriented.add(h1 / 3);
+              opposite[h0] = h1;
+              opposite[h1] = h0;
+            }
+            group = group_end;
+          }
         }
-        group = group_end;
-      }
-    }
-  }
+      });
   std::vector<std::uint64_t>().swap(bucket);
-  for (const EdgeBlock& blk : eb) {
-    t.boundary_edges.add(blk.boundary);
-    t.nonmanifold_edges.add(blk.nonmanifold);
-    t.misoriented_edges.add(blk.misoriented);
-    t.edges += blk.edges;
-  }
+  t.boundary_edges = edge_figures.boundary;
+  t.nonmanifold_edges = edge_figures.nonmanifold;
+  t.misoriented_edges = edge_figures.misoriented;
+  t.edges = edge_figures.edges;
 
   // Fans. Closed, edge-manifold and oriented (the usual case): walk around each vertex from one
   // of its corners to the next through opposite half-edges; one fan when the walk visits all of
   // the vertex's corners. Otherwise the walk is not defined: join the corners across every edge
   // of two faces with a union-find and count the roots at each vertex.
-  std::vector<Tally> fan_blocks(static_cast<std::size_t>(vblocks));
   if (t.degenerate_faces.count == 0 && t.boundary_edges.count == 0 &&
       t.nonmanifold_edges.count == 0 && t.misoriented_edges.count == 0) {
-#pragma omp parallel for schedule(static) if (vblocks > 1)
-    for (std::int64_t b = 0; b < vblocks; ++b) {
-      const std::int64_t end = std::min<std::int64_t>(n, (b + 1) * kBlock);
-      for (std::int64_t v = b * kBlock; v < end; ++v) {
-        const std::uint32_t start = first_corner[static_cast<std::size_t>(v)];
-        const std::uint32_t count = corners_at[static_cast<std::size_t>(v)];
-        if (count == 0) continue;
-        std::uint32_t c = start, steps = 0;
-        do {
-          c = opposite[prev_of(c)];  // the edge into v, crossed: the next face's corner at v
-          ++steps;
-        } while (c != start && steps < count);
-        if (c != start || steps != count) fan_blocks[static_cast<std::size_t>(b)].add(v);
-      }
-    }
+    t.nonmanifold_vertices = detail::blocked_reduce<Tally>(
+        n, kBlock, [&](Tally& broken, std::int64_t begin, std::int64_t end) {
+          for (std::int64_t v = begin; v < end; ++v) {
+            const std::uint32_t start = first_corner[static_cast<std::size_t>(v)];
+            const std::uint32_t count = corners_at[static_cast<std::size_t>(v)];
+            if (count == 0) continue;
+            std::uint32_t c = start, steps = 0;
+            do {
+              c = opposite[prev_of(c)];  // the edge into v, crossed: the next face's corner at v
+              ++steps;
+            } while (c != start && steps < count);
+            if (c != start || steps != count) broken.add(v);
+          }
+        });
   } else {
     DisjointSets corners(halfedges);
     auto corner_at = [&](std::uint32_t h, std::uint32_t v) {
@@ -247,10 +247,9 @@ Topology topology_of(const Eigen::MatrixX3i& F, std::uint32_t n) {
       if (corners.is_root(c) && fans[tail(c)] < 2) ++fans[tail(c)];
     }
     for (std::uint32_t v = 0; v < n; ++v) {
-      if (fans[v] > 1) fan_blocks[v / kBlock].add(v);
+      if (fans[v] > 1) t.nonmanifold_vertices.add(v);
     }
   }
-  for (const Tally& blk : fan_blocks) t.nonmanifold_vertices.add(blk);
 
   DisjointSets vertices(n);
   for (std::int64_t f = 0; f < m; ++f) {
@@ -268,6 +267,18 @@ struct VertexBlock {
   Tally bad_face_ids, bad_bary_min, bad_bary_sum, bad_origin, inexact;
   double bary_min_a = kInf, bary_min_b = kInf;
   Largest bary_sum_error, position_error_a, position_error_b;
+  void add(const VertexBlock& later) {
+    bad_face_ids.add(later.bad_face_ids);
+    bad_bary_min.add(later.bad_bary_min);
+    bad_bary_sum.add(later.bad_bary_sum);
+    bad_origin.add(later.bad_origin);
+    inexact.add(later.inexact);
+    bary_min_a = std::min(bary_min_a, later.bary_min_a);
+    bary_min_b = std::min(bary_min_b, later.bary_min_b);
+    bary_sum_error.add(later.bary_sum_error);
+    position_error_a.add(later.position_error_a);
+    position_error_b.add(later.position_error_b);
+  }
 };
 
 /// Per-face figures of one block of merged faces.
@@ -276,6 +287,13 @@ struct FaceBlock {
   Largest surface_a, surface_b;
   detail::CompensatedSum area;
   std::int64_t negative = 0;
+  void add(const FaceBlock& later) {
+    bad_cell_ids.add(later.bad_cell_ids);
+    surface_a.add(later.surface_a);
+    surface_b.add(later.surface_b);
+    area.add(later.area);
+    negative += later.negative;
+  }
 };
 
 double min_of(const Eigen::MatrixX3d& bary, Eigen::Index v) {
@@ -412,49 +430,32 @@ MergedInvariants check_merged_mesh(const MergedMesh& M, const Mesh& A, const Mes
 
   // Per vertex: containment, origins, exactness, positions against coordinates.
   const std::int64_t na = A.V.rows(), nb = B.V.rows();
-  const std::int64_t vblocks = block_count(n);
-  std::vector<VertexBlock> vb(static_cast<std::size_t>(vblocks));
-#pragma omp parallel for schedule(static) if (vblocks > 1)
-  for (std::int64_t b = 0; b < vblocks; ++b) {
-    VertexBlock& blk = vb[static_cast<std::size_t>(b)];
-    const std::int64_t end = std::min(n, (b + 1) * kBlock);
-    for (std::int64_t v = b * kBlock; v < end; ++v) {
-      const std::int32_t fa = M.face_a[static_cast<std::size_t>(v)];
-      const std::int32_t fb = M.face_b[static_cast<std::size_t>(v)];
-      if (!valid_face(fa, A) || !valid_face(fb, B)) {
-        blk.bad_face_ids.add(v);
-      } else {
-        blk.position_error_a.add(position_error(M.PA, M.bary_a, A, fa, v), v);
-        blk.position_error_b.add(position_error(M.PB, M.bary_b, B, fb, v), v);
-      }
-      const double min_a = min_of(M.bary_a, v), min_b = min_of(M.bary_b, v);
-      blk.bary_min_a = std::min(blk.bary_min_a, min_a);
-      blk.bary_min_b = std::min(blk.bary_min_b, min_b);
-      if (!(min_a >= -kBaryTolerance) || !(min_b >= -kBaryTolerance)) blk.bad_bary_min.add(v);
-      const double sum_error =
-          std::max(std::fabs(M.bary_a.row(v).sum() - 1), std::fabs(M.bary_b.row(v).sum() - 1));
-      blk.bary_sum_error.add(sum_error, v);
-      if (!(sum_error <= kBaryTolerance)) blk.bad_bary_sum.add(v);
-      if (!valid_origin(M, v, na, nb)) {
-        blk.bad_origin.add(v);
-      } else if (!exact_input(M, v, A, B)) {
-        blk.inexact.add(v);
-      }
-    }
-  }
-  VertexBlock vt;
-  for (const VertexBlock& blk : vb) {
-    vt.bad_face_ids.add(blk.bad_face_ids);
-    vt.bad_bary_min.add(blk.bad_bary_min);
-    vt.bad_bary_sum.add(blk.bad_bary_sum);
-    vt.bad_origin.add(blk.bad_origin);
-    vt.inexact.add(blk.inexact);
-    vt.bary_min_a = std::min(vt.bary_min_a, blk.bary_min_a);
-    vt.bary_min_b = std::min(vt.bary_min_b, blk.bary_min_b);
-    vt.bary_sum_error.add(blk.bary_sum_error);
-    vt.position_error_a.add(blk.position_error_a);
-    vt.position_error_b.add(blk.position_error_b);
-  }
+  const VertexBlock vt = detail::blocked_reduce<VertexBlock>(
+      n, kBlock, [&](VertexBlock& blk, std::int64_t begin, std::int64_t end) {
+        for (std::int64_t v = begin; v < end; ++v) {
+          const std::int32_t fa = M.face_a[static_cast<std::size_t>(v)];
+          const std::int32_t fb = M.face_b[static_cast<std::size_t>(v)];
+          if (!valid_face(fa, A) || !valid_face(fb, B)) {
+            blk.bad_face_ids.add(v);
+          } else {
+            blk.position_error_a.add(position_error(M.PA, M.bary_a, A, fa, v), v);
+            blk.position_error_b.add(position_error(M.PB, M.bary_b, B, fb, v), v);
+          }
+          const double min_a = min_of(M.bary_a, v), min_b = min_of(M.bary_b, v);
+          blk.bary_min_a = std::min(blk.bary_min_a, min_a);
+          blk.bary_min_b = std::min(blk.bary_min_b, min_b);
+          if (!(min_a >= -kBaryTolerance) || !(min_b >= -kBaryTolerance)) blk.bad_bary_min.add(v);
+          const double sum_error =
+              std::max(std::fabs(M.bary_a.row(v).sum() - 1), std::fabs(M.bary_b.row(v).sum() - 1));
+          blk.bary_sum_error.add(sum_error, v);
+          if (!(sum_error <= kBaryTolerance)) blk.bad_bary_sum.add(v);
+          if (!valid_origin(M, v, na, nb)) {
+            blk.bad_origin.add(v);
+          } else if (!exact_input(M, v, A, B)) {
+            blk.inexact.add(v);
+          }
+        }
+      });
   r.bary_min_a = n > 0 ? vt.bary_min_a : 0;
   r.bary_min_b = n > 0 ? vt.bary_min_b : 0;
   r.bary_sum_error = vt.bary_sum_error.value;
@@ -462,41 +463,29 @@ MergedInvariants check_merged_mesh(const MergedMesh& M, const Mesh& A, const Mes
 
   // Per face: cells in range, distance from the cells' planes, spherical area.
   const double diag_a = bounding_box_diagonal(A.V), diag_b = bounding_box_diagonal(B.V);
-  const std::int64_t fblocks = block_count(m);
-  std::vector<FaceBlock> fbk(static_cast<std::size_t>(fblocks));
-#pragma omp parallel for schedule(static) if (fblocks > 1)
-  for (std::int64_t b = 0; b < fblocks; ++b) {
-    FaceBlock& blk = fbk[static_cast<std::size_t>(b)];
-    const std::int64_t end = std::min(m, (b + 1) * kBlock);
-    for (std::int64_t f = b * kBlock; f < end; ++f) {
-      const std::int32_t ca = M.cell_face_a[static_cast<std::size_t>(f)];
-      const std::int32_t cb = M.cell_face_b[static_cast<std::size_t>(f)];
-      if (!valid_face(ca, A) || !valid_face(cb, B)) {
-        blk.bad_cell_ids.add(f);
-      } else {
-        const Plane plane_a(A, ca), plane_b(B, cb);
-        double da = 0, db = 0;
-        for (int k = 0; k < 3; ++k) {
-          da = std::max(da, plane_a.distance(M.PA.row(M.F(f, k))));
-          db = std::max(db, plane_b.distance(M.PB.row(M.F(f, k))));
+  const FaceBlock ft = detail::blocked_reduce<FaceBlock>(
+      m, kBlock, [&](FaceBlock& blk, std::int64_t begin, std::int64_t end) {
+        for (std::int64_t f = begin; f < end; ++f) {
+          const std::int32_t ca = M.cell_face_a[static_cast<std::size_t>(f)];
+          const std::int32_t cb = M.cell_face_b[static_cast<std::size_t>(f)];
+          if (!valid_face(ca, A) || !valid_face(cb, B)) {
+            blk.bad_cell_ids.add(f);
+          } else {
+            const Plane plane_a(A, ca), plane_b(B, cb);
+            double da = 0, db = 0;
+            for (int k = 0; k < 3; ++k) {
+              da = std::max(da, plane_a.distance(M.PA.row(M.F(f, k))));
+              db = std::max(db, plane_b.distance(M.PB.row(M.F(f, k))));
+            }
+            blk.surface_a.add(da / diag_a, f);
+            blk.surface_b.add(db / diag_b, f);
+          }
+          const double area =
+              signed_spherical_area(M.S.row(M.F(f, 0)), M.S.row(M.F(f, 1)), M.S.row(M.F(f, 2)));
+          blk.area.add(area);
+          blk.negative += area < 0;
         }
-        blk.surface_a.add(da / diag_a, f);
-        blk.surface_b.add(db / diag_b, f);
-      }
-      const double area =
-          signed_spherical_area(M.S.row(M.F(f, 0)), M.S.row(M.F(f, 1)), M.S.row(M.F(f, 2)));
-      blk.area.add(area);
-      blk.negative += area < 0;
-    }
-  }
-  FaceBlock ft;
-  for (const FaceBlock& blk : fbk) {
-    ft.bad_cell_ids.add(blk.bad_cell_ids);
-    ft.surface_a.add(blk.surface_a);
-    ft.surface_b.add(blk.surface_b);
-    ft.area.add(blk.area);
-    ft.negative += blk.negative;
-  }
+      });
   r.surface_distance_a = ft.surface_a.value;
   r.surface_distance_b = ft.surface_b.value;
   r.sphere_area_sum_over_4pi = ft.area.value() / (4 * std::numbers::pi);

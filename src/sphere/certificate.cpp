@@ -1,9 +1,9 @@
 // certificate.cpp: the bijectivity certificate of a sphere map, and its distortion figures.
 //
 // Determinism: every per-face and per-vertex loop runs over fixed blocks of kBlock items (in
-// parallel), each block keeps its own partial results, and the blocks are combined in order on
-// one thread. Sums are Neumaier-compensated. The results are therefore the same doubles for any
-// number of threads.
+// parallel, core/blocked.h), each block keeps its own partial results, and the blocks are combined
+// in order on one thread. Sums are Neumaier-compensated. The results are therefore the same
+// doubles for any number of threads.
 //
 // Spherical areas: Van Oosterom and Strackee (IEEE Trans. Biomed. Eng. 30(2), 1983):
 // tan(E/2) = det[a, b, c] / (1 + a·b + b·c + c·a) for unit vectors. atan2 keeps E right for
@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "core/blocked.h"
 #include "core/numeric.h"
 #include "spheremorph/core/errors.h"
 #include "spheremorph/core/predicates.h"
@@ -28,15 +29,15 @@
 namespace spheremorph {
 namespace {
 
-constexpr Eigen::Index kBlock = 4096;  // items per partial result: fixed, for determinism
-constexpr std::size_t kMaxIds = 20;    // ids kept per list (SphereCertificate's "first 20")
+// Items per partial result: fixed, for determinism. It decides how the area and distortion sums
+// are rounded, so changing it changes the certificate's figures in their last bits.
+constexpr std::int64_t kBlock = 4096;
+constexpr std::size_t kMaxIds = 20;  // ids kept per list (SphereCertificate's "first 20")
 constexpr double kNormTolerance = 1e-12;
 constexpr double kAreaTolerance = 1e-9;
 constexpr double kFourPi = 4 * std::numbers::pi;
 constexpr double kDegrees = 180 / std::numbers::pi;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-Eigen::Index block_count(Eigen::Index n) { return (n + kBlock - 1) / kBlock; }
 
 /// Appends the ids of `from` to `to` while it has fewer than kMaxIds.
 void append_ids(std::vector<std::int64_t>& to, const std::vector<std::int64_t>& from) {
@@ -167,11 +168,12 @@ double signed_spherical_area(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
 
 std::int64_t count_folded_faces(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& S) {
   check_indices("count_folded_faces", F, S.rows());
-  std::int64_t folded = 0;
-  const Eigen::Index nf = F.rows();
-#pragma omp parallel for schedule(static, kBlock) reduction(+ : folded) if (nf > kBlock)
-  for (Eigen::Index f = 0; f < nf; ++f) folded += face_sign(F, S, f) <= 0;
-  return folded;
+  return detail::blocked_reduce<std::int64_t>(
+      F.rows(), kBlock,
+      [&](std::int64_t& folded, Eigen::Index begin, Eigen::Index end) {
+        for (Eigen::Index f = begin; f < end; ++f) folded += face_sign(F, S, f) <= 0;
+      },
+      [](std::int64_t& total, std::int64_t folded) { total += folded; });
 }
 
 SphereCertificate certify_sphere_map(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& S) {
@@ -179,59 +181,55 @@ SphereCertificate certify_sphere_map(const Eigen::MatrixX3i& F, const Eigen::Mat
   SphereCertificate cert;
   cert.faces = F.rows();
 
-  const Eigen::Index nv = S.rows();
-  std::vector<VertexBlock> vblocks(static_cast<std::size_t>(block_count(nv)));
-  const Eigen::Index nvb = static_cast<Eigen::Index>(vblocks.size());
-#pragma omp parallel for schedule(static) if (nvb > 1)
-  for (Eigen::Index b = 0; b < nvb; ++b) {
-    VertexBlock& block = vblocks[static_cast<std::size_t>(b)];
-    const Eigen::Index end = std::min(nv, (b + 1) * kBlock);
-    for (Eigen::Index v = b * kBlock; v < end; ++v) {
-      const double error =
-          S.row(v).allFinite() ? std::fabs(S.row(v).norm() - 1) : kInf;  // NaN-free
-      block.max_error = std::max(block.max_error, error);
-      if (!(error <= kNormTolerance)) {
-        ++block.off;
-        if (block.off_ids.size() < kMaxIds) block.off_ids.push_back(v);
-      }
-    }
-  }
-  for (const VertexBlock& block : vblocks) {
-    cert.off_sphere_vertices += block.off;
-    cert.max_norm_error = std::max(cert.max_norm_error, block.max_error);
-    append_ids(cert.off_sphere_ids, block.off_ids);
-  }
+  const VertexBlock vertices = detail::blocked_reduce<VertexBlock>(
+      S.rows(), kBlock,
+      [&](VertexBlock& block, Eigen::Index begin, Eigen::Index end) {
+        for (Eigen::Index v = begin; v < end; ++v) {
+          const double error =
+              S.row(v).allFinite() ? std::fabs(S.row(v).norm() - 1) : kInf;  // NaN-free
+          block.max_error = std::max(block.max_error, error);
+          if (!(error <= kNormTolerance)) {
+            ++block.off;
+            if (block.off_ids.size() < kMaxIds) block.off_ids.push_back(v);
+          }
+        }
+      },
+      [](VertexBlock& total, const VertexBlock& block) {
+        total.off += block.off;
+        total.max_error = std::max(total.max_error, block.max_error);
+        append_ids(total.off_ids, block.off_ids);
+      });
+  cert.off_sphere_vertices = vertices.off;
+  cert.max_norm_error = vertices.max_error;
+  cert.off_sphere_ids = vertices.off_ids;
 
   const Eigen::Index nf = F.rows();
-  std::vector<FaceBlock> fblocks(static_cast<std::size_t>(block_count(nf)));
-  const Eigen::Index nfb = static_cast<Eigen::Index>(fblocks.size());
-#pragma omp parallel for schedule(static) if (nfb > 1)
-  for (Eigen::Index b = 0; b < nfb; ++b) {
-    FaceBlock& block = fblocks[static_cast<std::size_t>(b)];
-    const Eigen::Index end = std::min(nf, (b + 1) * kBlock);
-    for (Eigen::Index f = b * kBlock; f < end; ++f) {
-      const int sign = face_sign(F, S, f);
-      // Faces with a non-finite corner have sign 0, hence area 0: counted as flipped, and the
-      // sum stays a number.
-      const double area = area_with_sign(S.row(F(f, 0)), S.row(F(f, 1)), S.row(F(f, 2)), sign);
-      block.area.add(area);
-      block.min_area = std::min(block.min_area, area);
-      if (sign <= 0) {
-        ++block.flipped;
-        if (block.flipped_ids.size() < kMaxIds) block.flipped_ids.push_back(f);
-      }
-    }
-  }
-  detail::CompensatedSum area;
-  double min_area = kInf;
-  for (const FaceBlock& block : fblocks) {
-    area.add(block.area);
-    min_area = std::min(min_area, block.min_area);
-    cert.flipped_faces += block.flipped;
-    append_ids(cert.failing_faces, block.flipped_ids);
-  }
-  cert.area_sum_over_4pi = area.value() / kFourPi;
-  cert.min_face_area_ratio = nf > 0 ? min_area * static_cast<double>(nf) / kFourPi : 0;
+  const FaceBlock faces = detail::blocked_reduce<FaceBlock>(
+      nf, kBlock,
+      [&](FaceBlock& block, Eigen::Index begin, Eigen::Index end) {
+        for (Eigen::Index f = begin; f < end; ++f) {
+          const int sign = face_sign(F, S, f);
+          // Faces with a non-finite corner have sign 0, hence area 0: counted as flipped, and
+          // the sum stays a number.
+          const double area = area_with_sign(S.row(F(f, 0)), S.row(F(f, 1)), S.row(F(f, 2)), sign);
+          block.area.add(area);
+          block.min_area = std::min(block.min_area, area);
+          if (sign <= 0) {
+            ++block.flipped;
+            if (block.flipped_ids.size() < kMaxIds) block.flipped_ids.push_back(f);
+          }
+        }
+      },
+      [](FaceBlock& total, const FaceBlock& block) {
+        total.area.add(block.area);
+        total.min_area = std::min(total.min_area, block.min_area);
+        total.flipped += block.flipped;
+        append_ids(total.flipped_ids, block.flipped_ids);
+      });
+  cert.flipped_faces = faces.flipped;
+  cert.failing_faces = faces.flipped_ids;
+  cert.area_sum_over_4pi = faces.area.value() / kFourPi;
+  cert.min_face_area_ratio = nf > 0 ? faces.min_area * static_cast<double>(nf) / kFourPi : 0;
 
   const bool area_ok = std::fabs(cert.area_sum_over_4pi - 1) <= kAreaTolerance;
   cert.certified = nf > 0 && cert.flipped_faces == 0 && cert.off_sphere_vertices == 0 && area_ok;
@@ -243,7 +241,6 @@ namespace {
 
 /// Partial distortion sums of one block of faces.
 struct DistortionBlock {
-  detail::CompensatedSum mesh_area;            // first pass: twice the mesh area
   double ratio_min = kInf, ratio_max = -kInf;  // of sphere area / mesh area (rescaled later)
   detail::CompensatedSum log_weighted;         // sum of mesh area * |log2 ratio|
   detail::CompensatedSum log_weight;           // sum of mesh area over the faces in log_weighted
@@ -268,8 +265,6 @@ DistortionStats map_distortion(const Mesh& centred, const Eigen::MatrixX3d& S) {
   const Eigen::Index nf = F.rows(), nv = V.rows();
   if (nf == 0 || nv == 0) return stats;
 
-  std::vector<DistortionBlock> blocks(static_cast<std::size_t>(block_count(nf)));
-  const Eigen::Index nb = static_cast<Eigen::Index>(blocks.size());
   auto mesh_edges = [&](Eigen::Index f, Eigen::Vector3d& u, Eigen::Vector3d& w) {
     const Eigen::Vector3d p0 = V.row(F(f, 0));
     u = V.row(F(f, 1)).transpose() - p0;
@@ -277,97 +272,85 @@ DistortionStats map_distortion(const Mesh& centred, const Eigen::MatrixX3d& S) {
   };
 
   // Pass 1: the mesh's total area, so that each face's share is known in pass 2.
-#pragma omp parallel for schedule(static) if (nb > 1)
-  for (Eigen::Index b = 0; b < nb; ++b) {
-    DistortionBlock& block = blocks[static_cast<std::size_t>(b)];
-    const Eigen::Index end = std::min(nf, (b + 1) * kBlock);
-    for (Eigen::Index f = b * kBlock; f < end; ++f) {
-      Eigen::Vector3d u, w;
-      mesh_edges(f, u, w);
-      block.mesh_area.add(u.cross(w).norm());
-    }
-  }
-  detail::CompensatedSum total;
-  for (const DistortionBlock& block : blocks) total.add(block.mesh_area);
+  const detail::CompensatedSum total = detail::blocked_reduce<detail::CompensatedSum>(
+      nf, kBlock, [&](detail::CompensatedSum& twice_area, Eigen::Index begin, Eigen::Index end) {
+        for (Eigen::Index f = begin; f < end; ++f) {
+          Eigen::Vector3d u, w;
+          mesh_edges(f, u, w);
+          twice_area.add(u.cross(w).norm());
+        }
+      });
   const double mesh_area = total.value() / 2;
   // ratio = (E / 4π) / (A / A_total) = (E / A) * scale
   const double ratio_scale = mesh_area / kFourPi;
   const double log2_scale = std::log2(ratio_scale);
 
   // Pass 2: everything else.
-#pragma omp parallel for schedule(static) if (nb > 1)
-  for (Eigen::Index b = 0; b < nb; ++b) {
-    DistortionBlock& block = blocks[static_cast<std::size_t>(b)];
-    const Eigen::Index end = std::min(nf, (b + 1) * kBlock);
-    for (Eigen::Index f = b * kBlock; f < end; ++f) {
-      Eigen::Vector3d u, w;
-      mesh_edges(f, u, w);
-      const double area = u.cross(w).norm() / 2;
-      const Eigen::Vector3d s[3] = {S.row(F(f, 0)), S.row(F(f, 1)), S.row(F(f, 2))};
-      const double sphere_area = signed_spherical_area(s[0], s[1], s[2]);
+  const DistortionBlock d = detail::blocked_reduce<DistortionBlock>(
+      nf, kBlock,
+      [&](DistortionBlock& block, Eigen::Index begin, Eigen::Index end) {
+        for (Eigen::Index f = begin; f < end; ++f) {
+          Eigen::Vector3d u, w;
+          mesh_edges(f, u, w);
+          const double area = u.cross(w).norm() / 2;
+          const Eigen::Vector3d s[3] = {S.row(F(f, 0)), S.row(F(f, 1)), S.row(F(f, 2))};
+          const double sphere_area = signed_spherical_area(s[0], s[1], s[2]);
 
-      // Faces of zero mesh area have no ratio and no shape; they are left out of the area
-      // and conformal figures (a usable mesh has none). Folded faces (ratio <= 0) show in
-      // area_ratio_min; they have no logarithm and are left out of its mean.
-      if (area > 0) {
-        const double q = sphere_area / area;
-        block.ratio_min = std::min(block.ratio_min, q);
-        block.ratio_max = std::max(block.ratio_max, q);
-        if (q > 0) {
-          block.log_weighted.add(area * std::fabs(std::log2(q) + log2_scale));
-          block.log_weight.add(area);
+          // Faces of zero mesh area have no ratio and no shape; they are left out of the area
+          // and conformal figures (a usable mesh has none). Folded faces (ratio <= 0) show in
+          // area_ratio_min; they have no logarithm and are left out of its mean.
+          if (area > 0) {
+            const double q = sphere_area / area;
+            block.ratio_min = std::min(block.ratio_min, q);
+            block.ratio_max = std::max(block.ratio_max, q);
+            if (q > 0) {
+              block.log_weighted.add(area * std::fabs(std::log2(q) + log2_scale));
+              block.log_weight.add(area);
+            }
+            block.conformal.add(conformal_ratio(u, w, s[1] - s[0], s[2] - s[0]));
+            ++block.conformal_faces;
+          }
+
+          const Eigen::Vector3d p[3] = {V.row(F(f, 0)), V.row(F(f, 1)), V.row(F(f, 2))};
+          for (int k = 0; k < 3; ++k) {
+            const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+            const double mesh_angle = planar_angle(p[k1] - p[k], p[k2] - p[k]);
+            const double sphere_angle = spherical_angle(s[k], s[k1] - s[k], s[k2] - s[k]);
+            const double error = std::fabs(sphere_angle - mesh_angle);
+            block.angle_error.add(error);
+            block.angle_error_max = std::max(block.angle_error_max, error);
+          }
         }
-        block.conformal.add(conformal_ratio(u, w, s[1] - s[0], s[2] - s[0]));
-        ++block.conformal_faces;
-      }
-
-      const Eigen::Vector3d p[3] = {V.row(F(f, 0)), V.row(F(f, 1)), V.row(F(f, 2))};
-      for (int k = 0; k < 3; ++k) {
-        const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
-        const double mesh_angle = planar_angle(p[k1] - p[k], p[k2] - p[k]);
-        const double sphere_angle = spherical_angle(s[k], s[k1] - s[k], s[k2] - s[k]);
-        const double error = std::fabs(sphere_angle - mesh_angle);
-        block.angle_error.add(error);
-        block.angle_error_max = std::max(block.angle_error_max, error);
-      }
-    }
+      },
+      [](DistortionBlock& total, const DistortionBlock& block) {
+        total.ratio_min = std::min(total.ratio_min, block.ratio_min);
+        total.ratio_max = std::max(total.ratio_max, block.ratio_max);
+        total.log_weighted.add(block.log_weighted);
+        total.log_weight.add(block.log_weight);
+        total.angle_error.add(block.angle_error);
+        total.angle_error_max = std::max(total.angle_error_max, block.angle_error_max);
+        total.conformal.add(block.conformal);
+        total.conformal_faces += block.conformal_faces;
+      });
+  if (d.conformal_faces > 0) {
+    stats.area_ratio_min = d.ratio_min * ratio_scale;
+    stats.area_ratio_max = d.ratio_max * ratio_scale;
+    stats.conformal_mean = d.conformal.value() / static_cast<double>(d.conformal_faces);
   }
-
-  double ratio_min = kInf, ratio_max = -kInf, angle_max = 0;
-  detail::CompensatedSum log_weighted, log_weight, angle, conformal;
-  std::int64_t conformal_faces = 0;
-  for (const DistortionBlock& block : blocks) {
-    ratio_min = std::min(ratio_min, block.ratio_min);
-    ratio_max = std::max(ratio_max, block.ratio_max);
-    log_weighted.add(block.log_weighted);
-    log_weight.add(block.log_weight);
-    angle.add(block.angle_error);
-    angle_max = std::max(angle_max, block.angle_error_max);
-    conformal.add(block.conformal);
-    conformal_faces += block.conformal_faces;
+  if (d.log_weight.value() > 0) {
+    stats.area_log2_mean_abs = d.log_weighted.value() / d.log_weight.value();
   }
-  if (conformal_faces > 0) {
-    stats.area_ratio_min = ratio_min * ratio_scale;
-    stats.area_ratio_max = ratio_max * ratio_scale;
-    stats.conformal_mean = conformal.value() / static_cast<double>(conformal_faces);
-  }
-  if (log_weight.value() > 0) stats.area_log2_mean_abs = log_weighted.value() / log_weight.value();
-  stats.angle_error_mean_deg = angle.value() / static_cast<double>(3 * nf) * kDegrees;
-  stats.angle_error_max_deg = angle_max * kDegrees;
+  stats.angle_error_mean_deg = d.angle_error.value() / static_cast<double>(3 * nf) * kDegrees;
+  stats.angle_error_max_deg = d.angle_error_max * kDegrees;
 
   // Directions, per vertex.
-  std::vector<detail::CompensatedSum> direction(static_cast<std::size_t>(block_count(nv)));
-  const Eigen::Index nvb = static_cast<Eigen::Index>(direction.size());
-#pragma omp parallel for schedule(static) if (nvb > 1)
-  for (Eigen::Index b = 0; b < nvb; ++b) {
-    const Eigen::Index end = std::min(nv, (b + 1) * kBlock);
-    for (Eigen::Index v = b * kBlock; v < end; ++v) {
-      const Eigen::Vector3d s = S.row(v), x = V.row(v);
-      direction[static_cast<std::size_t>(b)].add(std::atan2(s.cross(x).norm(), s.dot(x)));
-    }
-  }
-  detail::CompensatedSum direction_sum;
-  for (const detail::CompensatedSum& d : direction) direction_sum.add(d);
+  const detail::CompensatedSum direction_sum = detail::blocked_reduce<detail::CompensatedSum>(
+      nv, kBlock, [&](detail::CompensatedSum& direction, Eigen::Index begin, Eigen::Index end) {
+        for (Eigen::Index v = begin; v < end; ++v) {
+          const Eigen::Vector3d s = S.row(v), x = V.row(v);
+          direction.add(std::atan2(s.cross(x).norm(), s.dot(x)));
+        }
+      });
   stats.direction_mean_deg = direction_sum.value() / static_cast<double>(nv) * kDegrees;
   return stats;
 }

@@ -14,20 +14,26 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <vector>
 
+#include "core/blocked.h"
 #include "core/numeric.h"
 #include "spheremorph/core/errors.h"
 
 namespace spheremorph {
 namespace {
 
-constexpr Eigen::Index kBlock = 8192;  // faces per partial sum: fixed, for determinism
+// Faces per partial sum: fixed, for determinism. It decides how the centroid's sums are rounded,
+// and the frame moves every vertex of every sphere map: changing it changes their last bits.
+constexpr std::int64_t kBlock = 8192;
 
 /// Partial sums of one block of faces: twice the area, and twice the area times the centroid.
 struct AreaMoments {
   detail::CompensatedSum area;
   std::array<detail::CompensatedSum, 3> moment;
+  void add(const AreaMoments& later) {
+    area.add(later.area);
+    for (int k = 0; k < 3; ++k) moment[k].add(later.moment[k]);
+  }
 };
 
 void check_input(const Mesh& mesh) {
@@ -82,25 +88,16 @@ Frame normalisation_frame(const Mesh& mesh) {
   auto local = [&](int v) -> Eigen::Vector3d { return ((V.row(v) - ref) * inv_unit).transpose(); };
 
   const Eigen::Index nf = F.rows();
-  const Eigen::Index blocks = (nf + kBlock - 1) / kBlock;
-  std::vector<AreaMoments> partial(static_cast<std::size_t>(blocks));
-#pragma omp parallel for schedule(static) if (blocks > 1)
-  for (Eigen::Index b = 0; b < blocks; ++b) {
-    AreaMoments& m = partial[static_cast<std::size_t>(b)];
-    const Eigen::Index end = std::min(nf, (b + 1) * kBlock);
-    for (Eigen::Index f = b * kBlock; f < end; ++f) {
-      const Eigen::Vector3d p0 = local(F(f, 0)), p1 = local(F(f, 1)), p2 = local(F(f, 2));
-      const double twice_area = (p1 - p0).cross(p2 - p0).norm();
-      const Eigen::Vector3d centroid = (p0 + p1 + p2) / 3;
-      m.area.add(twice_area);
-      for (int k = 0; k < 3; ++k) m.moment[k].add(twice_area * centroid(k));
-    }
-  }
-  AreaMoments total;
-  for (const AreaMoments& m : partial) {
-    total.area.add(m.area);
-    for (int k = 0; k < 3; ++k) total.moment[k].add(m.moment[k]);
-  }
+  const AreaMoments total = detail::blocked_reduce<AreaMoments>(
+      nf, kBlock, [&](AreaMoments& m, Eigen::Index begin, Eigen::Index end) {
+        for (Eigen::Index f = begin; f < end; ++f) {
+          const Eigen::Vector3d p0 = local(F(f, 0)), p1 = local(F(f, 1)), p2 = local(F(f, 2));
+          const double twice_area = (p1 - p0).cross(p2 - p0).norm();
+          const Eigen::Vector3d centroid = (p0 + p1 + p2) / 3;
+          m.area.add(twice_area);
+          for (int k = 0; k < 3; ++k) m.moment[k].add(twice_area * centroid(k));
+        }
+      });
   const double area = total.area.value();
   if (!(area > 0)) {
     throw Error(ErrorCode::ZeroArea, "normalise: the total surface area is zero (all " +

@@ -315,7 +315,7 @@ InitResult progressive_init(const Mesh& centred, const ProgressiveInitOptions& o
                                             " next to vertex " + std::to_string(v) +
                                             " keeps its faces positive");
     }
-    const double floor = 1e-3 * 8 * 3.14159265358979323846 / faces_alive;
+    const double floor = detail::orientation_floor(1e-3, faces_alive);
     // Each of u and its neighbours moves first towards the middle of its ring (u's new faces,
     // and the faces it cut out of v's, start thin; without this thin faces beget thinner ones),
     // then towards its own direction.

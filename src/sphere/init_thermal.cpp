@@ -23,8 +23,8 @@
 #include <sstream>
 #include <vector>
 
-#include "sphere/diameter.h"
 #include "core/laplacian.h"
+#include "sphere/diameter.h"
 #include "sphere/sphere_rings.h"
 #include "spheremorph/core/errors.h"
 #include "spheremorph/sphere/sphere_init.h"
@@ -33,7 +33,6 @@ namespace spheremorph {
 namespace {
 
 using detail::SparseMatrix;
-constexpr double kPi = std::numbers::pi;
 
 void report(const ThermalInitOptions& options, double fraction, const std::string& note) {
   if (options.progress) options.progress(fraction, note);
@@ -131,7 +130,7 @@ InitResult thermal_init(const Mesh& centred, const ThermalInitOptions& options) 
   report(options, 0.1, "thermal: latitude");
   const SparseMatrix L = detail::uniform_laplacian(F, n);
   Eigen::VectorXd theta = Eigen::VectorXd::Zero(n);
-  theta[south] = kPi;
+  theta[south] = std::numbers::pi;
   {
     std::vector<int> index(static_cast<std::size_t>(n), -1);
     int unknowns = 0;
@@ -158,7 +157,7 @@ InitResult thermal_init(const Mesh& centred, const ThermalInitOptions& options) 
     const Eigen::VectorXd x = solve(A, b, "latitude");
     for (int v = 0; v < n; ++v) {
       const int c = index[static_cast<std::size_t>(v)];
-      if (c >= 0) theta[v] = std::clamp(x[c], 0.0, kPi);  // in (0, π) up to rounding
+      if (c >= 0) theta[v] = std::clamp(x[c], 0.0, std::numbers::pi);  // in (0, π) up to rounding
     }
   }
 
@@ -194,8 +193,8 @@ InitResult thermal_init(const Mesh& centred, const ThermalInitOptions& options) 
         // Edges to the poles are not in the longitude problem; chords between date-line vertices
         // join two west copies and carry no jump.
         if (!on_path[static_cast<std::size_t>(w)]) {
-          jump[w] += 2 * kPi;
-          jump[a] -= 2 * kPi;
+          jump[w] += 2 * std::numbers::pi;
+          jump[a] -= 2 * std::numbers::pi;
         }
         w = next(w);
       }

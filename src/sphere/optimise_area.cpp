@@ -32,6 +32,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -41,8 +42,6 @@
 
 namespace spheremorph {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Penalty continuation: μ starts where the two terms of Φ weigh alike and grows geometrically
 // (×1.5 a sweep, so it reaches kMuMax after 23 sweeps); at kMuMax a relative area error of 1e-3
@@ -203,7 +202,7 @@ AreaOptimiseResult optimise_area(const Mesh& centred, Eigen::MatrixX3d& S,
   const Eigen::Index nv = centred.V.rows(), nf = centred.F.rows();
   const detail::VertexRings rings = detail::vertex_rings(centred.F, nv);
   const detail::Colouring colouring = detail::colour_vertices(rings);
-  const double target = 4 * kPi / static_cast<double>(nf);
+  const double target = 4 * std::numbers::pi / static_cast<double>(nf);
   const Problem pr{centred.F, rings, target, std::sqrt(3.0) / (4 * target)};
   const double floor = options.floor_fraction * 2 * target;  // 8π/#F: the mean orientation
 

@@ -28,8 +28,8 @@
 #include <vector>
 
 #include "sphere/sphere_rings.h"
-#include "spheremorph/sphere/certificate.h"
 #include "spheremorph/core/errors.h"
+#include "spheremorph/sphere/certificate.h"
 #include "spheremorph/sphere/sphere_optimise.h"
 
 namespace spheremorph {
@@ -87,8 +87,8 @@ OptimiseResult optimise_paper(const Mesh& centred, Eigen::MatrixX3d& S,
 
   const detail::VertexRings rings = detail::vertex_rings(centred.F, n);
   const detail::Colouring colouring = detail::colour_vertices(rings);
-  const double floor = options.floor_fraction * 8 * 3.14159265358979323846 /
-                       static_cast<double>(std::max<Eigen::Index>(centred.F.rows(), 1));
+  const double floor = detail::orientation_floor(
+      options.floor_fraction, static_cast<double>(std::max<Eigen::Index>(centred.F.rows(), 1)));
   std::vector<unsigned char> active(static_cast<std::size_t>(n), 1),
       moved(static_cast<std::size_t>(n));
   double objective = mean_dot(S, targets);

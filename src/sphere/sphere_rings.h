@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <numbers>
 #include <vector>
 
 namespace spheremorph::detail {
@@ -26,6 +27,14 @@ struct Colouring {
   std::vector<std::int64_t> class_offset;  ///< #classes + 1
 };
 Colouring colour_vertices(const VertexRings& rings);
+
+/// The floor of move_towards for `faces` faces: `fraction` of their mean orientation 8π / faces
+/// (a face's det[S0, S1, S2] is about twice its spherical area, and the areas sum to 4π): the
+/// smallest orientation a face may be made to shrink to. Evaluated as ((fraction * 8) * π) / faces,
+/// the order both of its users (optimise_paper, progressive_init) always used.
+inline double orientation_floor(double fraction, double faces) {
+  return fraction * 8 * std::numbers::pi / faces;
+}
 
 /// Moves vertex v from S(v) along the chord towards the unit vector `target`, as far as the faces
 /// around v allow: a positively oriented incident face may shrink (its det) to min(`floor`, half

@@ -23,6 +23,7 @@
 
 #include "core/blocked.h"
 #include "core/numeric.h"
+#include "sphere/spherical.h"
 #include "spheremorph/core/errors.h"
 #include "spheremorph/core/predicates.h"
 
@@ -75,8 +76,7 @@ double area_with_sign(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const 
                       int sign) {
   if (sign == 0) return 0;
   const double det = a.dot((b - a).cross(c - a));
-  const double denominator = 1 + a.dot(b) + b.dot(c) + c.dot(a);
-  return sign * 2 * std::atan2(std::fabs(det), denominator);
+  return sign * detail::spherical_area(std::fabs(det), detail::spherical_denominator(a, b, c));
 }
 
 /// Partial certificate of one block of faces.

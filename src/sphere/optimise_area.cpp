@@ -37,6 +37,7 @@
 #include <vector>
 
 #include "sphere/sphere_rings.h"
+#include "sphere/spherical.h"
 #include "spheremorph/core/errors.h"
 #include "spheremorph/sphere/sphere_optimise.h"
 
@@ -61,20 +62,19 @@ using Vec3 = Eigen::Vector3d;
 
 Vec3 row(const Eigen::MatrixX3d& S, int v) { return S.row(v).transpose(); }
 
-// Signed area of the spherical triangle (p, a, b) of unit vectors (Van Oosterom-Strackee):
-// 2 atan2(N, D), N = det[p, a, b], D = 1 + p·a + a·b + b·p; and its gradient in p.
+// Signed area of the spherical triangle (p, a, b) of unit vectors (Van Oosterom-Strackee,
+// sphere/spherical.h): 2 atan2(N, D), N = det[p, a, b] = p · (a × b) (the form the gradient
+// differentiates), D = 1 + p·a + a·b + b·p; and its gradient in p.
 double area(const Vec3& p, const Vec3& a, const Vec3& b) {
-  const double N = p.dot(a.cross(b));
-  const double D = 1 + p.dot(a) + a.dot(b) + b.dot(p);
-  return 2 * std::atan2(N, D);
+  return detail::spherical_area(p.dot(a.cross(b)), detail::spherical_denominator(p, a, b));
 }
 double area(const Vec3& p, const Vec3& a, const Vec3& b, Vec3& gradient) {
   const Vec3 axb = a.cross(b);
   const double N = p.dot(axb);
-  const double D = 1 + p.dot(a) + a.dot(b) + b.dot(p);
+  const double D = detail::spherical_denominator(p, a, b);
   const double q = N * N + D * D;
   gradient = q > 1e-300 ? Vec3(2 * (D * axb - N * (a + b)) / q) : Vec3::Zero();
-  return 2 * std::atan2(N, D);
+  return detail::spherical_area(N, D);
 }
 
 struct Problem {

@@ -23,6 +23,7 @@
 
 #include "core/blocked.h"
 #include "core/numeric.h"
+#include "core/points.h"
 #include "sphere/spherical.h"
 #include "spheremorph/core/errors.h"
 #include "spheremorph/core/predicates.h"
@@ -45,8 +46,6 @@ void append_ids(std::vector<std::int64_t>& to, const std::vector<std::int64_t>& 
   for (std::size_t i = 0; i < from.size() && to.size() < kMaxIds; ++i) to.push_back(from[i]);
 }
 
-Point3 point(const Eigen::MatrixX3d& S, int v) { return {S(v, 0), S(v, 1), S(v, 2)}; }
-
 /// Throws unless every index of F is a row of a #V-row matrix.
 void check_indices(const char* what, const Eigen::MatrixX3i& F, Eigen::Index nv) {
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
@@ -64,7 +63,8 @@ void check_indices(const char* what, const Eigen::MatrixX3i& F, Eigen::Index nv)
 /// The exact orientation of face f, or 0 when one of its corners is not finite (the predicate
 /// is only defined for finite coordinates, and such a face is not positively oriented anyway).
 int face_sign(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& S, Eigen::Index f) {
-  const Point3 a = point(S, F(f, 0)), b = point(S, F(f, 1)), c = point(S, F(f, 2));
+  const Point3 a = detail::point_of(S, F(f, 0)), b = detail::point_of(S, F(f, 1)),
+               c = detail::point_of(S, F(f, 2));
   if (!detail::finite(a) || !detail::finite(b) || !detail::finite(c)) return 0;
   return orient_sphere(a, b, c);
 }
@@ -162,7 +162,7 @@ double signed_spherical_area(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
   if (!a.allFinite() || !b.allFinite() || !c.allFinite()) {
     return std::numeric_limits<double>::quiet_NaN();
   }
-  const int sign = orient_sphere({a(0), a(1), a(2)}, {b(0), b(1), b(2)}, {c(0), c(1), c(2)});
+  const int sign = orient_sphere(detail::point_of(a), detail::point_of(b), detail::point_of(c));
   return area_with_sign(a, b, c, sign);
 }
 

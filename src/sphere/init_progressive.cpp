@@ -19,6 +19,7 @@
 #include <queue>
 #include <vector>
 
+#include "core/points.h"
 #include "sphere/radial.h"
 #include "sphere/sphere_rings.h"
 #include "spheremorph/core/errors.h"
@@ -145,12 +146,10 @@ struct Hierarchy {
   }
 };
 
-Point3 point(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
-
 bool all_positive(const Eigen::Vector3d& p, const std::vector<std::array<int, 2>>& pairs,
                   const Eigen::MatrixX3d& S) {
   for (const auto& [a, b] : pairs) {
-    if (orient_sphere(point(p), point(S.row(a).transpose()), point(S.row(b).transpose())) <= 0) {
+    if (orient_sphere(detail::point_of(p), detail::point_of(S, a), detail::point_of(S, b)) <= 0) {
       return false;
     }
   }
@@ -267,8 +266,8 @@ InitResult progressive_init(const Mesh& centred, const ProgressiveInitOptions& o
       S.row(base[static_cast<std::size_t>(k)]) =
           corners[static_cast<std::size_t>(perm[static_cast<std::size_t>(k)])].transpose();
     const Face& t = h.faces[static_cast<std::size_t>(base_face)];
-    if (orient_sphere(point(S.row(t[0]).transpose()), point(S.row(t[1]).transpose()),
-                      point(S.row(t[2]).transpose())) <= 0) {
+    if (orient_sphere(detail::point_of(S, t[0]), detail::point_of(S, t[1]),
+                      detail::point_of(S, t[2])) <= 0) {
       continue;
     }
     double score = 0;

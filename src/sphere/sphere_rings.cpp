@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 
+#include "core/points.h"
 #include "spheremorph/core/predicates.h"
 
 namespace spheremorph::detail {
@@ -63,8 +64,6 @@ Colouring colour_vertices(const VertexRings& rings) {
 }
 
 namespace {
-
-Point3 point(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
 
 /// The cosine of the longest edge arc a move may create: 120 degrees.
 constexpr double kMaxEdgeCos = -0.5;
@@ -129,8 +128,8 @@ double move_towards(int v, const Eigen::Vector3d& target, Eigen::MatrixX3d& S,
       // with nearly antipodal corners has an ill-defined area, and the map would be useless there.
       if (q.dot(pa) < std::min(kMaxEdgeCos, p.dot(pa))) {
         accept = false;
-      } else if (orient_sphere(point(p), point(pa), point(pb)) > 0) {
-        accept = orient_sphere(point(q), point(pa), point(pb)) > 0;  // positive stays positive
+      } else if (orient_sphere(point_of(p), point_of(pa), point_of(pb)) > 0) {
+        accept = orient_sphere(point_of(q), point_of(pa), point_of(pb)) > 0;  // stays positive
       } else {
         const Eigen::Vector3d n = pa.cross(pb);
         accept = q.dot(n) >= p.dot(n);  // a folded face does not get worse

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/parallel.h"
 #include "spheremorph/core/errors.h"
 #include "spheremorph/core/predicates.h"
 #include "spheremorph/sphere/sphere_init.h"
@@ -32,14 +33,6 @@ constexpr double kCollapse = 1e-3;
 // iterations later; human_man ~2600; armadillo ~3800), and all three then end fold-free (about
 // 9800, 7700 and 7100 iterations).
 int stall_window(int max_iterations) { return std::max(100, max_iterations / 4); }
-
-// Below this many faces one thread does the work. Each pass is memory-bound and short (about
-// 0.6 ms for the horse's 97k faces on one core), so a parallel region pays off only for large
-// meshes, and on cores that are busy with other work it costs far more than it saves: measured on
-// a shared 2-core machine (load 4-7), the horse's smoothing ran 1.35 ms per iteration on one
-// thread and 7-12 ms on two, and the laplace map test of every shared mesh took 24 s with one
-// thread against 137 s with two. The results are the same bits either way.
-constexpr std::size_t kParallelFaces = std::size_t{1} << 18;
 
 using Vec3 = Eigen::Vector3d;
 using Face = std::array<int, 3>;
@@ -154,7 +147,7 @@ InitResult laplace_init(const Mesh& centred, const LaplaceInitOptions& options) 
                                                 std::to_string(options.max_iterations) + ")");
   const std::size_t nv = static_cast<std::size_t>(centred.V.rows());
   const std::size_t nf = static_cast<std::size_t>(centred.F.rows());
-  const bool parallel = nf >= kParallelFaces;
+  const bool parallel = nf >= detail::kParallelLaplaceFaces;  // the same bits either way
 
   // Row storage for the loop: each vertex's and face's three numbers side by side.
   std::vector<Face> F(nf);

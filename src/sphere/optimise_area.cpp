@@ -36,6 +36,7 @@
 #include <string>
 #include <vector>
 
+#include "core/parallel.h"
 #include "sphere/sphere_rings.h"
 #include "sphere/spherical.h"
 #include "spheremorph/core/errors.h"
@@ -53,10 +54,6 @@ constexpr double kMuGrowth = 1.5;
 constexpr double kMuMax = 1e4;
 constexpr int kBacktracks = 10;   // step halvings before a vertex stays where it is this sweep
 constexpr double kMaxStep = 0.5;  // tangent step cap (radians, about): far below 90°
-// Colour classes smaller than this run on one thread: a vertex step costs about 1 µs, and on
-// cores busy with other work a parallel region costs milliseconds (measured on a shared 2-core
-// machine: armadillo, 300 sweeps, 4.0 s on one thread, 10.2 s on two). Same bits either way.
-constexpr std::int64_t kParallelClass = std::int64_t{1} << 15;
 
 using Vec3 = Eigen::Vector3d;
 
@@ -220,7 +217,8 @@ AreaOptimiseResult optimise_area(const Mesh& centred, Eigen::MatrixX3d& S,
     for (std::int64_t c = 0; c < classes; ++c) {
       const std::int64_t begin = colouring.class_offset[static_cast<std::size_t>(c)];
       const std::int64_t end = colouring.class_offset[static_cast<std::size_t>(c) + 1];
-#pragma omp parallel for schedule(static) reduction(+ : moved) if (end - begin >= kParallelClass)
+#pragma omp parallel for schedule(static) reduction(+ : moved) \
+    if (end - begin >= detail::kParallelAreaClass)
       for (std::int64_t i = begin; i < end; ++i) {
         const int v = colouring.vertices[static_cast<std::size_t>(i)];
         moved += relax_vertex(pr, S, v, mu, floor) > 0 ? 1 : 0;

@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "core/parallel.h"
 #include "sphere/sphere_rings.h"
 #include "spheremorph/core/errors.h"
 #include "spheremorph/sphere/certificate.h"
@@ -99,7 +100,7 @@ OptimiseResult optimise_paper(const Mesh& centred, Eigen::MatrixX3d& S,
     for (std::int64_t c = 0; c < classes; ++c) {
       const std::int64_t begin = colouring.class_offset[static_cast<std::size_t>(c)];
       const std::int64_t end = colouring.class_offset[static_cast<std::size_t>(c) + 1];
-#pragma omp parallel for schedule(static) if (end - begin >= 16384)
+#pragma omp parallel for schedule(static) if (end - begin >= detail::kParallelPaperClass)
       for (std::int64_t i = begin; i < end; ++i) {
         const int v = colouring.vertices[static_cast<std::size_t>(i)];
         if (!active[static_cast<std::size_t>(v)]) continue;

@@ -1,0 +1,37 @@
+// parallel.h: the sizes below which a parallel loop of the sphere stage runs on one thread.
+//
+// Each loop named here is written so that its result is the same bits for any number of threads;
+// a threshold decides only the time. On the machines this project runs on (2 cores, shared with
+// other work) a parallel region costs milliseconds when the cores are busy, so a loop goes parallel
+// only above a size where that is repaid. The values differ because the work per item differs;
+// each was chosen for its own loop, so keep it unless you measure that loop again.
+//
+// Not here, on purpose: the block sizes of the blocked loops (core/blocked.h: the certificate, the
+// normalisation frame, the merged-mesh check). A block size decides how sums are rounded, so it
+// stays beside its loop; those loops run in parallel whenever they have more than one block.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace spheremorph::detail {
+
+/// Colour classes of the paper optimisation (optimise_paper.cpp) smaller than this run on one
+/// thread.
+inline constexpr std::int64_t kParallelPaperClass = 16384;
+
+/// Colour classes of the area optimisation (optimise_area.cpp) smaller than this run on one
+/// thread: a vertex step costs about 1 µs, and on cores busy with other work a parallel region
+/// costs milliseconds (measured on a shared 2-core machine: armadillo, 300 sweeps, 4.0 s on one
+/// thread, 10.2 s on two).
+inline constexpr std::int64_t kParallelAreaClass = std::int64_t{1} << 15;
+
+/// Meshes with fewer faces than this run the laplace smoothing (init_laplace.cpp) on one thread.
+/// Each pass is memory-bound and short (about 0.6 ms for the horse's 97k faces on one core), so a
+/// parallel region pays off only for large meshes, and on cores that are busy with other work it
+/// costs far more than it saves: measured on a shared 2-core machine (load 4-7), the horse's
+/// smoothing ran 1.35 ms per iteration on one thread and 7-12 ms on two, and the laplace map test
+/// of every shared mesh took 24 s with one thread against 137 s with two.
+inline constexpr std::size_t kParallelLaplaceFaces = std::size_t{1} << 18;
+
+}  // namespace spheremorph::detail

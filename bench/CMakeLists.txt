@@ -10,5 +10,6 @@ target_compile_definitions(bench_sphere_map PRIVATE
 
 add_executable(bench_overlay overlay.cpp)
 target_link_libraries(bench_overlay PRIVATE spheremorph)
+target_include_directories(bench_overlay PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(bench_overlay PRIVATE
   SPHEREMORPH_SHARED_DIR="${SPHEREMORPH_SHARED_DIR}")

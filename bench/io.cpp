@@ -12,7 +12,6 @@
 #include <unistd.h>
 
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -24,6 +23,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "common.h"
 #include "spheremorph/core/errors.h"
 #include "spheremorph/core/mesh.h"
 
@@ -31,6 +31,8 @@ namespace {
 
 using spheremorph::Format;
 using spheremorph::Mesh;
+using spheremorph::bench::Clock;
+using spheremorph::bench::seconds_since;
 
 /// An icosphere: the icosahedron, each triangle split in 4 `levels` times, on the unit sphere.
 Mesh icosphere(int levels) {
@@ -89,10 +91,9 @@ Mesh icosphere(int levels) {
 double best_of_3(const std::function<void()>& f) {
   double best = 1e300;
   for (int run = 0; run < 3; ++run) {
-    const auto t0 = std::chrono::steady_clock::now();
+    const Clock::time_point t0 = Clock::now();
     f();
-    const auto t1 = std::chrono::steady_clock::now();
-    best = std::min(best, std::chrono::duration<double>(t1 - t0).count());
+    best = std::min(best, seconds_since(t0));
   }
   return best;
 }
@@ -177,13 +178,13 @@ int main(int argc, char** argv) {
   fs::create_directories(dir);
 
   try {
-    auto t0 = std::chrono::steady_clock::now();
+    spheremorph::bench::print_banner("bench_io", "folder " + dir.string());
+    const Clock::time_point t0 = Clock::now();
     const Mesh mesh = icosphere(levels);
-    const double gen = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double gen = seconds_since(t0);
     const std::int64_t nf = mesh.F.rows();
-    std::printf("icosphere level %d: %lld vertices, %lld faces (generated in %.3f s); folder %s\n",
-                levels, static_cast<long long>(mesh.V.rows()), static_cast<long long>(nf), gen,
-                dir.string().c_str());
+    std::printf("icosphere level %d: %lld vertices, %lld faces (generated in %.3f s)\n", levels,
+                static_cast<long long>(mesh.V.rows()), static_cast<long long>(nf), gen);
 
     struct Target {
       Format format;

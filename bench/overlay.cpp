@@ -23,22 +23,21 @@
 #include "spheremorph/overlay/overlay.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
-#include <thread>
 #include <vector>
 
-#include "spheremorph/sphere/certificate.h"
+#include "common.h"
 #include "spheremorph/core/errors.h"
+#include "spheremorph/core/subdivide.h"
 #include "spheremorph/io/io.h"
 #include "spheremorph/overlay/merged_check.h"
 #include "spheremorph/prepare/repair.h"
+#include "spheremorph/sphere/certificate.h"
 #include "spheremorph/sphere/sphere_map.h"
-#include "spheremorph/core/subdivide.h"
 
 #ifndef SPHEREMORPH_SHARED_DIR
 #define SPHEREMORPH_SHARED_DIR "../shared"
@@ -47,13 +46,10 @@
 namespace {
 
 using namespace spheremorph;
-using Clock = std::chrono::steady_clock;
+using bench::Clock;
+using bench::seconds_since;
 
 constexpr std::int64_t kBestOf3Below = 50000;  // vertices of both meshes together
-
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 enum class Size { Paper, Hundred, Million };
 
@@ -286,9 +282,7 @@ int main(int argc, char** argv) {
       return usage();
     }
   }
-  const char* omp = std::getenv("OMP_NUM_THREADS");
-  std::printf("bench_overlay: %u hardware threads, OMP_NUM_THREADS=%s; meshes from %s\n",
-              std::thread::hardware_concurrency(), omp ? omp : "(unset)", meshes.c_str());
+  bench::print_banner("bench_overlay", "meshes from " + meshes);
   std::printf(
       "overlay: overlay_sphere_maps seconds, best of 3 below %lld vertices in all; check: "
       "check_merged_mesh seconds;\nK: crossings, 6.6sqrt: the prediction 6.6 sqrt(nA nB); "

@@ -27,21 +27,20 @@
 
 #include <Eigen/SparseCholesky>
 #include <algorithm>
-#include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
 #include <optional>
 #include <string>
-#include <thread>
 #include <vector>
 
+#include "common.h"
 #include "core/laplacian.h"
 #include "spheremorph/core/errors.h"
+#include "spheremorph/core/subdivide.h"
 #include "spheremorph/io/io.h"
 #include "spheremorph/prepare/repair.h"
-#include "spheremorph/core/subdivide.h"
 
 #ifndef SPHEREMORPH_SHARED_DIR
 #define SPHEREMORPH_SHARED_DIR "../shared"
@@ -50,15 +49,12 @@
 namespace {
 
 using namespace spheremorph;
-using Clock = std::chrono::steady_clock;
+using bench::Clock;
+using bench::seconds_since;
 
 constexpr std::int64_t kQuickMaxVertices = 15000;
 constexpr std::int64_t kBestOf3Below = 20000;
 constexpr std::int64_t kPaperInitsUpTo = 150000;  // above: only the default init
-
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 struct Model {
   const char* label;
@@ -374,9 +370,7 @@ int main(int argc, char** argv) {
   if (quick) {
     max_vertices = max_vertices > 0 ? std::min(max_vertices, kQuickMaxVertices) : kQuickMaxVertices;
   }
-  const char* omp = std::getenv("OMP_NUM_THREADS");
-  std::printf("bench_sphere_map: %u hardware threads, OMP_NUM_THREADS=%s; meshes from %s\n",
-              std::thread::hardware_concurrency(), omp ? omp : "(unset)", meshes.c_str());
+  bench::print_banner("bench_sphere_map", "meshes from " + meshes);
   std::printf(
       "seconds: map_to_sphere (normalise + init + optimise + certify), best of 3 below %lld "
       "vertices;\nratio: seconds / baseline, baseline = one SimplicialLDLT factorisation + solve "

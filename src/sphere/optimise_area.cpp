@@ -32,17 +32,18 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <string>
 #include <vector>
 
+#include "core/parallel.h"
 #include "sphere/sphere_rings.h"
+#include "sphere/spherical.h"
 #include "spheremorph/core/errors.h"
 #include "spheremorph/sphere/sphere_optimise.h"
 
 namespace spheremorph {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Penalty continuation: μ starts where the two terms of Φ weigh alike and grows geometrically
 // (×1.5 a sweep, so it reaches kMuMax after 23 sweeps); at kMuMax a relative area error of 1e-3
@@ -53,29 +54,24 @@ constexpr double kMuGrowth = 1.5;
 constexpr double kMuMax = 1e4;
 constexpr int kBacktracks = 10;   // step halvings before a vertex stays where it is this sweep
 constexpr double kMaxStep = 0.5;  // tangent step cap (radians, about): far below 90°
-// Colour classes smaller than this run on one thread: a vertex step costs about 1 µs, and on
-// cores busy with other work a parallel region costs milliseconds (measured on a shared 2-core
-// machine: armadillo, 300 sweeps, 4.0 s on one thread, 10.2 s on two). Same bits either way.
-constexpr std::int64_t kParallelClass = std::int64_t{1} << 15;
 
 using Vec3 = Eigen::Vector3d;
 
 Vec3 row(const Eigen::MatrixX3d& S, int v) { return S.row(v).transpose(); }
 
-// Signed area of the spherical triangle (p, a, b) of unit vectors (Van Oosterom-Strackee):
-// 2 atan2(N, D), N = det[p, a, b], D = 1 + p·a + a·b + b·p; and its gradient in p.
+// Signed area of the spherical triangle (p, a, b) of unit vectors (Van Oosterom-Strackee,
+// sphere/spherical.h): 2 atan2(N, D), N = det[p, a, b] = p · (a × b) (the form the gradient
+// differentiates), D = 1 + p·a + a·b + b·p; and its gradient in p.
 double area(const Vec3& p, const Vec3& a, const Vec3& b) {
-  const double N = p.dot(a.cross(b));
-  const double D = 1 + p.dot(a) + a.dot(b) + b.dot(p);
-  return 2 * std::atan2(N, D);
+  return detail::spherical_area(p.dot(a.cross(b)), detail::spherical_denominator(p, a, b));
 }
 double area(const Vec3& p, const Vec3& a, const Vec3& b, Vec3& gradient) {
   const Vec3 axb = a.cross(b);
   const double N = p.dot(axb);
-  const double D = 1 + p.dot(a) + a.dot(b) + b.dot(p);
+  const double D = detail::spherical_denominator(p, a, b);
   const double q = N * N + D * D;
   gradient = q > 1e-300 ? Vec3(2 * (D * axb - N * (a + b)) / q) : Vec3::Zero();
-  return 2 * std::atan2(N, D);
+  return detail::spherical_area(N, D);
 }
 
 struct Problem {
@@ -203,7 +199,7 @@ AreaOptimiseResult optimise_area(const Mesh& centred, Eigen::MatrixX3d& S,
   const Eigen::Index nv = centred.V.rows(), nf = centred.F.rows();
   const detail::VertexRings rings = detail::vertex_rings(centred.F, nv);
   const detail::Colouring colouring = detail::colour_vertices(rings);
-  const double target = 4 * kPi / static_cast<double>(nf);
+  const double target = 4 * std::numbers::pi / static_cast<double>(nf);
   const Problem pr{centred.F, rings, target, std::sqrt(3.0) / (4 * target)};
   const double floor = options.floor_fraction * 2 * target;  // 8π/#F: the mean orientation
 
@@ -221,7 +217,8 @@ AreaOptimiseResult optimise_area(const Mesh& centred, Eigen::MatrixX3d& S,
     for (std::int64_t c = 0; c < classes; ++c) {
       const std::int64_t begin = colouring.class_offset[static_cast<std::size_t>(c)];
       const std::int64_t end = colouring.class_offset[static_cast<std::size_t>(c) + 1];
-#pragma omp parallel for schedule(static) reduction(+ : moved) if (end - begin >= kParallelClass)
+#pragma omp parallel for schedule(static) reduction(+ : moved) \
+    if (end - begin >= detail::kParallelAreaClass)
       for (std::int64_t i = begin; i < end; ++i) {
         const int v = colouring.vertices[static_cast<std::size_t>(i)];
         moved += relax_vertex(pr, S, v, mu, floor) > 0 ? 1 : 0;

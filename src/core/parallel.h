@@ -1,4 +1,5 @@
-// parallel.h: the sizes below which a parallel loop of the sphere stage runs on one thread.
+// parallel.h: the sizes below which a parallel loop of the sphere and overlay stages runs on one
+// thread.
 //
 // Each loop named here is written so that its result is the same bits for any number of threads;
 // a threshold decides only the time. On the machines this project runs on (2 cores, shared with
@@ -33,5 +34,10 @@ inline constexpr std::int64_t kParallelAreaClass = std::int64_t{1} << 15;
 /// smoothing ran 1.35 ms per iteration on one thread and 7-12 ms on two, and the laplace map test
 /// of every shared mesh took 24 s with one thread against 137 s with two.
 inline constexpr std::size_t kParallelLaplaceFaces = std::size_t{1} << 18;
+
+/// Overlay loops over fewer items than this (vertices of both meshes for the two walk sets, faces
+/// of A for the cells, vertices or crossings for the attributes) run on one thread: waking a team
+/// costs more than it saves. The walk sets and cells give the same output for 1 or 2 threads.
+inline constexpr std::int64_t kParallelOverlay = 32768;
 
 }  // namespace spheremorph::detail

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "core/mesh_adjacency.h"
+#include "core/parallel.h"
 #include "core/stopwatch.h"
 #include "overlay/overlay_walk.h"
 #include "spheremorph/core/errors.h"
@@ -49,8 +50,7 @@ using detail::WalkSpan;
   throw Error(ErrorCode::Internal, "overlay: " + what);
 }
 
-/// Below this many items a loop runs on one thread: waking a team costs more than it saves.
-constexpr std::int64_t kParallelMin = 32768;
+using detail::kParallelOverlay;
 
 /// A directed side of a cell: the piece from -> to has the cell (fa, fb) on its left; bucketed by
 /// fa, so only fb is stored.
@@ -171,7 +171,7 @@ void timed_walk_set(const WalkMesh& walker, const WalkMesh& ground, std::int64_t
 Walks walk_both(const WalkMesh& wa, const WalkMesh& wb, std::int64_t max_crossings,
                 const ProgressFn& progress, OverlayStats& st) {
   const bool parallel =
-      static_cast<std::int64_t>(wa.adj.vertices) + wb.adj.vertices >= kParallelMin;
+      static_cast<std::int64_t>(wa.adj.vertices) + wb.adj.vertices >= kParallelOverlay;
   Walks walks;
   std::exception_ptr walk_error[2];
 #pragma omp parallel sections num_threads(2) if (parallel)
@@ -436,7 +436,7 @@ void build_cells(CellSides cs, std::int32_t faces_a, std::int64_t nF, MergedMesh
   M.cell_face_a.resize(nF);
   M.cell_face_b.resize(nF);
   std::vector<std::int64_t> offset(static_cast<std::size_t>(faces_a) + 1, 0);
-#pragma omp parallel for schedule(dynamic, 4096) if (faces_a >= kParallelMin)
+#pragma omp parallel for schedule(dynamic, 4096) if (faces_a >= kParallelOverlay)
   for (std::int32_t fa = 0; fa < faces_a; ++fa) {
     const auto first = sides.begin() + bucket[fa], last = sides.begin() + bucket[fa + 1];
     std::sort(first, last, [](const Side& x, const Side& y) {
@@ -454,7 +454,7 @@ void build_cells(CellSides cs, std::int32_t faces_a, std::int64_t nF, MergedMesh
   std::string error;
   std::int64_t cells = 0;
   int max_corners = 0;
-#pragma omp parallel reduction(+ : cells) reduction(max : max_corners) if (faces_a >= kParallelMin)
+#pragma omp parallel reduction(+ : cells) reduction(max : max_corners) if (faces_a >= kParallelOverlay)
   {
     std::vector<std::int32_t> cycle;
     std::vector<char> used;
@@ -552,7 +552,7 @@ void vertex_attributes(const Mesh& A, const WalkMesh& wa, const Mesh& B, const W
   M.face_b.assign(nM, -1);
   M.bary_a.resize(nM, 3);
   M.bary_b.resize(nM, 3);
-#pragma omp parallel for schedule(static) if (nA >= kParallelMin)
+#pragma omp parallel for schedule(static) if (nA >= kParallelOverlay)
   for (std::int32_t a = 0; a < nA; ++a) {
     const Eigen::Vector3d x = wa.S.row(a).transpose();
     const MeshLocation& loc = walks.a.vertex_location[a];
@@ -565,7 +565,7 @@ void vertex_attributes(const Mesh& A, const WalkMesh& wa, const Mesh& B, const W
       M.source(a, 2) = loc.id;
     }
   }
-#pragma omp parallel for schedule(static) if (nB >= kParallelMin)
+#pragma omp parallel for schedule(static) if (nB >= kParallelOverlay)
   for (std::int32_t b = 0; b < nB; ++b) {
     const MeshLocation& loc = walks.b.vertex_location[b];
     if (loc.kind == MeshLocation::Vertex) continue;  // the vertex of A it coincides with
@@ -577,7 +577,7 @@ void vertex_attributes(const Mesh& A, const WalkMesh& wa, const Mesh& B, const W
     M.origin[m] = MergedOrigin::VertexB;
     M.source(m, 2) = b;
   }
-#pragma omp parallel for schedule(static) if (K >= kParallelMin)
+#pragma omp parallel for schedule(static) if (K >= kParallelOverlay)
   for (std::int64_t x = 0; x < K; ++x) {
     const std::int32_t ea = ids.crossing_a[x], eb = ids.crossing_b[x];
     const auto [a0, a1] = wa.adj.edges[ea];

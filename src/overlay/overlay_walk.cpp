@@ -20,6 +20,7 @@
 #include <deque>
 #include <string>
 
+#include "core/points.h"
 #include "spheremorph/core/errors.h"
 #include "spheremorph/core/predicates.h"
 
@@ -28,7 +29,6 @@ namespace {
 
 using P3 = Point3;
 
-P3 point(const Eigen::MatrixX3d& S, std::int32_t v) { return {S(v, 0), S(v, 1), S(v, 2)}; }
 
 int orient(const P3& a, const P3& b, const P3& c) { return orient_sphere(a, b, c); }
 
@@ -100,7 +100,7 @@ class ArcWalk {
   static Step go_enter(std::int32_t f, int k) { return {Step::Entered, {}, f, k}; }
 
   std::int32_t corner(std::int32_t f, int j) const { return g_.F(f, j % 3); }
-  P3 pt(std::int32_t v) const { return point(g_.S, v); }
+  P3 pt(std::int32_t v) const { return point_of(g_.S, v); }
   std::int32_t edge(std::int32_t f, int j) const { return g_.adj.edge_of[3 * f + j % 3]; }
   void span(std::int32_t left, std::int32_t right) { spans_.push_back({left, right}); }
   void event(WalkEvent::Kind kind, std::int32_t id) { events_.push_back({kind, id}); }
@@ -264,12 +264,13 @@ class ArcWalk {
 }  // namespace
 
 MeshLocation locate_by_scan(const WalkMesh& ground, const Eigen::Vector3d& x) {
-  const P3 px{x(0), x(1), x(2)};
+  const P3 px = point_of(x);
   for (std::int32_t f = 0; f < ground.adj.faces; ++f) {
     int o[3];
     bool inside = true;
     for (int j = 0; j < 3 && inside; ++j) {
-      o[j] = orient(point(ground.S, ground.F(f, j)), point(ground.S, ground.F(f, (j + 1) % 3)), px);
+      o[j] = orient(point_of(ground.S, ground.F(f, j)),
+                    point_of(ground.S, ground.F(f, (j + 1) % 3)), px);
       inside = o[j] >= 0;
     }
     if (inside) return location_in_face(ground, f, o);
@@ -303,7 +304,7 @@ EdgeWalks walk_edges(const WalkMesh& walker, const WalkMesh& ground, std::int64_
   report_progress(progress, stage, 0.0);
   for (std::size_t head = 0; head < queue.size(); ++head) {
     const std::int32_t u = queue[head];
-    const P3 pu = point(walker.S, u);
+    const P3 pu = point_of(walker.S, u);
     // The edges at u: around u face by face (counter-clockwise), the edge to the next corner.
     const std::int32_t first = walker.adj.vertex_face[u];
     std::int32_t h = first;
@@ -315,7 +316,7 @@ EdgeWalks walk_edges(const WalkMesh& walker, const WalkMesh& ground, std::int64_
         const std::int32_t w = walker.F(f, (i + 1) % 3);
         events.clear();
         spans.clear();
-        const MeshLocation end = arc.walk(pu, point(walker.S, w), out.vertex_location[u], u, w);
+        const MeshLocation end = arc.walk(pu, point_of(walker.S, w), out.vertex_location[u], u, w);
         if (spans.size() != events.size() + 1) {
           contradiction("spans and events disagree", u, w);
         }

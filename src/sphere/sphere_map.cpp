@@ -5,6 +5,7 @@
 #include <chrono>
 #include <vector>
 
+#include "core/points.h"
 #include "core/stopwatch.h"
 #include "spheremorph/core/errors.h"
 #include "spheremorph/core/predicates.h"
@@ -46,7 +47,7 @@ std::string folded_faces_summary(const Eigen::MatrixX3i& F, const Eigen::MatrixX
   std::vector<std::int64_t> ids;
   std::int64_t total = 0;
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    const auto p = [&](int k) { return Point3{S(F(f, k), 0), S(F(f, k), 1), S(F(f, k), 2)}; };
+    const auto p = [&](int k) { return detail::point_of(S, F(f, k)); };
     if (orient_sphere(p(0), p(1), p(2)) <= 0) {
       if (ids.size() < 20) ids.push_back(f);
       ++total;

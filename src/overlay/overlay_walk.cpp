@@ -29,7 +29,6 @@ namespace {
 
 using P3 = Point3;
 
-
 int orient(const P3& a, const P3& b, const P3& c) { return orient_sphere(a, b, c); }
 
 [[noreturn]] void contradiction(const std::string& what, std::int32_t r, std::int32_t s) {

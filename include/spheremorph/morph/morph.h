@@ -22,11 +22,12 @@ namespace spheremorph {
 /// pairing (not built yet: asking for it is Error(InvalidArgument)).
 enum class FeatureMode { Off, Auto };
 
+/// In the order `--help` lists the modes.
 inline constexpr auto kFeatureModeNames = make_name_table<FeatureMode>({
-    {FeatureMode::Off, "off"},
     {FeatureMode::Auto, "auto"},
+    {FeatureMode::Off, "off"},
 });
-/// "off", "auto". Never throws.
+/// "auto", "off". Never throws.
 inline const char* feature_mode_name(FeatureMode mode) { return kFeatureModeNames.name(mode); }
 /// nullopt when `name` is none of them. Never throws.
 inline std::optional<FeatureMode> parse_feature_mode(std::string_view name) {

@@ -200,9 +200,9 @@ Row run_pair(const Mapped& A, const Mapped& B, Size size) {
 }
 
 void print_header() {
-  std::printf("%-30s %8s %8s %9s %9s %6s %9s %9s %8s %7s %8s %6s %8s %5s\n", "pair", "nA", "nB",
+  std::printf("%-30s %8s %8s %9s %9s %6s %9s %9s %8s %7s %8s %6s %8s %5s %7s\n", "pair", "nA", "nB",
               "K", "6.6sqrt", "K/pred", "merged V", "merged F", "overlay", "check", "baseline",
-              "ratio", "MB", "inv");
+              "ratio", "MB", "inv", "sliver%");
 }
 
 void print_row(const Row& r) {
@@ -212,14 +212,17 @@ void print_row(const Row& r) {
     return;
   }
   const double predicted = static_cast<double>(r.stats.predicted.crossings);
-  std::printf("%-30s %8lld %8lld %9lld %9lld %6.2f %9lld %9lld %8.4f %7.3f %8.4f %6.1f %8.1f %5s\n",
-              r.pair.c_str(), static_cast<long long>(r.na), static_cast<long long>(r.nb),
-              static_cast<long long>(r.stats.actual.crossings),
-              static_cast<long long>(r.stats.predicted.crossings),
-              predicted > 0 ? static_cast<double>(r.stats.actual.crossings) / predicted : 0.0,
-              static_cast<long long>(r.vertices), static_cast<long long>(r.faces), r.seconds,
-              r.check_seconds, r.baseline, r.seconds / r.baseline,
-              static_cast<double>(r.bytes) / (1 << 20), r.invariants.ok ? "ok" : "FAIL");
+  std::printf(
+      "%-30s %8lld %8lld %9lld %9lld %6.2f %9lld %9lld %8.4f %7.3f %8.4f %6.1f %8.1f %5s %7.3f\n",
+      r.pair.c_str(), static_cast<long long>(r.na), static_cast<long long>(r.nb),
+      static_cast<long long>(r.stats.actual.crossings),
+      static_cast<long long>(r.stats.predicted.crossings),
+      predicted > 0 ? static_cast<double>(r.stats.actual.crossings) / predicted : 0.0,
+      static_cast<long long>(r.vertices), static_cast<long long>(r.faces), r.seconds,
+      r.check_seconds, r.baseline, r.seconds / r.baseline, static_cast<double>(r.bytes) / (1 << 20),
+      r.invariants.ok ? "ok" : "FAIL",
+      r.faces > 0 ? 100.0 * static_cast<double>(r.stats.sliver_faces) / static_cast<double>(r.faces)
+                  : 0.0);
   if (!r.invariants.ok) std::printf("    invariants: %s\n", r.invariants.failure.c_str());
   std::printf(
       "    walk A %.4f s, walk B %.4f s, cells %.4f s, attributes %.4f s; %lld cells (max %d "
@@ -287,8 +290,9 @@ int main(int argc, char** argv) {
       "overlay: overlay_sphere_maps seconds, best of 3 below %lld vertices in all; check: "
       "check_merged_mesh seconds;\nK: crossings, 6.6sqrt: the prediction 6.6 sqrt(nA nB); "
       "baseline: allocating and writing a merged mesh of the same size;\nratio: overlay / "
-      "baseline; MB: the merged mesh's arrays. Large pairs: subdivided meshes with their "
-      "subdivided maps.\n\n",
+      "baseline; MB: the merged mesh's arrays; sliver%: merged faces whose smallest angle on "
+      "the sphere is under 1 degree.\nLarge pairs: subdivided meshes with their subdivided "
+      "maps.\n\n",
       static_cast<long long>(kBestOf3Below));
   print_header();
   std::fflush(stdout);

@@ -113,6 +113,7 @@ struct Row {
   std::string note;      ///< the failure, or why skipped
   SphereMapStats stats;  ///< of the best run
   SphereCertificate certificate;
+  DistortionStats distortion;  ///< of the best run
   double seconds = 0, baseline = 0;
 };
 
@@ -146,6 +147,7 @@ Row run_map(const std::string& label, const Mesh& mesh, SphereInit init, double 
         row.seconds = s;
         row.stats = map.stats;
         row.certificate = map.certificate;
+        row.distortion = map.distortion;
       }
     } catch (const Error& e) {
       // A failure is deterministic: once is enough.
@@ -189,6 +191,25 @@ void print_row(const Row& r) {
       r.stats.seconds_optimise, ratio, r.certificate.certified ? "yes" : "NO",
       static_cast<long long>(r.certificate.flipped_faces), r.certificate.min_face_area_ratio,
       r.stats.objective_final, r.stats.converged ? "" : "(iteration cap)");
+}
+
+/// The distortion of every map that was made, with the figures of ../shared/tools/sphere_check.py
+/// (per face: median and 99th percentile of |log2 area ratio|, the shares of faces under 1% and
+/// 10% of their share, the smallest ratio, the chord-triangle angle error).
+void print_distortion(const std::vector<Row>& rows) {
+  std::printf(
+      "\nDistortion of each map (ratio: a face's share of the sphere over its share of the "
+      "surface)\n%-13s %-12s %9s %8s %8s %8s %8s %10s %9s\n",
+      "model", "method", "#vertices", "med|lg2|", "p99|lg2|", "<1%", "<10%", "min ratio",
+      "angle deg");
+  for (const Row& r : rows) {
+    if (!r.ran || r.failed) continue;
+    const DistortionStats& d = r.distortion;
+    std::printf("%-13s %-12s %9lld %8.3f %8.3f %7.2f%% %7.2f%% %10.2e %9.1f\n", r.model.c_str(),
+                r.method.c_str(), static_cast<long long>(r.vertices), d.area_log2_median_abs,
+                d.area_log2_p99_abs, 100 * d.faces_under_1pct, 100 * d.faces_under_10pct,
+                d.area_ratio_min, d.chord_angle_error_mean_deg);
+  }
 }
 
 void print_paper_tables() {
@@ -417,6 +438,7 @@ int main(int argc, char** argv) {
     }
   }
 
+  print_distortion(rows);
   print_paper_tables();
   print_anchors(rows);
   print_targets(rows);

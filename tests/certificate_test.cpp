@@ -428,6 +428,68 @@ TEST(Distortion, RadialProjectionOfAnEllipsoidIsDistorted) {
   EXPECT_GT(moved.direction_mean_deg, 5) << moved.direction_mean_deg;
 }
 
+// The per-face figures against a direct computation: every face's ratio of shares, sorted; the
+// median as numpy takes it (the mean of the two middle values for an even count) and the 99th
+// percentile by linear interpolation.
+TEST(Distortion, PerFaceFiguresOfAnEllipsoidMatchADirectComputation) {
+  Mesh m = icosphere(3);
+  m.V.col(0) *= 2;
+  m.V.col(2) *= 0.7;
+  const Mesh centred = centred_mesh(m);
+  const Eigen::MatrixX3d S = centred.V.rowwise().normalized();
+  const DistortionStats d = map_distortion(centred, S);
+  const Eigen::Index nf = m.F.rows();
+  std::vector<double> area(nf), sphere(nf);
+  double total = 0;
+  for (Eigen::Index f = 0; f < nf; ++f) {
+    const Eigen::Vector3d a = centred.V.row(m.F(f, 0)), b = centred.V.row(m.F(f, 1)),
+                          c = centred.V.row(m.F(f, 2));
+    area[f] = (b - a).cross(c - a).norm() / 2;
+    total += area[f];
+    sphere[f] = signed_spherical_area(S.row(m.F(f, 0)), S.row(m.F(f, 1)), S.row(m.F(f, 2)));
+  }
+  std::vector<double> l;
+  int under_1 = 0, under_10 = 0;
+  for (Eigen::Index f = 0; f < nf; ++f) {
+    const double r = (sphere[f] / (4 * kPi)) / (area[f] / total);
+    l.push_back(std::abs(std::log2(r)));
+    under_1 += r < 0.01;
+    under_10 += r < 0.1;
+  }
+  std::sort(l.begin(), l.end());
+  ASSERT_EQ(l.size() % 2, 0u);
+  const double median = (l[l.size() / 2 - 1] + l[l.size() / 2]) / 2;
+  const double pos = 0.99 * static_cast<double>(l.size() - 1);
+  const std::size_t lo = static_cast<std::size_t>(pos);
+  const double p99 = l[lo] + (l[lo + 1] - l[lo]) * (pos - static_cast<double>(lo));
+  EXPECT_NEAR(d.area_log2_median_abs, median, 1e-12);
+  EXPECT_NEAR(d.area_log2_p99_abs, p99, 1e-12);
+  EXPECT_GT(d.area_log2_median_abs, 0.05);  // a distorted map: the figures are not all 0
+  EXPECT_GT(d.area_log2_p99_abs, d.area_log2_median_abs);
+  EXPECT_EQ(d.faces_under_1pct, static_cast<double>(under_1) / static_cast<double>(nf));
+  EXPECT_EQ(d.faces_under_10pct, static_cast<double>(under_10) / static_cast<double>(nf));
+  EXPECT_GT(d.chord_angle_error_mean_deg, 1);
+}
+
+TEST(Distortion, PerFaceFiguresOfTheIdentityAndOfAFold) {
+  // The icosphere onto itself: the chord triangles are the mesh's, so their angles agree exactly,
+  // and the shares differ only by the flat-to-spherical factor.
+  const Mesh m = icosphere(4);
+  const DistortionStats same = map_distortion(m, m.V);
+  EXPECT_EQ(same.chord_angle_error_mean_deg, 0.0);
+  EXPECT_LT(same.area_log2_median_abs, 1e-3);
+  EXPECT_LT(same.area_log2_p99_abs, 2e-3);
+  EXPECT_EQ(same.faces_under_1pct, 0.0);
+  EXPECT_EQ(same.faces_under_10pct, 0.0);
+  // Half the octahedron's faces folded: they count as ratio 0, so the 99th percentile is infinite.
+  const Mesh o = octahedron();
+  Eigen::MatrixX3d S = o.V;
+  S.row(4) = Eigen::RowVector3d(0.1, 0.2, -1).normalized();
+  const DistortionStats fold = map_distortion(o, S);
+  EXPECT_GE(fold.faces_under_1pct, 0.5);
+  EXPECT_TRUE(std::isinf(fold.area_log2_p99_abs));
+}
+
 TEST(Distortion, FoldedFaceShowsAsNegativeAreaRatio) {
   const Mesh m = octahedron();
   Eigen::MatrixX3d S = m.V;

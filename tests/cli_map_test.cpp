@@ -125,14 +125,55 @@ TEST(CliMap, DefaultMapOfSpotSmallIsCertifiedAndReported) {
     EXPECT_TRUE(j["seconds"][k].is_number()) << k;
     EXPECT_GE(j["seconds"][k].get<double>(), 0) << k;
   }
-  for (const char* k :
-       {"area_ratio_min", "area_ratio_max", "area_log2_mean_abs", "angle_error_mean_deg",
-        "angle_error_max_deg", "conformal_mean", "direction_mean_deg"}) {
+  for (const char* k : {"area_ratio_min", "area_ratio_max", "area_log2_mean_abs",
+                        "angle_error_mean_deg", "angle_error_max_deg", "conformal_mean",
+                        "direction_mean_deg", "area_log2_median_abs", "area_log2_p99_abs",
+                        "faces_under_1pct", "faces_under_10pct", "chord_angle_error_mean_deg"}) {
     EXPECT_TRUE(j["distortion"].contains(k)) << k;
   }
   EXPECT_TRUE(j["fixes"].is_array());
   EXPECT_EQ(j["frame"]["centre"].size(), 3u);
   EXPECT_GT(j["frame"]["scale"].get<double>(), 0);
+}
+
+// The report's per-face distortion figures are those of the project's independent checker,
+// ../shared/tools/sphere_check.py (numpy), run on the written map and the input: the median
+// |log2 area ratio|, the share of faces under 1% of their share and the chord-triangle angle
+// error. Both the default and the area objective, so that the figures are not all near 0.
+TEST(CliMap, DistortionFiguresAgreeWithTheIndependentChecker) {
+  const std::string checker = spheremorph::test::shared_dir() + "/tools/sphere_check.py";
+  ASSERT_TRUE(fs::exists(checker)) << checker;
+  for (const char* mesh : {"spot_small.obj", "bunny_small.obj"}) {
+    for (const char* objective : {"paper", "area"}) {
+      const std::string in = shared_mesh(mesh);
+      const std::string stem = std::string("checked_") + objective + "_" + mesh;
+      const std::string out = tmp(stem), report = tmp(stem + ".json");
+      ASSERT_EQ(run_cli("map " + q(in) + " -o " + q(out) + " --objective " + objective +
+                        " --report " + q(report))
+                    .code,
+                0);
+      const json d = read_json(report)["distortion"];
+      const CliRun check = spheremorph::test::run_shell("/usr/bin/python3 " + q(checker) + " " +
+                                                        q(out) + " " + q(in) + " --json 2>&1");
+      ASSERT_EQ(check.code, 0) << "sphere_check.py (needs python3-numpy: run "
+                                  "scripts/install-deps.sh): "
+                               << check.out;
+      const json c = json::parse(check.out);
+      ASSERT_TRUE(c["same_faces"].get<bool>()) << mesh;
+      const std::string what = std::string(mesh) + " " + objective;
+      EXPECT_NEAR(d["area_log2_median_abs"].get<double>(),
+                  c["area_distortion_median_abs_log2"].get<double>(), 1e-9)
+          << what;
+      EXPECT_NEAR(d["faces_under_1pct"].get<double>(), c["faces_under_1pct_area"].get<double>(),
+                  1e-12)
+          << what;
+      EXPECT_NEAR(d["chord_angle_error_mean_deg"].get<double>(),
+                  c["angle_distortion_mean_deg"].get<double>(), 1e-9)
+          << what;
+      EXPECT_LE(d["area_log2_median_abs"].get<double>(), d["area_log2_p99_abs"].get<double>());
+      EXPECT_LE(d["faces_under_1pct"].get<double>(), d["faces_under_10pct"].get<double>());
+    }
+  }
 }
 
 TEST(CliMap, PlyOutputHoldsTheSameMap) {

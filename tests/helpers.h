@@ -151,11 +151,8 @@ struct CliRun {
   std::string out;
 };
 
-/// Runs the tool with arguments (already shell-quoted where needed); stderr is dropped unless
-/// merged into the captured output.
-inline CliRun run_cli(const std::string& args, bool merge_stderr = false) {
-  const std::string cmd =
-      "timeout 300 " + cli_path() + " " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
+/// Runs a shell command line and captures its standard output and exit code.
+inline CliRun run_shell(const std::string& cmd) {
   CliRun r;
   FILE* p = ::popen(cmd.c_str(), "r");
   if (!p) return r;
@@ -165,6 +162,13 @@ inline CliRun run_cli(const std::string& args, bool merge_stderr = false) {
   const int status = ::pclose(p);
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   return r;
+}
+
+/// Runs the tool with arguments (already shell-quoted where needed); stderr is dropped unless
+/// merged into the captured output.
+inline CliRun run_cli(const std::string& args, bool merge_stderr = false) {
+  return run_shell("timeout 300 " + cli_path() + " " + args +
+                   (merge_stderr ? " 2>&1" : " 2>/dev/null"));
 }
 
 /// A path quoted for the shell.

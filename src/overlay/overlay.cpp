@@ -22,6 +22,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <numbers>
 #include <string>
 #include <utility>
 #include <vector>
@@ -593,6 +594,27 @@ void vertex_attributes(const Mesh& A, const WalkMesh& wa, const Mesh& B, const W
   }
 }
 
+/// The smallest corner angle under which a merged face counts as a sliver (OverlayStats).
+constexpr double kSliverDegrees = 1.0;
+
+/// The merged faces whose chord triangle on the sphere has a corner angle under `degrees`.
+std::int64_t count_slivers(const MergedMesh& m, double degrees) {
+  const double limit = degrees * std::numbers::pi / 180;
+  const Eigen::Index nf = m.F.rows();
+  std::int64_t slivers = 0;
+#pragma omp parallel for schedule(static) reduction(+ : slivers) if (nf >= kParallelOverlay)
+  for (Eigen::Index f = 0; f < nf; ++f) {
+    const Eigen::Vector3d p[3] = {m.S.row(m.F(f, 0)), m.S.row(m.F(f, 1)), m.S.row(m.F(f, 2))};
+    double smallest = std::numbers::pi;
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d u = p[(k + 1) % 3] - p[k], w = p[(k + 2) % 3] - p[k];
+      smallest = std::min(smallest, std::atan2(u.cross(w).norm(), u.dot(w)));
+    }
+    if (smallest < limit) ++slivers;
+  }
+  return slivers;
+}
+
 }  // namespace
 
 OverlaySize predict_overlay_size(std::int64_t vertices_a, std::int64_t vertices_b) {
@@ -639,6 +661,7 @@ Overlay overlay_sphere_maps(const Mesh& A, const Eigen::MatrixX3d& SA, const Mes
   vertex_attributes(A, wa, B, wb, walks, vertices, ids, size.vertices, result.merged);
   st.seconds_attributes = seconds_since(t0);
   st.actual = size;
+  st.sliver_faces = count_slivers(result.merged, kSliverDegrees);
   report_progress(options.progress, "cells", 1.0);
   return result;
 }

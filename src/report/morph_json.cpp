@@ -35,6 +35,11 @@ json overlay_json(const OverlayStats& s, const OverlayOptions& options) {
   j["overlapping_pieces"] = s.overlapping_pieces;
   j["cells"] = s.cells;
   j["max_cell_corners"] = s.max_cell_corners;
+  j["sliver_faces"] = s.sliver_faces;
+  j["sliver_share"] =
+      s.actual.faces > 0
+          ? json_number(static_cast<double>(s.sliver_faces) / static_cast<double>(s.actual.faces))
+          : json(nullptr);
   j["seconds"] = json{{"walk_a", json_number(s.seconds_walk_a)},
                       {"walk_b", json_number(s.seconds_walk_b)},
                       {"cells", json_number(s.seconds_cells)},

@@ -66,7 +66,12 @@ Json sphere_map_json(const SphereMap& map, const SphereMapOptions& options) {
                          {"angle_error_mean_deg", json_number(d.angle_error_mean_deg)},
                          {"angle_error_max_deg", json_number(d.angle_error_max_deg)},
                          {"conformal_mean", json_number(d.conformal_mean)},
-                         {"direction_mean_deg", json_number(d.direction_mean_deg)}};
+                         {"direction_mean_deg", json_number(d.direction_mean_deg)},
+                         {"area_log2_median_abs", json_number(d.area_log2_median_abs)},
+                         {"area_log2_p99_abs", json_number(d.area_log2_p99_abs)},
+                         {"faces_under_1pct", json_number(d.faces_under_1pct)},
+                         {"faces_under_10pct", json_number(d.faces_under_10pct)},
+                         {"chord_angle_error_mean_deg", json_number(d.chord_angle_error_mean_deg)}};
   j["frame"] = json{
       {"centre", json::array({json_number(map.frame.centre(0)), json_number(map.frame.centre(1)),
                               json_number(map.frame.centre(2))})},

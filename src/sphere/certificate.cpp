@@ -248,7 +248,24 @@ struct DistortionBlock {
   double angle_error_max = 0;
   detail::CompensatedSum conformal;
   std::int64_t conformal_faces = 0;
+  detail::CompensatedSum chord_angle_error;  // radians, over corners
+  std::int64_t under_1pct = 0, under_10pct = 0;
 };
+
+/// The p-quantile of `values` as numpy computes it by default (linear interpolation between the
+/// two nearest ranks), so that the median matches np.median. Reorders `values`. Infinite values
+/// sort last. \pre values is not empty, 0 <= p <= 1.
+double quantile(std::vector<double>& values, double p) {
+  const double position = p * static_cast<double>(values.size() - 1);
+  const std::size_t lo = static_cast<std::size_t>(std::floor(position));
+  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(lo), values.end());
+  const double a = values[lo];
+  if (lo + 1 >= values.size() || position == static_cast<double>(lo)) return a;
+  const double b =
+      *std::min_element(values.begin() + static_cast<std::ptrdiff_t>(lo) + 1, values.end());
+  if (std::isinf(b)) return b;  // a + (b − a)·frac would be NaN when a is infinite too
+  return a + (b - a) * (position - static_cast<double>(lo));
+}
 
 }  // namespace
 
@@ -285,7 +302,10 @@ DistortionStats map_distortion(const Mesh& centred, const Eigen::MatrixX3d& S) {
   const double ratio_scale = mesh_area / kFourPi;
   const double log2_scale = std::log2(ratio_scale);
 
-  // Pass 2: everything else.
+  // Pass 2: everything else. Each face's |log2 ratio| goes to its own slot (NaN: no ratio), for
+  // the median and percentile after the pass.
+  std::vector<double> log_abs(static_cast<std::size_t>(nf),
+                              std::numeric_limits<double>::quiet_NaN());
   const DistortionBlock d = detail::blocked_reduce<DistortionBlock>(
       nf, kBlock,
       [&](DistortionBlock& block, Eigen::Index begin, Eigen::Index end) {
@@ -304,9 +324,16 @@ DistortionStats map_distortion(const Mesh& centred, const Eigen::MatrixX3d& S) {
             block.ratio_min = std::min(block.ratio_min, q);
             block.ratio_max = std::max(block.ratio_max, q);
             if (q > 0) {
-              block.log_weighted.add(area * std::fabs(std::log2(q) + log2_scale));
+              const double l = std::fabs(std::log2(q) + log2_scale);
+              block.log_weighted.add(area * l);
               block.log_weight.add(area);
+              log_abs[static_cast<std::size_t>(f)] = l;
+            } else {
+              log_abs[static_cast<std::size_t>(f)] = kInf;
             }
+            const double share_ratio = q * ratio_scale;
+            if (share_ratio < 0.01) ++block.under_1pct;
+            if (share_ratio < 0.1) ++block.under_10pct;
             block.conformal.add(conformal_ratio(u, w, s[1] - s[0], s[2] - s[0]));
             ++block.conformal_faces;
           }
@@ -319,6 +346,8 @@ DistortionStats map_distortion(const Mesh& centred, const Eigen::MatrixX3d& S) {
             const double error = std::fabs(sphere_angle - mesh_angle);
             block.angle_error.add(error);
             block.angle_error_max = std::max(block.angle_error_max, error);
+            block.chord_angle_error.add(
+                std::fabs(planar_angle(s[k1] - s[k], s[k2] - s[k]) - mesh_angle));
           }
         }
       },
@@ -331,6 +360,9 @@ DistortionStats map_distortion(const Mesh& centred, const Eigen::MatrixX3d& S) {
         total.angle_error_max = std::max(total.angle_error_max, block.angle_error_max);
         total.conformal.add(block.conformal);
         total.conformal_faces += block.conformal_faces;
+        total.chord_angle_error.add(block.chord_angle_error);
+        total.under_1pct += block.under_1pct;
+        total.under_10pct += block.under_10pct;
       });
   if (d.conformal_faces > 0) {
     stats.area_ratio_min = d.ratio_min * ratio_scale;
@@ -342,6 +374,16 @@ DistortionStats map_distortion(const Mesh& centred, const Eigen::MatrixX3d& S) {
   }
   stats.angle_error_mean_deg = d.angle_error.value() / static_cast<double>(3 * nf) * kDegrees;
   stats.angle_error_max_deg = d.angle_error_max * kDegrees;
+  stats.chord_angle_error_mean_deg =
+      d.chord_angle_error.value() / static_cast<double>(3 * nf) * kDegrees;
+  if (d.conformal_faces > 0) {
+    const double faces = static_cast<double>(d.conformal_faces);
+    stats.faces_under_1pct = static_cast<double>(d.under_1pct) / faces;
+    stats.faces_under_10pct = static_cast<double>(d.under_10pct) / faces;
+    std::erase_if(log_abs, [](double l) { return std::isnan(l); });
+    stats.area_log2_p99_abs = quantile(log_abs, 0.99);
+    stats.area_log2_median_abs = quantile(log_abs, 0.5);
+  }
 
   // Directions, per vertex.
   const detail::CompensatedSum direction_sum = detail::blocked_reduce<detail::CompensatedSum>(

@@ -58,6 +58,9 @@ struct OverlayStats {
   std::int64_t overlapping_pieces = 0;   ///< merged edges that are pieces of both an A and a B edge
   std::int64_t cells = 0;                ///< merged polygons before triangulation
   int max_cell_corners = 0;              ///< at most 6
+  /// Merged faces whose smallest corner angle on the sphere (of the chord triangle of S) is under
+  /// 1°: slivers, which crowded sphere maps produce and float32 outputs cannot tell apart.
+  std::int64_t sliver_faces = 0;
   double seconds_walk_a = 0, seconds_walk_b = 0, seconds_cells = 0, seconds_attributes = 0;
 };
 

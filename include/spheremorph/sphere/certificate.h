@@ -45,6 +45,16 @@ struct DistortionStats {
   double angle_error_max_deg = 0;   ///< max of the same
   double conformal_mean = 0;        ///< mean quasi-conformal ratio (>= 1; 1: conformal)
   double direction_mean_deg = 0;    ///< mean angle between S(v) and v's direction from the centre
+  // The figures of ../shared/tools/sphere_check.py, per face (not weighted), where a face's ratio
+  // is its share of the sphere (area / 4π) over its share of the surface; a folded face counts as
+  // ratio 0 (|log2| infinite), a face of zero surface area is left out.
+  double area_log2_median_abs = 0;  ///< median of |log2 ratio| (0: equiareal)
+  double area_log2_p99_abs = 0;     ///< its 99th percentile (linear interpolation, as numpy)
+  double faces_under_1pct = 0;      ///< share of faces whose ratio is under 0.01
+  double faces_under_10pct = 0;     ///< share of faces whose ratio is under 0.1
+  /// Mean |corner angle of the chord triangle S0 S1 S2 − corner angle on the mesh|, degrees:
+  /// sphere_check.py's angle distortion (angle_error_mean_deg measures the spherical angles).
+  double chord_angle_error_mean_deg = 0;
 };
 
 /// Distortion statistics of S as a map of `centred` (a mesh in its normalisation frame).

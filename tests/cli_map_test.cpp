@@ -88,8 +88,9 @@ const char* const kReportKeys[] = {"file",
 TEST(CliMap, Help) {
   const CliRun h = run_cli("map --help");
   EXPECT_EQ(h.code, 0);
-  for (const char* word : {"--init", "laplace", "thermal", "tutte", "--objective", "paper", "area",
-                           "--max-iterations", "--report", "certified", "Exit codes"}) {
+  for (const char* word :
+       {"--init", "laplace", "thermal", "tutte", "--objective", "paper", "area", "equiareal",
+        "--max-iterations", "--report", "certified", "Exit codes"}) {
     EXPECT_NE(h.out.find(word), std::string::npos) << word;
   }
   const CliRun top = run_cli("--help");
@@ -172,6 +173,23 @@ TEST(CliMap, AreaObjectiveReportsItsAreaError) {
   EXPECT_EQ(j["objective"], "area");
   ASSERT_TRUE(j["area_error_max"].is_number());
   EXPECT_GE(j["area_error_max"].get<double>(), 0);
+}
+
+TEST(CliMap, EquiarealObjectiveIsReported) {
+  const std::string in = shared_mesh("spot_small.obj");
+  const std::string out = tmp("spot_small_equiareal.obj"),
+                    report = tmp("spot_small_equiareal.json");
+  ASSERT_EQ(run_cli("map " + q(in) + " -o " + q(out) +
+                    " --objective equiareal --max-iterations 100 --report " + q(report))
+                .code,
+            0);
+  expect_sphere_map_of(in, out);
+  const json j = read_json(report);
+  EXPECT_EQ(j["objective"], "equiareal");
+  EXPECT_EQ(j["certified"], true);
+  EXPECT_TRUE(j["area_error_max"].is_null());
+  // The progressive start's mean |log2 area ratio| is 2.7 (the paper objective keeps it there).
+  EXPECT_LT(j["distortion"]["area_log2_mean_abs"].get<double>(), 0.3);
 }
 
 // No sweeps: the initial map, at most rigidly rotated to a better objective, still certified.

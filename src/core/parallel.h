@@ -27,6 +27,10 @@ inline constexpr std::int64_t kParallelPaperClass = 16384;
 /// thread, 10.2 s on two).
 inline constexpr std::int64_t kParallelAreaClass = std::int64_t{1} << 15;
 
+/// Colour classes of the equiareal optimisation (optimise_equiareal.cpp) smaller than this run on
+/// one thread: a vertex step costs about ten of the area objective's.
+inline constexpr std::int64_t kParallelEquiarealClass = std::int64_t{1} << 13;
+
 /// Meshes with fewer faces than this run the laplace smoothing (init_laplace.cpp) on one thread.
 /// Each pass is memory-bound and short (about 0.6 ms for the horse's 97k faces on one core), so a
 /// parallel region pays off only for large meshes, and on cores that are busy with other work it

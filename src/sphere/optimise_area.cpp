@@ -37,9 +37,9 @@
 #include <vector>
 
 #include "core/parallel.h"
+#include "sphere/optimise_common.h"
 #include "sphere/sphere_rings.h"
 #include "sphere/spherical.h"
-#include "spheremorph/core/errors.h"
 #include "spheremorph/sphere/sphere_optimise.h"
 
 namespace spheremorph {
@@ -98,11 +98,8 @@ double local_energy(const Problem& pr, const Eigen::MatrixX3d& S, int v, const V
 // move_towards (0: v did not move).
 double relax_vertex(const Problem& pr, Eigen::MatrixX3d& S, int v, double mu, double floor) {
   const Vec3 p = row(S, v);
-  // Tangent basis at p.
-  Eigen::Index axis;
-  p.cwiseAbs().minCoeff(&axis);
-  const Vec3 t1 = p.cross(Vec3::Unit(axis)).normalized();
-  const Vec3 t2 = p.cross(t1);
+  Vec3 t1, t2;
+  detail::tangent_basis(p, t1, t2);
 
   Vec3 gradient = Vec3::Zero();
   Eigen::Matrix2d H = Eigen::Matrix2d::Zero();
@@ -125,11 +122,7 @@ double relax_vertex(const Problem& pr, Eigen::MatrixX3d& S, int v, double mu, do
   const Eigen::Vector2d g(gradient.dot(t1), gradient.dot(t2));
   if (!(g.squaredNorm() > 0)) return 0;
   // H is symmetric positive semidefinite by construction; a tiny ridge keeps it invertible.
-  H.diagonal().array() += 1e-12 * std::max(H.trace(), 1e-300);
-  Eigen::Vector2d d = -H.ldlt().solve(g);
-  if (!d.allFinite() || d.dot(g) >= 0) d = -g / std::max(H.trace(), 1e-300);
-  const double length = d.norm();
-  if (length > kMaxStep) d *= kMaxStep / length;
+  const Eigen::Vector2d d = detail::newton_step(H, g, 1e-12, kMaxStep);
 
   const double e0 = -pr.w * cosines + 0.5 * mu * penalty;
   double alpha = 1;
@@ -176,54 +169,28 @@ double mean_cos(const Energy& e) {
   return e.edge_count > 0 ? e.cos_sum / static_cast<double>(e.edge_count) : 0;
 }
 
-void check_input(const Mesh& centred, const Eigen::MatrixX3d& S, const OptimiseOptions& o) {
-  if (S.rows() != centred.V.rows())
-    throw Error(ErrorCode::InvalidArgument, "optimise_area: the map has " +
-                                                std::to_string(S.rows()) + " rows for " +
-                                                std::to_string(centred.V.rows()) + " vertices");
-  if (centred.F.rows() < 4 || centred.F.minCoeff() < 0 || centred.F.maxCoeff() >= S.rows())
-    throw Error(ErrorCode::InvalidArgument,
-                "optimise_area: fewer than 4 faces or a face index out of range");
-  if (!S.allFinite())
-    throw Error(ErrorCode::InvalidArgument, "optimise_area: the map has non-finite coordinates");
-  if (o.max_iterations < 0 || !(o.tolerance >= 0) || !(o.floor_fraction >= 0))
-    throw Error(ErrorCode::InvalidArgument,
-                "optimise_area: max_iterations, tolerance and floor_fraction must not be negative");
-}
-
 }  // namespace
 
 AreaOptimiseResult optimise_area(const Mesh& centred, Eigen::MatrixX3d& S,
                                  const OptimiseOptions& options) {
-  check_input(centred, S, options);
-  const Eigen::Index nv = centred.V.rows(), nf = centred.F.rows();
-  const detail::VertexRings rings = detail::vertex_rings(centred.F, nv);
-  const detail::Colouring colouring = detail::colour_vertices(rings);
-  const double target = 4 * std::numbers::pi / static_cast<double>(nf);
-  const Problem pr{centred.F, rings, target, std::sqrt(3.0) / (4 * target)};
+  const detail::VertexSweep sweeps = detail::vertex_sweep("optimise_area", centred, S, options);
+  const detail::Colouring& colouring = sweeps.colouring;
+  const double target = 4 * std::numbers::pi / static_cast<double>(centred.F.rows());
+  const Problem pr{centred.F, sweeps.rings, target, std::sqrt(3.0) / (4 * target)};
   const double floor = options.floor_fraction * 2 * target;  // 8π/#F: the mean orientation
 
   AreaOptimiseResult result;
-  result.constraints = static_cast<std::int64_t>(nv) + 3 * static_cast<std::int64_t>(nf);
+  result.constraints = sweeps.constraints;
   Energy e = energy(pr, S);
   result.objective_initial = mean_cos(e);
 
-  const auto classes = static_cast<std::int64_t>(colouring.class_offset.size()) - 1;
   const int report_every = std::max(1, options.max_iterations / 100);
   double mu = kMuStart;
   for (int sweep = 0; sweep < options.max_iterations; ++sweep) {
     const double before = e.value(pr, mu);
-    std::int64_t moved = 0;
-    for (std::int64_t c = 0; c < classes; ++c) {
-      const std::int64_t begin = colouring.class_offset[static_cast<std::size_t>(c)];
-      const std::int64_t end = colouring.class_offset[static_cast<std::size_t>(c) + 1];
-#pragma omp parallel for schedule(static) reduction(+ : moved) \
-    if (end - begin >= detail::kParallelAreaClass)
-      for (std::int64_t i = begin; i < end; ++i) {
-        const int v = colouring.vertices[static_cast<std::size_t>(i)];
-        moved += relax_vertex(pr, S, v, mu, floor) > 0 ? 1 : 0;
-      }
-    }
+    const std::int64_t moved =
+        detail::sweep_colour_classes(colouring, detail::kParallelAreaClass,
+                                     [&](int v) { return relax_vertex(pr, S, v, mu, floor) > 0; });
     e = energy(pr, S);
     if (moved > 0) ++result.iterations;
     result.moved_vertices += moved;

@@ -91,6 +91,10 @@ SphereMap map_to_sphere(const Mesh& mesh, const SphereMapOptions& options) {
     stats.iterations = r.iterations;
     stats.converged = r.converged;
     stats.area_error_max = r.area_error_max;
+  } else if (options.objective == SphereObjective::Equiareal) {
+    const EquiarealResult r = optimise_equiareal(centred, map.S, optimise);
+    stats.iterations = r.iterations;
+    stats.converged = r.converged;
   } else {
     const OptimiseResult r = optimise_paper(centred, map.S, optimise);
     stats.iterations = r.iterations;

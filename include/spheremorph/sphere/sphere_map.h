@@ -18,8 +18,8 @@ namespace spheremorph {
 
 /// The initial map (paper §3.1: laplace, thermal; ours: tutte, progressive).
 enum class SphereInit { Laplace, Thermal, Tutte, Progressive };
-/// The optimisation's objective (paper eq. 5, or the area variant of eqs. 2–3).
-enum class SphereObjective { Paper, Area };
+/// The optimisation's objective (paper eq. 5, the area variant of eqs. 2–3, or ours: equiareal).
+enum class SphereObjective { Paper, Area, Equiareal };
 
 inline constexpr auto kSphereInitNames = make_name_table<SphereInit>({
     {SphereInit::Laplace, "laplace"},
@@ -30,6 +30,7 @@ inline constexpr auto kSphereInitNames = make_name_table<SphereInit>({
 inline constexpr auto kSphereObjectiveNames = make_name_table<SphereObjective>({
     {SphereObjective::Paper, "paper"},
     {SphereObjective::Area, "area"},
+    {SphereObjective::Equiareal, "equiareal"},
 });
 
 /// "laplace", "thermal", "tutte", "progressive". Never throws.
@@ -38,7 +39,7 @@ inline const char* sphere_init_name(SphereInit init) { return kSphereInitNames.n
 inline std::optional<SphereInit> parse_sphere_init(std::string_view name) {
   return kSphereInitNames.parse(name);
 }
-/// "paper", "area". Never throws.
+/// "paper", "area", "equiareal". Never throws.
 inline const char* sphere_objective_name(SphereObjective objective) {
   return kSphereObjectiveNames.name(objective);
 }
@@ -93,7 +94,7 @@ struct SphereMap {
 /// \throw Error(InvalidArgument) for an empty mesh, a non-finite coordinate, an index out of
 ///        range, a mesh the initialiser finds unusable, or a negative option
 ///        (laplace_max_iterations for the laplace init; optimise.max_iterations, tolerance or
-///        floor_fraction for the area objective).
+///        floor_fraction for the area and equiareal objectives).
 /// \throw Error(ZeroArea) when the total area is zero.
 /// \throw Error(Internal) when the tutte initialiser meets a mesh that is not usable.
 /// \throw Error(TooLarge) (thermal init) for 2^31 or more vertices.

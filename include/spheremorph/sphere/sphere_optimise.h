@@ -1,7 +1,7 @@
-// sphere_optimise.h: the paper's constrained optimisation of a sphere map (§3.2), and the
-// area/angle variant the paper rejected.
+// sphere_optimise.h: the paper's constrained optimisation of a sphere map (§3.2), the
+// area/angle variant the paper rejected, and ours: the equiareal objective (issue 10).
 //
-// Both keep the feasible set strictly: every vertex stays on the unit sphere (eq. 1) and no step
+// All keep the feasible set strictly: every vertex stays on the unit sphere (eq. 1) and no step
 // ever folds a positively oriented face (eq. 4: det[S0, S1, S2] > 0; each vertex move is clamped,
 // and every moved face's orientation is checked with the exact predicate). A start with folded
 // faces is accepted; those faces are never made worse, and the moves usually unfold them. Each
@@ -70,5 +70,30 @@ struct AreaOptimiseResult : OptimiseResult {
 ///        index out of range, S has a non-finite coordinate, or one of those options is negative.
 AreaOptimiseResult optimise_area(const Mesh& centred, Eigen::MatrixX3d& S,
                                  const OptimiseOptions& options = {});
+
+/// Ours: every face's share of the sphere driven towards its share of the surface, the angles
+/// kept by a MIPS regulariser. Per face, T_f = 4π a_f / Σ a (a_f its area on `centred`) and
+///   E_f = ln(A_f / T_f)² + λ (MIPS_f - 2),
+/// A_f its spherical area on S, MIPS_f = σ1/σ2 + σ2/σ1 of the linear map from the mesh triangle to
+/// the chord triangle on S; λ is lowered in stages 0.3, 0.1, 0.03 (see optimise_equiareal.cpp).
+/// `objective_initial` and `objective_final` are the mean over the faces (unweighted) of
+/// |log2(A_f / T_f)| (0: equiareal); `energy_initial` is Σ_f E_f at the first λ, `energy_final` at
+/// `lambda_final`, the λ of the last stage reached. options.max_iterations caps the sweeps of all
+/// stages together (the first two get at most a quarter each); options.tolerance ends a stage;
+/// options.floor_fraction as for the paper objective; shrink, unit_targets and align_rotation are
+/// not used (the energy does not change under rotations).
+struct EquiarealResult : OptimiseResult {
+  double energy_initial = 0;
+  double energy_final = 0;
+  double lambda_final = 0;
+  int stages = 0;  ///< stages entered (1 to 3)
+};
+/// \pre `centred` is usable and in its normalisation frame (no zero-area face); S is #V × 3
+///      finite unit vectors, best a certified map (a folded face keeps the energy infinite around
+///      it and is never made worse); options.max_iterations, tolerance and floor_fraction are >= 0.
+/// \throw Error(InvalidArgument) when S does not have #V rows, F has fewer than 4 faces or an
+///        index out of range, S has a non-finite coordinate, or one of those options is negative.
+EquiarealResult optimise_equiareal(const Mesh& centred, Eigen::MatrixX3d& S,
+                                   const OptimiseOptions& options = {});
 
 }  // namespace spheremorph

@@ -48,16 +48,20 @@ TEST(OptimiseEquiareal, AreaPreservingIcosphereStaysPut) {
   EXPECT_LT(moved, 0.01);  // the mean edge is 0.17 long
 }
 
+// Measured (300 sweeps): spot_small 0.081 / 0.71 / 26.8°, bunny_small 0.069 / 0.60 / 19.8°; the
+// paper objective's maps of the same starts 2.74 / 3e-5 / 24.6° and 2.31 / 1e-10 / 15.7°.
 struct Case {
   const char* name;
   double log2_mean_max;  // area_log2_mean_abs of the equiareal map at most
   double ratio_min_min;  // area_ratio_min at least
+  double angle_max;      // angle_error_mean_deg at most
 };
 
 // From the progressive map (map_to_sphere's default start), against the paper objective's map of
 // the same start.
 TEST(OptimiseEquiareal, SharedMeshesBeatThePaperObjective) {
-  for (const Case& c : {Case{"spot_small.obj", 0.12, 0.2}, Case{"bunny_small.obj", 0.2, 0.1}}) {
+  for (const Case& c :
+       {Case{"spot_small.obj", 0.1, 0.5, 28}, Case{"bunny_small.obj", 0.09, 0.4, 21}}) {
     SCOPED_TRACE(c.name);
     const Mesh m = centred_mesh(test::usable_mesh(c.name));
     const Eigen::MatrixX3d start = progressive_init(m).S;
@@ -77,7 +81,8 @@ TEST(OptimiseEquiareal, SharedMeshesBeatThePaperObjective) {
         de.area_log2_mean_abs, de.area_ratio_min, de.angle_error_mean_deg, r.iterations, r.stages,
         r.lambda_final, seconds);
     EXPECT_LT(de.area_log2_mean_abs, c.log2_mean_max);
-    EXPECT_LT(de.area_log2_mean_abs, 0.25 * dp.area_log2_mean_abs);
+    EXPECT_LT(de.area_log2_mean_abs, 0.05 * dp.area_log2_mean_abs);
+    EXPECT_LT(de.angle_error_mean_deg, c.angle_max);
     EXPECT_GT(de.area_ratio_min, c.ratio_min_min);
     EXPECT_GT(de.area_ratio_min, dp.area_ratio_min);
     EXPECT_LT(r.objective_final, r.objective_initial);

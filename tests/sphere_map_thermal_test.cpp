@@ -56,7 +56,8 @@ TEST(SphereMap, UnknownNamesAreRefusedAndKnownOnesRoundTrip) {
        {SphereInit::Laplace, SphereInit::Thermal, SphereInit::Tutte, SphereInit::Progressive}) {
     EXPECT_EQ(parse_sphere_init(sphere_init_name(i)), i);
   }
-  for (SphereObjective o : {SphereObjective::Paper, SphereObjective::Area}) {
+  for (SphereObjective o :
+       {SphereObjective::Paper, SphereObjective::Area, SphereObjective::Equiareal}) {
     EXPECT_EQ(parse_sphere_objective(sphere_objective_name(o)), o);
   }
   EXPECT_FALSE(parse_sphere_init("choi"));

@@ -91,8 +91,8 @@ TEST(OptimiseEquiareal, SharedMeshesBeatThePaperObjective) {
 }
 
 TEST(OptimiseEquiareal, SameBitsForOneAndTwoThreads) {
-  // 40962 vertices: colour classes of more than kParallelEquiarealClass, which run in parallel.
-  const Mesh m = icosphere(6);
+  // 163842 vertices: colour classes of more than kParallelEquiarealClass, which run in parallel.
+  const Mesh m = icosphere(7);
   const detail::Colouring colouring =
       detail::colour_vertices(detail::vertex_rings(m.F, m.V.rows()));
   std::int64_t largest = 0;
@@ -103,7 +103,7 @@ TEST(OptimiseEquiareal, SameBitsForOneAndTwoThreads) {
   for (Eigen::Index v = 0; v < start.rows(); ++v)
     start.row(v) = (m.V.row(v) + Eigen::RowVector3d(0.3, -0.1, 0.5)).normalized();
   OptimiseOptions o;
-  o.max_iterations = 3;
+  o.max_iterations = 2;
   const auto run = [&](int threads, Eigen::MatrixX3d& S) {
     const int saved = omp_get_max_threads();
     omp_set_num_threads(threads);

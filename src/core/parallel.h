@@ -28,8 +28,10 @@ inline constexpr std::int64_t kParallelPaperClass = 16384;
 inline constexpr std::int64_t kParallelAreaClass = std::int64_t{1} << 15;
 
 /// Colour classes of the equiareal optimisation (optimise_equiareal.cpp) smaller than this run on
-/// one thread: a vertex step costs about ten of the area objective's.
-inline constexpr std::int64_t kParallelEquiarealClass = std::int64_t{1} << 13;
+/// one thread: a vertex step costs about twice the area objective's (3 µs), so half its threshold
+/// (measured on a shared 2-core machine, load 4: the horse, 30 sweeps, with 1 << 13 here, 2.66 s
+/// on one thread, 3.23 s on two).
+inline constexpr std::int64_t kParallelEquiarealClass = std::int64_t{1} << 14;
 
 /// Meshes with fewer faces than this run the laplace smoothing (init_laplace.cpp) on one thread.
 /// Each pass is memory-bound and short (about 0.6 ms for the horse's 97k faces on one core), so a

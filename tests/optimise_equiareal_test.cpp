@@ -48,7 +48,7 @@ TEST(OptimiseEquiareal, AreaPreservingIcosphereStaysPut) {
   EXPECT_LT(moved, 0.01);  // the mean edge is 0.17 long
 }
 
-// Measured (300 sweeps): spot_small 0.081 / 0.71 / 26.8°, bunny_small 0.069 / 0.60 / 19.8°; the
+// Measured (300 sweeps): spot_small 0.080 / 0.74 / 26.5°, bunny_small 0.053 / 0.66 / 19.8°; the
 // paper objective's maps of the same starts 2.74 / 3e-5 / 24.6° and 2.31 / 1e-10 / 15.7°.
 struct Case {
   const char* name;
@@ -61,7 +61,7 @@ struct Case {
 // the same start.
 TEST(OptimiseEquiareal, SharedMeshesBeatThePaperObjective) {
   for (const Case& c :
-       {Case{"spot_small.obj", 0.1, 0.5, 28}, Case{"bunny_small.obj", 0.09, 0.4, 21}}) {
+       {Case{"spot_small.obj", 0.1, 0.5, 28}, Case{"bunny_small.obj", 0.07, 0.45, 21}}) {
     SCOPED_TRACE(c.name);
     const Mesh m = centred_mesh(test::usable_mesh(c.name));
     const Eigen::MatrixX3d start = progressive_init(m).S;

@@ -18,8 +18,14 @@
 // vertices of a class share a face, so a class moves in parallel and the result does not depend
 // on the thread count). For vertex v at p the local energy Σ_{f ∋ v} E_f gets one damped
 // Newton-type step on the tangent plane: the gradient is analytic; the 2×2 Hessian is
-// Gauss-Newton for the log terms (2 J Jᵀ, J = ∇A_f / A_f) plus λ times the central finite
-// difference of the analytic MIPS gradient, symmetrised and with its eigenvalues clamped at zero.
+// Gauss-Newton for the log terms (2 J Jᵀ, J = ∇A_f / A_f) plus, for the MIPS terms, λ times the
+// Hessian of their numerators over their current denominators, Σ_f 2 (w_a + w_b) / (2 C_f) I
+// (positive: w_a + w_b = cot α + cot β > 0 in any triangle). Against the symmetrised central
+// difference of the analytic MIPS gradient (eigenvalues clamped at zero; two more passes over the
+// ring) this scalar stand-in ends lower (median |log2| of the sphere_check tool) on spot at 300
+// sweeps (0.100 against 0.125), human_man at 1000 (0.198 / 0.216) and the horse at 1500
+// (0.45 / 0.54), at about the same angle error and in 65-80% of the time, but higher on human_man
+// at 3000 (0.135 / 0.106).
 // The step -H⁻¹g is capped at the longest chord at v; it is taken through detail::move_towards,
 // which stops short where an incident face would get too thin and accepts a position only if every
 // incident face is positively oriented under the exact predicate. The move is kept only if the
@@ -50,8 +56,7 @@ namespace {
 constexpr std::array<double, 3> kLambda = {0.3, 0.1, 0.03};  // the MIPS weight, stage by stage
 /// The share of options.max_iterations after which a stage ends at the latest (the last: all).
 constexpr std::array<double, 3> kStageEnd = {0.25, 0.5, 1.0};
-constexpr int kBacktracks = 6;            // step halvings before v stays where it is this sweep
-constexpr double kDifferenceStep = 1e-4;  // MIPS Hessian: finite step over the shortest chord
+constexpr int kBacktracks = 6;  // step halvings before v stays where it is this sweep
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 using Vec3 = Eigen::Vector3d;
@@ -110,28 +115,6 @@ double local_energy(const Problem& pr, const Eigen::MatrixX3d& S, int v, const V
   return e;
 }
 
-/// Σ_{f ∋ v} ∇MIPS_f with v at p (not on the sphere: the finite differences step off it).
-Vec3 local_mips_gradient(const Problem& pr, const Eigen::MatrixX3d& S, int v, const Vec3& p) {
-  Vec3 g = Vec3::Zero();
-  for (auto s = pr.rings.offset[v]; s < pr.rings.offset[v + 1]; ++s) {
-    const auto slot = static_cast<std::size_t>(s);
-    const auto& [a, b] = pr.rings.pairs[slot];
-    g += mips_gradient(p, row(S, a), row(S, b), pr.slot_cot[slot]);
-  }
-  return g;
-}
-
-/// A symmetric 2×2 matrix with its negative eigenvalues set to zero.
-Eigen::Matrix2d positive_part(const Eigen::Matrix2d& M) {
-  const double m = 0.5 * (M(0, 0) + M(1, 1));
-  const double r = std::hypot(0.5 * (M(0, 0) - M(1, 1)), M(0, 1));
-  const double l1 = m + r, l2 = m - r;
-  if (l2 >= 0) return M;
-  if (l1 <= 0) return Eigen::Matrix2d::Zero();
-  // Keep the l1 part only: (M - l2 I) / (l1 - l2) is the projector on its eigenvector.
-  return l1 * (M - l2 * Eigen::Matrix2d::Identity()) / (l1 - l2);
-}
-
 /// One damped step for vertex v; true when v moved.
 bool relax_vertex(const Problem& pr, Eigen::MatrixX3d& S, int v, double lambda, double floor) {
   const Vec3 p = row(S, v);
@@ -140,16 +123,14 @@ bool relax_vertex(const Problem& pr, Eigen::MatrixX3d& S, int v, double lambda, 
 
   Vec3 gradient = Vec3::Zero();
   Eigen::Matrix2d H = Eigen::Matrix2d::Zero();
-  double e0 = 0, shortest = kInfinity, longest = 0;
+  double e0 = 0, longest = 0, dirichlet = 0;
   for (auto s = pr.rings.offset[v]; s < pr.rings.offset[v + 1]; ++s) {
     const auto slot = static_cast<std::size_t>(s);
     const auto& [ia, ib] = pr.rings.pairs[slot];
     const Vec3 a = row(S, ia), b = row(S, ib);
     const Cot& w = pr.slot_cot[slot];
     const double T = pr.target[static_cast<std::size_t>(pr.rings.faces[slot])];
-    const double edge = (a - p).norm();  // each neighbour is the first of exactly one pair
-    shortest = std::min(shortest, edge);
-    longest = std::max(longest, edge);
+    longest = std::max(longest, (a - p).norm());  // each neighbour is the first of one pair
     double log, mips;
     if (!face_terms(p, a, b, T, w, log, mips)) {
       e0 = kInfinity;
@@ -164,25 +145,15 @@ bool relax_vertex(const Problem& pr, Eigen::MatrixX3d& S, int v, double lambda, 
     const Vec3 dA = 2 * (D * dN - N * (a + b)) / (N * N + D * D);
     const Vec3 J = dA / A;  // ∇ ln A
     gradient += 2 * log * J + lambda * mips_gradient(p, a, b, w);
+    // MIPS = Q / (2 C): Q's Hessian in p is 2 (w_a + w_b) I, and w_a + w_b = cot α + cot β > 0.
+    dirichlet += 2 * (w[1] + w[2]) / n.norm();
     const Eigen::Vector2d j(J.dot(t1), J.dot(t2));
     H += 2 * j * j.transpose();
   }
   const Eigen::Vector2d g(gradient.dot(t1), gradient.dot(t2));
   if (!(g.squaredNorm() > 0) || !g.allFinite()) return false;
 
-  // The MIPS Hessian on the tangent plane, by central differences of its gradient.
-  const double h = kDifferenceStep * shortest;
-  Eigen::Matrix2d M;
-  for (int k = 0; k < 2; ++k) {
-    const Vec3& t = k == 0 ? t1 : t2;
-    const Vec3 dg =
-        (local_mips_gradient(pr, S, v, p + h * t) - local_mips_gradient(pr, S, v, p - h * t)) /
-        (2 * h);
-    M(0, k) = dg.dot(t1);
-    M(1, k) = dg.dot(t2);
-  }
-  M = 0.5 * (M + M.transpose()).eval();
-  if (M.allFinite()) H += lambda * positive_part(M);
+  if (std::isfinite(dirichlet)) H.diagonal().array() += lambda * dirichlet;
   // A tiny ridge keeps H invertible where the log terms span one direction only.
   const Eigen::Vector2d d = detail::newton_step(H, g, 1e-9, longest);
 

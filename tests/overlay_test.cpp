@@ -13,7 +13,9 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <map>
+#include <numbers>
 #include <set>
 #include <string>
 
@@ -230,6 +232,36 @@ TEST(Overlay, RotatedCopyCrossesEverywhere) {
   for (std::size_t f = 0; f < cells_per_face.size(); ++f) {
     EXPECT_GT(cells_per_face[f], 1) << "face " << f << " of A is not cut";
   }
+}
+
+// Slivers (merged faces with a corner under 1 degree on the sphere) are counted as the test counts
+// them: none when the maps coincide, many when B is A turned by a hair (every vertex of B sits
+// next to one of A, so the cells there are thin).
+TEST(Overlay, SliversAreCountedOnTheSphere) {
+  const auto slivers = [](const MergedMesh& m) {
+    std::int64_t n = 0;
+    for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
+      double smallest = 180;
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector3d p = m.S.row(m.F(f, k)), a = m.S.row(m.F(f, (k + 1) % 3)),
+                              b = m.S.row(m.F(f, (k + 2) % 3));
+        const Eigen::Vector3d u = (a - p).normalized(), w = (b - p).normalized();
+        smallest =
+            std::min(smallest, std::acos(std::clamp(u.dot(w), -1.0, 1.0)) * 180 / std::numbers::pi);
+      }
+      n += smallest < 1;
+    }
+    return n;
+  };
+  const SphereCase A = icosphere_case(2);
+  const Overlay same = run_overlay(A, A);
+  EXPECT_EQ(same.stats.sliver_faces, 0);
+  const Overlay turned = run_overlay(A, icosphere_case(2, rotation({0.3, -0.5, 0.81}, 1e-3)));
+  EXPECT_GT(turned.stats.sliver_faces, turned.merged.face_count() / 10);
+  EXPECT_EQ(turned.stats.sliver_faces, slivers(turned.merged));
+  const Overlay generic = run_overlay(A, icosphere_case(2, generic_rotation()));
+  EXPECT_EQ(generic.stats.sliver_faces, slivers(generic.merged));
+  EXPECT_LT(generic.stats.sliver_faces, turned.stats.sliver_faces);
 }
 
 TEST(Overlay, RotatedCopyOnAnotherShape) {

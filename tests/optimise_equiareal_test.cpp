@@ -3,11 +3,14 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <string>
+#include <vector>
 
 #include "core/parallel.h"
 #include "helpers.h"
@@ -48,7 +51,7 @@ TEST(OptimiseEquiareal, AreaPreservingIcosphereStaysPut) {
   EXPECT_LT(moved, 0.01);  // the mean edge is 0.17 long
 }
 
-// Measured (300 sweeps): spot_small 0.080 / 0.74 / 26.5°, bunny_small 0.053 / 0.66 / 19.8°; the
+// Measured (300 iterations): spot_small 0.078 / 0.75 / 26.3°, bunny_small 0.047 / 0.76 / 18.8°; the
 // paper objective's maps of the same starts 2.74 / 3e-5 / 24.6° and 2.31 / 1e-10 / 15.7°.
 struct Case {
   const char* name;
@@ -139,6 +142,123 @@ TEST(OptimiseEquiareal, RejectsBadInput) {
               optimise_equiareal(bad, T);
             }).code(),
             ErrorCode::InvalidArgument);
+}
+
+/// Ten vertices spread over the map S (farthest-point sampling, away from the poles), each with a
+/// target 30 degrees east of it (along the great circle towards z × S(v)): a swirl, not a rotation.
+std::vector<SphereTarget> thirty_degree_targets(const Eigen::MatrixX3d& S, bool hard) {
+  std::vector<SphereTarget> targets;
+  const double angle = 30 * std::numbers::pi / 180;
+  Eigen::VectorXd nearest = Eigen::VectorXd::Constant(S.rows(), 4);
+  int v = 0;
+  for (int k = 0; k < 10; ++k) {
+    const Eigen::Vector3d p = S.row(v).transpose();
+    const Eigen::Vector3d east = Eigen::Vector3d::UnitZ().cross(p).normalized();
+    SphereTarget x;
+    x.vertex = v;
+    x.position = (std::cos(angle) * p + std::sin(angle) * east).normalized();
+    x.hard = hard;
+    x.weight = 100;
+    targets.push_back(x);
+    for (Eigen::Index u = 0; u < S.rows(); ++u)
+      nearest(u) = std::min(nearest(u), (S.row(u) - S.row(v)).norm());
+    Eigen::Index next = 0;
+    for (Eigen::Index u = 0; u < S.rows(); ++u)
+      if (std::abs(S(u, 2)) < 0.8 && nearest(u) > nearest(next)) next = u;
+    v = static_cast<int>(next);
+  }
+  return targets;
+}
+
+// Issue 10, item 2: ten vertices of an equiareal map moved by 30 degrees each, soft and hard. They
+// arrive (hard: exactly), the map stays certified and its distortion stays low.
+TEST(OptimiseEquiareal, TargetsMoveVerticesThirtyDegreesWithoutFolding) {
+  const Mesh m = centred_mesh(test::usable_mesh("spot_small.obj"));
+  Eigen::MatrixX3d base = progressive_init(m).S;
+  optimise_equiareal(m, base);
+  const DistortionStats before = map_distortion(m, base);
+  for (const bool hard : {false, true}) {
+    SCOPED_TRACE(hard ? "hard" : "soft");
+    Eigen::MatrixX3d S = base;
+    OptimiseOptions o;
+    o.targets = thirty_degree_targets(base, hard);
+    const EquiarealResult r = optimise_equiareal(m, S, o);
+    for (double a : r.target_angle) std::printf(" %.2f", a * 180 / std::numbers::pi);
+    std::printf(" degrees left after %d iterations\n", r.iterations);
+    const DistortionStats after = map_distortion(m, S);
+    std::printf(
+        "%s targets: remaining max %.3g deg, %d pinned; median |log2| %.3f -> %.3f, "
+        "min ratio %.3g -> %.3g, angle %.1f -> %.1f\n",
+        hard ? "hard" : "soft", r.target_angle_max * 180 / std::numbers::pi, r.targets_pinned,
+        before.area_log2_median_abs, after.area_log2_median_abs, before.area_ratio_min,
+        after.area_ratio_min, before.angle_error_mean_deg, after.angle_error_mean_deg);
+    expect_certified(m, S);
+    ASSERT_EQ(r.target_angle.size(), 10u);
+    if (hard) {
+      EXPECT_EQ(r.targets_pinned, 10);
+      for (const SphereTarget& x : o.targets)
+        EXPECT_TRUE(S.row(x.vertex) == x.position.transpose());
+    } else {
+      EXPECT_EQ(r.targets_pinned, 0);
+      EXPECT_LT(r.target_angle_max * 180 / std::numbers::pi, 1.0);  // of 30
+    }
+    EXPECT_LT(after.area_log2_median_abs, 0.2);
+    EXPECT_GT(after.area_ratio_min, 0.05);
+  }
+}
+
+// A pin set that cannot be met without folding: vertex a pinned onto its neighbour b, which is
+// pinned where it is. The map stays certified; b is held, a remains away and the result says how
+// far.
+TEST(OptimiseEquiareal, TargetsThatWouldFoldAreMissedAndReported) {
+  const Mesh m = icosphere(3);
+  Eigen::MatrixX3d S = m.V;
+  const int a = m.F(0, 0), b = m.F(0, 1);
+  OptimiseOptions o;
+  o.max_iterations = 100;
+  SphereTarget ta, tb;
+  ta.vertex = a;
+  ta.position = m.V.row(b).transpose();
+  ta.hard = true;
+  tb.vertex = b;
+  tb.position = m.V.row(b).transpose();
+  tb.hard = true;
+  o.targets = {ta, tb};
+  const EquiarealResult r = optimise_equiareal(m, S, o);
+  expect_certified(m, S);
+  EXPECT_EQ(r.targets_pinned, 1);
+  ASSERT_EQ(r.target_angle.size(), 2u);
+  EXPECT_GT(r.target_angle[0], 0);
+  EXPECT_EQ(r.target_angle[1], 0);
+  EXPECT_EQ(r.target_angle_max, r.target_angle[0]);
+  EXPECT_TRUE(S.row(b) == m.V.row(b));
+}
+
+TEST(OptimiseEquiareal, RejectsBadTargets) {
+  const Mesh m = icosphere(1);
+  const auto code = [&](SphereTarget x, bool twice = false) {
+    OptimiseOptions o;
+    o.targets = {x};
+    if (twice) o.targets.push_back(x);
+    Eigen::MatrixX3d S = m.V;
+    return test::thrown_error([&] { optimise_equiareal(m, S, o); }).code();
+  };
+  SphereTarget x;
+  x.vertex = static_cast<int>(m.V.rows());
+  EXPECT_EQ(code(x), ErrorCode::InvalidArgument);
+  x.vertex = 0;
+  EXPECT_EQ(code(x, true), ErrorCode::InvalidArgument);
+  x.position = Eigen::Vector3d(1, 1, 0);
+  EXPECT_EQ(code(x), ErrorCode::InvalidArgument);
+  x.position = Eigen::Vector3d::UnitX();
+  x.weight = 0;
+  EXPECT_EQ(code(x), ErrorCode::InvalidArgument);
+  x.weight = std::nan("");
+  EXPECT_EQ(code(x), ErrorCode::InvalidArgument);
+  OptimiseOptions o;
+  o.targets = {SphereTarget{}};
+  Eigen::MatrixX3d S = m.V;
+  EXPECT_EQ(test::thrown_error([&] { optimise_area(m, S, o); }).code(), ErrorCode::InvalidArgument);
 }
 
 }  // namespace

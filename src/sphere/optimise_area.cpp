@@ -173,6 +173,9 @@ double mean_cos(const Energy& e) {
 
 AreaOptimiseResult optimise_area(const Mesh& centred, Eigen::MatrixX3d& S,
                                  const OptimiseOptions& options) {
+  if (!options.targets.empty())
+    throw Error(ErrorCode::InvalidArgument,
+                "optimise_area: targets are for the equiareal objective only");
   const detail::VertexSweep sweeps = detail::vertex_sweep("optimise_area", centred, S, options);
   const detail::Colouring& colouring = sweeps.colouring;
   const double target = 4 * std::numbers::pi / static_cast<double>(centred.F.rows());

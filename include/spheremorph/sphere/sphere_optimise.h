@@ -11,11 +11,26 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <vector>
 
 #include "spheremorph/core/mesh.h"
 #include "spheremorph/sphere/sphere_init.h"
 
 namespace spheremorph {
+
+/// A vertex that the equiareal optimisation pulls towards a point of the sphere (soft) or puts at
+/// that point and holds there (hard): the feature stage's constrained remap (paper §5, eqs. 7-8).
+struct SphereTarget {
+  int vertex = 0;
+  Eigen::Vector3d position = Eigen::Vector3d::UnitZ();  ///< a unit vector
+  /// Soft: adds weight · |S(v) - position|² / ℓ² to the energy, ℓ² = 4π / #F (about the mean
+  /// edge of an equiareal map: weight 1 prices a miss of one edge like one face whose area is
+  /// e times its share). Not used by a hard target.
+  double weight = 1;
+  /// Hard: S(v) = position exactly (and held) once every face at v can be positive there; until
+  /// then v is pulled with weight 1e3, the energy spreading the move over its neighbourhood.
+  bool hard = false;
+};
 
 struct OptimiseOptions {
   int max_iterations = 300;  ///< sweeps
@@ -33,6 +48,9 @@ struct OptimiseOptions {
   /// Start by rotating the map rigidly to maximise the objective (kept only if no face folds).
   bool align_rotation = true;
   ProgressFn progress;  ///< reported under the stage "optimise"
+  /// Equiareal objective only, at most one per vertex: optimise_area refuses them
+  /// (InvalidArgument), optimise_paper does not look at them.
+  std::vector<SphereTarget> targets;
 };
 
 struct OptimiseResult {
@@ -67,7 +85,8 @@ struct AreaOptimiseResult : OptimiseResult {
 /// \pre `centred` is usable and in its normalisation frame; S is #V × 3 finite unit vectors;
 ///      options.max_iterations, tolerance and floor_fraction are >= 0.
 /// \throw Error(InvalidArgument) when S does not have #V rows, F has fewer than 4 faces or an
-///        index out of range, S has a non-finite coordinate, or one of those options is negative.
+///        index out of range, S has a non-finite coordinate, one of those options is negative, or
+///        options.targets is not empty.
 AreaOptimiseResult optimise_area(const Mesh& centred, Eigen::MatrixX3d& S,
                                  const OptimiseOptions& options = {});
 
@@ -75,7 +94,9 @@ AreaOptimiseResult optimise_area(const Mesh& centred, Eigen::MatrixX3d& S,
 /// kept by a MIPS regulariser. Per face, T_f = 4π a_f / Σ a (a_f its area on `centred`) and
 ///   E_f = ln(A_f / T_f)² + λ (MIPS_f - 2),
 /// A_f its spherical area on S, MIPS_f = σ1/σ2 + σ2/σ1 of the linear map from the mesh triangle to
-/// the chord triangle on S; λ is lowered in stages 0.3, 0.1, 0.03 (see optimise_equiareal.cpp).
+/// the chord triangle on S; λ is lowered in stages 0.3, 0.1, 0.03; each iteration is one
+/// whole-mesh step and one sweep of vertex steps (see optimise_equiareal.cpp). options.targets
+/// add their pulls (SphereTarget).
 /// `objective_initial` and `objective_final` are the mean over the faces (unweighted) of
 /// |log2(A_f / T_f)| (0: equiareal); `energy_initial` is Σ_f E_f at the first λ, `energy_final` at
 /// `lambda_final`, the λ of the last stage reached. options.max_iterations caps the sweeps of all
@@ -86,13 +107,21 @@ struct EquiarealResult : OptimiseResult {
   double energy_initial = 0;
   double energy_final = 0;
   double lambda_final = 0;
-  int stages = 0;  ///< stages entered (1 to 3)
+  int stages = 0;        ///< stages entered (1 to 3)
+  int global_steps = 0;  ///< whole-mesh steps taken (one is tried per iteration)
+  /// Per target (in the order of options.targets), the angle in radians from S(v) to its position
+  /// at the end; and the largest.
+  std::vector<double> target_angle;
+  double target_angle_max = 0;
+  int targets_pinned = 0;  ///< hard targets held exactly at their position
 };
 /// \pre `centred` is usable and in its normalisation frame (no zero-area face); S is #V × 3
 ///      finite unit vectors, best a certified map (a folded face keeps the energy infinite around
 ///      it and is never made worse); options.max_iterations, tolerance and floor_fraction are >= 0.
 /// \throw Error(InvalidArgument) when S does not have #V rows, F has fewer than 4 faces or an
-///        index out of range, S has a non-finite coordinate, or one of those options is negative.
+///        index out of range, S has a non-finite coordinate, one of those options is negative, or
+///        a target names a vertex out of range or twice, is not a unit vector, or has a weight
+///        that is not finite and positive.
 EquiarealResult optimise_equiareal(const Mesh& centred, Eigen::MatrixX3d& S,
                                    const OptimiseOptions& options = {});
 

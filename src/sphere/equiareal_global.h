@@ -1,0 +1,46 @@
+// equiareal_global.h: the whole-mesh step of the equiareal optimisation, for what vertex-by-vertex
+// sweeps do slowly: a region crowded as a whole, which single-vertex moves spread by about one ring
+// per sweep.
+//
+// Direction: the pressure of every vertex (equiareal_energy.h: Σ_f ln(A_f / T_f) ∇A_f, each face
+// pushing by its area, plus the target pulls), projected on the tangent planes and smoothed by a
+// fixed Laplacian of the mesh, factored once: edge weights Σ_{f ∋ ij} (max(cot, 0) + 1) over its
+// two faces (cot the mesh angle opposite; scale-free, as the cotangent Laplacian is in 2D),
+// shifted by 1e-4 times its diagonal. The smooth modes come out amplified most, so the step moves
+// whole regions. Measured against the plain energy gradient through a Laplacian weighted by 1/T_f
+// (on human_man, 300 sweeps, median |log2| of sphere_check: 0.16 against 0.23, and 3.6 s against
+// 6.0 s: the log gradient is swamped by the tiniest faces, whose 1/A_f makes every step tiny).
+// Step: the longest along it (from the last step doubled) that keeps every face positive under
+// the exact predicate (a face already folded may stay so) and lowers the total energy; halved up to
+// 30 times. Pinned targets do not move.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+
+#include "sphere/equiareal_energy.h"
+#include "spheremorph/core/mesh.h"
+
+namespace spheremorph::detail {
+
+class GlobalStep {
+ public:
+  /// Factors the preconditioner of `centred` (its cotangents, as in `pr`).
+  GlobalStep(const Mesh& centred, const EquiarealProblem& pr);
+  ~GlobalStep();
+  GlobalStep(const GlobalStep&) = delete;
+  GlobalStep& operator=(const GlobalStep&) = delete;
+
+  /// One step on S, `totals` those of S at entry and updated. False when no step was found (S is
+  /// unchanged) or the factorisation failed.
+  bool take(const EquiarealProblem& pr, const Eigen::MatrixX3i& F, Eigen::MatrixX3d& S,
+            double lambda, EquiarealTotals& totals);
+
+ private:
+  struct Factor;
+  std::unique_ptr<Factor> factor_;
+  bool ok_ = false;
+  double alpha_ = 1;  ///< the step length to try first
+};
+
+}  // namespace spheremorph::detail

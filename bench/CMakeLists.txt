@@ -13,3 +13,9 @@ target_link_libraries(bench_overlay PRIVATE spheremorph)
 target_include_directories(bench_overlay PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(bench_overlay PRIVATE
   SPHEREMORPH_SHARED_DIR="${SPHEREMORPH_SHARED_DIR}")
+
+add_executable(bench_equiareal equiareal.cpp)
+target_link_libraries(bench_equiareal PRIVATE spheremorph)
+target_include_directories(bench_equiareal PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_definitions(bench_equiareal PRIVATE
+  SPHEREMORPH_SHARED_DIR="${SPHEREMORPH_SHARED_DIR}")

@@ -25,7 +25,6 @@
 // a benchmark, not a test: it exits 0 whatever the figures, 2 on a bad command line.
 #include "spheremorph/sphere/sphere_map.h"
 
-#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
@@ -35,8 +34,8 @@
 #include <string>
 #include <vector>
 
+#include "baseline.h"
 #include "common.h"
-#include "core/laplacian.h"
 #include "spheremorph/core/errors.h"
 #include "spheremorph/core/subdivide.h"
 #include "spheremorph/io/io.h"
@@ -49,6 +48,7 @@
 namespace {
 
 using namespace spheremorph;
+using bench::baseline_seconds;
 using bench::Clock;
 using bench::seconds_since;
 
@@ -82,27 +82,6 @@ std::int64_t subdivided_vertices(std::int64_t v, std::int64_t f, int levels) {
     f *= 4;
   }
   return v;
-}
-
-/// One sparse Cholesky factorisation and solve of the shifted cotangent Laplacian, in seconds.
-double baseline_seconds(const Mesh& mesh, int runs) {
-  detail::SparseMatrix L = detail::cotangent_laplacian(mesh.V, mesh.F);
-  const double shift = 1e-8 * L.diagonal().sum() / static_cast<double>(L.rows());
-  for (Eigen::Index i = 0; i < L.rows(); ++i) L.coeffRef(i, i) += shift;
-  const Eigen::VectorXd b =
-      mesh.V.col(0) - Eigen::VectorXd::Constant(L.rows(), mesh.V.col(0).mean());
-  double best = 1e300;
-  for (int r = 0; r < runs; ++r) {
-    const Clock::time_point t0 = Clock::now();
-    Eigen::SimplicialLDLT<detail::SparseMatrix> ldlt(L);
-    const Eigen::VectorXd x = ldlt.solve(b);
-    best = std::min(best, seconds_since(t0));
-    if (ldlt.info() != Eigen::Success || !x.allFinite()) {
-      std::fprintf(stderr, "  baseline: the factorisation failed\n");
-      return -1;
-    }
-  }
-  return best;
 }
 
 struct Row {

@@ -6,6 +6,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cstdint>
 #include <string>
@@ -51,6 +52,25 @@ inline VertexSweep vertex_sweep(const char* who, const Mesh& centred, const Eige
   sweep.colouring = colour_vertices(sweep.rings);
   sweep.constraints = static_cast<std::int64_t>(centred.V.rows()) + 3 * centred.F.rows();
   return sweep;
+}
+
+/// The rows of V scaled to unit length (a zero row stays zero).
+inline Eigen::MatrixX3d unit_rows(const Eigen::MatrixX3d& V) {
+  Eigen::MatrixX3d U = V;
+  for (Eigen::Index v = 0; v < U.rows(); ++v) {
+    const double n = U.row(v).norm();
+    if (n > 0) U.row(v) /= n;
+  }
+  return U;
+}
+
+/// The rotation R maximising Σ (R s_v) · t_v (orthogonal Procrustes / Kabsch).
+inline Eigen::Matrix3d best_rotation(const Eigen::MatrixX3d& S, const Eigen::MatrixX3d& T) {
+  const Eigen::Matrix3d H = S.transpose() * T;  // Σ s_v t_vᵀ
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+  D(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1 : 1;
+  return svd.matrixV() * D * svd.matrixU().transpose();
 }
 
 /// An orthonormal basis (t1, t2) of the tangent plane at the unit vector p, with t1 × t2 = p.

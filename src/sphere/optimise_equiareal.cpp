@@ -52,6 +52,7 @@
 #include "sphere/optimise_common.h"
 #include "sphere/sphere_rings.h"
 #include "spheremorph/core/predicates.h"
+#include "spheremorph/sphere/certificate.h"
 #include "spheremorph/sphere/sphere_optimise.h"
 
 namespace spheremorph {
@@ -168,6 +169,16 @@ EquiarealResult optimise_equiareal(const Mesh& centred, Eigen::MatrixX3d& S,
         break;
       }
       ++stage;
+    }
+  }
+  if (options.align_rotation && pr.targets.empty()) {
+    // The energy does not change under rotations: turn the map to the one closest to the radial
+    // directions (as the paper objective's maps are), so that the maps of similar shapes agree.
+    const Eigen::Matrix3d R = detail::best_rotation(S, detail::unit_rows(centred.V));
+    Eigen::MatrixX3d rotated = detail::unit_rows(S * R.transpose());
+    if (count_folded_faces(centred.F, rotated) == 0) {
+      S = std::move(rotated);
+      t = detail::equiareal_totals(pr, centred.F, S);
     }
   }
   result.objective_final = t.log2_abs / faces;

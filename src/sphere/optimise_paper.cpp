@@ -22,12 +22,12 @@
 // stopped early) is accepted: no move makes a folded face worse, and the moves towards the
 // targets usually unfold them; the certificate of the caller has the last word.
 #include <Eigen/Geometry>
-#include <Eigen/SVD>
 #include <algorithm>
 #include <string>
 #include <vector>
 
 #include "core/parallel.h"
+#include "sphere/optimise_common.h"
 #include "sphere/sphere_rings.h"
 #include "spheremorph/core/errors.h"
 #include "spheremorph/sphere/certificate.h"
@@ -35,24 +35,6 @@
 
 namespace spheremorph {
 namespace {
-
-Eigen::MatrixX3d unit_rows(const Eigen::MatrixX3d& V) {
-  Eigen::MatrixX3d U = V;
-  for (Eigen::Index v = 0; v < U.rows(); ++v) {
-    const double n = U.row(v).norm();
-    if (n > 0) U.row(v) /= n;
-  }
-  return U;
-}
-
-/// The rotation R maximising Σ (R s_v) · t_v (orthogonal Procrustes / Kabsch).
-Eigen::Matrix3d best_rotation(const Eigen::MatrixX3d& S, const Eigen::MatrixX3d& T) {
-  const Eigen::Matrix3d H = S.transpose() * T;  // Σ s_v t_vᵀ
-  Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
-  D(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1 : 1;
-  return svd.matrixV() * D * svd.matrixU().transpose();
-}
 
 double mean_dot(const Eigen::MatrixX3d& S, const Eigen::MatrixX3d& T) {
   double sum = 0;
@@ -63,7 +45,7 @@ double mean_dot(const Eigen::MatrixX3d& S, const Eigen::MatrixX3d& T) {
 }  // namespace
 
 double paper_objective(const Mesh& centred, const Eigen::MatrixX3d& S, bool unit_targets) {
-  return mean_dot(S, unit_targets ? unit_rows(centred.V) : centred.V);
+  return mean_dot(S, unit_targets ? detail::unit_rows(centred.V) : centred.V);
 }
 
 OptimiseResult optimise_paper(const Mesh& centred, Eigen::MatrixX3d& S,
@@ -72,13 +54,13 @@ OptimiseResult optimise_paper(const Mesh& centred, Eigen::MatrixX3d& S,
   OptimiseResult result;
   result.constraints =
       static_cast<std::int64_t>(n) + 3 * static_cast<std::int64_t>(centred.F.rows());
-  const Eigen::MatrixX3d targets = unit_rows(centred.V);
+  const Eigen::MatrixX3d targets = detail::unit_rows(centred.V);
   const Eigen::MatrixX3d weighted = options.unit_targets ? targets : centred.V;
   result.objective_initial = mean_dot(S, weighted);
 
   if (options.align_rotation) {
-    const Eigen::Matrix3d R = best_rotation(S, targets);
-    Eigen::MatrixX3d rotated = unit_rows(S * R.transpose());
+    const Eigen::Matrix3d R = detail::best_rotation(S, targets);
+    Eigen::MatrixX3d rotated = detail::unit_rows(S * R.transpose());
     // Only a real gain: at the optimum the computed rotation is the identity up to rounding.
     if (mean_dot(rotated, targets) > mean_dot(S, targets) + 1e-9 &&
         count_folded_faces(centred.F, rotated) == 0) {

@@ -42,6 +42,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -130,7 +131,7 @@ EquiarealResult optimise_equiareal(const Mesh& centred, Eigen::MatrixX3d& S,
   EquiarealProblem pr = detail::make_equiareal_problem(centred, sweeps.rings, options.targets);
   const auto faces = static_cast<double>(centred.F.rows());
   const double floor = detail::orientation_floor(options.floor_fraction, faces);
-  detail::GlobalStep global(centred, pr);
+  std::optional<detail::GlobalStep> global;  // factored at the first iteration, if there is one
 
   EquiarealResult result;
   result.constraints = sweeps.constraints;
@@ -144,7 +145,8 @@ EquiarealResult optimise_equiareal(const Mesh& centred, Eigen::MatrixX3d& S,
   for (int sweep = 0; sweep < options.max_iterations; ++sweep) {
     const double lambda = kLambda[stage];
     const double before = t.value(lambda);
-    if (global.take(pr, centred.F, S, lambda, t)) ++result.global_steps;
+    if (!global) global.emplace(centred, pr);
+    if (global->take(pr, centred.F, S, lambda, t)) ++result.global_steps;
     const std::int64_t moved =
         detail::sweep_colour_classes(sweeps.colouring, detail::kParallelEquiarealClass,
                                      [&](int v) { return relax_vertex(pr, S, v, lambda, floor); });

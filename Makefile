@@ -41,7 +41,7 @@ sanitize: deps
 	# sanitizers every other test runs, the sphere-map stage on its smaller cases.
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS) \
-	  -E '^(SphereMapLaplace|SphereMapTutte|SphereMapThermal)\.|EveryUsableSharedMesh|MillionVertex'
+	  -E '^(SphereMapLaplace|SphereMapTutte|SphereMapThermal)\.|EveryUsableSharedMesh|MillionVertex|SubdividedTwice'
 
 FORMAT_FILES = $(shell git ls-files '*.cpp' '*.h')
 format:

@@ -1,5 +1,6 @@
 // bench_sphere_map: the paper's Tables 1 and 2 redone: sphere maps of shared meshes at several
-// sizes with each initial map (laplace, thermal, tutte, progressive), against a baseline timed in
+// sizes with each initial map (laplace, thermal, tutte, progressive, and the default auto: the
+// first of its fallback order that certifies, named in the note), against a baseline timed in
 // the same run, the paper's own figures and the Choi anchors of issue 3, and the issue's targets.
 //
 // The baseline is one sparse Cholesky factorisation and solve (Eigen::SimplicialLDLT, AMD
@@ -16,11 +17,10 @@
 // Usage: bench_sphere_map [--quick] [--max-vertices N] [--init NAME] [--meshes DIR]
 //   --quick           only meshes of at most 15,000 vertices
 //   --max-vertices N  only meshes of at most N vertices
-//   --init NAME       only this initial map (laplace, thermal, tutte or progressive)
+//   --init NAME       only this initial map (auto, laplace, thermal, tutte or progressive)
 //   --model LABEL     only this model, as labelled in the table (e.g. "cat x2"); repeatable
 //   --meshes DIR      the folder of the shared meshes (default: the configured shared folder)
-// laplace and thermal are skipped above 150,000 vertices (the paper's slow baselines) unless one
-// is the default initial map, which the targets use.
+// Above 150,000 vertices only the default initial map (auto) runs, which the targets use.
 // Times: std::chrono::steady_clock, best of 3 runs below 20,000 vertices, one run above. It is
 // a benchmark, not a test: it exits 0 whatever the figures, 2 on a bad command line.
 #include "spheremorph/sphere/sphere_map.h"
@@ -157,6 +157,12 @@ Row run_map(const std::string& label, const Mesh& mesh, SphereInit init, double 
       return row;
     }
   }
+  if (init == SphereInit::Auto) {  // which initialiser served, after which failures
+    row.note = std::string("init ") + sphere_init_name(row.stats.init_used);
+    for (const SphereInitFailure& f : row.stats.init_failures) {
+      row.note += std::string(" after ") + sphere_init_name(f.init) + " " + error_code_name(f.code);
+    }
+  }
   return row;
 }
 
@@ -190,7 +196,7 @@ void print_row(const Row& r) {
       r.stats.init_iterations, r.stats.iterations, r.seconds, r.stats.seconds_init,
       r.stats.seconds_optimise, ratio, r.certificate.certified ? "yes" : "NO",
       static_cast<long long>(r.certificate.flipped_faces), r.certificate.min_face_area_ratio,
-      r.stats.objective_final, r.stats.converged ? "" : "(iteration cap)");
+      r.stats.objective_final, (r.note + (r.stats.converged ? "" : " (iteration cap)")).c_str());
 }
 
 /// The distortion of every map that was made, with the figures of ../shared/tools/sphere_check.py
@@ -357,7 +363,7 @@ void print_targets(const std::vector<Row>& rows) {
 int usage() {
   std::fprintf(stderr,
                "usage: bench_sphere_map [--quick] [--max-vertices N] [--init "
-               "laplace|thermal|tutte|progressive]"
+               "auto|laplace|thermal|tutte|progressive]"
                " [--model LABEL]... [--meshes DIR]\n");
   return 2;
 }
@@ -402,7 +408,7 @@ int main(int argc, char** argv) {
   std::fflush(stdout);
 
   const SphereInit inits[] = {SphereInit::Laplace, SphereInit::Thermal, SphereInit::Tutte,
-                              SphereInit::Progressive};
+                              SphereInit::Progressive, SphereInit::Auto};
   std::vector<Row> rows;
   for (const Model& m : kModels) {
     if (!only_models.empty() &&

@@ -14,9 +14,11 @@
 namespace spheremorph::test {
 
 /// Maps every usable shared mesh with `options`; `expected_failures` names the meshes that must
-/// fail, with a piece of the message that says why.
+/// fail, with a piece of the message that says why. Every map must be served by `served` (with
+/// an explicit init: that init; with auto: without a failed attempt), unless it is Auto.
 inline void expect_maps(const SphereMapOptions& options,
-                        const std::map<std::string, std::string>& expected_failures) {
+                        const std::map<std::string, std::string>& expected_failures,
+                        SphereInit served = SphereInit::Auto) {
   for (const auto& name : usable_mesh_names()) {
     SCOPED_TRACE(name);
     const Mesh mesh = usable_mesh(name);
@@ -31,6 +33,11 @@ inline void expect_maps(const SphereMapOptions& options,
       EXPECT_EQ(map.stats.constraints, mesh.V.rows() + 3 * mesh.F.rows());
       EXPECT_GE(map.stats.objective_final, map.stats.objective_initial);
       EXPECT_EQ(map.S.rows(), mesh.V.rows());
+      if (options.init != SphereInit::Auto) EXPECT_EQ(map.stats.init_used, options.init);
+      if (served != SphereInit::Auto) {
+        EXPECT_EQ(map.stats.init_used, served);
+        EXPECT_TRUE(map.stats.init_failures.empty()) << map.stats.init_failures.front().message;
+      }
     } catch (const Error& e) {
       ASSERT_TRUE(failure != expected_failures.end()) << e.what();
       EXPECT_EQ(e.code(), ErrorCode::MapFailed) << e.what();

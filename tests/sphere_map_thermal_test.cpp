@@ -52,8 +52,8 @@ TEST(SphereMap, FrameTakesTheMeshBackToItsInputPlace) {
 }
 
 TEST(SphereMap, UnknownNamesAreRefusedAndKnownOnesRoundTrip) {
-  for (SphereInit i :
-       {SphereInit::Laplace, SphereInit::Thermal, SphereInit::Tutte, SphereInit::Progressive}) {
+  for (SphereInit i : {SphereInit::Auto, SphereInit::Laplace, SphereInit::Thermal,
+                       SphereInit::Tutte, SphereInit::Progressive}) {
     EXPECT_EQ(parse_sphere_init(sphere_init_name(i)), i);
   }
   for (SphereObjective o :

@@ -1,8 +1,11 @@
 // sphere_map.cpp: the sphere-map stage end to end: normalise, initial map, optimisation,
-// certificate. The only place that chooses between the initialisers and the objectives.
+// certificate. The only place that chooses between the initialisers and the objectives, and the
+// one that runs the fallback order of SphereInit::Auto.
 #include "spheremorph/sphere/sphere_map.h"
 
 #include <chrono>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "core/points.h"
@@ -15,8 +18,8 @@ namespace {
 
 using detail::seconds_since;
 
-InitResult initial_map(const Mesh& centred, const SphereMapOptions& options) {
-  switch (options.init) {
+InitResult initial_map(const Mesh& centred, SphereInit init, const SphereMapOptions& options) {
+  switch (init) {
     case SphereInit::Laplace: {
       LaplaceInitOptions o;
       o.max_iterations = options.laplace_max_iterations;
@@ -34,6 +37,7 @@ InitResult initial_map(const Mesh& centred, const SphereMapOptions& options) {
       return progressive_init(centred, o);
     }
     case SphereInit::Tutte:
+    case SphereInit::Auto:  // resolved by map_to_sphere before it gets here
       break;
   }
   TutteInitOptions o;
@@ -57,25 +61,19 @@ std::string folded_faces_summary(const Eigen::MatrixX3i& F, const Eigen::MatrixX
   return format_ids(ids, total);
 }
 
-}  // namespace
-
-SphereMap map_to_sphere(const Mesh& mesh, const SphereMapOptions& options) {
-  SphereMap map;
+/// One attempt: the initial map of `init`, the optimisation, the certificate. Fills everything of
+/// `map` but the frame and the counts and normalisation time, which the caller owns.
+/// \throw Error as map_to_sphere does for an explicit init.
+void attempt(const Mesh& mesh, const Mesh& centred, SphereInit init,
+             const SphereMapOptions& options, SphereMap& map) {
   SphereMapStats& stats = map.stats;
-  stats.vertices = mesh.V.rows();
-  stats.faces = mesh.F.rows();
-  stats.constraints = stats.vertices + 3 * stats.faces;
-
   auto start = std::chrono::steady_clock::now();
-  const Mesh centred = centred_mesh(mesh, &map.frame);
-  stats.seconds_normalise = seconds_since(start);
-
-  start = std::chrono::steady_clock::now();
-  InitResult init = initial_map(centred, options);
+  InitResult initial = initial_map(centred, init, options);
   stats.seconds_init = seconds_since(start);
-  stats.init_iterations = init.iterations;
-  stats.init_detail = init.detail;
-  map.S = std::move(init.S);
+  stats.init_iterations = initial.iterations;
+  stats.init_detail = initial.detail;
+  stats.init_used = init;
+  map.S = std::move(initial.S);
   std::int64_t folded_at_start = 0;
   const std::string start_ids = folded_faces_summary(mesh.F, map.S, &folded_at_start);
   stats.folded_at_start = folded_at_start;
@@ -85,7 +83,7 @@ SphereMap map_to_sphere(const Mesh& mesh, const SphereMapOptions& options) {
   OptimiseOptions optimise = options.optimise;
   optimise.progress = options.progress;
   // A progressive start is not crowded: keep its faces from being thinned below the floor.
-  if (options.init == SphereInit::Progressive) optimise.shrink = 1;
+  if (init == SphereInit::Progressive) optimise.shrink = 1;
   if (options.objective == SphereObjective::Area) {
     const AreaOptimiseResult r = optimise_area(centred, map.S, optimise);
     stats.iterations = r.iterations;
@@ -110,7 +108,7 @@ SphereMap map_to_sphere(const Mesh& mesh, const SphereMapOptions& options) {
   stats.seconds_certify = seconds_since(start);
   if (!map.certificate.certified) {
     if (folded_at_start > 0 && map.certificate.flipped_faces > 0) {
-      throw Error(ErrorCode::MapFailed, std::string("the ") + sphere_init_name(options.init) +
+      throw Error(ErrorCode::MapFailed, std::string("the ") + sphere_init_name(init) +
                                             " initial map had " + std::to_string(folded_at_start) +
                                             " folded faces (" + start_ids +
                                             ") and the optimisation left " +
@@ -120,7 +118,80 @@ SphereMap map_to_sphere(const Mesh& mesh, const SphereMapOptions& options) {
     throw Error(ErrorCode::NotCertified,
                 "the sphere map failed its certificate: " + map.certificate.failure);
   }
-  return map;
+}
+
+/// Refuses, before any work, a fallback order that no attempt could get past.
+void check_fallback_order(const SphereMapOptions& options) {
+  if (options.fallback_order.empty()) {
+    throw Error(ErrorCode::InvalidArgument, "sphere map: the fallback order of auto is empty");
+  }
+  for (const SphereInit init : options.fallback_order) {
+    if (init == SphereInit::Auto) {
+      throw Error(ErrorCode::InvalidArgument, "sphere map: the fallback order names auto");
+    }
+    // The laplace initialiser refuses this too, but only once the attempts before it have run.
+    if (init == SphereInit::Laplace && options.laplace_max_iterations < 0) {
+      throw Error(ErrorCode::InvalidArgument, "laplace: max_iterations is negative (" +
+                                                  std::to_string(options.laplace_max_iterations) +
+                                                  ")");
+    }
+  }
+}
+
+/// Only a map that could not be made or certified is worth another initialiser: every other error
+/// is about the input or the options (the same for every initialiser) or a bug.
+bool another_init_may_serve(ErrorCode code) {
+  return code == ErrorCode::MapFailed || code == ErrorCode::NotCertified;
+}
+
+/// "every initial map failed (auto tried 2): progressive: MAP_FAILED: ...; tutte: ...".
+std::string all_failed_message(const std::vector<SphereInitFailure>& failures) {
+  std::string m = "every initial map failed (auto tried " + std::to_string(failures.size()) + ")";
+  for (std::size_t i = 0; i < failures.size(); ++i) {
+    const SphereInitFailure& f = failures[i];
+    m += std::string(i == 0 ? ": " : "; ") + sphere_init_name(f.init) + ": " +
+         error_code_name(f.code) + ": " + f.message;
+  }
+  return m;
+}
+
+}  // namespace
+
+SphereMap map_to_sphere(const Mesh& mesh, const SphereMapOptions& options) {
+  if (options.init == SphereInit::Auto) check_fallback_order(options);
+  SphereMap blank;
+  SphereMapStats& counts = blank.stats;
+  counts.vertices = mesh.V.rows();
+  counts.faces = mesh.F.rows();
+  counts.constraints = counts.vertices + 3 * counts.faces;
+  const auto start = std::chrono::steady_clock::now();
+  const Mesh centred = centred_mesh(mesh, &blank.frame);
+  counts.seconds_normalise = seconds_since(start);
+
+  if (options.init != SphereInit::Auto) {
+    SphereMap map = std::move(blank);
+    attempt(mesh, centred, options.init, options, map);
+    return map;
+  }
+  const std::vector<SphereInit>& inits = options.fallback_order;
+  std::vector<SphereInitFailure> failures;
+  for (std::size_t i = 0; i < inits.size(); ++i) {
+    report_progress(options.progress, "init", -1,
+                    std::string("auto: ") + sphere_init_name(inits[i]) + ", attempt " +
+                        std::to_string(i + 1) + " of " + std::to_string(inits.size()));
+    SphereMap map = blank;
+    const auto attempt_start = std::chrono::steady_clock::now();
+    try {
+      attempt(mesh, centred, inits[i], options, map);
+    } catch (const Error& e) {
+      if (!another_init_may_serve(e.code())) throw;
+      failures.push_back({inits[i], e.code(), e.message(), seconds_since(attempt_start)});
+      continue;
+    }
+    map.stats.init_failures = std::move(failures);
+    return map;
+  }
+  throw Error(ErrorCode::MapFailed, all_failed_message(failures));
 }
 
 }  // namespace spheremorph

@@ -2,11 +2,14 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
+#include "spheremorph/core/errors.h"
 #include "spheremorph/core/mesh.h"
 #include "spheremorph/core/names.h"
 #include "spheremorph/sphere/certificate.h"
@@ -16,12 +19,14 @@
 
 namespace spheremorph {
 
-/// The initial map (paper §3.1: laplace, thermal; ours: tutte, progressive).
-enum class SphereInit { Laplace, Thermal, Tutte, Progressive };
+/// The initial map (paper §3.1: laplace, thermal; ours: tutte, progressive), or `auto`: each of
+/// SphereMapOptions::fallback_order in turn until one gives a certified map.
+enum class SphereInit { Laplace, Thermal, Tutte, Progressive, Auto };
 /// The optimisation's objective (paper eq. 5, the area variant of eqs. 2–3, or ours: equiareal).
 enum class SphereObjective { Paper, Area, Equiareal };
 
 inline constexpr auto kSphereInitNames = make_name_table<SphereInit>({
+    {SphereInit::Auto, "auto"},
     {SphereInit::Laplace, "laplace"},
     {SphereInit::Thermal, "thermal"},
     {SphereInit::Tutte, "tutte"},
@@ -33,7 +38,7 @@ inline constexpr auto kSphereObjectiveNames = make_name_table<SphereObjective>({
     {SphereObjective::Equiareal, "equiareal"},
 });
 
-/// "laplace", "thermal", "tutte", "progressive". Never throws.
+/// "auto", "laplace", "thermal", "tutte", "progressive". Never throws.
 inline const char* sphere_init_name(SphereInit init) { return kSphereInitNames.name(init); }
 /// nullopt when `name` is none of them. Never throws.
 inline std::optional<SphereInit> parse_sphere_init(std::string_view name) {
@@ -48,16 +53,36 @@ inline std::optional<SphereObjective> parse_sphere_objective(std::string_view na
   return kSphereObjectiveNames.parse(name);
 }
 
+/// The order in which SphereInit::Auto tries the initialisers (docs/sphere_map.md has the
+/// figures). progressive: it certified every usable shared mesh, fastest, closest to the paper
+/// objective's optimum. thermal: it certified every one too, faster than tutte on all but the
+/// horse. tutte: fold-free in exact arithmetic, but its crowded start needs the most sweeps and
+/// folds by rounding on the SMPL bodies. laplace last: it collapses or stalls on long limbs, and
+/// running into its iteration cap is the slowest failure (32 s on the horse).
+inline constexpr std::array<SphereInit, 4> kSphereInitFallbackOrder = {
+    SphereInit::Progressive, SphereInit::Thermal, SphereInit::Tutte, SphereInit::Laplace};
+
 struct SphereMapOptions {
-  /// progressive: on the benchmark (bench/sphere_map) it certified every usable shared mesh,
-  /// fastest, with the best paper objective; thermal and tutte are harmonic maps that crowd long
-  /// limbs, laplace stalls on them.
-  SphereInit init = SphereInit::Progressive;
+  /// Auto (the default): the initialisers of `fallback_order` in turn, each attempt an initial
+  /// map, the optimisation and the certificate, until one is certified. Any other value: that
+  /// initialiser only, and its failure is the map's.
+  SphereInit init = SphereInit::Auto;
+  /// The attempts of Auto, in order (ignored otherwise); non-empty, without Auto.
+  std::vector<SphereInit> fallback_order{kSphereInitFallbackOrder.begin(),
+                                         kSphereInitFallbackOrder.end()};
   SphereObjective objective = SphereObjective::Paper;
   OptimiseOptions optimise;  ///< max_iterations, tolerance, unit_targets
   int laplace_max_iterations = 20000;
   /// Reported under the stages "init", "optimise" and "certify".
   ProgressFn progress;
+};
+
+/// One attempt of SphereInit::Auto that gave no certified map.
+struct SphereInitFailure {
+  SphereInit init = SphereInit::Auto;
+  ErrorCode code = ErrorCode::MapFailed;  ///< MapFailed or NotCertified
+  std::string message;                    ///< the attempt's Error::message()
+  double seconds = 0;                     ///< its initial map, optimisation and certificate
 };
 
 struct SphereMapStats {
@@ -67,10 +92,16 @@ struct SphereMapStats {
   int iterations = 0;  ///< optimisation sweeps
   bool converged = false;
   std::string init_detail;
+  /// The initialiser of this map (options.init, or the one of fallback_order that served); Auto
+  /// only in stats not made by map_to_sphere.
+  SphereInit init_used = SphereInit::Auto;
+  /// The attempts that failed before `init_used` served, in order (always empty without Auto).
+  std::vector<SphereInitFailure> init_failures;
   std::int64_t folded_at_start = 0;  ///< folded faces of the initial map (the optimisation starts)
   double objective_initial = 0;      ///< paper objective of the initial map (mean cosine)
   double objective_final = 0;        ///< and of the result
   double area_error_max = -1;        ///< objective area only: largest relative face-area deviation
+  /// The normalisation, then the attempt that served (failed attempts: init_failures).
   double seconds_normalise = 0, seconds_init = 0, seconds_optimise = 0, seconds_certify = 0;
 };
 
@@ -85,16 +116,23 @@ struct SphereMap {
 /// Maps a usable mesh onto the unit sphere and certifies the result.
 /// The optimisation starts from the initial map even when it has folded faces (it never makes
 /// them worse and usually unfolds them).
+/// With options.init Auto, an attempt that fails with MapFailed or NotCertified (whether in the
+/// initialiser, the optimisation or the certificate) is recorded in stats.init_failures and the
+/// next initialiser of fallback_order runs from the same normalised mesh; any other error is
+/// thrown at once, since it is about the input or the options (the same for every initialiser)
+/// or a bug (Internal) that a fallback must not hide.
 /// \pre `mesh` is usable (closed, manifold, genus 0, outward, no zero-area face: what
 ///      prepare_usable_mesh returns).
-/// \throw Error(MapFailed) when the initialiser fails, or its map had folded faces and the result
-///        still has some.
-/// \throw Error(NotCertified) when the result fails its certificate for another reason (the
-///        message names the faces).
+/// \throw Error(MapFailed) with an explicit init: when the initialiser fails, or its map had
+///        folded faces and the result still has some. With Auto: when every attempt failed, the
+///        message naming each initialiser with its error code and message, in order.
+/// \throw Error(NotCertified) with an explicit init: when the result fails its certificate for
+///        another reason (the message names the faces).
 /// \throw Error(InvalidArgument) for an empty mesh, a non-finite coordinate, an index out of
-///        range, a mesh the initialiser finds unusable, or a negative option
-///        (laplace_max_iterations for the laplace init; optimise.max_iterations, tolerance or
-///        floor_fraction for the area and equiareal objectives).
+///        range, a mesh the initialiser finds unusable, a negative option
+///        (laplace_max_iterations when laplace is to run, also in fallback_order, checked before
+///        any work; optimise.max_iterations, tolerance or floor_fraction for the area and
+///        equiareal objectives), or with Auto an empty fallback_order or one that names Auto.
 /// \throw Error(ZeroArea) when the total area is zero.
 /// \throw Error(Internal) when the tutte initialiser meets a mesh that is not usable.
 /// \throw Error(TooLarge) (thermal init) for 2^31 or more vertices.

@@ -3,13 +3,17 @@
 // explicit init runs alone, and only errors another initialiser could get past are retried.
 // Also issue 10's case: armadillo subdivided and rounded to 9 digits maps with the default.
 #include <cstdio>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "helpers.h"
+#include "spheremorph/report/sphere_map_json.h"
 #include "spheremorph/sphere/sphere_map.h"
 
 namespace spheremorph {
 namespace {
+
+using json = nlohmann::json;
 
 /// Laplace smoothing collapses on the wingnut (cli_map_test): a real initialiser failing by
 /// itself, quickly, with no option tuned to make it fail.
@@ -144,6 +148,21 @@ TEST(SphereMapFallback, ProgressNamesEachAttemptUnderInit) {
                                              "auto: progressive, attempt 2 of 2"}));
 }
 
+TEST(SphereMapFallback, TheReportNamesTheInitThatServedAndTheFailures) {
+  const Mesh mesh = test::usable_mesh(kLaplaceFails);
+  const SphereMapOptions o = auto_with({SphereInit::Laplace, SphereInit::Progressive});
+  const json j = json::parse(json_text(sphere_map_json(map_to_sphere(mesh, o), o)));
+  EXPECT_EQ(j["init"], "auto");
+  EXPECT_EQ(j["init_used"], "progressive");
+  ASSERT_EQ(j["init_failures"].size(), 1u);
+  EXPECT_EQ(j["init_failures"][0]["init"], "laplace");
+  EXPECT_EQ(j["init_failures"][0]["failure_code"], "MAP_FAILED");
+  EXPECT_NE(j["init_failures"][0]["failure"].get<std::string>().find("laplace: "),
+            std::string::npos);
+  EXPECT_TRUE(j["init_failures"][0]["seconds"].is_number());
+  EXPECT_EQ(j["certified"], true);
+}
+
 /// `mesh` written as OBJ with `digits` significant digits (as a user's tool would) and read back
 /// with the lossless fixes; `changed` counts the coordinates the rounding moved.
 Mesh rounded_through_obj(const Mesh& mesh, int digits, const std::string& name, int* changed) {
@@ -168,7 +187,7 @@ Mesh rounded_through_obj(const Mesh& mesh, int digits, const std::string& name, 
 
 /// Issue 10: armadillo refined by 1-to-4 midpoint subdivision `levels` times and written as OBJ
 /// with 9 significant digits, so that the flat four-triangle patches are no longer exactly flat,
-/// maps with the default options, and says which initialiser served.
+/// maps with the default options; the report names the initialiser that served.
 void expect_rounded_subdivision_maps(int levels) {
   const Mesh fine = subdivide_midpoint(test::usable_mesh("armadillo.obj"), levels);
   int changed = 0;
@@ -182,6 +201,9 @@ void expect_rounded_subdivision_maps(int levels) {
   EXPECT_TRUE(map.certificate.certified) << map.certificate.failure;
   EXPECT_EQ(map.certificate.flipped_faces, 0);
   EXPECT_NE(map.stats.init_used, SphereInit::Auto);
+  const json j = json::parse(json_text(sphere_map_json(map, o)));
+  EXPECT_EQ(j["init_used"], sphere_init_name(map.stats.init_used));
+  EXPECT_EQ(j["init_failures"].size(), map.stats.init_failures.size());
   std::printf("armadillo x%d rounded to 9 digits (%lld vertices, %d coordinates moved): %s served",
               levels, static_cast<long long>(mesh.V.rows()), changed,
               sphere_init_name(map.stats.init_used));

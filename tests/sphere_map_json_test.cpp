@@ -29,6 +29,7 @@ SphereMap hand_made_map() {
   s.iterations = 12;
   s.converged = true;
   s.init_detail = "radial projection";
+  s.init_used = SphereInit::Tutte;
   s.folded_at_start = 3;
   s.objective_initial = 0.25;
   s.objective_final = 0.75;
@@ -67,28 +68,18 @@ TEST(SphereMapJson, HasEveryDocumentedKeyWithTheMapsValues) {
   SphereMapOptions o;
   o.init = SphereInit::Tutte;
   const json j = json::parse(json_text(sphere_map_json(m, o)));
-  for (const char* k : {"vertices",
-                        "faces",
-                        "constraints",
-                        "iterations",
-                        "init_iterations",
-                        "converged",
-                        "seconds",
-                        "init",
-                        "objective",
-                        "certified",
-                        "flipped_faces",
-                        "area_sum_over_4pi",
-                        "min_face_area_ratio",
-                        "max_norm_error",
-                        "objective_initial",
-                        "objective_final",
-                        "area_error_max",
-                        "distortion",
-                        "frame",
-                        "init_detail",
-                        "folded_at_start",
-                        "failure"}) {
+  for (const char* k : {"vertices",          "faces",
+                        "constraints",       "iterations",
+                        "init_iterations",   "converged",
+                        "seconds",           "init",
+                        "init_used",         "objective",
+                        "certified",         "flipped_faces",
+                        "area_sum_over_4pi", "min_face_area_ratio",
+                        "max_norm_error",    "objective_initial",
+                        "objective_final",   "area_error_max",
+                        "distortion",        "frame",
+                        "init_detail",       "folded_at_start",
+                        "init_failures",     "failure"}) {
     EXPECT_TRUE(j.contains(k)) << k;
   }
   EXPECT_EQ(j["vertices"], 4);
@@ -98,6 +89,8 @@ TEST(SphereMapJson, HasEveryDocumentedKeyWithTheMapsValues) {
   EXPECT_EQ(j["init_iterations"], 7);
   EXPECT_EQ(j["converged"], true);
   EXPECT_EQ(j["init"], "tutte");
+  EXPECT_EQ(j["init_used"], "tutte");
+  EXPECT_EQ(j["init_failures"], json::array());
   EXPECT_EQ(j["objective"], "paper");
   EXPECT_EQ(j["certified"], true);
   EXPECT_EQ(j["flipped_faces"], 0);
@@ -131,6 +124,35 @@ TEST(SphereMapJson, OptionsNameInitAndObjectiveAndAreaErrorAppearsForArea) {
   EXPECT_EQ(j["init"], "thermal");
   EXPECT_EQ(j["objective"], "area");
   EXPECT_EQ(j["area_error_max"], 0.125);
+}
+
+TEST(SphereMapJson, AutoNamesTheInitThatServedAndEveryFailedAttempt) {
+  SphereMap m = hand_made_map();
+  m.stats.init_used = SphereInit::Thermal;
+  m.stats.init_failures = {
+      {SphereInit::Progressive, ErrorCode::MapFailed,
+       "progressive: no position for vertex 5711 next to vertex 31325 keeps its faces positive",
+       1.5},
+      {SphereInit::Tutte, ErrorCode::NotCertified, "the sphere map failed its certificate: x",
+       std::numeric_limits<double>::quiet_NaN()}};
+  const SphereMapOptions o;  // auto
+  const json j = json::parse(json_text(sphere_map_json(m, o)));
+  EXPECT_EQ(j["init"], "auto");
+  EXPECT_EQ(j["init_used"], "thermal");
+  ASSERT_EQ(j["init_failures"].size(), 2u);
+  EXPECT_EQ(j["init_failures"][0],
+            (json{{"init", "progressive"},
+                  {"failure_code", "MAP_FAILED"},
+                  {"failure",
+                   "progressive: no position for vertex 5711 next to vertex 31325 keeps its "
+                   "faces positive"},
+                  {"seconds", 1.5}}));
+  EXPECT_EQ(j["init_failures"][1]["init"], "tutte");
+  EXPECT_EQ(j["init_failures"][1]["failure_code"], "NOT_CERTIFIED");
+  EXPECT_TRUE(j["init_failures"][1]["seconds"].is_null());
+  // Stats not made by map_to_sphere name no initialiser.
+  m.stats.init_used = SphereInit::Auto;
+  EXPECT_TRUE(json::parse(json_text(sphere_map_json(m, o)))["init_used"].is_null());
 }
 
 TEST(SphereMapJson, NonFiniteNumbersBecomeNull) {
@@ -168,6 +190,8 @@ TEST(SphereMapJson, FailureHasTheSameKeysWithNulls) {
   EXPECT_EQ(f["faces"], 1654);
   EXPECT_EQ(f["constraints"], 829 + 3 * 1654);
   EXPECT_EQ(f["init"], "laplace");
+  EXPECT_TRUE(f["init_used"].is_null());
+  EXPECT_TRUE(f["init_failures"].is_null());
   EXPECT_EQ(f["certified"], false);
   EXPECT_EQ(f["failure"], "laplace: collapsed after 40 iterations, 12 faces folded");
   EXPECT_EQ(f["failure_code"], "MAP_FAILED");

@@ -5,6 +5,7 @@
 #include "spheremorph/report/sphere_map_json.h"
 
 #include <string>
+#include <vector>
 
 namespace spheremorph {
 namespace {
@@ -18,19 +19,33 @@ json skeleton(std::int64_t vertices, std::int64_t faces, const SphereMapOptions&
   j["faces"] = json_count(faces);
   j["constraints"] = vertices >= 0 && faces >= 0 ? json(vertices + 3 * faces) : json(nullptr);
   j["init"] = sphere_init_name(options.init);
+  j["init_used"] = nullptr;
   j["objective"] = sphere_objective_name(options.objective);
   j["max_iterations"] = options.optimise.max_iterations;
   for (const char* k : {"iterations", "init_iterations", "converged"}) j[k] = nullptr;
   j["seconds"] =
       json{{"normalise", nullptr}, {"init", nullptr}, {"optimise", nullptr}, {"certify", nullptr}};
   j["certified"] = false;
-  for (const char* k : {"flipped_faces", "failing_faces", "off_sphere_vertices", "off_sphere_ids",
-                        "area_sum_over_4pi", "min_face_area_ratio", "max_norm_error",
-                        "objective_initial", "objective_final", "area_error_max", "distortion",
-                        "frame", "init_detail", "folded_at_start", "failure", "failure_code"}) {
+  for (const char* k :
+       {"flipped_faces", "failing_faces", "off_sphere_vertices", "off_sphere_ids",
+        "area_sum_over_4pi", "min_face_area_ratio", "max_norm_error", "objective_initial",
+        "objective_final", "area_error_max", "distortion", "frame", "init_detail",
+        "folded_at_start", "init_failures", "failure", "failure_code"}) {
     j[k] = nullptr;
   }
   return j;
+}
+
+/// The attempts of `auto` that failed before one served: [{init, failure_code, failure, seconds}].
+json init_failures_json(const std::vector<SphereInitFailure>& failures) {
+  json a = json::array();
+  for (const SphereInitFailure& f : failures) {
+    a.push_back(json{{"init", sphere_init_name(f.init)},
+                     {"failure_code", error_code_name(f.code)},
+                     {"failure", f.message},
+                     {"seconds", json_number(f.seconds)}});
+  }
+  return a;
 }
 
 }  // namespace
@@ -40,6 +55,8 @@ Json sphere_map_json(const SphereMap& map, const SphereMapOptions& options) {
   const SphereCertificate& c = map.certificate;
   json j = skeleton(s.vertices, s.faces, options);
   j["constraints"] = s.constraints;  // as the library counted them (#V + 3 #F)
+  j["init_used"] =
+      s.init_used == SphereInit::Auto ? json(nullptr) : json(sphere_init_name(s.init_used));
   j["iterations"] = s.iterations;
   j["init_iterations"] = s.init_iterations;
   j["converged"] = s.converged;
@@ -78,6 +95,7 @@ Json sphere_map_json(const SphereMap& map, const SphereMapOptions& options) {
       {"scale", json_number(map.frame.scale)}};
   j["init_detail"] = s.init_detail;
   j["folded_at_start"] = s.folded_at_start;
+  j["init_failures"] = init_failures_json(s.init_failures);
   if (!c.certified) {
     j["failure"] = c.failure.empty() ? std::string("the map failed its certificate") : c.failure;
     j["failure_code"] = error_code_name(ErrorCode::NotCertified);

@@ -36,6 +36,15 @@ void add_repair_flags(CLI::App* cmd, RepairOptions& o) {
       ->type_name("EPS");
 }
 
+/// The fallback order of --init auto as prose: "progressive, then thermal, then ...".
+std::string fallback_order_text() {
+  std::string s;
+  for (const SphereInit init : kSphereInitFallbackOrder) {
+    s += (s.empty() ? "" : ", then ") + std::string(sphere_init_name(init));
+  }
+  return s;
+}
+
 /// --init, --objective and --max-iterations, the same for map and morph.
 void add_sphere_map_flags(CLI::App* cmd, std::string& init, std::string& objective,
                           int& max_iterations) {
@@ -138,6 +147,13 @@ refused (exit 1): run 'spheremorph repair' first.
 
 Initial maps (--init; the default is )") +
                   map.init + R"():
+  auto     )" + fallback_order_text() +
+                  R"(: each attempt is the initial
+           map, the optimisation and the certificate, and the first certified map is written.
+           An attempt that fails (MAP_FAILED or NOT_CERTIFIED) is noted and the next one runs;
+           an error about the input or the options stops at once. When all fail: exit 6,
+           MAP_FAILED, with every attempt's reason. The report's init_used names the one that
+           served, init_failures the attempts before it. An explicit NAME runs that one only.
   laplace  the paper, section 3.1: radial projection V/|V|, then each vertex moved to the
            normalised area-weighted sum of the centroids of its faces until no face is folded.
            Fails (exit 6, MAP_FAILED) when it collapses or stalls, as it can on long limbs.
@@ -208,10 +224,11 @@ A one-line summary goes to stderr; progress too for runs longer than half a seco
   morph_cmd->footer(std::string(R"(
 A and B are read and given the lossless fixes only (see 'check'); a mesh that is still not usable
 is refused (exit 1): run 'spheremorph repair' first. Both are mapped onto the sphere with the same
---init, --objective and --max-iterations as 'map' (exit 6 when a map fails its certificate), the
-two maps are overlaid into one merged mesh whose vertices are the vertices of A, of B and every
-crossing of their edges, and its invariants are checked (closed, manifold, genus 0, oriented, on
-both surfaces; exit 7 when one fails).
+--init, --objective and --max-iterations as 'map' (the default, auto, tries
+)" + fallback_order_text() + R"( until one is certified; exit 6 when none is),
+the two maps are overlaid into one merged mesh whose vertices are the vertices of A, of B and
+every crossing of their edges, and its invariants are checked (closed, manifold, genus 0,
+oriented, on both surfaces; exit 7 when one fails).
 
 OUT.glb holds one mesh: POSITION is the merged mesh on A (t = 0), one morph target holds the
 displacements to B (t = 1), with normals, and an animation plays t = 0 -> 1 -> 0. Open it in

@@ -129,6 +129,7 @@ int run_map(const MapArgs& args, const ReadOptions& read, const Log& log) {
 
   const SphereMapStats& s = map.stats;
   const SphereCertificate& c = map.certificate;
+  note_init_failures("", s, log);
   log.detail("  init: " + s.init_detail);
   log.detail("  objective " + std::string(sphere_objective_name(options.objective)) + ": " +
              general(s.objective_initial) + " -> " + general(s.objective_final) +
@@ -138,9 +139,9 @@ int run_map(const MapArgs& args, const ReadOptions& read, const Log& log) {
              general(map.distortion.angle_error_mean_deg) + " deg, mean conformal ratio " +
              general(map.distortion.conformal_mean));
   log.info("wrote " + args.output + ": " + std::to_string(s.vertices) +
-           " vertices on the sphere (init " + sphere_init_name(options.init) + ", " +
-           std::to_string(s.iterations) + " iterations, " + fixed(sec.total, 3) + " s); " +
-           "certified, " + std::to_string(c.flipped_faces) + " flipped faces, area sum " +
+           " vertices on the sphere (init " + init_served(s) + ", " + std::to_string(s.iterations) +
+           " iterations, " + fixed(sec.total, 3) + " s); " + "certified, " +
+           std::to_string(c.flipped_faces) + " flipped faces, area sum " +
            fixed(c.area_sum_over_4pi, 12) + " x 4pi, min face area ratio " +
            general(c.min_face_area_ratio));
   return kOk;

@@ -136,9 +136,9 @@ void print_input(const char* label, const std::string& path, const PolygonSoup& 
 
 std::string map_line(const char* label, const SphereMap& m) {
   const SphereCertificate& c = m.certificate;
-  return std::string("  map ") + label + ": " + std::to_string(m.stats.vertices) + " vertices, " +
-         std::to_string(m.stats.iterations) + " iterations, " +
-         (c.certified ? "certified" : "NOT certified") + ", area sum " +
+  return std::string("  map ") + label + ": " + std::to_string(m.stats.vertices) +
+         " vertices, init " + init_served(m.stats) + ", " + std::to_string(m.stats.iterations) +
+         " iterations, " + (c.certified ? "certified" : "NOT certified") + ", area sum " +
          fixed(c.area_sum_over_4pi, 12) + " x 4pi, min face area ratio " +
          general(c.min_face_area_ratio) + "; " + m.stats.init_detail;
 }
@@ -146,6 +146,8 @@ std::string map_line(const char* label, const SphereMap& m) {
 void print_details_of(const MorphResult& m, const Log& log) {
   const OverlayStats& s = m.overlay.stats;
   const MergedInvariants& v = m.invariants;
+  note_init_failures("A: ", m.map_a.stats, log);
+  note_init_failures("B: ", m.map_b.stats, log);
   log.detail(map_line("A", m.map_a));
   log.detail(map_line("B", m.map_b));
   log.detail("  overlay: " + std::to_string(s.actual.crossings) + " crossings (predicted " +

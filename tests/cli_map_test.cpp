@@ -29,8 +29,10 @@ using spheremorph::test::q;
 using spheremorph::test::run_cli;
 std::string tmp(const std::string& name) { return (temp_dir() / name).string(); }
 
-/// The library's default initial map, which the command uses without --init.
+/// The library's default initial map, which the command uses without --init ("auto").
 std::string default_init() { return sphere_init_name(SphereMapOptions{}.init); }
+/// The initialiser that serves the default on the shared meshes: the first of the fallback order.
+std::string default_init_used() { return sphere_init_name(kSphereInitFallbackOrder.front()); }
 
 json read_json(const std::string& path) { return json::parse(read_file(path)); }
 
@@ -59,28 +61,14 @@ void expect_sphere_map_of(const std::string& input, const std::string& output) {
   EXPECT_EQ(c.flipped_faces, 0);
 }
 
-const char* const kReportKeys[] = {"file",
-                                   "vertices",
-                                   "faces",
-                                   "constraints",
-                                   "iterations",
-                                   "init_iterations",
-                                   "converged",
-                                   "seconds",
-                                   "init",
-                                   "objective",
-                                   "certified",
-                                   "flipped_faces",
-                                   "area_sum_over_4pi",
-                                   "min_face_area_ratio",
-                                   "max_norm_error",
-                                   "objective_initial",
-                                   "objective_final",
-                                   "area_error_max",
-                                   "distortion",
-                                   "fixes",
-                                   "frame",
-                                   "init_detail",
+const char* const kReportKeys[] = {"file",           "vertices",          "faces",
+                                   "constraints",    "iterations",        "init_iterations",
+                                   "converged",      "seconds",           "init",
+                                   "init_used",      "objective",         "certified",
+                                   "flipped_faces",  "area_sum_over_4pi", "min_face_area_ratio",
+                                   "max_norm_error", "objective_initial", "objective_final",
+                                   "area_error_max", "distortion",        "fixes",
+                                   "frame",          "init_detail",       "init_failures",
                                    "failure"};
 
 }  // namespace
@@ -113,6 +101,8 @@ TEST(CliMap, DefaultMapOfSpotSmallIsCertifiedAndReported) {
   EXPECT_EQ(j["faces"], 1654);
   EXPECT_EQ(j["constraints"], 829 + 3 * 1654);
   EXPECT_EQ(j["init"], default_init());
+  EXPECT_EQ(j["init_used"], default_init_used());
+  EXPECT_EQ(j["init_failures"], json::array());
   EXPECT_EQ(j["objective"], "paper");
   EXPECT_TRUE(j["failure"].is_null());
   EXPECT_TRUE(j["area_error_max"].is_null());
@@ -189,7 +179,7 @@ TEST(CliMap, PlyOutputHoldsTheSameMap) {
 
 TEST(CliMap, EveryInitIsAccepted) {
   const std::string in = shared_mesh("spot_small.obj");
-  for (const char* init : {"laplace", "thermal", "tutte", "progressive"}) {
+  for (const char* init : {"auto", "laplace", "thermal", "tutte", "progressive"}) {
     SCOPED_TRACE(init);
     const std::string out = tmp(std::string("spot_small_") + init + ".obj");
     const std::string report = tmp(std::string("spot_small_") + init + ".json");
@@ -199,6 +189,7 @@ TEST(CliMap, EveryInitIsAccepted) {
     expect_sphere_map_of(in, out);
     const json j = read_json(report);
     EXPECT_EQ(j["init"], init);
+    EXPECT_EQ(j["init_used"], std::string(init) == "auto" ? default_init_used() : init);
     EXPECT_EQ(j["certified"], true);
   }
 }
@@ -307,7 +298,7 @@ TEST(CliMap, QuietPrintsNothingOnSuccess) {
   const CliRun loud = run_cli("map " + q(shared_mesh("spot_small.obj")) + " -o " + q(out), true);
   EXPECT_EQ(loud.code, 0);
   for (const std::string word :
-       {std::string("829 vertices"), "init " + default_init(), std::string("iterations"),
+       {std::string("829 vertices"), "init " + default_init_used(), std::string("iterations"),
         std::string("certified"), std::string("0 flipped faces"), std::string("area sum"),
         std::string("min face area ratio")}) {
     EXPECT_NE(loud.out.find(word), std::string::npos) << word << "\n" << loud.out;
@@ -347,6 +338,8 @@ TEST(CliMap, FailedMapExits6WithTheReasonInTheReport) {
   EXPECT_NE(j["failure"].get<std::string>().find("laplace"), std::string::npos);
   EXPECT_TRUE(j["output"].is_null());
   EXPECT_EQ(j["init"], "laplace");
+  EXPECT_TRUE(j["init_used"].is_null());
+  EXPECT_TRUE(j["init_failures"].is_null());
   EXPECT_EQ(j["vertices"], 3047);
   EXPECT_TRUE(j["seconds"]["read"].is_number());
   EXPECT_TRUE(j["seconds"]["write"].is_null());

@@ -104,6 +104,9 @@ TEST(CliMorph, SmallPairWritesTheGlbTheFramesAndTheReport) {
   }
   for (const char* m : {"map_a", "map_b"}) {
     EXPECT_EQ(j[m]["certified"], true) << m;
+    EXPECT_EQ(j[m]["init"], "auto") << m;
+    EXPECT_EQ(j[m]["init_used"], "progressive") << m;
+    EXPECT_EQ(j[m]["init_failures"], json::array()) << m;
     EXPECT_EQ(j[m]["flipped_faces"], 0) << m;
     EXPECT_NEAR(j[m]["area_sum_over_4pi"].get<double>(), 1.0, 1e-9) << m;
   }
@@ -317,7 +320,8 @@ TEST(CliMorph, QuietPrintsNothingAndTheSummaryNamesTheFigures) {
   }
   const CliRun verbose = run_cli("-v " + morph_args(kA, kB, out), true);
   EXPECT_EQ(verbose.code, 0);
-  for (const char* word : {"map A", "map B", "certified", "overlay", "predicted", "invariants"}) {
+  for (const char* word :
+       {"map A", "map B", "init progressive", "certified", "overlay", "predicted", "invariants"}) {
     EXPECT_NE(verbose.out.find(word), std::string::npos) << word << "\n" << verbose.out;
   }
 }

@@ -179,9 +179,11 @@ Objectives (--objective), optimised with no face ever folded:
            maximise the mean cosine of the edge arcs.
   equiareal  ours (issue 10): each face's share of the sphere towards its share of the surface,
            minimising sum over faces of ln(A/T)^2 + lambda (MIPS - 2), MIPS the angle distortion
-           of the face's chord triangle, lambda lowered 0.3, 0.1, 0.03; per-vertex Newton steps,
-           each kept only if it lowers the energy. Wants more sweeps than the others (see
-           docs/sphere_map.md).
+           of the face's chord triangle, lambda lowered 0.3, 0.1, 0.03; each iteration one
+           whole-mesh step (the faces' pressure smoothed by a Laplacian) and one sweep of
+           per-vertex Newton steps, each kept only if it lowers the energy. Seconds where the
+           others take a fraction of one; large meshes want more iterations (the 48k horse:
+           1000; see docs/sphere_map.md).
 
 OUT (.obj or .ply) holds the same faces as IN after the lossless fixes, in the same order, and
 one vertex per vertex of IN (same order) at its unit vector on the sphere. It is written only

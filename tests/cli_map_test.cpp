@@ -61,14 +61,31 @@ void expect_sphere_map_of(const std::string& input, const std::string& output) {
   EXPECT_EQ(c.flipped_faces, 0);
 }
 
-const char* const kReportKeys[] = {"file",           "vertices",          "faces",
-                                   "constraints",    "iterations",        "init_iterations",
-                                   "converged",      "seconds",           "init",
-                                   "init_used",      "objective",         "certified",
-                                   "flipped_faces",  "area_sum_over_4pi", "min_face_area_ratio",
-                                   "max_norm_error", "objective_initial", "objective_final",
-                                   "area_error_max", "distortion",        "fixes",
-                                   "frame",          "init_detail",       "init_failures",
+const char* const kReportKeys[] = {"file",
+                                   "vertices",
+                                   "faces",
+                                   "constraints",
+                                   "iterations",
+                                   "init_iterations",
+                                   "converged",
+                                   "seconds",
+                                   "init",
+                                   "init_used",
+                                   "objective",
+                                   "certified",
+                                   "flipped_faces",
+                                   "area_sum_over_4pi",
+                                   "min_face_area_ratio",
+                                   "max_norm_error",
+                                   "objective_initial",
+                                   "objective_final",
+                                   "area_error_max",
+                                   "global_steps",
+                                   "distortion",
+                                   "fixes",
+                                   "frame",
+                                   "init_detail",
+                                   "init_failures",
                                    "failure"};
 
 }  // namespace
@@ -220,6 +237,9 @@ TEST(CliMap, EquiarealObjectiveIsReported) {
   EXPECT_EQ(j["objective"], "equiareal");
   EXPECT_EQ(j["certified"], true);
   EXPECT_TRUE(j["area_error_max"].is_null());
+  ASSERT_TRUE(j["global_steps"].is_number_integer());
+  EXPECT_GT(j["global_steps"].get<int>(), 0);
+  EXPECT_LE(j["global_steps"].get<int>(), 100);
   // The progressive start's mean |log2 area ratio| is 2.7 (the paper objective keeps it there).
   EXPECT_LT(j["distortion"]["area_log2_mean_abs"].get<double>(), 0.3);
 }

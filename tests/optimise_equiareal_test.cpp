@@ -19,6 +19,7 @@
 #include "spheremorph/sphere/certificate.h"
 #include "spheremorph/sphere/normalise.h"
 #include "spheremorph/sphere/sphere_init.h"
+#include "spheremorph/sphere/sphere_map.h"
 #include "spheremorph/sphere/sphere_optimise.h"
 
 namespace spheremorph {
@@ -259,6 +260,36 @@ TEST(OptimiseEquiareal, RejectsBadTargets) {
   o.targets = {SphereTarget{}};
   Eigen::MatrixX3d S = m.V;
   EXPECT_EQ(test::thrown_error([&] { optimise_area(m, S, o); }).code(), ErrorCode::InvalidArgument);
+}
+
+// map_to_sphere passes targets to the equiareal objective and refuses them with the others, which
+// would drop them silently.
+TEST(OptimiseEquiareal, MapToSphereTakesTargetsOnlyWithTheEquiarealObjective) {
+  const Mesh m = test::usable_mesh("spot_small.obj");
+  SphereMapOptions o;
+  o.objective = SphereObjective::Equiareal;
+  o.optimise.max_iterations = 100;
+  const SphereMap free = map_to_sphere(m, o);
+  EXPECT_GT(free.stats.global_steps, 0);
+  EXPECT_TRUE(free.stats.target_angle.empty());
+  SphereTarget x;
+  x.vertex = 7;
+  const Eigen::Vector3d p = free.S.row(7).transpose();
+  const Eigen::Vector3d east = Eigen::Vector3d::UnitZ().cross(p).normalized();
+  x.position = (std::cos(0.3) * p + std::sin(0.3) * east).normalized();
+  x.hard = true;
+  o.optimise.targets = {x};
+  const SphereMap map = map_to_sphere(m, o);
+  EXPECT_TRUE(map.certificate.certified);
+  EXPECT_EQ(map.stats.targets_pinned, 1);
+  ASSERT_EQ(map.stats.target_angle.size(), 1u);
+  EXPECT_EQ(map.stats.target_angle[0], 0);
+  // Pinned exactly, and the final turn towards the radial directions is skipped with targets.
+  EXPECT_TRUE(map.S.row(7) == x.position.transpose());
+  for (const SphereObjective other : {SphereObjective::Paper, SphereObjective::Area}) {
+    o.objective = other;
+    EXPECT_EQ(test::thrown_error([&] { map_to_sphere(m, o); }).code(), ErrorCode::InvalidArgument);
+  }
 }
 
 }  // namespace

@@ -68,18 +68,31 @@ TEST(SphereMapJson, HasEveryDocumentedKeyWithTheMapsValues) {
   SphereMapOptions o;
   o.init = SphereInit::Tutte;
   const json j = json::parse(json_text(sphere_map_json(m, o)));
-  for (const char* k : {"vertices",          "faces",
-                        "constraints",       "iterations",
-                        "init_iterations",   "converged",
-                        "seconds",           "init",
-                        "init_used",         "objective",
-                        "certified",         "flipped_faces",
-                        "area_sum_over_4pi", "min_face_area_ratio",
-                        "max_norm_error",    "objective_initial",
-                        "objective_final",   "area_error_max",
-                        "distortion",        "frame",
-                        "init_detail",       "folded_at_start",
-                        "init_failures",     "failure"}) {
+  for (const char* k : {"vertices",
+                        "faces",
+                        "constraints",
+                        "iterations",
+                        "init_iterations",
+                        "converged",
+                        "seconds",
+                        "init",
+                        "init_used",
+                        "objective",
+                        "certified",
+                        "flipped_faces",
+                        "area_sum_over_4pi",
+                        "min_face_area_ratio",
+                        "max_norm_error",
+                        "objective_initial",
+                        "objective_final",
+                        "area_error_max",
+                        "global_steps",
+                        "distortion",
+                        "frame",
+                        "init_detail",
+                        "folded_at_start",
+                        "init_failures",
+                        "failure"}) {
     EXPECT_TRUE(j.contains(k)) << k;
   }
   EXPECT_EQ(j["vertices"], 4);
@@ -99,6 +112,7 @@ TEST(SphereMapJson, HasEveryDocumentedKeyWithTheMapsValues) {
   EXPECT_EQ(j["objective_initial"], 0.25);
   EXPECT_EQ(j["objective_final"], 0.75);
   EXPECT_TRUE(j["area_error_max"].is_null());  // the paper objective has no area error
+  EXPECT_TRUE(j["global_steps"].is_null());    // nor whole-mesh steps
   EXPECT_EQ(j["seconds"]["normalise"], 0.001);
   EXPECT_EQ(j["seconds"]["init"], 0.002);
   EXPECT_EQ(j["seconds"]["optimise"], 0.003);

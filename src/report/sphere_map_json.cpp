@@ -29,7 +29,7 @@ json skeleton(std::int64_t vertices, std::int64_t faces, const SphereMapOptions&
   for (const char* k :
        {"flipped_faces", "failing_faces", "off_sphere_vertices", "off_sphere_ids",
         "area_sum_over_4pi", "min_face_area_ratio", "max_norm_error", "objective_initial",
-        "objective_final", "area_error_max", "distortion", "frame", "init_detail",
+        "objective_final", "area_error_max", "global_steps", "distortion", "frame", "init_detail",
         "folded_at_start", "init_failures", "failure", "failure_code"}) {
     j[k] = nullptr;
   }
@@ -76,6 +76,8 @@ Json sphere_map_json(const SphereMap& map, const SphereMapOptions& options) {
   j["objective_final"] = json_number(s.objective_final);
   j["area_error_max"] =
       options.objective == SphereObjective::Area ? json_number(s.area_error_max) : json(nullptr);
+  j["global_steps"] =
+      options.objective == SphereObjective::Equiareal ? json(s.global_steps) : json(nullptr);
   const DistortionStats& d = map.distortion;
   j["distortion"] = json{{"area_ratio_min", json_number(d.area_ratio_min)},
                          {"area_ratio_max", json_number(d.area_ratio_max)},

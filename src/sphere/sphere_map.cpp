@@ -93,6 +93,9 @@ void attempt(const Mesh& mesh, const Mesh& centred, SphereInit init,
     const EquiarealResult r = optimise_equiareal(centred, map.S, optimise);
     stats.iterations = r.iterations;
     stats.converged = r.converged;
+    stats.global_steps = r.global_steps;
+    stats.target_angle = r.target_angle;
+    stats.targets_pinned = r.targets_pinned;
   } else {
     const OptimiseResult r = optimise_paper(centred, map.S, optimise);
     stats.iterations = r.iterations;
@@ -159,6 +162,10 @@ std::string all_failed_message(const std::vector<SphereInitFailure>& failures) {
 
 SphereMap map_to_sphere(const Mesh& mesh, const SphereMapOptions& options) {
   if (options.init == SphereInit::Auto) check_fallback_order(options);
+  if (!options.optimise.targets.empty() && options.objective != SphereObjective::Equiareal)
+    throw Error(ErrorCode::InvalidArgument,
+                std::string("map_to_sphere: targets are for the equiareal objective only, not ") +
+                    sphere_objective_name(options.objective));
   SphereMap blank;
   SphereMapStats& counts = blank.stats;
   counts.vertices = mesh.V.rows();

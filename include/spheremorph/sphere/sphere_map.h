@@ -101,6 +101,11 @@ struct SphereMapStats {
   double objective_initial = 0;      ///< paper objective of the initial map (mean cosine)
   double objective_final = 0;        ///< and of the result
   double area_error_max = -1;        ///< objective area only: largest relative face-area deviation
+  int global_steps = 0;              ///< objective equiareal only: whole-mesh steps taken
+  /// Objective equiareal with optimise.targets only: per target, the angle (radians) from its
+  /// vertex to its position at the end; and how many hard targets are held exactly there.
+  std::vector<double> target_angle;
+  int targets_pinned = 0;
   /// The normalisation, then the attempt that served (failed attempts: init_failures).
   double seconds_normalise = 0, seconds_init = 0, seconds_optimise = 0, seconds_certify = 0;
 };
@@ -132,7 +137,9 @@ struct SphereMap {
 ///        range, a mesh the initialiser finds unusable, a negative option
 ///        (laplace_max_iterations when laplace is to run, also in fallback_order, checked before
 ///        any work; optimise.max_iterations, tolerance or floor_fraction for the area and
-///        equiareal objectives), or with Auto an empty fallback_order or one that names Auto.
+///        equiareal objectives), with Auto an empty fallback_order or one that names Auto, or
+///        optimise.targets with an objective other than equiareal (or a bad target: see
+///        optimise_equiareal).
 /// \throw Error(ZeroArea) when the total area is zero.
 /// \throw Error(Internal) when the tutte initialiser meets a mesh that is not usable.
 /// \throw Error(TooLarge) (thermal init) for 2^31 or more vertices.

@@ -2,9 +2,12 @@
 // straight out of the initialiser, close to the radial directions, deterministic.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cstring>
+#include <vector>
 
 #include "helpers.h"
+#include "spheremorph/core/errors.h"
 #include "spheremorph/sphere/certificate.h"
 #include "spheremorph/sphere/normalise.h"
 #include "spheremorph/sphere/sphere_init.h"
@@ -48,6 +51,35 @@ TEST(ProgressiveInit, IsDeterministic) {
   const Mesh m = centred_mesh(usable_mesh("hand.obj"));
   const InitResult a = progressive_init(m), b = progressive_init(m);
   EXPECT_EQ(0, std::memcmp(a.S.data(), b.S.data(), sizeof(double) * a.S.size()));
+}
+
+// Coarse to fine: the hook sees each level once, in order, as a closed genus-0 mesh whose map is
+// fold-free; a map it changes is taken back; a map it folds fails the init.
+TEST(ProgressiveInit, LevelHookSeesEachLevelAndItsMapIsTakenBack) {
+  const Mesh m = centred_mesh(usable_mesh("spot_small.obj"));
+  ProgressiveInitOptions o;
+  o.levels = {10, 100, 400};
+  o.towards_directions = false;
+  std::vector<Eigen::Index> seen;
+  o.at_level = [&](const Mesh& partial, Eigen::MatrixX3d& S) {
+    seen.push_back(partial.V.rows());
+    EXPECT_EQ(partial.V.rows() - 3 * partial.F.rows() / 2 + partial.F.rows(), 2);  // V - E + F
+    EXPECT_EQ(S.rows(), partial.V.rows());
+    EXPECT_EQ(count_folded_faces(partial.F, S), 0);
+    // A rotation of the whole level keeps it fold-free; the refinement carries it on.
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    S = (S * R.transpose()).eval();
+  };
+  const InitResult turned = progressive_init(m, o);
+  EXPECT_EQ(seen, (std::vector<Eigen::Index>{10, 100, 400}));
+  EXPECT_TRUE(certify_sphere_map(m.F, turned.S).certified);
+  o.at_level = nullptr;
+  const InitResult plain = progressive_init(m, o);
+  EXPECT_FALSE(turned.S == plain.S);
+
+  o.levels = {100};
+  o.at_level = [](const Mesh&, Eigen::MatrixX3d& S) { S.col(0) *= -1; };  // a mirror folds all
+  EXPECT_EQ(test::thrown_error([&] { progressive_init(m, o); }).code(), ErrorCode::MapFailed);
 }
 
 }  // namespace

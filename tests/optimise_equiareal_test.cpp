@@ -292,5 +292,33 @@ TEST(OptimiseEquiareal, MapToSphereTakesTargetsOnlyWithTheEquiarealObjective) {
   }
 }
 
+// From the progressive start, map_to_sphere optimises the coarser levels of its hierarchy first
+// (250 vertices or more, each twice the last) and then the whole mesh with a third of the
+// iterations. On wingnut (3,047 vertices: levels 380, 761, 1523) that ends far less distorted
+// than the whole mesh alone from the same start with all the iterations (measured: median |log2|
+// 0.047 against 0.32).
+TEST(OptimiseEquiareal, CoarseToFineFromTheProgressiveStartBeatsTheWholeMeshAlone) {
+  const Mesh mesh = test::usable_mesh("wingnut.obj");
+  SphereMapOptions o;
+  o.init = SphereInit::Progressive;
+  o.objective = SphereObjective::Equiareal;
+  const SphereMap map = map_to_sphere(mesh, o);
+  EXPECT_TRUE(map.certificate.certified);
+  EXPECT_EQ(map.stats.equiareal_levels, 3);
+  EXPECT_LE(map.stats.iterations, 100);
+
+  const Mesh m = centred_mesh(mesh);
+  Eigen::MatrixX3d alone = progressive_init(m).S;
+  optimise_equiareal(m, alone);
+  const DistortionStats d = map.distortion, a = map_distortion(m, alone);
+  std::printf(
+      "wingnut: coarse to fine median |log2| %.3f, angle %.1f; whole mesh alone %.3f, %.1f\n",
+      d.area_log2_median_abs, d.angle_error_mean_deg, a.area_log2_median_abs,
+      a.angle_error_mean_deg);
+  EXPECT_LT(d.area_log2_median_abs, 0.1);
+  EXPECT_LT(d.area_log2_median_abs, 0.5 * a.area_log2_median_abs);
+  EXPECT_EQ(d.faces_under_1pct, 0);
+}
+
 }  // namespace
 }  // namespace spheremorph

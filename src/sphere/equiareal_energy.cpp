@@ -16,6 +16,8 @@ namespace {
 
 using Vec3 = Eigen::Vector3d;
 
+constexpr double kAreaFloor = 1e-6;
+
 Vec3 row(const Eigen::MatrixX3d& S, int v) { return S.row(v).transpose(); }
 
 /// The two terms of face (p, a, b) with target area T and cotangents w (at p, a, b): ln(A / T)
@@ -90,9 +92,22 @@ EquiarealProblem make_equiareal_problem(const Mesh& centred, const VertexRings& 
     const auto i = static_cast<std::size_t>(f);
     const Vec3 x[3] = {row(centred.V, centred.F(f, 0)), row(centred.V, centred.F(f, 1)),
                        row(centred.V, centred.F(f, 2))};
-    const double twice_area = (x[1] - x[0]).cross(x[2] - x[0]).norm();
-    pr.target[i] = 0.5 * twice_area;
+    pr.target[i] = 0.5 * (x[1] - x[0]).cross(x[2] - x[0]).norm();
     total += pr.target[i];
+  }
+  // A usable mesh has no zero-area face; a coarse level of the progressive hierarchy (whose
+  // collapses look at the connectivity only) may have near-degenerate ones: their targets and
+  // cotangents are taken at a floor of kAreaFloor of the mean face.
+  const double floor = kAreaFloor * total / static_cast<double>(std::max<Eigen::Index>(nf, 1));
+  for (Eigen::Index f = 0; f < nf; ++f) {
+    const auto i = static_cast<std::size_t>(f);
+    const Vec3 x[3] = {row(centred.V, centred.F(f, 0)), row(centred.V, centred.F(f, 1)),
+                       row(centred.V, centred.F(f, 2))};
+    if (pr.target[i] < floor) {
+      total += floor - pr.target[i];
+      pr.target[i] = floor;
+    }
+    const double twice_area = 2 * pr.target[i];
     for (int k = 0; k < 3; ++k) {
       // cot of the angle at corner k: (u · w) / |u × w| for its two edges u, w.
       const Vec3 u = x[(k + 1) % 3] - x[k], w = x[(k + 2) % 3] - x[k];

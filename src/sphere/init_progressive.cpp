@@ -24,6 +24,7 @@
 #include "sphere/sphere_rings.h"
 #include "spheremorph/core/errors.h"
 #include "spheremorph/core/predicates.h"
+#include "spheremorph/sphere/certificate.h"
 #include "spheremorph/sphere/sphere_init.h"
 
 namespace spheremorph {
@@ -145,6 +146,36 @@ struct Hierarchy {
     vertex_alive[static_cast<std::size_t>(u)] = 1;
   }
 };
+
+/// The mesh refined so far and its map, for ProgressiveInitOptions::at_level; `ids` receives the
+/// original id of each of its vertices.
+Mesh partial_mesh(const Hierarchy& h, const Mesh& centred, const Eigen::MatrixX3d& S,
+                  std::vector<int>& ids, Eigen::MatrixX3d& partial_S) {
+  std::vector<int> index(h.vertex_alive.size(), -1);
+  ids.clear();
+  for (std::size_t v = 0; v < h.vertex_alive.size(); ++v) {
+    if (!h.vertex_alive[v]) continue;
+    index[v] = static_cast<int>(ids.size());
+    ids.push_back(static_cast<int>(v));
+  }
+  Mesh m;
+  m.V.resize(static_cast<Eigen::Index>(ids.size()), 3);
+  partial_S.resize(m.V.rows(), 3);
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    m.V.row(static_cast<Eigen::Index>(k)) = centred.V.row(ids[k]);
+    partial_S.row(static_cast<Eigen::Index>(k)) = S.row(ids[k]);
+  }
+  std::vector<Face> faces;
+  for (std::size_t f = 0; f < h.faces.size(); ++f) {
+    if (h.face_alive[f]) faces.push_back(h.faces[f]);
+  }
+  m.F.resize(static_cast<Eigen::Index>(faces.size()), 3);
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    for (int k = 0; k < 3; ++k)
+      m.F(static_cast<Eigen::Index>(f), k) = index[static_cast<std::size_t>(faces[f][k])];
+  }
+  return m;
+}
 
 bool all_positive(const Eigen::Vector3d& p, const std::vector<std::array<int, 2>>& pairs,
                   const Eigen::MatrixX3d& S) {
@@ -283,6 +314,9 @@ InitResult progressive_init(const Mesh& centred, const ProgressiveInitOptions& o
 
   // Refine: undo the collapses, newest first.
   int faces_alive = 4;
+  std::size_t next_level = 0;
+  std::vector<int> partial_ids;
+  Eigen::MatrixX3d partial_S;
   for (std::size_t i = collapses.size(); i-- > 0;) {
     const Collapse& c = collapses[i];
     h.restore(c);
@@ -325,8 +359,9 @@ InitResult progressive_init(const Mesh& centred, const ProgressiveInitOptions& o
         detail::move_towards(x, middle.normalized(), S, pairs_x.data(), pairs_x.size(), floor,
                              nullptr, 1.0);
       }
-      detail::move_towards(x, targets.row(x).transpose(), S, pairs_x.data(), pairs_x.size(), floor,
-                           nullptr, 1.0);
+      if (options.towards_directions)
+        detail::move_towards(x, targets.row(x).transpose(), S, pairs_x.data(), pairs_x.size(),
+                             floor, nullptr, 1.0);
     };
     relax(u, pairs_u);
     h.neighbours(u, ring);
@@ -334,8 +369,24 @@ InitResult progressive_init(const Mesh& centred, const ProgressiveInitOptions& o
       h.pairs(x, pairs_x);
       relax(x, pairs_x);
     }
-    detail::move_towards(u, targets.row(u).transpose(), S, pairs_u.data(), pairs_u.size(), floor,
-                         nullptr, 1.0);
+    if (options.towards_directions)
+      detail::move_towards(u, targets.row(u).transpose(), S, pairs_u.data(), pairs_u.size(), floor,
+                           nullptr, 1.0);
+    const int restored = n - static_cast<int>(i);
+    while (next_level < options.levels.size() && options.levels[next_level] < restored)
+      ++next_level;
+    if (options.at_level && next_level < options.levels.size() &&
+        options.levels[next_level] == restored) {
+      ++next_level;
+      const Mesh partial = partial_mesh(h, centred, S, partial_ids, partial_S);
+      options.at_level(partial, partial_S);
+      if (partial_S.rows() != partial.V.rows() || count_folded_faces(partial.F, partial_S) > 0)
+        throw Error(ErrorCode::MapFailed, "progressive: the map at level " +
+                                              std::to_string(restored) +
+                                              " vertices came back folded or resized");
+      for (std::size_t k = 0; k < partial_ids.size(); ++k)
+        S.row(partial_ids[k]) = partial_S.row(static_cast<Eigen::Index>(k));
+    }
     if (options.progress && i % 65536 == 0) {
       options.progress("init", 0.5 + 0.5 * (collapses.size() - i) / collapses.size(),
                        "refined to " + std::to_string(n - static_cast<int>(i)) + " vertices");

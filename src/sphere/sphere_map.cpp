@@ -18,7 +18,45 @@ namespace {
 
 using detail::seconds_since;
 
-InitResult initial_map(const Mesh& centred, SphereInit init, const SphereMapOptions& options) {
+// Coarse to fine for the equiareal objective from the progressive start: the hierarchy's levels
+// of kCoarsestLevel vertices or more, each kLevelFactor times the last, below #V. With N =
+// optimise.max_iterations, the coarsest level gets N iterations, each finer one N / 6 and the whole
+// mesh (attempt) N / 3. Measured (issue 10, one thread, N = 300): the horse 0.099 median |log2
+// area ratio| in 24 s against 0.475 in 40 s on the whole mesh alone, human_man 0.146 in 1.9 s
+// against 0.158 in 6 s, wingnut 0.068 against 0.324; a coarsest level of 1000 vertices left
+// human_man at 0.49 (its limbs are a few vertices wide there).
+constexpr int kCoarsestLevel = 250;
+constexpr int kLevelFactor = 2;
+
+int level_iterations(int max_iterations, bool coarsest) {
+  return coarsest ? max_iterations : max_iterations / 6;
+}
+
+/// Sets up `o` to optimise each level of the progressive hierarchy; `levels` counts those run.
+void equiareal_levels(const Mesh& centred, const SphereMapOptions& options,
+                      ProgressiveInitOptions& o, int& levels) {
+  if (options.optimise.max_iterations <= 0) return;
+  for (Eigen::Index level = centred.V.rows() / kLevelFactor; level >= kCoarsestLevel;
+       level /= kLevelFactor)
+    o.levels.insert(o.levels.begin(), static_cast<int>(level));
+  o.towards_directions = false;
+  o.at_level = [&options, &levels, count = o.levels.size()](const Mesh& partial,
+                                                            Eigen::MatrixX3d& S) {
+    OptimiseOptions level = options.optimise;
+    level.targets.clear();  // they name vertices of the whole mesh: its run takes them
+    level.progress = nullptr;
+    level.max_iterations = level_iterations(options.optimise.max_iterations, levels == 0);
+    report_progress(options.progress, "init", -1,
+                    "equiareal on level " + std::to_string(levels + 1) + " of " +
+                        std::to_string(count) + ": " + std::to_string(partial.V.rows()) +
+                        " vertices, " + std::to_string(level.max_iterations) + " iterations");
+    optimise_equiareal(partial, S, level);
+    ++levels;
+  };
+}
+
+InitResult initial_map(const Mesh& centred, SphereInit init, const SphereMapOptions& options,
+                       int& levels) {
   switch (init) {
     case SphereInit::Laplace: {
       LaplaceInitOptions o;
@@ -34,6 +72,8 @@ InitResult initial_map(const Mesh& centred, SphereInit init, const SphereMapOpti
     case SphereInit::Progressive: {
       ProgressiveInitOptions o;
       o.progress = options.progress;
+      if (options.objective == SphereObjective::Equiareal)
+        equiareal_levels(centred, options, o, levels);
       return progressive_init(centred, o);
     }
     case SphereInit::Tutte:
@@ -68,7 +108,8 @@ void attempt(const Mesh& mesh, const Mesh& centred, SphereInit init,
              const SphereMapOptions& options, SphereMap& map) {
   SphereMapStats& stats = map.stats;
   auto start = std::chrono::steady_clock::now();
-  InitResult initial = initial_map(centred, init, options);
+  int levels = 0;  // coarse-to-fine levels optimised (equiareal from the progressive start)
+  InitResult initial = initial_map(centred, init, options, levels);
   stats.seconds_init = seconds_since(start);
   stats.init_iterations = initial.iterations;
   stats.init_detail = initial.detail;
@@ -90,7 +131,9 @@ void attempt(const Mesh& mesh, const Mesh& centred, SphereInit init,
     stats.converged = r.converged;
     stats.area_error_max = r.area_error_max;
   } else if (options.objective == SphereObjective::Equiareal) {
+    if (levels > 0) optimise.max_iterations /= 3;
     const EquiarealResult r = optimise_equiareal(centred, map.S, optimise);
+    stats.equiareal_levels = levels;
     stats.iterations = r.iterations;
     stats.converged = r.converged;
     stats.global_steps = r.global_steps;

@@ -8,7 +8,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <string>
+#include <vector>
 
 #include "spheremorph/core/mesh.h"
 #include "spheremorph/core/progress.h"
@@ -78,6 +80,17 @@ InitResult tutte_init(const Mesh& centred, const TutteInitOptions& options = {})
 
 struct ProgressiveInitOptions {
   ProgressFn progress;
+  /// Coarse to fine: when the refinement has restored `levels[k]` vertices (ascending; counts
+  /// of at least 4 and below #V), `at_level` gets the mesh refined so far (the alive vertices at
+  /// their positions in `centred`, renumbered in increasing order of their ids, and the alive
+  /// faces in increasing order of theirs) and its map, which it may change if every face stays
+  /// positive under the exact predicate (checked: Error(MapFailed) otherwise).
+  std::vector<int> levels;
+  std::function<void(const Mesh& partial, Eigen::MatrixX3d& S)> at_level;
+  /// Each restored vertex and its neighbours move towards the middle of their rings and then
+  /// towards their own directions (the paper objective's targets); false: only the first, for a
+  /// map that `at_level` optimises for another objective.
+  bool towards_directions = true;
 };
 
 /// Ours (`progressive`), the default: the radial projection when it is already a bijection (the

@@ -102,6 +102,9 @@ struct SphereMapStats {
   double objective_final = 0;        ///< and of the result
   double area_error_max = -1;        ///< objective area only: largest relative face-area deviation
   int global_steps = 0;              ///< objective equiareal only: whole-mesh steps taken
+  /// Objective equiareal from the progressive start: the coarser levels of its hierarchy that were
+  /// optimised before the whole mesh (0: none, e.g. when the start is the radial projection).
+  int equiareal_levels = 0;
   /// Objective equiareal with optimise.targets only: per target, the angle (radians) from its
   /// vertex to its position at the end; and how many hard targets are held exactly there.
   std::vector<double> target_angle;

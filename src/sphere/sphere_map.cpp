@@ -23,7 +23,7 @@ using detail::seconds_since;
 // optimise.max_iterations, the coarsest level gets N iterations, each finer one N / 6 and the whole
 // mesh (attempt) N / 3. Measured (issue 10, one thread, N = 300): the horse 0.099 median |log2
 // area ratio| in 24 s against 0.475 in 40 s on the whole mesh alone, human_man 0.146 in 1.9 s
-// against 0.158 in 6 s, wingnut 0.068 against 0.324; a coarsest level of 1000 vertices left
+// against 0.158 in 6 s, wingnut 0.047 against 0.324; a coarsest level of 1000 vertices left
 // human_man at 0.49 (its limbs are a few vertices wide there).
 constexpr int kCoarsestLevel = 250;
 constexpr int kLevelFactor = 2;

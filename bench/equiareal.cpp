@@ -51,15 +51,6 @@ const char* const kMeshes[] = {
     "plane.obj",      "armadillo.obj", "horse.ply",
 };
 
-/// Choi's linear spherical conformal map on the same mesh (issue 3: Octave, 2 cores), seconds.
-double choi_seconds(const std::string& file) {
-  if (file == "spot_small.obj") return 0.027;
-  if (file == "spot.obj") return 0.081;
-  if (file == "armadillo.obj") return 0.37;
-  if (file == "horse.ply") return 1.30;
-  return -1;
-}
-
 struct Run {
   bool failed = false;
   std::string note;
@@ -188,7 +179,7 @@ int main(int argc, char** argv) {
                 e.d.faces_under_1pct == 0;
     v.angle = !e.failed && !v.area.failed &&
               e.d.chord_angle_error_mean_deg <= v.area.d.chord_angle_error_mean_deg;
-    const double choi = choi_seconds(file);
+    const double choi = bench::choi_seconds(file);
     v.has_choi = choi > 0;
     v.choi = !e.failed && choi > 0 && e.seconds <= choi;
     v.baselines = !e.failed && baseline > 0 && e.seconds <= kBaselinesTarget * baseline;

@@ -248,26 +248,13 @@ const Row* default_row(const std::vector<Row>& rows, const std::string& model) {
 }
 
 void print_anchors(const std::vector<Row>& rows) {
-  struct Anchor {
-    const char* what;
-    const char* model;  ///< our stand-in
-    double seconds;
-    const char* note;
-  };
-  const Anchor anchors[] = {
-      {"spot_small 829 v", "spot_small", 0.027, ""},
-      {"spot 2930 v", "spot", 0.081, ""},
-      {"armadillo 14587 v", "armadillo", 0.37, ""},
-      {"horse 48485 v", "horse", 1.30, "Choi: 1129 flipped faces"},
-      {"head bust 134k v", "cat x2", 4.55, "ours: cat x2 stands in"},
-  };
   std::printf(
       "\nChoi's linear spherical conformal map (Octave, 2 cores; issue 3) against ours (init "
       "%s):\n",
       sphere_init_name(SphereMapOptions{}.init));
   std::printf("%-19s %9s %-13s %9s %9s %9s %7s  %s\n", "anchor", "Choi s", "ours", "#vertices",
               "ours s", "ours/Choi", "flipped", "note");
-  for (const Anchor& a : anchors) {
+  for (const bench::ChoiAnchor& a : bench::kChoiAnchors) {
     const Row* r = default_row(rows, a.model);
     if (!r) {
       std::printf("%-19s %9.3f %-13s %9s %9s %9s %7s  %s\n", a.what, a.seconds, a.model, "-",

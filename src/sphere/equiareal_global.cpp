@@ -1,7 +1,6 @@
 // equiareal_global.cpp: the whole-mesh step of the equiareal optimisation (see equiareal_global.h).
 #include "sphere/equiareal_global.h"
 
-#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <vector>
 
@@ -24,12 +23,7 @@ bool positive(const Eigen::MatrixX3d& S, const Eigen::MatrixX3i& F, Eigen::Index
 
 }  // namespace
 
-struct GlobalStep::Factor {
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
-};
-
-GlobalStep::GlobalStep(const Mesh& centred, const EquiarealProblem& pr)
-    : factor_(std::make_unique<Factor>()) {
+void prepare_global_step(const Mesh& centred, const EquiarealProblem& pr, GlobalStep& step) {
   const Eigen::Index n = centred.V.rows();
   std::vector<Eigen::Triplet<double>> t;
   t.reserve(static_cast<std::size_t>(centred.F.rows()) * 6 + static_cast<std::size_t>(n));
@@ -48,15 +42,13 @@ GlobalStep::GlobalStep(const Mesh& centred, const EquiarealProblem& pr)
   for (Eigen::Index v = 0; v < n; ++v) t.emplace_back(v, v, (1 + kShift) * diagonal(v));
   Eigen::SparseMatrix<double> L(n, n);
   L.setFromTriplets(t.begin(), t.end());
-  factor_->ldlt.compute(L);
-  ok_ = factor_->ldlt.info() == Eigen::Success;
+  step.preconditioner.compute(L);
+  step.ok = step.preconditioner.info() == Eigen::Success;
 }
 
-GlobalStep::~GlobalStep() = default;
-
-bool GlobalStep::take(const EquiarealProblem& pr, const Eigen::MatrixX3i& F, Eigen::MatrixX3d& S,
-                      double lambda, EquiarealTotals& totals) {
-  if (!ok_) return false;
+bool take_global_step(const EquiarealProblem& pr, const Eigen::MatrixX3i& F, Eigen::MatrixX3d& S,
+                      double lambda, GlobalStep& step, EquiarealTotals& totals) {
+  if (!step.ok) return false;
   const Eigen::Index n = S.rows();
   Eigen::MatrixX3d G(n, 3);
 #pragma omp parallel for schedule(static) if (n >= 4096)
@@ -67,7 +59,7 @@ bool GlobalStep::take(const EquiarealProblem& pr, const Eigen::MatrixX3i& F, Eig
     if (!g.allFinite()) g.setZero();
     G.row(v) = g.transpose();
   }
-  Eigen::MatrixX3d D = -factor_->ldlt.solve(G);
+  Eigen::MatrixX3d D = -step.preconditioner.solve(G);
   for (Eigen::Index v = 0; v < n; ++v) {
     const Eigen::Vector3d p = S.row(v).transpose();
     Eigen::Vector3d d = D.row(v).transpose();
@@ -79,8 +71,8 @@ bool GlobalStep::take(const EquiarealProblem& pr, const Eigen::MatrixX3i& F, Eig
 
   const double before = totals.value(lambda);
   Eigen::MatrixX3d candidate(n, 3);
-  for (int k = 0; k < kBacktracks; ++k, alpha_ *= 0.5) {
-    candidate = (S + alpha_ * D).rowwise().normalized();
+  for (int k = 0; k < kBacktracks; ++k, step.alpha *= 0.5) {
+    candidate = (S + step.alpha * D).rowwise().normalized();
     for (std::size_t t = 0; t < pr.targets.size(); ++t)
       if (pr.pinned[t]) candidate.row(pr.targets[t].vertex) = S.row(pr.targets[t].vertex);
     std::int64_t folded = 0;
@@ -92,11 +84,11 @@ bool GlobalStep::take(const EquiarealProblem& pr, const Eigen::MatrixX3i& F, Eig
     if (after.value(lambda) < before) {
       S = candidate;
       totals = after;
-      alpha_ *= 2;
+      step.alpha *= 2;
       return true;
     }
   }
-  alpha_ = kRestart;
+  step.alpha = kRestart;
   return false;
 }
 

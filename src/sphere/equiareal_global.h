@@ -16,31 +16,25 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <memory>
+#include <Eigen/SparseCholesky>
 
 #include "sphere/equiareal_energy.h"
 #include "spheremorph/core/mesh.h"
 
 namespace spheremorph::detail {
 
-class GlobalStep {
- public:
-  /// Factors the preconditioner of `centred` (its cotangents, as in `pr`).
-  GlobalStep(const Mesh& centred, const EquiarealProblem& pr);
-  ~GlobalStep();
-  GlobalStep(const GlobalStep&) = delete;
-  GlobalStep& operator=(const GlobalStep&) = delete;
-
-  /// One step on S, `totals` those of S at entry and updated. False when no step was found (S is
-  /// unchanged) or the factorisation failed.
-  bool take(const EquiarealProblem& pr, const Eigen::MatrixX3i& F, Eigen::MatrixX3d& S,
-            double lambda, EquiarealTotals& totals);
-
- private:
-  struct Factor;
-  std::unique_ptr<Factor> factor_;
-  bool ok_ = false;
-  double alpha_ = 1;  ///< the step length to try first
+struct GlobalStep {
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> preconditioner;  ///< factored
+  bool ok = false;   ///< the factorisation succeeded
+  double alpha = 1;  ///< the step length to try first
 };
+
+/// Factors the preconditioner of `centred` (its cotangents, as in `pr`).
+void prepare_global_step(const Mesh& centred, const EquiarealProblem& pr, GlobalStep& step);
+
+/// One step on S, `totals` those of S at entry and updated. False when no step was found (S is
+/// unchanged) or the factorisation had failed.
+bool take_global_step(const EquiarealProblem& pr, const Eigen::MatrixX3i& F, Eigen::MatrixX3d& S,
+                      double lambda, GlobalStep& step, EquiarealTotals& totals);
 
 }  // namespace spheremorph::detail

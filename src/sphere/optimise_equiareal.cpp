@@ -42,7 +42,6 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -131,7 +130,8 @@ EquiarealResult optimise_equiareal(const Mesh& centred, Eigen::MatrixX3d& S,
   EquiarealProblem pr = detail::make_equiareal_problem(centred, sweeps.rings, options.targets);
   const auto faces = static_cast<double>(centred.F.rows());
   const double floor = detail::orientation_floor(options.floor_fraction, faces);
-  std::optional<detail::GlobalStep> global;  // factored at the first iteration, if there is one
+  detail::GlobalStep global;  // factored at the first iteration, if there is one
+  bool prepared = false;
 
   EquiarealResult result;
   result.constraints = sweeps.constraints;
@@ -145,8 +145,11 @@ EquiarealResult optimise_equiareal(const Mesh& centred, Eigen::MatrixX3d& S,
   for (int sweep = 0; sweep < options.max_iterations; ++sweep) {
     const double lambda = kLambda[stage];
     const double before = t.value(lambda);
-    if (!global) global.emplace(centred, pr);
-    if (global->take(pr, centred.F, S, lambda, t)) ++result.global_steps;
+    if (!prepared) {
+      detail::prepare_global_step(centred, pr, global);
+      prepared = true;
+    }
+    if (detail::take_global_step(pr, centred.F, S, lambda, global, t)) ++result.global_steps;
     const std::int64_t moved =
         detail::sweep_colour_classes(sweeps.colouring, detail::kParallelEquiarealClass,
                                      [&](int v) { return relax_vertex(pr, S, v, lambda, floor); });

@@ -28,10 +28,6 @@ using detail::seconds_since;
 constexpr int kCoarsestLevel = 250;
 constexpr int kLevelFactor = 2;
 
-int level_iterations(int max_iterations, bool coarsest) {
-  return coarsest ? max_iterations : max_iterations / 6;
-}
-
 /// Sets up `o` to optimise each level of the progressive hierarchy; `levels` counts those run.
 void equiareal_levels(const Mesh& centred, const SphereMapOptions& options,
                       ProgressiveInitOptions& o, int& levels) {
@@ -45,7 +41,8 @@ void equiareal_levels(const Mesh& centred, const SphereMapOptions& options,
     OptimiseOptions level = options.optimise;
     level.targets.clear();  // they name vertices of the whole mesh: its run takes them
     level.progress = nullptr;
-    level.max_iterations = level_iterations(options.optimise.max_iterations, levels == 0);
+    level.max_iterations = levels == 0 ? options.optimise.max_iterations  // the coarsest
+                                       : options.optimise.max_iterations / 6;
     report_progress(options.progress, "init", -1,
                     "equiareal on level " + std::to_string(levels + 1) + " of " +
                         std::to_string(count) + ": " + std::to_string(partial.V.rows()) +

@@ -34,10 +34,11 @@ find_package(CLI11 REQUIRED)
 find_package(OpenMP REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GMP REQUIRED IMPORTED_TARGET gmp gmpxx)
+find_package(Qhull REQUIRED)  # Qhull::qhull_r, the reentrant C library (convex hulls, features/)
 
 # One folder per stage of the pipeline (docs/architecture.md); each stage includes only the
-# stages before it: core <- io <- prepare <- sphere <- overlay <- morph <- report (<- app).
-set(SPHEREMORPH_STAGES core io prepare sphere overlay morph report)
+# stages before it: core <- io <- prepare <- sphere <- features <- overlay <- morph <- report (<- app).
+set(SPHEREMORPH_STAGES core io prepare sphere features overlay morph report)
 set(SPHEREMORPH_SOURCES)
 foreach(stage ${SPHEREMORPH_STAGES})
   file(GLOB stage_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${stage}/*.cpp)
@@ -54,11 +55,11 @@ target_include_directories(spheremorph PUBLIC
 target_link_libraries(spheremorph
   # Reports are nlohmann::ordered_json values (report/json.h), so the JSON headers are public.
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE TinyGLTF::TinyGLTF PkgConfig::GMP OpenMP::OpenMP_CXX)
+  PRIVATE TinyGLTF::TinyGLTF PkgConfig::GMP Qhull::qhull_r OpenMP::OpenMP_CXX)
 target_compile_options(spheremorph PRIVATE -Wall -Wextra)
 target_compile_definitions(spheremorph PRIVATE SPHEREMORPH_VERSION="${PROJECT_VERSION}")
 
-add_executable(spheremorph_cli app/main.cpp app/check.cpp app/repair.cpp app/convert.cpp app/describe.cpp app/input_output.cpp app/map.cpp app/morph.cpp)
+add_executable(spheremorph_cli app/main.cpp app/check.cpp app/repair.cpp app/convert.cpp app/describe.cpp app/input_output.cpp app/map.cpp app/features.cpp app/landmarks.cpp app/morph.cpp)
 target_include_directories(spheremorph_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/app)
 set_target_properties(spheremorph_cli PROPERTIES OUTPUT_NAME spheremorph)
 target_link_libraries(spheremorph_cli PRIVATE spheremorph CLI11::CLI11 nlohmann_json::nlohmann_json)

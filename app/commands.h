@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "log.h"
+#include "spheremorph/features/features.h"
 #include "spheremorph/io/io.h"
 #include "spheremorph/morph/morph.h"
 #include "spheremorph/prepare/repair.h"
@@ -63,10 +64,17 @@ struct MapArgs {
 };
 int run_map(const MapArgs& args, const ReadOptions& read, const Log& log);
 
+struct FeaturesArgs {
+  std::string input, output, json;
+  FeatureOptions options;
+};
+int run_features(const FeaturesArgs& args, const ReadOptions& read, const Log& log);
+
 struct MorphArgs {
   std::string input_a, input_b, output, report;
   std::string features = feature_mode_name(MorphOptions{}.features);
-  int frames = 0;  ///< in-between OBJ files (0: none; else >= 2, with frames_dir)
+  std::string landmarks;  ///< the --landmarks file, "" when none
+  int frames = 0;         ///< in-between OBJ files (0: none; else >= 2, with frames_dir)
   std::string frames_dir;
   /// The merged mesh's face budget (OverlayOptions::max_faces; 0: none). For morph this is what
   /// --max-faces means, wherever it is written: main.cpp moves a global --max-faces here.

@@ -7,6 +7,7 @@
 
 #include "commands.h"
 #include "exit_codes.h"
+#include "numbers.h"
 
 using namespace spheremorph;
 using namespace spheremorph::cli;
@@ -193,6 +194,48 @@ A one-line summary goes to stderr; progress too for runs longer than half a seco
 --quiet).
 )" + kFooter);
 
+  FeaturesArgs features;
+  CLI::App* features_cmd = app.add_subcommand(
+      "features",
+      "Find the feature regions and feature points of a usable mesh (paper section 5); write "
+      "OUT.ply with each vertex's concavity, region and colour");
+  features_cmd->add_option("IN", features.input, "Input mesh (must be usable: see 'check')")
+      ->required();
+  features_cmd->add_option("-o,--output", features.output, "Output mesh (.ply)")->required();
+  features_cmd->add_option("--json", features.json,
+                           "Write the regions, the region graph and the feature points as JSON");
+  FeatureOptions& fo = features.options;
+  // A number option of `features` with its range and its default in the help.
+  const auto add_range = [features_cmd](const char* name, double& value, const std::string& help,
+                                        double lo, double hi, int digits, const char* type) {
+    features_cmd->add_option(name, value, help + " (default " + fixed(value, digits) + ")")
+        ->check(CLI::Range(lo, hi))
+        ->type_name(type);
+  };
+  add_range("--concavity-threshold", fo.concavity_threshold,
+            "A vertex deeper than this x sqrt(area) under the convex hull seeds a concave region",
+            1e-6, 0.999999, 3, "X");
+  add_range("--crease-angle", fo.crease_angle_deg,
+            "Faces whose normals differ by more than this many degrees are a crease that no "
+            "region crosses",
+            1e-6, 180.0, 0, "DEG");
+  add_range("--min-region", fo.min_region_share,
+            "Regions under this share of the area merge into a neighbour", 0.0, 0.999999, 4, "X");
+  features_cmd->footer(R"(
+IN is read and given the lossless fixes only (see 'check'); a mesh that is still not usable is
+refused (exit 1).
+The concavity intensity of a vertex is its distance to the convex hull of the mesh (Qhull); a
+concave region grows from vertices deeper than the threshold over neighbours at least half as
+deep; the convex regions are the pieces between them; creases cut both; small regions merge into
+the neighbour with the longest shared boundary. The region graph joins regions that touch, with
+the geodesic distance (heat method) between their centroids; the reduced graph keeps the short
+edges and a minimum spanning tree. Feature points are the extrema of the concavity within 5% of
+sqrt(area) in their region: concave points (deepest) and convex tips (on the hull, the farthest
+from the centroid). docs/features.md has every choice and the JSON keys.
+OUT.ply (binary) has the prepared mesh's vertices and faces with the vertex properties
+'concavity' (float, in the mesh's units), 'region' (int, 0 the largest) and red/green/blue.
+)" + std::string(kFooter));
+
   MorphArgs morph;
   CLI::App* morph_cmd = app.add_subcommand(
       "morph",
@@ -204,9 +247,15 @@ A one-line summary goes to stderr; progress too for runs longer than half a seco
   morph_cmd->add_option("-o,--output", morph.output, "Output morph (.glb)")->required();
   morph_cmd
       ->add_option("--features", morph.features,
-                   "Feature alignment: off (the default; 'auto' comes with the feature stage)")
+                   "Feature correspondence: " + kFeatureModeNames.list() + " (default " +
+                       morph.features + ")")
       ->check(CLI::IsMember(kFeatureModeNames.names()))
       ->type_name("MODE");
+  morph_cmd
+      ->add_option("--landmarks", morph.landmarks,
+                   "Pairs 'iA iB' of 0-based vertex ids, one per line ('#' comments) that must "
+                   "meet, with or without --features")
+      ->type_name("FILE");
   morph_cmd
       ->add_option("--frames", morph.frames,
                    "Also write N OBJ frames at evenly spaced t (0 and 1 included; N >= 2)")
@@ -242,8 +291,18 @@ P(t) = (1 - t) A + t B at t = i / (N - 1).
 morph it is not the read limit it is for the other commands). The merged size is predicted from
 the vertex counts (crossings about 6.6 sqrt(#A #B)) before the maps are made and checked exactly
 once the crossings are known.
---features: without feature detection (the next stage) A and B are overlaid as their maps lie,
-the paper's 'no alignment' baseline; 'off' stays available when 'auto' comes.
+--features (paper section 5, docs/features.md):
+  off    A and B are overlaid as their maps lie (the paper's 'no alignment' baseline).
+  paper  the paper's method: concavity (distance to the convex hull), feature regions, region
+         graphs; B aligned onto A from the three highest-degree regions; regions and feature
+         points paired; B's map remapped (equiareal objective with a soft target per pair, every
+         face kept positive, certified) so that paired points meet on the sphere.
+  auto   paper, then a dense refinement: vertices of B paired with their nearest vertices of A on
+         the aligned shapes (kept when both agree), and B remapped again while that helps.
+  With paper or auto and no --objective, both maps use --objective equiareal.
+--landmarks FILE adds user pairs (stronger than automatic ones; alone with --features off). Ids
+are those of the files as written; an id out of range, repeated, or merged by a lossless fix is
+refused (exit 4) naming the line. The report's feature_stage gives every pair's remaining angle.
 A one-line summary goes to stderr; progress too for runs longer than half a second (not with
 --quiet); --verbose adds both certificates, the overlay's counts and the invariant figures.
 )") + kFooter);
@@ -266,12 +325,17 @@ A one-line summary goes to stderr; progress too for runs longer than half a seco
     if (repair_cmd->parsed()) return run_repair(repair, read, log);
     if (convert_cmd->parsed()) return run_convert(convert, read, log);
     if (map_cmd->parsed()) return run_map(map, read, log);
+    if (features_cmd->parsed()) return run_features(features, read, log);
     if (morph_cmd->parsed()) {
       // For morph, --max-faces is the merged budget wherever it was written: one given before
       // the subcommand (parsed as the global read limit) moves there, unless morph has its own.
       if (app.get_option("--max-faces")->count() > 0) {
         if (morph_cmd->get_option("--max-faces")->count() == 0) morph.max_faces = read.max_faces;
         read.max_faces = ReadOptions{}.max_faces;
+      }
+      // With features, the maps default to the equiareal objective (the remap's own).
+      if (morph.features != "off" && morph_cmd->get_option("--objective")->count() == 0) {
+        morph.objective = sphere_objective_name(SphereObjective::Equiareal);
       }
       return run_morph(morph, read, log);
     }

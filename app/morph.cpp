@@ -16,6 +16,7 @@
 #include "commands.h"
 #include "describe.h"
 #include "exit_codes.h"
+#include "landmarks.h"
 #include "map_options.h"
 #include "numbers.h"
 #include "progress.h"
@@ -80,16 +81,16 @@ json report_json(const Report& r) {
   j["faces_a"] = json_count(r.a.faces);
   j["vertices_b"] = json_count(r.b.vertices);
   j["faces_b"] = json_count(r.b.faces);
-  j["seconds"] = json{{"read", number_or_null(r.sec.read)},
-                      {"validate", number_or_null(r.sec.validate)},
-                      {"map_a", lib_second("map_a")},
-                      {"map_b", lib_second("map_b")},
-                      {"overlay", lib_second("overlay")},
-                      {"check", lib_second("check")},
-                      {"export", number_or_null(r.sec.export_)},
-                      {"total", number_or_null(r.sec.total)}};
+  j["seconds"] =
+      json{{"read", number_or_null(r.sec.read)},  {"validate", number_or_null(r.sec.validate)},
+           {"map_a", lib_second("map_a")},        {"map_b", lib_second("map_b")},
+           {"features", lib_second("features")},  {"overlay", lib_second("overlay")},
+           {"check", lib_second("check")},        {"export", number_or_null(r.sec.export_)},
+           {"total", number_or_null(r.sec.total)}};
   j["map_a"] = lib.is_null() ? r.map_a : lib.at("map_a");
   j["map_b"] = lib.is_null() ? r.map_b : lib.at("map_b");
+  j["feature_stage"] = lib_key("feature_stage");
+  j["landmarks"] = args.landmarks.empty() ? json(nullptr) : json(args.landmarks);
   j["overlay"] = lib_key("overlay");
   j["merged"] = lib_key("merged");
   j["invariants"] = lib_key("invariants");
@@ -120,6 +121,12 @@ int morph_exit_code(Stage stage, ErrorCode code) {
   if (code == ErrorCode::Io) return kWriteFailed;
   if (code == ErrorCode::TooLarge || code == ErrorCode::OverlayFailed) return kOverlayFailed;
   if (stage == Stage::MapA || stage == Stage::MapB) return kMapFailed;
+  // The remap of B keeps every face positive; a result that fails its certificate is a map
+  // failure like any other.
+  if (stage == Stage::Features &&
+      (code == ErrorCode::NotCertified || code == ErrorCode::MapFailed)) {
+    return kMapFailed;
+  }
   // Anything else from the overlay or the check (a size mismatch, a walk that contradicts
   // itself) is a broken invariant of ours, not a property of the inputs.
   return kInternal;
@@ -179,15 +186,8 @@ bool usage_ok(const MorphArgs& args, const Log& log) {
     log.error(args.output + ": morph writes a .glb (glTF 2.0 binary with a morph target)");
     return false;
   }
-  const auto features = parse_feature_mode(args.features);
-  if (!features) {
-    log.error("unknown --features " + args.features + " (use off)");
-    return false;
-  }
-  if (*features == FeatureMode::Auto) {
-    log.error(
-        "--features auto: feature detection, alignment and pairing are the next stage and not "
-        "built yet; use --features off (the default)");
+  if (!parse_feature_mode(args.features)) {
+    log.error("unknown --features " + args.features + " (use " + kFeatureModeNames.list() + ")");
     return false;
   }
   if (args.frames != 0 || !args.frames_dir.empty()) {
@@ -219,6 +219,10 @@ int run_morph(const MorphArgs& args, const ReadOptions& read, const Log& log) {
     return kUsage;
   }
   options.overlay.max_faces = args.max_faces;
+  std::vector<LandmarkLine> landmark_lines;
+  if (!args.landmarks.empty() && !read_landmarks(args.landmarks, log, landmark_lines)) {
+    return kUsage;
+  }
   auto printer = std::make_shared<ProgressPrinter>(!log.quiet, "morph");
   options.progress = [printer](const std::string& stage, double fraction, const std::string& note) {
     (*printer)(stage, fraction, note);
@@ -259,6 +263,11 @@ int run_morph(const MorphArgs& args, const ReadOptions& read, const Log& log) {
   }
   const Mesh A = to_mesh(prepared_a.soup);
   const Mesh B = to_mesh(prepared_b.soup);
+  if (!landmark_pairs(args.landmarks, landmark_lines, prepared_a.soup, prepared_b.soup,
+                      soup_a.vertex_count(), soup_b.vertex_count(), log,
+                      options.feature_map.landmarks)) {
+    return kUsage;
+  }
 
   MorphResult morph;
   try {

@@ -36,9 +36,10 @@ std::string morph_args(const std::string& a, const std::string& b, const std::st
 }
 
 const char* const kReportKeys[] = {
-    "file_a",  "file_b",     "output",  "frames",       "features",     "max_faces", "vertices_a",
-    "faces_a", "vertices_b", "faces_b", "seconds",      "map_a",        "map_b",     "overlay",
-    "merged",  "invariants", "failure", "failure_code", "failed_stage", "fixes_a",   "fixes_b"};
+    "file_a",     "file_b",        "output",       "frames",  "features", "max_faces",
+    "vertices_a", "faces_a",       "vertices_b",   "faces_b", "seconds",  "map_a",
+    "map_b",      "feature_stage", "landmarks",    "overlay", "merged",   "invariants",
+    "failure",    "failure_code",  "failed_stage", "fixes_a", "fixes_b"};
 
 /// The positions of an OBJ frame as a matrix.
 Eigen::MatrixX3d frame_positions(const std::string& path) {
@@ -207,10 +208,6 @@ TEST(CliMorph, UsageErrorsExit4BeforeReadingAndWriteNothing) {
   EXPECT_NE(no_dir.out.find("--frames-dir"), std::string::npos) << no_dir.out;
   EXPECT_EQ(run_cli(morph_args(kA, kB, glb) + " --frames 1 --frames-dir " + q(dir)).code, 4);
   EXPECT_EQ(run_cli(morph_args(kA, kB, glb) + " --frames-dir " + q(dir)).code, 4);
-  const CliRun features = run_cli(morph_args(kA, kB, glb) + " --features auto", true);
-  EXPECT_EQ(features.code, 4);
-  EXPECT_NE(features.out.find("feature"), std::string::npos) << features.out;
-  EXPECT_NE(features.out.find("--features off"), std::string::npos) << features.out;
   EXPECT_EQ(run_cli(morph_args(kA, kB, glb) + " --features sometimes").code, 4);
   EXPECT_EQ(run_cli(morph_args(kA, kB, glb) + " --init harmonic").code, 4);
   EXPECT_EQ(run_cli(morph_args(kA, kB, glb) + " --max-faces -3").code, 4);

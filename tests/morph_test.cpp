@@ -25,7 +25,7 @@ Mesh shape_b() { return bent_ellipsoid(2, 2.0, 0.6, 3.0); }
 }  // namespace
 
 TEST(Morph, FeatureModeNamesRoundTrip) {
-  for (const FeatureMode m : {FeatureMode::Off, FeatureMode::Auto}) {
+  for (const FeatureMode m : {FeatureMode::Off, FeatureMode::Auto, FeatureMode::Paper}) {
     EXPECT_EQ(parse_feature_mode(feature_mode_name(m)), m);
   }
   EXPECT_STREQ(feature_mode_name(FeatureMode::Off), "off");
@@ -33,16 +33,20 @@ TEST(Morph, FeatureModeNamesRoundTrip) {
   EXPECT_EQ(MorphOptions{}.features, FeatureMode::Off);
 }
 
-TEST(Morph, AutoFeaturesAreRefusedUntilTheFeatureStageExists) {
+TEST(Morph, FeaturesRemapBAndTheReportSaysHow) {
   MorphOptions o;
-  o.features = FeatureMode::Auto;
-  try {
-    morph_meshes(shape_a(), shape_b(), o);
-    FAIL() << "no error";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::InvalidArgument);
-    EXPECT_NE(std::string(e.what()).find("--features off"), std::string::npos) << e.what();
-  }
+  o.features = FeatureMode::Paper;
+  o.map.objective = SphereObjective::Equiareal;
+  std::vector<std::string> stages;
+  o.progress = [&](const std::string& stage, double, const std::string&) {
+    if (stages.empty() || stages.back() != stage) stages.push_back(stage);
+  };
+  const MorphResult r = morph_meshes(shape_a(), shape_b(), o);
+  EXPECT_TRUE(r.invariants.ok);
+  EXPECT_TRUE(r.map_b.certificate.certified);
+  EXPECT_GT(r.seconds.features, 0.0);
+  EXPECT_NE(std::find(stages.begin(), stages.end(), "features"), stages.end());
+  EXPECT_EQ(r.features.remap.angle_final.size(), r.features.pairs.size());
 }
 
 // A budget the prediction exceeds is refused before either map is made.
@@ -113,8 +117,8 @@ TEST(Morph, SmallPairRunsEveryStageInOrderAndKeepsTheInputFrames) {
   EXPECT_LE((m.PB.colwise().minCoeff() - B.V.colwise().minCoeff()).norm(), 1e-9 * scale_b);
 
   const nlohmann::json j = nlohmann::json::parse(json_text(morph_json(r, o)));
-  for (const char* k :
-       {"features", "map_a", "map_b", "overlay", "merged", "invariants", "seconds"}) {
+  for (const char* k : {"features", "map_a", "map_b", "feature_stage", "overlay", "merged",
+                        "invariants", "seconds"}) {
     EXPECT_TRUE(j.contains(k)) << k;
   }
   EXPECT_EQ(j["features"], "off");

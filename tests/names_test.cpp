@@ -50,7 +50,7 @@ TEST(NameTables, ErrorCodesAreAllNamedAndStable) {
 TEST(NameTables, ListsReadAsProse) {
   EXPECT_EQ(kSphereInitNames.list(), "auto, laplace, thermal, tutte or progressive");
   EXPECT_EQ(kSphereObjectiveNames.list(), "paper, area or equiareal");
-  EXPECT_EQ(kFeatureModeNames.list(" and "), "auto and off");
+  EXPECT_EQ(kFeatureModeNames.list(" and "), "auto, paper and off");
   EXPECT_EQ(kSphereInitNames.names(),
             (std::vector<std::string>{"auto", "laplace", "thermal", "tutte", "progressive"}));
 }

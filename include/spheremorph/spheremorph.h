@@ -21,6 +21,12 @@
 #include "spheremorph/sphere/sphere_init.h"
 #include "spheremorph/sphere/sphere_map.h"
 #include "spheremorph/sphere/sphere_optimise.h"
+// features: concavity, feature regions, region graph, feature points (paper §5)
+#include "spheremorph/features/correspondence.h"
+#include "spheremorph/features/feature_map.h"
+#include "spheremorph/features/features.h"
+#include "spheremorph/features/geodesic.h"
+#include "spheremorph/features/remap.h"
 // overlay: the merged mesh of two sphere maps (paper §4)
 #include "spheremorph/overlay/merged_check.h"
 #include "spheremorph/overlay/merged_mesh.h"
@@ -31,6 +37,7 @@
 #include "spheremorph/morph/morph_export.h"
 // report: JSON values of every report
 #include "spheremorph/report/check_json.h"
+#include "spheremorph/report/features_json.h"
 #include "spheremorph/report/json.h"
 #include "spheremorph/report/morph_json.h"
 #include "spheremorph/report/sphere_map_json.h"

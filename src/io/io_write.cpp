@@ -180,30 +180,7 @@ std::string encode_off(const Mesh& mesh) {
   return out;
 }
 
-std::string encode_ply(const Mesh& mesh) {
-  check_faces(mesh, "PLY");
-  const std::string header =
-      "ply\nformat binary_little_endian 1.0\ncomment spheremorph\nelement vertex " +
-      std::to_string(mesh.V.rows()) +
-      "\nproperty double x\nproperty double y\nproperty double z\n"
-      "element face " +
-      std::to_string(mesh.F.rows()) + "\nproperty list uchar int vertex_indices\nend_header\n";
-  const std::size_t nv = static_cast<std::size_t>(mesh.V.rows());
-  const std::size_t nf = static_cast<std::size_t>(mesh.F.rows());
-  std::string out;
-  out.resize(header.size() + nv * 24 + nf * 13);
-  char* p = out.data();
-  std::memcpy(p, header.data(), header.size());
-  p += header.size();
-  for (Eigen::Index v = 0; v < mesh.V.rows(); ++v) {
-    for (int k = 0; k < 3; ++k) p = put_le<double>(p, mesh.V(v, k));
-  }
-  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
-    *p++ = 3;
-    for (int k = 0; k < 3; ++k) p = put_le<std::int32_t>(p, mesh.F(f, k));
-  }
-  return out;
-}
+std::string encode_ply(const Mesh& mesh) { return spheremorph::encode_ply(mesh, {}); }
 
 std::string encode_stl(const Mesh& mesh) {
   check_faces(mesh, "STL");
@@ -236,3 +213,64 @@ std::string encode_stl(const Mesh& mesh) {
 }
 
 }  // namespace spheremorph::detail
+
+namespace spheremorph {
+
+std::string encode_ply(const Mesh& mesh, const PlyVertexProperties& properties) {
+  detail::check_faces(mesh, "PLY");
+  const Eigen::Index nv = mesh.V.rows();
+  auto check_name = [&](const std::string& name, Eigen::Index rows) {
+    if (name.empty() || name.find_first_of(" \t\r\n") != std::string::npos) {
+      throw Error(ErrorCode::InvalidArgument,
+                  "PLY property name '" + name + "' is empty or holds white space");
+    }
+    if (rows != nv) {
+      throw Error(ErrorCode::InvalidArgument, "PLY property " + name + " has " +
+                                                  std::to_string(rows) + " values for " +
+                                                  std::to_string(nv) + " vertices");
+    }
+  };
+  std::string header =
+      "ply\nformat binary_little_endian 1.0\ncomment spheremorph\nelement vertex " +
+      std::to_string(nv) + "\nproperty double x\nproperty double y\nproperty double z\n";
+  std::size_t per_vertex = 24;
+  for (const auto& [name, values] : properties.floats) {
+    check_name(name, values.size());
+    header += "property float " + name + "\n";
+    per_vertex += 4;
+  }
+  for (const auto& [name, values] : properties.ints) {
+    check_name(name, values.size());
+    header += "property int " + name + "\n";
+    per_vertex += 4;
+  }
+  const bool colours = properties.colours.rows() > 0;
+  if (colours) {
+    check_name("red", properties.colours.rows());
+    header += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
+    per_vertex += 3;
+  }
+  header += "element face " + std::to_string(mesh.F.rows()) +
+            "\nproperty list uchar int vertex_indices\nend_header\n";
+  std::string out;
+  out.resize(header.size() + static_cast<std::size_t>(nv) * per_vertex +
+             static_cast<std::size_t>(mesh.F.rows()) * 13);
+  char* p = out.data();
+  std::memcpy(p, header.data(), header.size());
+  p += header.size();
+  for (Eigen::Index v = 0; v < nv; ++v) {
+    for (int k = 0; k < 3; ++k) p = detail::put_le<double>(p, mesh.V(v, k));
+    for (const auto& entry : properties.floats) p = detail::put_le<float>(p, entry.second[v]);
+    for (const auto& entry : properties.ints) p = detail::put_le<std::int32_t>(p, entry.second[v]);
+    if (colours) {
+      for (int k = 0; k < 3; ++k) *p++ = static_cast<char>(properties.colours(v, k));
+    }
+  }
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
+    *p++ = 3;
+    for (int k = 0; k < 3; ++k) p = detail::put_le<std::int32_t>(p, mesh.F(f, k));
+  }
+  return out;
+}
+
+}  // namespace spheremorph

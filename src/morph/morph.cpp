@@ -65,10 +65,6 @@ void check_budget(const Mesh& A, const Mesh& B, std::int64_t max_faces) {
 }  // namespace
 
 MorphResult morph_meshes(const Mesh& A, const Mesh& B, const MorphOptions& options) {
-  if (options.features == FeatureMode::Auto) {
-    throw Error(ErrorCode::InvalidArgument,
-                "feature detection is not built yet (use --features off)");
-  }
   // The budget is the overlay's, checked from the vertex counts before the maps are made.
   run_stage(Stage::Overlay, [&] { check_budget(A, B, options.overlay.max_faces); });
 
@@ -86,6 +82,20 @@ MorphResult morph_meshes(const Mesh& A, const Mesh& B, const MorphOptions& optio
   result.map_b =
       run_stage(Stage::MapB, [&] { return map_to_sphere(B, map_options_for(options, "map B")); });
   result.seconds.map_b = seconds_since(t0);
+
+  // The feature stage remaps B so that paired points meet their partners on A's sphere.
+  if (options.features != FeatureMode::Off || !options.feature_map.landmarks.empty()) {
+    t0 = Clock::now();
+    notify(options, Stage::Features);
+    FeatureMapOptions fm = options.feature_map;
+    fm.automatic = options.features != FeatureMode::Off;
+    fm.refine = options.features == FeatureMode::Auto;
+    fm.progress = nested_progress(options.progress, "features");
+    result.features = run_stage(Stage::Features,
+                                [&] { return feature_map(A, result.map_a, B, result.map_b, fm); });
+    result.map_b = result.features.remap.map;
+    result.seconds.features = seconds_since(t0);
+  }
 
   // The maps were made on normalised copies; the overlay takes the input positions (the merged
   // mesh's PA, PB are in the input frames) and the unit vectors, which do not depend on the frame.

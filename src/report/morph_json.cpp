@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "spheremorph/report/features_json.h"
 #include "spheremorph/report/sphere_map_json.h"
 
 namespace spheremorph {
@@ -90,11 +91,15 @@ Json morph_json(const MorphResult& result, const MorphOptions& options) {
   j["features"] = feature_mode_name(options.features);
   j["map_a"] = sphere_map_json(result.map_a, options.map);
   j["map_b"] = sphere_map_json(result.map_b, options.map);
+  const bool feature_stage =
+      options.features != FeatureMode::Off || !options.feature_map.landmarks.empty();
+  j["feature_stage"] = feature_stage ? feature_map_json(result.features) : json(nullptr);
   j["overlay"] = overlay_json(result.overlay.stats, options.overlay);
   j["merged"] = merged_json(result.overlay.merged);
   j["invariants"] = invariants_json(result.invariants);
   j["seconds"] = json{{"map_a", json_number(result.seconds.map_a)},
                       {"map_b", json_number(result.seconds.map_b)},
+                      {"features", json_number(result.seconds.features)},
                       {"overlay", json_number(result.seconds.overlay)},
                       {"check", json_number(result.seconds.check)}};
   return j;

@@ -92,7 +92,7 @@ inline const char* error_code_name(ErrorCode code) { return kErrorCodeNames.name
 /// The stages of the pipeline, in the order a morph runs them. An error thrown by a function that
 /// runs several stages (morph_meshes) says which one failed; a caller that runs the first and
 /// last stages itself (the CLI reads, validates and exports) uses the same names.
-enum class Stage { None, Read, Validate, MapA, MapB, Overlay, Check, Export };
+enum class Stage { None, Read, Validate, MapA, MapB, Overlay, Check, Export, Features };
 
 /// "read", "validate", "map A", "map B", "overlay", "check", "export" (and "" for None): the
 /// names reports use (`failed_stage`) and progress callbacks receive.
@@ -105,6 +105,7 @@ inline constexpr auto kStageNames = make_name_table<Stage>({
     {Stage::Overlay, "overlay"},
     {Stage::Check, "check"},
     {Stage::Export, "export"},
+    {Stage::Features, "features"},
 });
 /// The name of `stage` in kStageNames. Never throws.
 inline const char* stage_name(Stage stage) { return kStageNames.name(stage); }

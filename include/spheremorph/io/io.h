@@ -10,6 +10,8 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include "spheremorph/core/mesh.h"
 #include "spheremorph/core/names.h"
@@ -80,6 +82,19 @@ PolygonSoup parse_soup(std::string_view bytes, Format format, const std::string&
 /// \throw Error(Empty) (GLB) for a mesh without vertices or faces.
 /// \throw Error(Internal) (GLB) when tinygltf cannot serialise the model.
 std::string encode_mesh(const Mesh& mesh, Format format);
+
+/// Per-vertex values that a PLY file carries after each vertex's position, in this order: every
+/// float property, every int property, then the colour (red, green, blue as uchar) if given.
+struct PlyVertexProperties {
+  std::vector<std::pair<std::string, Eigen::VectorXf>> floats;  ///< "property float NAME", #V each
+  std::vector<std::pair<std::string, Eigen::VectorXi>> ints;    ///< "property int NAME", #V each
+  Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 3> colours;       ///< #V × 3, or no rows
+};
+
+/// The binary little-endian PLY of `mesh` with the extra per-vertex properties.
+/// \throw Error(InvalidArgument) for a face index that is not a row of V, a property whose
+///        length is not #V, or a property name that is empty or holds white space.
+std::string encode_ply(const Mesh& mesh, const PlyVertexProperties& properties);
 
 /// Writes a mesh atomically; the format comes from the extension unless given.
 /// \throw Error(UnknownFormat) when `format` is Unknown and the extension names no writable

@@ -1,0 +1,108 @@
+// spheremorph features IN -o OUT.ply [--json F.json] [feature options]
+//
+// Read, the lossless fixes, detect_features, write OUT.ply: the prepared mesh with, per vertex,
+// its concavity intensity (float `concavity`), its region (int `region`) and the region's colour;
+// and, when asked, the JSON report (regions, reduced graph, feature points). Both are encoded
+// before either is written, so a failure leaves neither.
+#include "spheremorph/features/features.h"
+
+#include <cmath>
+#include <string>
+
+#include "commands.h"
+#include "describe.h"
+#include "exit_codes.h"
+#include "numbers.h"
+#include "progress.h"
+#include "report_file.h"
+#include "spheremorph/io/io.h"
+#include "spheremorph/report/features_json.h"
+
+namespace spheremorph::cli {
+namespace {
+
+/// A colour per region: region 0 (the base, the largest) light grey, every other a hue spaced by
+/// the golden angle so that neighbours in id differ.
+Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 3> region_colours(const Eigen::VectorXi& region) {
+  Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 3> c(region.size(), 3);
+  for (Eigen::Index v = 0; v < region.size(); ++v) {
+    const int r = region[v];
+    if (r == 0) {
+      c.row(v) << 200, 200, 200;
+      continue;
+    }
+    const double h = std::fmod(r * 137.508, 360.0) / 60.0;  // hue sector, saturation 0.75
+    const double x = 1 - std::fabs(std::fmod(h, 2.0) - 1);
+    double rgb[3] = {0, 0, 0};
+    const int sector = static_cast<int>(h);
+    const int big[6] = {0, 1, 1, 2, 2, 0}, small[6] = {1, 0, 2, 1, 0, 2};
+    rgb[big[sector]] = 1;
+    rgb[small[sector]] = x;
+    for (int k = 0; k < 3; ++k) {
+      c(v, k) = static_cast<std::uint8_t>(std::lround(255 * (0.25 + 0.75 * rgb[k])));
+    }
+  }
+  return c;
+}
+
+}  // namespace
+
+int run_features(const FeaturesArgs& args, const ReadOptions& read, const Log& log) {
+  if (format_from_extension(args.output) != Format::Ply) {
+    log.error(args.output + ": features writes .ply (per-vertex concavity, region and colour)");
+    return kUsage;
+  }
+  const Clock::time_point t_start = Clock::now();
+  PolygonSoup soup;
+  if (!read_input(args.input, read, log, soup)) return kUnreadable;
+  const PrepareResult prepared = prepare(soup);
+  print_details(soup.warnings, prepared, Subject::Result, log.quiet, log.verbose);
+  if (!prepared.usable()) {
+    log.error(args.input + ": not usable (see 'spheremorph check'; 'spheremorph repair' may fix " +
+              "it); " + args.output + " not written");
+    return kNotUsable;
+  }
+  const Mesh mesh = to_mesh(prepared.soup);
+  ProgressPrinter progress(!log.quiet, "features");
+  Features features;
+  std::string ply, json;
+  try {
+    features =
+        detect_features(mesh, args.options,
+                        [&progress](const std::string& stage, double fraction,
+                                    const std::string& note) { progress(stage, fraction, note); });
+    PlyVertexProperties props;
+    props.floats.emplace_back("concavity", features.concavity.intensity.cast<float>());
+    props.ints.emplace_back("region", features.region);
+    props.colours = region_colours(features.region);
+    ply = encode_ply(mesh, props);
+    if (!args.json.empty()) {
+      Json report = features_json(features, args.options, mesh.F.rows());
+      report["file"] = args.input;
+      report["output"] = args.output;
+      json = json_text(report, 2) + "\n";
+    }
+  } catch (const Error& e) {
+    log.error(args.input + ": " + e.what() + "; " + args.output + " not written");
+    return exit_code_for(e.code());
+  }
+  try {
+    write_file_atomically(args.output, ply);
+    if (!args.json.empty()) write_file_atomically(args.json, json);
+  } catch (const Error& e) {
+    log.error(e.what());
+    return kWriteFailed;
+  }
+  std::int64_t concave = 0, kept = 0;
+  for (const FeatureRegion& r : features.regions) concave += r.concave ? 1 : 0;
+  for (const RegionEdge& e : features.edges) kept += e.kept ? 1 : 0;
+  log.info("wrote " + args.output + ": " + std::to_string(features.regions.size()) + " regions (" +
+           std::to_string(concave) + " concave; the largest " +
+           fixed(100 * features.regions.front().area_share, 1) + "% of the area), " +
+           std::to_string(kept) + " of " + std::to_string(features.edges.size()) +
+           " graph edges kept, " + std::to_string(features.points.size()) + " feature points, " +
+           fixed(seconds_since(t_start), 3) + " s");
+  return kOk;
+}
+
+}  // namespace spheremorph::cli

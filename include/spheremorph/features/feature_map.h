@@ -1,0 +1,63 @@
+// feature_map.h: the whole feature stage between the two sphere maps and the overlay (paper §5,
+// Figure 6): features of A and B, alignment and pairing, the constrained remap of B, and (ours,
+// `auto`) a dense refinement by proximity on the aligned shapes (docs/features.md).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "spheremorph/core/mesh.h"
+#include "spheremorph/core/progress.h"
+#include "spheremorph/features/correspondence.h"
+#include "spheremorph/features/features.h"
+#include "spheremorph/features/remap.h"
+#include "spheremorph/sphere/sphere_map.h"
+
+namespace spheremorph {
+
+struct FeatureMapOptions {
+  /// Detect features and pair them (the paper's method). False: the landmarks alone.
+  bool automatic = true;
+  /// After the paper's sparse pairs, refine: pair many vertices of B with their nearest vertices
+  /// of A on the aligned shapes, keep the pairs that agree both ways, remap again; repeat while
+  /// the mismatch (below) falls. False: the paper's method alone (`--features paper`).
+  bool refine = true;
+  FeatureOptions features;
+  CorrespondenceOptions correspondence;
+  RemapOptions remap;
+  /// User landmarks (a of A, b of B), added to the automatic pairs with landmark_weight times the
+  /// weight of an automatic pair; a landmark replaces an automatic pair on the same vertex of B.
+  std::vector<VertexPair> landmarks;
+  double landmark_weight = 4;
+  int refine_rounds = 12;     ///< at most this many refining remaps
+  int refine_samples = 2000;  ///< vertices of B sampled per round (evenly by index)
+  /// A proximity pair is kept when A's vertex has B's vertex back as its nearest within this ×
+  /// √area(A), and their normals agree (cosine ≥ 0.5).
+  double refine_agree = 0.02;
+  ProgressFn progress;  ///< stages "features A", "features B", "match", "remap", "refine"
+};
+
+struct FeatureMapResult {
+  Features a, b;                  ///< empty when not automatic
+  Correspondence correspondence;  ///< empty when not automatic
+  std::vector<VertexPair> pairs;  ///< the sparse pairs: feature points, then landmarks
+  RemapResult remap;              ///< the last remap (its map is B's new map)
+  /// The mismatch before any remap (after the rotation alone), then after each remap: the mean,
+  /// over B's sampled vertices, of the distance between T(B(b)) and the vertex of A nearest to
+  /// S_B(b) on the sphere, over √area(A) (needs the alignment; empty with landmarks alone).
+  std::vector<double> mismatch;
+  int refine_pairs = 0;  ///< proximity pairs of the refinement that served
+  double seconds_features = 0, seconds_match = 0, seconds_remap = 0, seconds_refine = 0;
+};
+
+/// Runs the feature stage: B's map remapped so that the paired points of B meet their partners
+/// on A's sphere. A's map is not changed. With neither features (automatic false) nor
+/// landmarks, B's map is returned as it is.
+/// \pre map_a, map_b are certified maps of A and B (map_to_sphere).
+/// \throw Error(InvalidArgument) for a landmark out of range or repeated (named), bad options;
+///   Error(NotCertified) from remap_to_pairs; Error(Internal) from the feature detection.
+FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& B,
+                             const SphereMap& map_b, const FeatureMapOptions& options = {});
+
+}  // namespace spheremorph

@@ -1,0 +1,179 @@
+// feature_map.cpp: the feature stage of the morph (feature_map.h): detect, match, remap, refine.
+#include "spheremorph/features/feature_map.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "core/stopwatch.h"
+#include "spheremorph/core/errors.h"
+
+namespace spheremorph {
+namespace {
+
+/// Area-weighted vertex normals, unit.
+Eigen::MatrixX3d vertex_normals(const Mesh& m) {
+  Eigen::MatrixX3d N = Eigen::MatrixX3d::Zero(m.V.rows(), 3);
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
+    const Eigen::RowVector3d n =
+        (m.V.row(m.F(f, 1)) - m.V.row(m.F(f, 0))).cross(m.V.row(m.F(f, 2)) - m.V.row(m.F(f, 0)));
+    for (int k = 0; k < 3; ++k) N.row(m.F(f, k)) += n;
+  }
+  N.rowwise().normalize();
+  return N;
+}
+
+/// The row of P nearest to p (ties: the lower index).
+Eigen::Index nearest_row(const Eigen::MatrixX3d& P, const Eigen::RowVector3d& p) {
+  Eigen::Index best = 0;
+  (P.rowwise() - p).rowwise().squaredNorm().minCoeff(&best);
+  return best;
+}
+
+/// `count` vertices evenly spread by index.
+std::vector<Eigen::Index> sample_rows(Eigen::Index n, int count) {
+  std::vector<Eigen::Index> rows;
+  const Eigen::Index k = std::min<Eigen::Index>(n, count);
+  for (Eigen::Index i = 0; i < k; ++i) rows.push_back(i * n / k);
+  return rows;
+}
+
+/// The mismatch of feature_map.h: for sampled b, |T(B(b)) − A(a)| with a the vertex of A nearest
+/// S_B(b) on the sphere, over √area(A), averaged.
+double mismatch(const Mesh& A, const Eigen::MatrixX3d& S_a, const Eigen::MatrixX3d& moved_b,
+                const Eigen::MatrixX3d& S_b, const std::vector<Eigen::Index>& rows, double root_a) {
+  double sum = 0;
+  for (const Eigen::Index b : rows) {
+    const Eigen::Index a = nearest_row(S_a, S_b.row(b));
+    sum += (moved_b.row(b) - A.V.row(a)).norm();
+  }
+  return sum / static_cast<double>(std::max<std::size_t>(rows.size(), 1)) / root_a;
+}
+
+void check_landmarks(const Mesh& A, const Mesh& B, const std::vector<VertexPair>& landmarks) {
+  std::vector<bool> seen_a(static_cast<std::size_t>(A.V.rows()), false),
+      seen_b(static_cast<std::size_t>(B.V.rows()), false);
+  for (std::size_t k = 0; k < landmarks.size(); ++k) {
+    const VertexPair& p = landmarks[k];
+    const std::string where = "landmark " + std::to_string(k + 1) + " (" + std::to_string(p.a) +
+                              " " + std::to_string(p.b) + ")";
+    if (p.a < 0 || p.a >= A.V.rows()) {
+      throw Error(ErrorCode::InvalidArgument, where + ": vertex " + std::to_string(p.a) +
+                                                  " is not a vertex of A (0 .. " +
+                                                  std::to_string(A.V.rows() - 1) + ")");
+    }
+    if (p.b < 0 || p.b >= B.V.rows()) {
+      throw Error(ErrorCode::InvalidArgument, where + ": vertex " + std::to_string(p.b) +
+                                                  " is not a vertex of B (0 .. " +
+                                                  std::to_string(B.V.rows() - 1) + ")");
+    }
+    if (seen_a[static_cast<std::size_t>(p.a)] || seen_b[static_cast<std::size_t>(p.b)]) {
+      throw Error(ErrorCode::InvalidArgument, where + ": repeats a vertex of an earlier landmark");
+    }
+    seen_a[static_cast<std::size_t>(p.a)] = seen_b[static_cast<std::size_t>(p.b)] = true;
+  }
+}
+
+}  // namespace
+
+FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& B,
+                             const SphereMap& map_b, const FeatureMapOptions& options) {
+  check_landmarks(A, B, options.landmarks);
+  if (!(options.landmark_weight > 0) || options.refine_rounds < 0 || options.refine_samples < 1 ||
+      !(options.refine_agree >= 0)) {
+    throw Error(ErrorCode::InvalidArgument,
+                "feature map options: landmark_weight > 0, refine_rounds >= 0, "
+                "refine_samples >= 1 and refine_agree >= 0");
+  }
+  FeatureMapResult out;
+  auto t0 = detail::Clock::now();
+  if (options.automatic) {
+    out.a = detect_features(A, options.features, nested_progress(options.progress, "features A"));
+    out.b = detect_features(B, options.features, nested_progress(options.progress, "features B"));
+    out.seconds_features = detail::seconds_since(t0);
+    t0 = detail::Clock::now();
+    report_progress(options.progress, "match", -1);
+    out.correspondence = match_features(A, out.a, B, out.b, options.correspondence);
+    out.seconds_match = detail::seconds_since(t0);
+  }
+
+  // The sparse pairs: feature points, then landmarks (a landmark replaces a pair on its vertex).
+  std::vector<bool> landmark_b(static_cast<std::size_t>(B.V.rows()), false);
+  for (const VertexPair& p : options.landmarks) landmark_b[static_cast<std::size_t>(p.b)] = true;
+  std::vector<bool> used_b(static_cast<std::size_t>(B.V.rows()), false);
+  for (const PointPair& p : out.correspondence.points) {
+    if (landmark_b[static_cast<std::size_t>(p.vertex_b)] ||
+        used_b[static_cast<std::size_t>(p.vertex_b)])
+      continue;
+    used_b[static_cast<std::size_t>(p.vertex_b)] = true;
+    out.pairs.push_back({p.vertex_a, p.vertex_b, 1.0});
+  }
+  for (const VertexPair& p : options.landmarks) {
+    out.pairs.push_back({p.a, p.b, options.landmark_weight * p.weight});
+    used_b[static_cast<std::size_t>(p.b)] = true;
+  }
+  if (out.pairs.empty()) {
+    out.remap.map = map_b;
+    return out;
+  }
+
+  RemapOptions remap = options.remap;
+  remap.progress = options.progress;
+  t0 = detail::Clock::now();
+  out.remap = remap_to_pairs(B, map_b, map_a.S, out.pairs, remap);
+  out.seconds_remap = detail::seconds_since(t0);
+  if (!options.automatic) return out;
+
+  // The mismatch on the aligned shapes, before and after the sparse remap.
+  t0 = detail::Clock::now();
+  const Similarity& T = out.correspondence.b_to_a;
+  const double root_a = std::sqrt(out.a.area);
+  const Eigen::MatrixX3d moved_b = T.apply(B.V);
+  const std::vector<Eigen::Index> rows = sample_rows(B.V.rows(), options.refine_samples);
+  {
+    const Eigen::MatrixX3d rotated = map_b.S * out.remap.rotation.transpose();
+    out.mismatch.push_back(mismatch(A, map_a.S, moved_b, rotated, rows, root_a));
+  }
+  out.mismatch.push_back(mismatch(A, map_a.S, moved_b, out.remap.map.S, rows, root_a));
+  if (!options.refine) {
+    out.seconds_refine = detail::seconds_since(t0);
+    return out;
+  }
+
+  // Dense refinement: proximity pairs on the aligned shapes that agree both ways.
+  const Eigen::MatrixX3d normal_a = vertex_normals(A);
+  const Eigen::MatrixX3d normal_b = vertex_normals(B) * T.rotation.transpose();
+  std::vector<VertexPair> dense;
+  std::vector<bool> dense_b = used_b;
+  for (const Eigen::Index b : rows) {
+    if (dense_b[static_cast<std::size_t>(b)]) continue;
+    const Eigen::Index a = nearest_row(A.V, moved_b.row(b));
+    const Eigen::Index back = nearest_row(moved_b, A.V.row(a));
+    if ((moved_b.row(back) - moved_b.row(b)).norm() > options.refine_agree * root_a) continue;
+    if (normal_a.row(a).dot(normal_b.row(b)) < 0.5) continue;
+    dense_b[static_cast<std::size_t>(b)] = true;
+    dense.push_back({static_cast<std::int32_t>(a), static_cast<std::int32_t>(b), 1.0});
+  }
+  out.refine_pairs = static_cast<int>(dense.size());
+  std::vector<VertexPair> all = out.pairs;
+  all.insert(all.end(), dense.begin(), dense.end());
+  double best = out.mismatch.back();
+  for (int round = 0; round < options.refine_rounds && !dense.empty(); ++round) {
+    report_progress(options.progress, "refine", static_cast<double>(round) / options.refine_rounds,
+                    std::to_string(all.size()) + " pairs");
+    RemapResult next = remap_to_pairs(B, out.remap.map, map_a.S, all, remap);
+    const double m = mismatch(A, map_a.S, moved_b, next.map.S, rows, root_a);
+    out.mismatch.push_back(m);
+    if (!(m < best)) break;
+    const bool small_gain = m > 0.99 * best;
+    best = m;
+    out.remap = std::move(next);
+    if (small_gain) break;
+  }
+  out.seconds_refine = detail::seconds_since(t0);
+  return out;
+}
+
+}  // namespace spheremorph

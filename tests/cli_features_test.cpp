@@ -1,0 +1,128 @@
+// The features command and the feature options of morph, through the tool: outputs, reports,
+// landmark files good and bad, exit codes.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "helpers.h"
+
+using namespace spheremorph;
+using namespace spheremorph::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string tmp(const std::string& name) {
+  return (temp_dir() / ("cli_features_" + name)).string();
+}
+
+std::string write_text(const std::string& name, const std::string& text) {
+  const std::string path = tmp(name);
+  std::ofstream(path) << text;
+  return path;
+}
+
+nlohmann::json read_json(const std::string& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+const std::string kA = shared_mesh("spot_small.obj");
+const std::string kB = shared_mesh("fish.obj");
+
+}  // namespace
+
+TEST(CliFeatures, WritesThePlyWithConcavityRegionAndColourAndTheJson) {
+  const std::string ply = tmp("spot.ply"), json = tmp("spot.json");
+  fs::remove(ply);
+  fs::remove(json);
+  const CliRun r = run_cli(
+      "features " + q(shared_mesh("spot.obj")) + " -o " + q(ply) + " --json " + q(json), true);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("regions"), std::string::npos) << r.out;
+  const std::string bytes = read_file(ply);
+  for (const char* p : {"property float concavity", "property int region", "property uchar red"}) {
+    EXPECT_NE(bytes.find(p), std::string::npos) << p;
+  }
+  const PolygonSoup back = read_soup(ply);
+  EXPECT_EQ(back.vertex_count(), 2930);
+  const nlohmann::json j = read_json(json);
+  for (const char* k : {"vertices", "faces", "area", "options", "hull", "concavity", "regions",
+                        "graph", "points", "seconds", "file", "output"}) {
+    EXPECT_TRUE(j.contains(k)) << k;
+  }
+  double share = 0;
+  for (const auto& region : j["regions"]) share += region["area_share"].get<double>();
+  EXPECT_NEAR(share, 1.0, 1e-9);
+  EXPECT_GE(j["regions"].size(), 2u);
+  EXPECT_GE(j["points"].size(), 2u);
+}
+
+TEST(CliFeatures, RefusesAnOutputThatIsNotPlyAndAMeshThatIsNotUsable) {
+  const std::string obj = tmp("x.obj");
+  EXPECT_EQ(run_cli("features " + q(kA) + " -o " + q(obj)).code, 4);
+  EXPECT_FALSE(fs::exists(obj));
+  const std::string ply = tmp("holes.ply");
+  EXPECT_EQ(run_cli("features " + q(shared_mesh("bunny_holes.obj")) + " -o " + q(ply)).code, 1);
+  EXPECT_FALSE(fs::exists(ply));
+  EXPECT_EQ(run_cli("features " + q(kA) + " -o " + q(ply) + " --concavity-threshold 0").code, 4);
+}
+
+TEST(CliFeatures, MorphWithPaperFeaturesReportsTheFeatureStage) {
+  const std::string glb = tmp("paper.glb"), report = tmp("paper.json");
+  const CliRun r = run_cli(
+      "morph " + q(kA) + " " + q(kB) + " -o " + q(glb) + " --features paper --report " + q(report),
+      true);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json j = read_json(report);
+  EXPECT_EQ(j["features"], "paper");
+  EXPECT_EQ(j["map_b"]["objective"], "equiareal");  // the default objective with features
+  const auto& f = j["feature_stage"];
+  ASSERT_TRUE(f.is_object());
+  for (const char* k : {"regions_a", "regions_b", "top_a", "top_b", "similarity", "alignment",
+                        "region_pairs", "pairs", "mismatch", "remap", "seconds"}) {
+    EXPECT_TRUE(f.contains(k)) << k;
+  }
+  EXPECT_EQ(j["invariants"]["ok"], true);
+  EXPECT_GE(j["seconds"]["features"].get<double>(), 0.0);
+}
+
+TEST(CliFeatures, LandmarksAloneAreMetAndEveryPairReportsItsAngle) {
+  const std::string lm =
+      write_text("good.txt", "# spot_small to fish\n0 0\n\n100 200  # a comment\n400 600\n");
+  const std::string glb = tmp("landmarks.glb"), report = tmp("landmarks.json");
+  const CliRun r =
+      run_cli("morph " + q(kA) + " " + q(kB) + " -o " + q(glb) +
+                  " --objective equiareal --landmarks " + q(lm) + " --report " + q(report),
+              true);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json j = read_json(report);
+  ASSERT_EQ(j["feature_stage"]["pairs"].size(), 3u);
+  for (const auto& p : j["feature_stage"]["pairs"]) {
+    EXPECT_LT(p["angle_final_deg"].get<double>(), 2.0) << p;
+  }
+}
+
+TEST(CliFeatures, BadLandmarkFilesAreUsageErrorsNamingTheLine) {
+  const std::string glb = tmp("bad.glb");
+  const auto run = [&](const std::string& name, const std::string& text) {
+    fs::remove(glb);
+    const CliRun r = run_cli("morph " + q(kA) + " " + q(kB) + " -o " + q(glb) + " --landmarks " +
+                                 q(write_text(name, text)),
+                             true);
+    EXPECT_EQ(r.code, 4) << r.out;
+    EXPECT_FALSE(fs::exists(glb));
+    return r.out;
+  };
+  EXPECT_NE(run("range.txt", "0 0\n1 99999\n").find(":2:"), std::string::npos);
+  EXPECT_NE(run("repeat.txt", "0 0\n5 6\n5 7\n").find(":3:"), std::string::npos);
+  EXPECT_NE(run("words.txt", "0 0\nfive six\n").find(":2:"), std::string::npos);
+  EXPECT_NE(run("negative.txt", "-1 0\n").find(":1:"), std::string::npos);
+  EXPECT_NE(run("three.txt", "1 2 3\n").find(":1:"), std::string::npos);
+  const CliRun missing = run_cli(
+      "morph " + q(kA) + " " + q(kB) + " -o " + q(glb) + " --landmarks " + q(tmp("none.txt")),
+      true);
+  EXPECT_EQ(missing.code, 4) << missing.out;
+}

@@ -1,0 +1,155 @@
+// The constrained remap of B and the whole feature stage of the morph (paper §5): pairs meet on
+// the sphere, every map certified, bad pairs and landmarks refused, a moved copy morphed onto
+// itself.
+#include "spheremorph/features/feature_map.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <numbers>
+
+#include "helpers.h"
+#include "spheremorph/features/remap.h"
+#include "spheremorph/morph/morph.h"
+#include "spheremorph/sphere/sphere_map.h"
+
+using namespace spheremorph;
+using namespace spheremorph::test;
+
+namespace {
+
+SphereMapOptions equiareal() {
+  SphereMapOptions o;
+  o.objective = SphereObjective::Equiareal;
+  return o;
+}
+
+Mesh moved_copy(const Mesh& m, const Eigen::Matrix3d& R, double scale, const Eigen::Vector3d& t) {
+  Mesh c = m;
+  c.V = ((m.V * R.transpose()) * scale).rowwise() + t.transpose();
+  return c;
+}
+
+double degrees(double radians) { return radians * 180 / std::numbers::pi; }
+
+}  // namespace
+
+TEST(Remap, TurnsAndBendsBsMapSoThatPairedVerticesMeetTheirPartners) {
+  const Mesh a = usable_mesh("spot.obj");
+  const SphereMap map_a = map_to_sphere(a, equiareal());
+  // B is A itself with its map turned by 80 degrees; ten pairs: five vertices paired with
+  // themselves (they fix the turn), five moved onto a neighbour's position (a bend of an edge).
+  SphereMap map_b = map_a;
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(1.4, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix();
+  map_b.S = map_a.S * R.transpose();
+  map_b.S.rowwise().normalize();
+  std::vector<VertexPair> pairs;
+  for (int k = 0; k < 5; ++k) pairs.push_back({k * 580, k * 580, 1.0});
+  for (int k = 0; k < 5; ++k) {
+    const Eigen::Index f = k * 1100 + 3;
+    pairs.push_back({a.F(f, 1), a.F(f, 0), 1.0});
+  }
+  const RemapResult r = remap_to_pairs(a, map_b, map_a.S, pairs);
+  ASSERT_TRUE(r.map.certificate.certified) << r.map.certificate.failure;
+  ASSERT_EQ(r.angle_final.size(), pairs.size());
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    EXPECT_LT(degrees(r.angle_final[k]), 0.5 * degrees(r.angle_rotated[k]) + 0.5) << "pair " << k;
+  }
+  // The rotation undid R, up to the bends.
+  EXPECT_LT((r.rotation * R - Eigen::Matrix3d::Identity()).norm(), 0.05);
+  EXPECT_LT(r.map.distortion.area_log2_median_abs, 0.2);
+}
+
+TEST(Remap, RefusesPairsOutOfRangeRepeatedOrBadlyWeighted) {
+  const Mesh a = icosphere(2);
+  const SphereMap map = map_to_sphere(a, equiareal());
+  const auto code = [&](std::vector<VertexPair> pairs) {
+    return thrown_error([&] { remap_to_pairs(a, map, map.S, pairs); }).code();
+  };
+  EXPECT_EQ(code({{0, -1, 1}}), ErrorCode::InvalidArgument);
+  EXPECT_EQ(code({{static_cast<std::int32_t>(a.V.rows()), 0, 1}}), ErrorCode::InvalidArgument);
+  EXPECT_EQ(code({{0, 3, 1}, {1, 3, 1}}), ErrorCode::InvalidArgument);
+  EXPECT_EQ(code({{0, 3, 0}}), ErrorCode::InvalidArgument);
+  EXPECT_EQ(code({{0, 3, std::nan("")}}), ErrorCode::InvalidArgument);
+}
+
+TEST(FeatureMap, LandmarksAloneRemapBAndEveryPairReportsItsAngle) {
+  const Mesh a = usable_mesh("spot.obj");
+  const Mesh b = moved_copy(a, Eigen::AngleAxisd(2.0, Eigen::Vector3d::UnitY()).toRotationMatrix(),
+                            2.5, Eigen::Vector3d(1, 2, 3));
+  const SphereMap map_a = map_to_sphere(a, equiareal()), map_b = map_to_sphere(b, equiareal());
+  FeatureMapOptions o;
+  o.automatic = false;
+  for (int k = 0; k < 6; ++k) o.landmarks.push_back({k * 480 + 11, k * 480 + 11, 1.0});
+  const FeatureMapResult r = feature_map(a, map_a, b, map_b, o);
+  ASSERT_EQ(r.pairs.size(), o.landmarks.size());
+  EXPECT_TRUE(r.remap.map.certificate.certified);
+  ASSERT_EQ(r.remap.angle_final.size(), r.pairs.size());
+  for (std::size_t k = 0; k < r.pairs.size(); ++k) {
+    EXPECT_LT(degrees(r.remap.angle_final[k]), 1.0) << "landmark " << k;
+  }
+  EXPECT_TRUE(r.mismatch.empty());  // no alignment without features
+}
+
+TEST(FeatureMap, RefusesLandmarksOutOfRangeOrRepeatedNamingThem) {
+  const Mesh a = icosphere(2);
+  const SphereMap map = map_to_sphere(a, equiareal());
+  FeatureMapOptions o;
+  o.automatic = false;
+  o.landmarks = {{0, 1, 1}, {2, 1, 1}};
+  const Error repeated = thrown_error([&] { feature_map(a, map, a, map, o); });
+  EXPECT_EQ(repeated.code(), ErrorCode::InvalidArgument);
+  EXPECT_NE(std::string(repeated.what()).find("landmark 2"), std::string::npos) << repeated.what();
+  o.landmarks = {{0, 1, 1}, {5, static_cast<std::int32_t>(a.V.rows()), 1}};
+  const Error range = thrown_error([&] { feature_map(a, map, a, map, o); });
+  EXPECT_NE(std::string(range.what()).find("not a vertex of B"), std::string::npos) << range.what();
+}
+
+/// A morph of a mesh into a moved and rescaled copy of itself, features on: each vertex of A
+/// must reach its own copy at t = 1.
+double self_copy_error(FeatureMode mode, double* worst) {
+  const Mesh a = usable_mesh("spot.obj");
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(2.0, Eigen::Vector3d(0.3, -1, 0.5).normalized()).toRotationMatrix();
+  const Mesh b = moved_copy(a, R, 0.37, Eigen::Vector3d(4, -7, 2));
+  MorphOptions o;
+  o.features = mode;
+  o.map = equiareal();
+  const MorphResult m = morph_meshes(a, b, o);
+  EXPECT_TRUE(m.invariants.ok);
+  EXPECT_TRUE(m.map_b.certificate.certified);
+  const MergedMesh& g = m.overlay.merged;
+  double area = 0;
+  for (Eigen::Index f = 0; f < b.F.rows(); ++f) {
+    area += 0.5 * (b.V.row(b.F(f, 1)) - b.V.row(b.F(f, 0)))
+                      .cross(b.V.row(b.F(f, 2)) - b.V.row(b.F(f, 0)))
+                      .norm();
+  }
+  double sum = 0;
+  int count = 0;
+  *worst = 0;
+  for (Eigen::Index v = 0; v < g.vertex_count(); ++v) {
+    const MergedOrigin o2 = g.origin[static_cast<std::size_t>(v)];
+    if (o2 != MergedOrigin::VertexA && o2 != MergedOrigin::VertexAB) continue;
+    const double e = (g.PB.row(v) - b.V.row(g.source(v, 0))).norm() / std::sqrt(area);
+    sum += e;
+    *worst = std::max(*worst, e);
+    ++count;
+  }
+  EXPECT_EQ(count, a.V.rows());
+  return sum / count;
+}
+
+TEST(FeatureMorph, AMovedAndRescaledCopyMorphsEveryVertexOntoItsOwnCopy) {
+  double worst = 0;
+  const double mean = self_copy_error(FeatureMode::Auto, &worst);
+  std::printf("auto: mean %.2e, max %.2e of sqrt(area)\n", mean, worst);
+  EXPECT_LT(mean, 2e-3);
+  EXPECT_LT(worst, 0.05);
+  double off_worst = 0;
+  const double off = self_copy_error(FeatureMode::Off, &off_worst);
+  std::printf("off: mean %.3f\n", off);
+  EXPECT_GT(off, 10 * mean);  // without features the copy lands elsewhere
+}

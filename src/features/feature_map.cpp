@@ -2,43 +2,20 @@
 #include "spheremorph/features/feature_map.h"
 
 #include <Eigen/Geometry>
+#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
+#include <tuple>
 
 #include "core/stopwatch.h"
+#include "features/geometry.h"
 #include "spheremorph/core/errors.h"
+#include "spheremorph/features/registration.h"
 
 namespace spheremorph {
 namespace {
-
-/// Area-weighted vertex normals, unit.
-Eigen::MatrixX3d vertex_normals(const Mesh& m) {
-  Eigen::MatrixX3d N = Eigen::MatrixX3d::Zero(m.V.rows(), 3);
-  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
-    const Eigen::RowVector3d n =
-        (m.V.row(m.F(f, 1)) - m.V.row(m.F(f, 0))).cross(m.V.row(m.F(f, 2)) - m.V.row(m.F(f, 0)));
-    for (int k = 0; k < 3; ++k) N.row(m.F(f, k)) += n;
-  }
-  N.rowwise().normalize();
-  return N;
-}
-
-/// The row of P nearest to p (ties: the lower index).
-Eigen::Index nearest_row(const Eigen::MatrixX3d& P, const Eigen::RowVector3d& p) {
-  Eigen::Index best = 0;
-  (P.rowwise() - p).rowwise().squaredNorm().minCoeff(&best);
-  return best;
-}
-
-/// `count` vertices evenly spread by index.
-std::vector<Eigen::Index> sample_rows(Eigen::Index n, int count) {
-  std::vector<Eigen::Index> rows;
-  const Eigen::Index k = std::min<Eigen::Index>(n, count);
-  for (Eigen::Index i = 0; i < k; ++i) rows.push_back(i * n / k);
-  return rows;
-}
 
 /// The mismatch of feature_map.h: for sampled b, |T(B(b)) − A(a)| with a the vertex of A nearest
 /// S_B(b) on the sphere, over √area(A), averaged.
@@ -46,7 +23,7 @@ double mismatch(const Mesh& A, const Eigen::MatrixX3d& S_a, const Eigen::MatrixX
                 const Eigen::MatrixX3d& S_b, const std::vector<Eigen::Index>& rows, double root_a) {
   double sum = 0;
   for (const Eigen::Index b : rows) {
-    const Eigen::Index a = nearest_row(S_a, S_b.row(b));
+    const Eigen::Index a = detail::nearest_row(S_a, S_b.row(b));
     sum += (moved_b.row(b) - A.V.row(a)).norm();
   }
   return sum / static_cast<double>(std::max<std::size_t>(rows.size(), 1)) / root_a;
@@ -128,10 +105,14 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
 
   // The mismatch on the aligned shapes, before and after the sparse remap.
   t0 = detail::Clock::now();
-  const Similarity& T = out.correspondence.b_to_a;
+  const std::vector<Eigen::Index> rows = detail::sample_rows(B.V.rows(), options.refine_samples);
+  out.refined_b_to_a = options.refine ? register_similarity(A, B, out.correspondence.b_to_a).b_to_a
+                                      : out.correspondence.b_to_a;
+  const Similarity& T = out.refined_b_to_a;
   const double root_a = std::sqrt(out.a.area);
-  const Eigen::MatrixX3d moved_b = T.apply(B.V);
-  const std::vector<Eigen::Index> rows = sample_rows(B.V.rows(), options.refine_samples);
+  // B on A: aligned (paper), then bent onto A (auto).
+  const Eigen::MatrixX3d moved_b =
+      options.refine ? bend_onto(A, B, T.apply(B.V), options.refine_samples) : T.apply(B.V);
   {
     const Eigen::MatrixX3d rotated = map_b.S * out.remap.rotation.transpose();
     out.mismatch.push_back(mismatch(A, map_a.S, moved_b, rotated, rows, root_a));
@@ -142,15 +123,15 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
     return out;
   }
 
-  // Dense refinement: proximity pairs on the aligned shapes that agree both ways.
-  const Eigen::MatrixX3d normal_a = vertex_normals(A);
-  const Eigen::MatrixX3d normal_b = vertex_normals(B) * T.rotation.transpose();
+  // Dense refinement: proximity pairs on the bent shapes that agree both ways.
+  const Eigen::MatrixX3d normal_a = detail::area_weighted_normals(A);
+  const Eigen::MatrixX3d normal_b = detail::area_weighted_normals(Mesh{moved_b, B.F});
   std::vector<VertexPair> dense;
   std::vector<bool> dense_b = used_b;
   for (const Eigen::Index b : rows) {
     if (dense_b[static_cast<std::size_t>(b)]) continue;
-    const Eigen::Index a = nearest_row(A.V, moved_b.row(b));
-    const Eigen::Index back = nearest_row(moved_b, A.V.row(a));
+    const Eigen::Index a = detail::nearest_row(A.V, moved_b.row(b));
+    const Eigen::Index back = detail::nearest_row(moved_b, A.V.row(a));
     if ((moved_b.row(back) - moved_b.row(b)).norm() > options.refine_agree * root_a) continue;
     if (normal_a.row(a).dot(normal_b.row(b)) < 0.5) continue;
     dense_b[static_cast<std::size_t>(b)] = true;

@@ -93,6 +93,9 @@ Json feature_map_json(const FeatureMapResult& r) {
   j["similarity"] = Json{{"scale", number(c.b_to_a.scale)},
                          {"rotation", matrix3(c.b_to_a.rotation)},
                          {"translation", point3(c.b_to_a.translation)}};
+  j["refined_similarity"] = Json{{"scale", number(r.refined_b_to_a.scale)},
+                                 {"rotation", matrix3(r.refined_b_to_a.rotation)},
+                                 {"translation", point3(r.refined_b_to_a.translation)}};
   j["alignment"] = Json{{"residual", number(c.residual)},
                         {"score", number(c.score)},
                         {"candidates", c.candidates},

@@ -41,6 +41,9 @@ struct FeatureMapOptions {
 struct FeatureMapResult {
   Features a, b;                  ///< empty when not automatic
   Correspondence correspondence;  ///< empty when not automatic
+  /// The alignment the mismatch and the refinement use: correspondence.b_to_a refined by trimmed
+  /// ICP (auto), or correspondence.b_to_a itself (paper).
+  Similarity refined_b_to_a;
   std::vector<VertexPair> pairs;  ///< the sparse pairs: feature points, then landmarks
   RemapResult remap;              ///< the last remap (its map is B's new map)
   /// The mismatch before any remap (after the rotation alone), then after each remap: the mean,

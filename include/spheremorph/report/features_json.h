@@ -18,7 +18,8 @@ Json features_json(const Features& features, const FeatureOptions& options, std:
 
 /// The feature stage of a morph (`feature_stage` of the morph report, docs/features.md):
 /// `regions_a`, `regions_b` (counts), `points_a`, `points_b`, `top_a`, `top_b`, `similarity`
-/// {scale, rotation (3 rows), translation}, `alignment` {residual, score, candidates, by_moments},
+/// {scale, rotation (3 rows), translation} (from the top nodes), `refined_similarity` (the same
+/// after the registration of `auto`), `alignment` {residual, score, candidates, by_moments},
 /// `region_pairs` [{a, b, cost, top}], `pairs` [{a, b, weight, angle_rotated_deg,
 /// angle_final_deg}] (the sparse pairs: feature points, then landmarks), `refine_pairs`,
 /// `mismatch` (before any remap, then after each remap), `remap` {rotation, iterations,

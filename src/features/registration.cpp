@@ -1,0 +1,198 @@
+// registration.cpp: the similarity of B onto A (trimmed ICP from several starts) and the bend of B
+// onto A (registration.h).
+#include "spheremorph/features/registration.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <Eigen/SparseCholesky>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <tuple>
+#include <vector>
+
+#include "core/laplacian.h"
+#include "features/geometry.h"
+
+namespace spheremorph {
+namespace {
+
+using detail::nearest_row;
+
+/// A subsample of a mesh with its normals.
+struct Cloud {
+  Eigen::MatrixX3d P, N;
+};
+
+Cloud cloud(const Mesh& m, const Eigen::MatrixX3d& normals, int count) {
+  const std::vector<Eigen::Index> rows = detail::sample_rows(m.V.rows(), count);
+  Cloud c;
+  c.P.resize(static_cast<Eigen::Index>(rows.size()), 3);
+  c.N.resize(c.P.rows(), 3);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    c.P.row(static_cast<Eigen::Index>(i)) = m.V.row(rows[i]);
+    c.N.row(static_cast<Eigen::Index>(i)) = normals.row(rows[i]);
+  }
+  return c;
+}
+
+/// Pairs (squared distance, a, b) of B's cloud moved by T with their nearest points of A's cloud
+/// whose normals agree, the farthest quarter dropped.
+std::vector<std::tuple<double, Eigen::Index, Eigen::Index>> trimmed_pairs(const Cloud& a,
+                                                                          const Cloud& b,
+                                                                          const Similarity& T) {
+  std::vector<std::tuple<double, Eigen::Index, Eigen::Index>> pairs;
+  for (Eigen::Index i = 0; i < b.P.rows(); ++i) {
+    const Eigen::RowVector3d p = T.apply(Eigen::Vector3d(b.P.row(i))).transpose();
+    const Eigen::Index j = nearest_row(a.P, p);
+    if (a.N.row(j).dot(b.N.row(i) * T.rotation.transpose()) < 0.5) continue;
+    pairs.emplace_back((a.P.row(j) - p).squaredNorm(), j, i);
+  }
+  std::sort(pairs.begin(), pairs.end());
+  pairs.resize(pairs.size() - pairs.size() / 4);
+  return pairs;
+}
+
+Similarity icp(const Cloud& a, const Cloud& b, Similarity T) {
+  for (int round = 0; round < 10; ++round) {
+    const auto pairs = trimmed_pairs(a, b, T);
+    if (pairs.size() < 8) break;
+    Eigen::Matrix3Xd src(3, static_cast<Eigen::Index>(pairs.size())), dst(3, src.cols());
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      src.col(static_cast<Eigen::Index>(k)) = b.P.row(std::get<2>(pairs[k])).transpose();
+      dst.col(static_cast<Eigen::Index>(k)) = a.P.row(std::get<1>(pairs[k])).transpose();
+    }
+    const Eigen::Matrix4d M = Eigen::umeyama(src, dst, true);
+    const Eigen::Matrix3d sR = M.topLeftCorner<3, 3>();
+    Similarity next;
+    next.scale = std::cbrt(sR.determinant());
+    if (!(next.scale > 0) || !std::isfinite(next.scale)) break;
+    next.rotation = sR / next.scale;
+    next.translation = M.topRightCorner<3, 1>();
+    const double change =
+        (next.rotation - T.rotation).norm() + std::abs(std::log(next.scale / T.scale));
+    T = next;
+    if (change < 1e-7) break;
+  }
+  return T;
+}
+
+/// Trimmed symmetric mean distance between the clouds under T.
+double score(const Cloud& a, const Cloud& b, const Similarity& T) {
+  const Eigen::MatrixX3d moved = T.apply(b.P);
+  auto one_way = [](const Eigen::MatrixX3d& P, const Eigen::MatrixX3d& Q) {
+    std::vector<double> d(static_cast<std::size_t>(P.rows()));
+    for (Eigen::Index i = 0; i < P.rows(); ++i) {
+      d[static_cast<std::size_t>(i)] =
+          std::sqrt((Q.rowwise() - P.row(i)).rowwise().squaredNorm().minCoeff());
+    }
+    std::sort(d.begin(), d.end());
+    d.resize(d.size() - d.size() / 10);
+    double s = 0;
+    for (const double x : d) s += x;
+    return s / static_cast<double>(std::max<std::size_t>(d.size(), 1));
+  };
+  return 0.5 * (one_way(moved, a.P) + one_way(a.P, moved));
+}
+
+/// Area-weighted centroid, principal axes (columns by decreasing variance, proper) and area.
+void moments(const Mesh& m, Eigen::Vector3d& centre, Eigen::Matrix3d& axes, double& area) {
+  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+  centre.setZero();
+  area = 0;
+  std::vector<double> w(static_cast<std::size_t>(m.F.rows()));
+  std::vector<Eigen::Vector3d> g(w.size());
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
+    const Eigen::Vector3d a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
+    w[static_cast<std::size_t>(f)] = 0.5 * (b - a).cross(c - a).norm();
+    g[static_cast<std::size_t>(f)] = (a + b + c) / 3;
+    centre += w[static_cast<std::size_t>(f)] * g[static_cast<std::size_t>(f)];
+    area += w[static_cast<std::size_t>(f)];
+  }
+  centre /= std::max(area, 1e-300);
+  for (std::size_t f = 0; f < w.size(); ++f) {
+    const Eigen::Vector3d d = g[f] - centre;
+    C += w[f] * d * d.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(C);
+  axes = eig.eigenvectors().rowwise().reverse();
+  if (axes.determinant() < 0) axes.col(2) *= -1;
+}
+
+}  // namespace
+
+Registration register_similarity(const Mesh& A, const Mesh& B, const Similarity& start) {
+  const Cloud a = cloud(A, detail::area_weighted_normals(A), 2048);
+  const Cloud b = cloud(B, detail::area_weighted_normals(B), 512);
+  Eigen::Vector3d ca, cb;
+  Eigen::Matrix3d axa, axb;
+  double area_a = 0, area_b = 0;
+  moments(A, ca, axa, area_a);
+  moments(B, cb, axb, area_b);
+  std::vector<Similarity> starts = {start};
+  // Every signed permutation matrix with determinant +1: B's axes onto A's in each assignment.
+  std::array<int, 3> perm = {0, 1, 2};
+  do {
+    for (int signs = 0; signs < 8; ++signs) {
+      Eigen::Matrix3d P = Eigen::Matrix3d::Zero();
+      for (int k = 0; k < 3; ++k) P(k, perm[k]) = (signs >> k & 1) ? -1 : 1;
+      if (P.determinant() < 0) continue;
+      Similarity T;
+      T.scale = std::sqrt(area_a / area_b);
+      T.rotation = axa * P * axb.transpose();
+      T.translation = ca - T.scale * (T.rotation * cb);
+      starts.push_back(T);
+    }
+  } while (std::next_permutation(perm.begin(), perm.end()));
+
+  Registration out;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < starts.size(); ++k) {
+    const Similarity T = icp(a, b, starts[k]);
+    const double s = score(a, b, T) / std::sqrt(area_a);
+    ++out.candidates;
+    if (s < best) {
+      best = s;
+      out.b_to_a = T;
+      out.from_start = k == 0;
+    }
+  }
+  out.score = best;
+  return out;
+}
+
+Eigen::MatrixX3d bend_onto(const Mesh& A, const Mesh& B, Eigen::MatrixX3d X, int samples) {
+  const Eigen::MatrixX3d normal_a = detail::area_weighted_normals(A);
+  const std::vector<Eigen::Index> rows = detail::sample_rows(B.V.rows(), samples);
+  const detail::SparseMatrix L = detail::uniform_laplacian(B.F, B.V.rows());
+  const double per_sample = static_cast<double>(B.V.rows()) / static_cast<double>(rows.size());
+  for (const double stiffness : {30.0, 10.0, 3.0, 1.0}) {
+    for (int round = 0; round < 5; ++round) {
+      const Eigen::MatrixX3d normal_x = detail::area_weighted_normals(Mesh{X, B.F});
+      std::vector<std::tuple<double, Eigen::Index, Eigen::Index>> pulls;
+      for (const Eigen::Index b : rows) {
+        const Eigen::Index a = nearest_row(A.V, X.row(b));
+        if (normal_a.row(a).dot(normal_x.row(b)) < 0.5) continue;
+        pulls.emplace_back((A.V.row(a) - X.row(b)).squaredNorm(), a, b);
+      }
+      if (pulls.size() < 8) return X;
+      std::sort(pulls.begin(), pulls.end());
+      pulls.resize(pulls.size() - pulls.size() / 4);
+      detail::SparseMatrix M = (stiffness * per_sample) * L;
+      Eigen::MatrixX3d rhs = Eigen::MatrixX3d::Zero(B.V.rows(), 3);
+      for (const auto& [d2, a, b] : pulls) {
+        M.coeffRef(b, b) += 1;
+        rhs.row(b) = A.V.row(a) - X.row(b);
+      }
+      const Eigen::SimplicialLDLT<detail::SparseMatrix> solver(M);
+      if (solver.info() != Eigen::Success) return X;
+      const Eigen::MatrixX3d D = solver.solve(rhs);
+      if (!D.allFinite()) return X;
+      X += D;
+    }
+  }
+  return X;
+}
+
+}  // namespace spheremorph

@@ -37,11 +37,12 @@ bench: build
 sanitize: deps
 	cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPHEREMORPH_SANITIZE=ON -DSPHEREMORPH_BUILD_BENCH=OFF
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
-	# The whole-corpus sphere-map matrices (minutes in Release) run in `make test`; under the
-	# sanitizers every other test runs, the sphere-map stage on its smaller cases.
+	# The whole-corpus sphere-map matrices and the ground-truth feature morphs (minutes in Release)
+	# run in `make test`; under the sanitizers every other test runs, each stage on its smaller
+	# cases.
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS) \
-	  -E '^(SphereMapLaplace|SphereMapTutte|SphereMapThermal)\.|EveryUsableSharedMesh|MillionVertex|SubdividedTwice'
+	  -E '^(SphereMapLaplace|SphereMapTutte|SphereMapThermal)\.|EveryUsableSharedMesh|MillionVertex|SubdividedTwice|FeatureMorphGroundTruth'
 
 FORMAT_FILES = $(shell git ls-files '*.cpp' '*.h')
 format:

@@ -180,6 +180,24 @@ void print_details_of(const MorphResult& m, const Log& log) {
              "), check " + fixed(m.seconds.check, 3));
 }
 
+/// A warning for each landmark that the remap could not bring within 2 degrees of its partner
+/// (a set whose order around the sphere cannot be kept without folding), with the angle left.
+void warn_unmet_landmarks(const std::string& path, const std::vector<LandmarkLine>& lines,
+                          const FeatureMapResult& f, const Log& log) {
+  // The landmarks are the last pairs of the feature stage, in the file's order.
+  const std::size_t first = f.pairs.size() - std::min(f.pairs.size(), lines.size());
+  for (std::size_t k = 0; k < lines.size() && first + k < f.remap.angle_final.size(); ++k) {
+    const double deg = f.remap.angle_final[first + k] * 180 / 3.141592653589793;
+    if (deg > 2) {
+      log.info("warning: " + path + ":" + std::to_string(lines[k].line) + ": landmark " +
+               std::to_string(lines[k].a) + " " + std::to_string(lines[k].b) + " is still " +
+               fixed(deg, 1) +
+               " degrees from its partner on the sphere (no fold-free map meets "
+               "every landmark; see the report's feature_stage.pairs)");
+    }
+  }
+}
+
 /// Refusals that need no reading: the output's extension, the frames, the feature mode.
 bool usage_ok(const MorphArgs& args, const Log& log) {
   if (format_from_extension(args.output) != Format::Glb) {
@@ -309,6 +327,7 @@ int run_morph(const MorphArgs& args, const ReadOptions& read, const Log& log) {
   if (!write_report(args.report, report_json(report), log)) return kWriteFailed;
 
   print_details_of(morph, log);
+  warn_unmet_landmarks(args.landmarks, landmark_lines, morph.features, log);
   const OverlayStats& s = morph.overlay.stats;
   if (!report.frames.empty()) {
     log.info("wrote " + std::to_string(report.frames.size()) + " frames: " + report.frames.front() +

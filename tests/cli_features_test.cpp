@@ -126,3 +126,34 @@ TEST(CliFeatures, BadLandmarkFilesAreUsageErrorsNamingTheLine) {
       true);
   EXPECT_EQ(missing.code, 4) << missing.out;
 }
+
+TEST(CliFeatures, LandmarksThatNoFoldFreeMapMeetsAreWarnedAboutAndReported) {
+  // Eight vertices of spot_small paired with the vertices at their mirror images (x -> -x): a
+  // mirror reverses the order around the sphere, which no fold-free map can follow.
+  const Mesh m = usable_mesh("spot_small.obj");
+  std::string text;
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Index v = k * 97 + 5;
+    Eigen::RowVector3d p = m.V.row(v);
+    p.x() = -p.x();
+    Eigen::Index w = 0;
+    (m.V.rowwise() - p).rowwise().squaredNorm().minCoeff(&w);
+    if (w == v) continue;
+    text += std::to_string(v) + " " + std::to_string(w) + "\n";
+  }
+  const std::string lm = write_text("mirror.txt", text);
+  const std::string glb = tmp("mirror.glb"), report = tmp("mirror.json");
+  const CliRun r =
+      run_cli("morph " + q(kA) + " " + q(kA) + " -o " + q(glb) +
+                  " --objective equiareal --landmarks " + q(lm) + " --report " + q(report),
+              true);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("warning: " + lm + ":"), std::string::npos) << r.out;
+  const nlohmann::json j = read_json(report);
+  double worst = 0;
+  for (const auto& p : j["feature_stage"]["pairs"]) {
+    worst = std::max(worst, p["angle_final_deg"].get<double>());
+  }
+  EXPECT_GT(worst, 2.0);
+  EXPECT_EQ(j["map_b"]["certified"], true);
+}

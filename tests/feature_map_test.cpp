@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -152,4 +153,46 @@ TEST(FeatureMorph, AMovedAndRescaledCopyMorphsEveryVertexOntoItsOwnCopy) {
   const double off = self_copy_error(FeatureMode::Off, &off_worst);
   std::printf("off: mean %.3f\n", off);
   EXPECT_GT(off, 10 * mean);  // without features the copy lands elsewhere
+}
+
+/// The ground-truth error of a morph of meshes whose first n vertices correspond: for each of
+/// them, where it lands at t = 1 against B's vertex, over √area(B): mean, median and p90.
+struct GroundTruthError {
+  double mean = 0, median = 0, p90 = 0;
+};
+
+GroundTruthError ground_truth_error(const Mesh& a, const Mesh& b, FeatureMode mode) {
+  MorphOptions o;
+  o.features = mode;
+  o.map = equiareal();
+  const MorphResult m = morph_meshes(a, b, o);
+  EXPECT_TRUE(m.invariants.ok);
+  double area = 0;
+  for (Eigen::Index f = 0; f < b.F.rows(); ++f) {
+    area += 0.5 * (b.V.row(b.F(f, 1)) - b.V.row(b.F(f, 0)))
+                      .cross(b.V.row(b.F(f, 2)) - b.V.row(b.F(f, 0)))
+                      .norm();
+  }
+  const MergedMesh& g = m.overlay.merged;
+  std::vector<double> e;
+  for (Eigen::Index v = 0; v < g.vertex_count(); ++v) {
+    const MergedOrigin k = g.origin[static_cast<std::size_t>(v)];
+    if (k != MergedOrigin::VertexA && k != MergedOrigin::VertexAB) continue;
+    e.push_back((g.PB.row(v) - b.V.row(g.source(v, 0))).norm() / std::sqrt(area));
+  }
+  std::sort(e.begin(), e.end());
+  GroundTruthError r;
+  for (const double x : e) r.mean += x / static_cast<double>(e.size());
+  r.median = e[e.size() / 2];
+  r.p90 = e[e.size() * 9 / 10];
+  return r;
+}
+
+TEST(FeatureMorphGroundTruth, HumanManToHumanWomanWithAutoFeaturesIsWithinThreePercent) {
+  // Same connectivity: vertex i of one is vertex i of the other.
+  const Mesh a = usable_mesh("human_man.obj"), b = usable_mesh("human_woman.obj");
+  const GroundTruthError e = ground_truth_error(a, b, FeatureMode::Auto);
+  std::printf("human pair, auto: mean %.4f, median %.4f, p90 %.4f of sqrt(area)\n", e.mean,
+              e.median, e.p90);
+  EXPECT_LE(e.mean, 0.03);  // issue 11's target (features off: about 0.124)
 }

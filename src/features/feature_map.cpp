@@ -98,8 +98,15 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
 
   RemapOptions remap = options.remap;
   remap.progress = options.progress;
+  const bool refine = options.automatic && options.refine;
   t0 = detail::Clock::now();
-  out.remap = remap_to_pairs(B, map_b, map_a.S, out.pairs, remap);
+  if (refine) {
+    // The refinement's first remap takes the sparse pairs with the dense ones: a remap to the
+    // sparse pairs alone first would cost as much and help it little.
+    out.remap.map = map_b;
+  } else {
+    out.remap = remap_to_pairs(B, map_b, map_a.S, out.pairs, remap);
+  }
   out.seconds_remap = detail::seconds_since(t0);
   if (!options.automatic) return out;
 
@@ -113,12 +120,12 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
   // B on A: aligned (paper), then bent onto A (auto).
   const Eigen::MatrixX3d moved_b =
       options.refine ? bend_onto(A, B, T.apply(B.V), options.refine_samples) : T.apply(B.V);
-  {
+  if (!refine) {
     const Eigen::MatrixX3d rotated = map_b.S * out.remap.rotation.transpose();
     out.mismatch.push_back(mismatch(A, map_a.S, moved_b, rotated, rows, root_a));
   }
   out.mismatch.push_back(mismatch(A, map_a.S, moved_b, out.remap.map.S, rows, root_a));
-  if (!options.refine) {
+  if (!refine) {
     out.seconds_refine = detail::seconds_since(t0);
     return out;
   }
@@ -140,7 +147,7 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
   out.refine_pairs = static_cast<int>(dense.size());
   std::vector<VertexPair> all = out.pairs;
   all.insert(all.end(), dense.begin(), dense.end());
-  double best = out.mismatch.back();
+  double best = std::numeric_limits<double>::infinity();
   for (int round = 0; round < options.refine_rounds && !dense.empty(); ++round) {
     report_progress(options.progress, "refine", static_cast<double>(round) / options.refine_rounds,
                     std::to_string(all.size()) + " pairs");

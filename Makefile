@@ -32,6 +32,7 @@ bench: build
 	$(BUILD)/bench/bench_io
 	$(BUILD)/bench/bench_sphere_map $(BENCH_ARGS)
 	$(BUILD)/bench/bench_overlay $(BENCH_ARGS)
+	$(BUILD)/bench/bench_correspondence $(BENCH_ARGS)
 
 # The whole test suite under AddressSanitizer and UndefinedBehaviorSanitizer.
 sanitize: deps

@@ -19,3 +19,9 @@ target_link_libraries(bench_equiareal PRIVATE spheremorph)
 target_include_directories(bench_equiareal PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(bench_equiareal PRIVATE
   SPHEREMORPH_SHARED_DIR="${SPHEREMORPH_SHARED_DIR}")
+
+add_executable(bench_correspondence correspondence.cpp)
+target_link_libraries(bench_correspondence PRIVATE spheremorph)
+target_include_directories(bench_correspondence PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_definitions(bench_correspondence PRIVATE
+  SPHEREMORPH_SHARED_DIR="${SPHEREMORPH_SHARED_DIR}")

@@ -10,7 +10,7 @@
 //    ../shared/tools/gt_error.py). Target: auto mean <= 3%.
 // 2. Ground truth 2: shared meshes against partners made here (the idea of
 //    ../shared/tools/deform_pair.py): centred and scaled by the bounding diagonal, bent about the
-//    minor principal axis (deform_pair.py bends about the middle one) by an angle growing
+//    middle principal axis (as deform_pair.py) by an angle growing
 //    linearly along the major axis up to the row's bend angle, stretched by 15% along the minor
 //    axis, two soft gaussian bulges, a random rotation, scale 1.7 and translation, then one level
 //    of midpoint subdivision (the connectivity differs; the first n vertices keep their
@@ -271,15 +271,16 @@ Mesh deformed_partner(const Mesh& mesh, const Deformation& d) {
   const Eigen::Matrix3d covariance = X.transpose() * X / static_cast<double>(n);
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> axes(covariance);
   const Eigen::Vector3d major = axes.eigenvectors().col(2);
+  const Eigen::Vector3d middle = axes.eigenvectors().col(1);
   const Eigen::Vector3d minor = axes.eigenvectors().col(0);
 
-  // The bend: each point turned about the minor axis by an angle linear in its major coordinate.
+  // The bend: each point turned about the middle axis by an angle linear in its major coordinate.
   const Eigen::VectorXd along = X * major;
   const double reach = along.cwiseAbs().maxCoeff();
   const double bend = d.bend_deg / kDegrees;
   Eigen::MatrixX3d Y(n, 3);
   for (Eigen::Index i = 0; i < n; ++i) {
-    const Eigen::AngleAxisd turn(bend * along(i) / reach, minor);
+    const Eigen::AngleAxisd turn(bend * along(i) / reach, middle);
     Y.row(i) = (turn * X.row(i).transpose()).transpose();
   }
   // The stretch along the minor axis, then two soft bulges along it.

@@ -12,6 +12,7 @@
 #include <tuple>
 
 #include "core/stopwatch.h"
+#include "features/geometry.h"
 #include "spheremorph/core/errors.h"
 
 namespace spheremorph {
@@ -26,9 +27,10 @@ constexpr int kSamples = 256;
 
 /// Up to kSamples vertices, evenly spaced in index.
 Eigen::MatrixX3d samples(const Mesh& m) {
-  const Eigen::Index n = m.V.rows(), k = std::min<Eigen::Index>(n, kSamples);
-  Eigen::MatrixX3d S(k, 3);
-  for (Eigen::Index i = 0; i < k; ++i) S.row(i) = m.V.row(i * n / k);
+  const std::vector<Eigen::Index> rows = detail::sample_rows(m.V.rows(), kSamples);
+  Eigen::MatrixX3d S(static_cast<Eigen::Index>(rows.size()), 3);
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    S.row(static_cast<Eigen::Index>(i)) = m.V.row(rows[i]);
   return S;
 }
 
@@ -51,39 +53,6 @@ std::vector<std::int32_t> by_degree(const Features& f) {
     return std::tie(b.degree, b.area_share) < std::tie(a.degree, a.area_share);
   });
   return order;
-}
-
-Similarity umeyama_of(const Eigen::Matrix3Xd& src, const Eigen::Matrix3Xd& dst) {
-  const Eigen::Matrix4d T = Eigen::umeyama(src, dst, true);
-  Similarity s;
-  const Eigen::Matrix3d sR = T.topLeftCorner<3, 3>();
-  s.scale = std::cbrt(sR.determinant());
-  s.rotation = sR / s.scale;
-  s.translation = T.topRightCorner<3, 1>();
-  return s;
-}
-
-/// The area-weighted centroid and second-moment axes (columns, by decreasing variance).
-void moments(const Mesh& m, Eigen::Vector3d& centre, Eigen::Matrix3d& axes) {
-  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-  centre.setZero();
-  double total = 0;
-  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
-    const Eigen::Vector3d a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
-    const double w = 0.5 * (b - a).cross(c - a).norm();
-    centre += w * (a + b + c) / 3;
-    total += w;
-  }
-  centre /= std::max(total, 1e-300);
-  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
-    const Eigen::Vector3d a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
-    const double w = 0.5 * (b - a).cross(c - a).norm();
-    const Eigen::Vector3d g = (a + b + c) / 3 - centre;
-    C += w * g * g.transpose();
-  }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(C);
-  axes = eig.eigenvectors().rowwise().reverse();
-  if (axes.determinant() < 0) axes.col(2) *= -1;
 }
 
 }  // namespace
@@ -135,7 +104,7 @@ Correspondence match_features(const Mesh& a, const Features& fa, const Mesh& b, 
           const std::int32_t pick[3] = {cand[i], cand[j], cand[k]};
           for (int m = 0; m < 3; ++m)
             src.col(m) = fb.regions[static_cast<std::size_t>(pick[m])].centroid;
-          const Similarity T = umeyama_of(src, dst);
+          const Similarity T = detail::similarity_of(src, dst);
           if (!std::isfinite(T.scale) || !(T.scale > 0)) continue;
           double sq = 0;
           for (int m = 0; m < 3; ++m)
@@ -157,16 +126,14 @@ Correspondence match_features(const Mesh& a, const Features& fa, const Mesh& b, 
   if (!std::isfinite(best)) {
     // Moments: centroids, principal axes in the four proper sign choices.
     out.by_moments = true;
-    Eigen::Vector3d ca, cb;
-    Eigen::Matrix3d axa, axb;
-    moments(a, ca, axa);
-    moments(b, cb, axb);
+    const detail::Moments ma = detail::moments(a), mb = detail::moments(b);
     const double signs[4][3] = {{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}};
     for (const auto& sg : signs) {
       Similarity T;
       T.scale = std::sqrt(fa.area / fb.area);
-      T.rotation = axa * Eigen::Vector3d(sg[0], sg[1], sg[2]).asDiagonal() * axb.transpose();
-      T.translation = ca - T.scale * (T.rotation * cb);
+      T.rotation =
+          ma.axes * Eigen::Vector3d(sg[0], sg[1], sg[2]).asDiagonal() * mb.axes.transpose();
+      T.translation = ma.centre - T.scale * (T.rotation * mb.centre);
       const double score = score_of(T, 0);
       ++out.candidates;
       if (score < best) {

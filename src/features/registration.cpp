@@ -63,13 +63,8 @@ Similarity icp(const Cloud& a, const Cloud& b, Similarity T) {
       src.col(static_cast<Eigen::Index>(k)) = b.P.row(std::get<2>(pairs[k])).transpose();
       dst.col(static_cast<Eigen::Index>(k)) = a.P.row(std::get<1>(pairs[k])).transpose();
     }
-    const Eigen::Matrix4d M = Eigen::umeyama(src, dst, true);
-    const Eigen::Matrix3d sR = M.topLeftCorner<3, 3>();
-    Similarity next;
-    next.scale = std::cbrt(sR.determinant());
-    if (!(next.scale > 0) || !std::isfinite(next.scale)) break;
-    next.rotation = sR / next.scale;
-    next.translation = M.topRightCorner<3, 1>();
+    const Similarity next = detail::similarity_of(src, dst);
+    if (next.scale == 0) break;
     const double change =
         (next.rotation - T.rotation).norm() + std::abs(std::log(next.scale / T.scale));
     T = next;
@@ -96,40 +91,12 @@ double score(const Cloud& a, const Cloud& b, const Similarity& T) {
   return 0.5 * (one_way(moved, a.P) + one_way(a.P, moved));
 }
 
-/// Area-weighted centroid, principal axes (columns by decreasing variance, proper) and area.
-void moments(const Mesh& m, Eigen::Vector3d& centre, Eigen::Matrix3d& axes, double& area) {
-  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-  centre.setZero();
-  area = 0;
-  std::vector<double> w(static_cast<std::size_t>(m.F.rows()));
-  std::vector<Eigen::Vector3d> g(w.size());
-  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
-    const Eigen::Vector3d a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
-    w[static_cast<std::size_t>(f)] = 0.5 * (b - a).cross(c - a).norm();
-    g[static_cast<std::size_t>(f)] = (a + b + c) / 3;
-    centre += w[static_cast<std::size_t>(f)] * g[static_cast<std::size_t>(f)];
-    area += w[static_cast<std::size_t>(f)];
-  }
-  centre /= std::max(area, 1e-300);
-  for (std::size_t f = 0; f < w.size(); ++f) {
-    const Eigen::Vector3d d = g[f] - centre;
-    C += w[f] * d * d.transpose();
-  }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(C);
-  axes = eig.eigenvectors().rowwise().reverse();
-  if (axes.determinant() < 0) axes.col(2) *= -1;
-}
-
 }  // namespace
 
 Registration register_similarity(const Mesh& A, const Mesh& B, const Similarity& start) {
   const Cloud a = cloud(A, detail::area_weighted_normals(A), 2048);
   const Cloud b = cloud(B, detail::area_weighted_normals(B), 512);
-  Eigen::Vector3d ca, cb;
-  Eigen::Matrix3d axa, axb;
-  double area_a = 0, area_b = 0;
-  moments(A, ca, axa, area_a);
-  moments(B, cb, axb, area_b);
+  const detail::Moments ma = detail::moments(A), mb = detail::moments(B);
   std::vector<Similarity> starts = {start};
   // Every signed permutation matrix with determinant +1: B's axes onto A's in each assignment.
   std::array<int, 3> perm = {0, 1, 2};
@@ -139,9 +106,9 @@ Registration register_similarity(const Mesh& A, const Mesh& B, const Similarity&
       for (int k = 0; k < 3; ++k) P(k, perm[k]) = (signs >> k & 1) ? -1 : 1;
       if (P.determinant() < 0) continue;
       Similarity T;
-      T.scale = std::sqrt(area_a / area_b);
-      T.rotation = axa * P * axb.transpose();
-      T.translation = ca - T.scale * (T.rotation * cb);
+      T.scale = std::sqrt(ma.area / mb.area);
+      T.rotation = ma.axes * P * mb.axes.transpose();
+      T.translation = ma.centre - T.scale * (T.rotation * mb.centre);
       starts.push_back(T);
     }
   } while (std::next_permutation(perm.begin(), perm.end()));
@@ -150,7 +117,7 @@ Registration register_similarity(const Mesh& A, const Mesh& B, const Similarity&
   double best = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < starts.size(); ++k) {
     const Similarity T = icp(a, b, starts[k]);
-    const double s = score(a, b, T) / std::sqrt(area_a);
+    const double s = score(a, b, T) / std::sqrt(ma.area);
     ++out.candidates;
     if (s < best) {
       best = s;

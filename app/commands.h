@@ -74,6 +74,7 @@ struct MorphArgs {
   std::string input_a, input_b, output, report;
   std::string features = feature_mode_name(MorphOptions{}.features);
   std::string landmarks;  ///< the --landmarks file, "" when none
+  bool aligned = false;   ///< export B moved onto A by the feature stage's similarity
   int frames = 0;         ///< in-between OBJ files (0: none; else >= 2, with frames_dir)
   std::string frames_dir;
   /// The merged mesh's face budget (OverlayOptions::max_faces; 0: none). For morph this is what

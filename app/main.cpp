@@ -256,6 +256,9 @@ OUT.ply (binary) has the prepared mesh's vertices and faces with the vertex prop
                    "Pairs 'iA iB' of 0-based vertex ids, one per line ('#' comments) that must "
                    "meet, with or without --features")
       ->type_name("FILE");
+  morph_cmd->add_flag("--aligned", morph.aligned,
+                      "Export B moved onto A by the features' similarity (rotation, scale, "
+                      "translation), so the morph shows the change of shape alone");
   morph_cmd
       ->add_option("--frames", morph.frames,
                    "Also write N OBJ frames at evenly spaced t (0 and 1 included; N >= 2)")
@@ -303,6 +306,8 @@ once the crossings are known.
 --landmarks FILE adds user pairs (stronger than automatic ones; alone with --features off). Ids
 are those of the files as written; an id out of range, repeated, or merged by a lossless fix is
 refused (exit 4) naming the line. The report's feature_stage gives every pair's remaining angle.
+--aligned (with paper or auto): t = 1 is B moved onto A by the similarity the feature stage found,
+instead of B in its own frame (t = 0 is always exactly A).
 A one-line summary goes to stderr; progress too for runs longer than half a second (not with
 --quiet); --verbose adds both certificates, the overlay's counts and the invariant figures.
 )") + kFooter);

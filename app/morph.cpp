@@ -208,6 +208,10 @@ bool usage_ok(const MorphArgs& args, const Log& log) {
     log.error("unknown --features " + args.features + " (use " + kFeatureModeNames.list() + ")");
     return false;
   }
+  if (args.aligned && *parse_feature_mode(args.features) == FeatureMode::Off) {
+    log.error("--aligned needs --features paper or auto (the alignment comes from the features)");
+    return false;
+  }
   if (args.frames != 0 || !args.frames_dir.empty()) {
     if (args.frames_dir.empty()) {
       log.error("--frames N needs --frames-dir DIR (where the N OBJ files go)");
@@ -305,6 +309,9 @@ int run_morph(const MorphArgs& args, const ReadOptions& read, const Log& log) {
     return fail(report, failed, e, morph_exit_code(failed, e.code()), log, t_start);
   }
   report.library_part = morph_json(morph, options);
+  // --aligned: the t = 1 frame is B moved onto A by the similarity of the feature stage.
+  if (args.aligned)
+    morph.overlay.merged.PB = morph.features.refined_b_to_a.apply(morph.overlay.merged.PB);
 
   // Frames first, the .glb last: a failed export never leaves a .glb that looks complete.
   t0 = Clock::now();

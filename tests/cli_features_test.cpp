@@ -2,6 +2,7 @@
 // landmark files good and bad, exit codes.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -156,4 +157,34 @@ TEST(CliFeatures, LandmarksThatNoFoldFreeMapMeetsAreWarnedAboutAndReported) {
   }
   EXPECT_GT(worst, 2.0);
   EXPECT_EQ(j["map_b"]["certified"], true);
+}
+
+TEST(CliFeatures, AlignedExportsBMovedOntoAAndNeedsFeatures) {
+  const std::string glb = tmp("aligned.glb");
+  fs::remove(glb);
+  EXPECT_EQ(run_cli("morph " + q(kA) + " " + q(kB) + " -o " + q(glb) + " --aligned").code, 4);
+  EXPECT_FALSE(fs::exists(glb));
+  // B is spot_small itself turned and scaled: aligned, t = 1 lies on A again.
+  const Mesh a = usable_mesh("spot_small.obj");
+  Mesh b = a;
+  b.V = ((a.V * Eigen::AngleAxisd(1.0, Eigen::Vector3d::UnitZ()).toRotationMatrix().transpose()) *
+         3.0)
+            .rowwise() +
+        Eigen::RowVector3d(1, 2, 3);
+  const std::string path_b = tmp("turned.obj");
+  write_mesh(path_b, b);
+  const std::string frames = tmp("aligned_frames");
+  fs::remove_all(frames);
+  const CliRun r = run_cli("morph " + q(kA) + " " + q(path_b) + " -o " + q(glb) +
+                               " --features paper --aligned --frames 2 --frames-dir " + q(frames),
+                           true);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const PolygonSoup last = read_soup(frames + "/cli_features_aligned_1.obj");
+  double worst = 0;
+  const double diagonal = (a.V.colwise().maxCoeff() - a.V.colwise().minCoeff()).norm();
+  for (const auto& p : last.positions) {
+    const Eigen::RowVector3d x(p[0], p[1], p[2]);
+    worst = std::max(worst, std::sqrt((a.V.rowwise() - x).rowwise().squaredNorm().minCoeff()));
+  }
+  EXPECT_LT(worst / diagonal, 0.02);  // every point of the aligned t = 1 frame is on A
 }

@@ -45,7 +45,9 @@ struct FeatureMapResult {
   /// ICP (auto), or correspondence.b_to_a itself (paper).
   Similarity refined_b_to_a;
   std::vector<VertexPair> pairs;  ///< the sparse pairs: feature points, then landmarks
-  RemapResult remap;              ///< the last remap (its map is B's new map)
+  /// The last remap (its map is B's new map). Its angles cover the pairs it was given: `pairs`
+  /// first, in their order, then (auto) the refinement's proximity pairs.
+  RemapResult remap;
   /// The mismatch before any remap (paper: after the rotation alone; auto: B's map as it came),
   /// then after each remap (auto: each refining remap, the first with the sparse pairs): the mean,
   /// over B's sampled vertices, of the distance between T(B(b)) and the vertex of A nearest to

@@ -30,8 +30,8 @@ struct RemapOptions {
 struct RemapResult {
   SphereMap map;  ///< B's new map, certified (the same frame as the map it started from)
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< applied to B's map first
-  /// Per pair, the angle (radians) between S_B(b) and S_A(a): after the rotation, before the
-  /// remap, and at the end.
+  /// Per pair given to remap_to_pairs, in its order, the angle (radians) between S_B(b) and
+  /// S_A(a): after the rotation, before the remap, and at the end.
   std::vector<double> angle_rotated, angle_final;
   double seconds = 0;
 };

@@ -2,7 +2,6 @@
 #include "spheremorph/features/feature_map.h"
 
 #include <Eigen/Geometry>
-#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -53,6 +52,48 @@ void check_landmarks(const Mesh& A, const Mesh& B, const std::vector<VertexPair>
   }
 }
 
+/// The sparse pairs: the feature points' pairs, then the landmarks (weighted; a landmark replaces
+/// an automatic pair on its vertex of B). `used_b` marks B's vertices that have a pair.
+std::vector<VertexPair> sparse_pairs(const Correspondence& c,
+                                     const std::vector<VertexPair>& landmarks,
+                                     double landmark_weight, std::vector<bool>& used_b) {
+  std::vector<bool> landmark_b(used_b.size(), false);
+  for (const VertexPair& p : landmarks) landmark_b[static_cast<std::size_t>(p.b)] = true;
+  std::vector<VertexPair> pairs;
+  for (const PointPair& p : c.points) {
+    const std::size_t b = static_cast<std::size_t>(p.vertex_b);
+    if (landmark_b[b] || used_b[b]) continue;
+    used_b[b] = true;
+    pairs.push_back({p.vertex_a, p.vertex_b, 1.0});
+  }
+  for (const VertexPair& p : landmarks) {
+    pairs.push_back({p.a, p.b, landmark_weight * p.weight});
+    used_b[static_cast<std::size_t>(p.b)] = true;
+  }
+  return pairs;
+}
+
+/// Proximity pairs on B placed on A (at `moved_b`): each sampled vertex of B without a pair with
+/// its nearest vertex of A, kept when A's vertex has B's vertex back as its nearest within
+/// `agree` and their normals agree.
+std::vector<VertexPair> proximity_pairs(const Mesh& A, const Mesh& B,
+                                        const Eigen::MatrixX3d& moved_b,
+                                        const std::vector<Eigen::Index>& rows,
+                                        const std::vector<bool>& used_b, double agree) {
+  const Eigen::MatrixX3d normal_a = detail::area_weighted_normals(A);
+  const Eigen::MatrixX3d normal_b = detail::area_weighted_normals(Mesh{moved_b, B.F});
+  std::vector<VertexPair> pairs;
+  for (const Eigen::Index b : rows) {
+    if (used_b[static_cast<std::size_t>(b)]) continue;
+    const Eigen::Index a = detail::nearest_row(A.V, moved_b.row(b));
+    const Eigen::Index back = detail::nearest_row(moved_b, A.V.row(a));
+    if ((moved_b.row(back) - moved_b.row(b)).norm() > agree) continue;
+    if (normal_a.row(a).dot(normal_b.row(b)) < 0.5) continue;
+    pairs.push_back({static_cast<std::int32_t>(a), static_cast<std::int32_t>(b), 1.0});
+  }
+  return pairs;
+}
+
 }  // namespace
 
 FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& B,
@@ -76,21 +117,8 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
     out.seconds_match = detail::seconds_since(t0);
   }
 
-  // The sparse pairs: feature points, then landmarks (a landmark replaces a pair on its vertex).
-  std::vector<bool> landmark_b(static_cast<std::size_t>(B.V.rows()), false);
-  for (const VertexPair& p : options.landmarks) landmark_b[static_cast<std::size_t>(p.b)] = true;
   std::vector<bool> used_b(static_cast<std::size_t>(B.V.rows()), false);
-  for (const PointPair& p : out.correspondence.points) {
-    if (landmark_b[static_cast<std::size_t>(p.vertex_b)] ||
-        used_b[static_cast<std::size_t>(p.vertex_b)])
-      continue;
-    used_b[static_cast<std::size_t>(p.vertex_b)] = true;
-    out.pairs.push_back({p.vertex_a, p.vertex_b, 1.0});
-  }
-  for (const VertexPair& p : options.landmarks) {
-    out.pairs.push_back({p.a, p.b, options.landmark_weight * p.weight});
-    used_b[static_cast<std::size_t>(p.b)] = true;
-  }
+  out.pairs = sparse_pairs(out.correspondence, options.landmarks, options.landmark_weight, used_b);
   if (out.pairs.empty()) {
     out.remap.map = map_b;
     return out;
@@ -110,14 +138,13 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
   out.seconds_remap = detail::seconds_since(t0);
   if (!options.automatic) return out;
 
-  // The mismatch on the aligned shapes, before and after the sparse remap.
+  // B placed on A: aligned (paper), then registered and bent onto A (auto); the mismatch there.
   t0 = detail::Clock::now();
   const std::vector<Eigen::Index> rows = detail::sample_rows(B.V.rows(), options.refine_samples);
   out.refined_b_to_a = options.refine ? register_similarity(A, B, out.correspondence.b_to_a).b_to_a
                                       : out.correspondence.b_to_a;
   const Similarity& T = out.refined_b_to_a;
   const double root_a = std::sqrt(out.a.area);
-  // B on A: aligned (paper), then bent onto A (auto).
   const Eigen::MatrixX3d moved_b =
       options.refine ? bend_onto(A, B, T.apply(B.V), options.refine_samples) : T.apply(B.V);
   if (!refine) {
@@ -130,25 +157,15 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
     return out;
   }
 
-  // Dense refinement: proximity pairs on the bent shapes that agree both ways.
-  const Eigen::MatrixX3d normal_a = detail::area_weighted_normals(A);
-  const Eigen::MatrixX3d normal_b = detail::area_weighted_normals(Mesh{moved_b, B.F});
-  std::vector<VertexPair> dense;
-  std::vector<bool> dense_b = used_b;
-  for (const Eigen::Index b : rows) {
-    if (dense_b[static_cast<std::size_t>(b)]) continue;
-    const Eigen::Index a = detail::nearest_row(A.V, moved_b.row(b));
-    const Eigen::Index back = detail::nearest_row(moved_b, A.V.row(a));
-    if ((moved_b.row(back) - moved_b.row(b)).norm() > options.refine_agree * root_a) continue;
-    if (normal_a.row(a).dot(normal_b.row(b)) < 0.5) continue;
-    dense_b[static_cast<std::size_t>(b)] = true;
-    dense.push_back({static_cast<std::int32_t>(a), static_cast<std::int32_t>(b), 1.0});
-  }
+  // Dense refinement: proximity pairs on the bent shapes, with the sparse pairs, remapped again
+  // while the mismatch falls.
+  const std::vector<VertexPair> dense =
+      proximity_pairs(A, B, moved_b, rows, used_b, options.refine_agree * root_a);
   out.refine_pairs = static_cast<int>(dense.size());
   std::vector<VertexPair> all = out.pairs;
   all.insert(all.end(), dense.begin(), dense.end());
   double best = std::numeric_limits<double>::infinity();
-  for (int round = 0; round < options.refine_rounds && !dense.empty(); ++round) {
+  for (int round = 0; round < std::max(options.refine_rounds, 1); ++round) {
     report_progress(options.progress, "refine", static_cast<double>(round) / options.refine_rounds,
                     std::to_string(all.size()) + " pairs");
     RemapResult next = remap_to_pairs(B, out.remap.map, map_a.S, all, remap);

@@ -30,7 +30,7 @@ struct FeatureMapOptions {
   /// weight of an automatic pair; a landmark replaces an automatic pair on the same vertex of B.
   std::vector<VertexPair> landmarks;
   double landmark_weight = 4;
-  int refine_rounds = 3;     ///< at most this many refining remaps
+  int refine_rounds = 3;      ///< at most this many refining remaps
   int refine_samples = 2000;  ///< vertices of B sampled per round (evenly by index)
   /// A proximity pair is kept when A's vertex has B's vertex back as its nearest within this ×
   /// √area(A), and their normals agree (cosine ≥ 0.5).
@@ -50,8 +50,9 @@ struct FeatureMapResult {
   RemapResult remap;
   /// The mismatch before any remap (paper: after the rotation alone; auto: B's map as it came),
   /// then after each remap (auto: each refining remap, the first with the sparse pairs): the mean,
-  /// over B's sampled vertices, of the distance between T(B(b)) and the vertex of A nearest to
-  /// S_B(b) on the sphere, over √area(A) (needs the alignment; empty with landmarks alone).
+  /// over B's sampled vertices, of the distance between B(b) placed on A (moved by the similarity;
+  /// auto: registered and bent) and the vertex of A nearest to S_B(b) on the sphere, over
+  /// √area(A) (needs the alignment; empty with landmarks alone).
   std::vector<double> mismatch;
   int refine_pairs = 0;  ///< proximity pairs of the refinement that served
   double seconds_features = 0, seconds_match = 0, seconds_remap = 0, seconds_refine = 0;

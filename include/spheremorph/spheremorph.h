@@ -26,6 +26,7 @@
 #include "spheremorph/features/feature_map.h"
 #include "spheremorph/features/features.h"
 #include "spheremorph/features/geodesic.h"
+#include "spheremorph/features/registration.h"
 #include "spheremorph/features/remap.h"
 // overlay: the merged mesh of two sphere maps (paper §4)
 #include "spheremorph/overlay/merged_check.h"

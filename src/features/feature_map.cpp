@@ -28,6 +28,20 @@ double mismatch(const Mesh& A, const Eigen::MatrixX3d& S_a, const Eigen::MatrixX
   return sum / static_cast<double>(std::max<std::size_t>(rows.size(), 1)) / root_a;
 }
 
+/// The symmetric mean distance between up to 1000 rows of P and their nearest rows of Q and the
+/// other way round.
+double fit_residual(const Eigen::MatrixX3d& P, const Eigen::MatrixX3d& Q) {
+  auto one_way = [](const Eigen::MatrixX3d& X, const Eigen::MatrixX3d& Y) {
+    const std::vector<Eigen::Index> rows = detail::sample_rows(X.rows(), 1000);
+    double sum = 0;
+    for (const Eigen::Index i : rows) {
+      sum += std::sqrt((Y.rowwise() - X.row(i)).rowwise().squaredNorm().minCoeff());
+    }
+    return sum / static_cast<double>(std::max<std::size_t>(rows.size(), 1));
+  };
+  return 0.5 * (one_way(P, Q) + one_way(Q, P));
+}
+
 void check_landmarks(const Mesh& A, const Mesh& B, const std::vector<VertexPair>& landmarks) {
   std::vector<bool> seen_a(static_cast<std::size_t>(A.V.rows()), false),
       seen_b(static_cast<std::size_t>(B.V.rows()), false);
@@ -100,10 +114,10 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
                              const SphereMap& map_b, const FeatureMapOptions& options) {
   check_landmarks(A, B, options.landmarks);
   if (!(options.landmark_weight > 0) || options.refine_rounds < 0 || options.refine_samples < 1 ||
-      !(options.refine_agree >= 0)) {
+      !(options.refine_agree >= 0) || !(options.refine_fit >= 0)) {
     throw Error(ErrorCode::InvalidArgument,
                 "feature map options: landmark_weight > 0, refine_rounds >= 0, "
-                "refine_samples >= 1 and refine_agree >= 0");
+                "refine_samples >= 1, refine_agree >= 0 and refine_fit >= 0");
   }
   FeatureMapResult out;
   auto t0 = detail::Clock::now();
@@ -119,26 +133,21 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
 
   std::vector<bool> used_b(static_cast<std::size_t>(B.V.rows()), false);
   out.pairs = sparse_pairs(out.correspondence, options.landmarks, options.landmark_weight, used_b);
-  if (out.pairs.empty()) {
+  if (out.pairs.empty() && !(options.automatic && options.refine)) {
     out.remap.map = map_b;
     return out;
   }
 
   RemapOptions remap = options.remap;
   remap.progress = options.progress;
-  const bool refine = options.automatic && options.refine;
-  t0 = detail::Clock::now();
-  if (refine) {
-    // The refinement's first remap takes the sparse pairs with the dense ones: a remap to the
-    // sparse pairs alone first would cost as much and help it little.
-    out.remap.map = map_b;
-  } else {
+  if (!options.automatic) {
+    t0 = detail::Clock::now();
     out.remap = remap_to_pairs(B, map_b, map_a.S, out.pairs, remap);
+    out.seconds_remap = detail::seconds_since(t0);
+    return out;
   }
-  out.seconds_remap = detail::seconds_since(t0);
-  if (!options.automatic) return out;
 
-  // B placed on A: aligned (paper), then registered and bent onto A (auto); the mismatch there.
+  // B placed on A: aligned (paper), or registered and bent onto A (auto), and how well it fits.
   t0 = detail::Clock::now();
   const std::vector<Eigen::Index> rows = detail::sample_rows(B.V.rows(), options.refine_samples);
   out.refined_b_to_a = options.refine ? register_similarity(A, B, out.correspondence.b_to_a).b_to_a
@@ -147,16 +156,27 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
   const double root_a = std::sqrt(out.a.area);
   const Eigen::MatrixX3d moved_b =
       options.refine ? bend_onto(A, B, T.apply(B.V), options.refine_samples) : T.apply(B.V);
-  if (!refine) {
-    const Eigen::MatrixX3d rotated = map_b.S * out.remap.rotation.transpose();
-    out.mismatch.push_back(mismatch(A, map_a.S, moved_b, rotated, rows, root_a));
+  out.fit = fit_residual(A.V, moved_b) / root_a;
+  // Proximity pairs are only as good as the fit: on shapes that do not lie on each other after
+  // the bend, auto keeps the paper's sparse pairs alone.
+  out.refined = options.refine && out.fit <= options.refine_fit;
+  out.seconds_refine = detail::seconds_since(t0);
+
+  t0 = detail::Clock::now();
+  if (out.refined) {
+    // The refinement's first remap takes the sparse pairs with the dense ones: a remap to the
+    // sparse pairs alone first would cost as much and help it little.
+    out.remap.map = map_b;
+  } else {
+    out.mismatch.push_back(mismatch(A, map_a.S, moved_b, map_b.S, rows, root_a));
+    out.remap.map = map_b;
+    if (!out.pairs.empty()) out.remap = remap_to_pairs(B, map_b, map_a.S, out.pairs, remap);
   }
   out.mismatch.push_back(mismatch(A, map_a.S, moved_b, out.remap.map.S, rows, root_a));
-  if (!refine) {
-    out.seconds_refine = detail::seconds_since(t0);
-    return out;
-  }
+  out.seconds_remap = detail::seconds_since(t0);
+  if (!out.refined) return out;
 
+  t0 = detail::Clock::now();
   // Dense refinement: proximity pairs on the bent shapes, with the sparse pairs, remapped again
   // while the mismatch falls.
   const std::vector<VertexPair> dense =
@@ -165,8 +185,9 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
   std::vector<VertexPair> all = out.pairs;
   all.insert(all.end(), dense.begin(), dense.end());
   double best = std::numeric_limits<double>::infinity();
-  for (int round = 0; round < std::max(options.refine_rounds, 1); ++round) {
-    report_progress(options.progress, "refine", static_cast<double>(round) / options.refine_rounds,
+  const int rounds = std::max(options.refine_rounds, 1);
+  for (int round = 0; round < rounds; ++round) {
+    report_progress(options.progress, "refine", static_cast<double>(round) / rounds,
                     std::to_string(all.size()) + " pairs");
     RemapResult next = remap_to_pairs(B, out.remap.map, map_a.S, all, remap);
     const double m = mismatch(A, map_a.S, moved_b, next.map.S, rows, root_a);
@@ -177,7 +198,7 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
     out.remap = std::move(next);
     if (small_gain) break;
   }
-  out.seconds_refine = detail::seconds_since(t0);
+  out.seconds_refine += detail::seconds_since(t0);
   return out;
 }
 

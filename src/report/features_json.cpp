@@ -118,6 +118,8 @@ Json feature_map_json(const FeatureMapResult& r) {
                          {"angle_final_deg", number(degrees(after))}});
   }
   j["pairs"] = std::move(pairs);
+  j["fit"] = number(r.fit);
+  j["refined"] = r.refined;
   j["refine_pairs"] = r.refine_pairs;
   Json mismatch = Json::array();
   for (const double m : r.mismatch) mismatch.push_back(number(m));

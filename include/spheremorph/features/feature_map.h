@@ -35,6 +35,10 @@ struct FeatureMapOptions {
   /// A proximity pair is kept when A's vertex has B's vertex back as its nearest within this ×
   /// √area(A), and their normals agree (cosine ≥ 0.5).
   double refine_agree = 0.02;
+  /// The refinement runs only when B, registered and bent onto A, fits it: the symmetric mean
+  /// distance between their vertices is at most this × √area(A). Otherwise auto keeps the paper's
+  /// sparse pairs alone (proximity on shapes that do not lie on each other pairs wrong parts).
+  double refine_fit = 0.01;
   ProgressFn progress;  ///< stages "features A", "features B", "match", "remap", "refine"
 };
 
@@ -48,13 +52,17 @@ struct FeatureMapResult {
   /// The last remap (its map is B's new map). Its angles cover the pairs it was given: `pairs`
   /// first, in their order, then (auto) the refinement's proximity pairs.
   RemapResult remap;
-  /// The mismatch before any remap (paper: after the rotation alone; auto: B's map as it came),
+  /// The mismatch before any remap (B's map as it came),
   /// then after each remap (auto: each refining remap, the first with the sparse pairs): the mean,
   /// over B's sampled vertices, of the distance between B(b) placed on A (moved by the similarity;
   /// auto: registered and bent) and the vertex of A nearest to S_B(b) on the sphere, over
   /// √area(A) (needs the alignment; empty with landmarks alone).
   std::vector<double> mismatch;
   int refine_pairs = 0;  ///< proximity pairs of the refinement that served
+  /// How well B placed on A fits it (see refine_fit), over √area(A); and whether the refinement
+  /// ran (auto and a fit within refine_fit).
+  double fit = 0;
+  bool refined = false;
   double seconds_features = 0, seconds_match = 0, seconds_remap = 0, seconds_refine = 0;
 };
 

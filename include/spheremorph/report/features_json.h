@@ -21,7 +21,8 @@ Json features_json(const Features& features, const FeatureOptions& options, std:
 /// {scale, rotation (3 rows), translation} (from the top nodes), `refined_similarity` (the same
 /// after the registration of `auto`), `alignment` {residual, score, candidates, by_moments},
 /// `region_pairs` [{a, b, cost, top}], `pairs` [{a, b, weight, angle_rotated_deg,
-/// angle_final_deg}] (the sparse pairs: feature points, then landmarks), `refine_pairs`,
+/// angle_final_deg}] (the sparse pairs: feature points, then landmarks), `fit`, `refined`,
+/// `refine_pairs`,
 /// `mismatch` (before any remap, then after each remap), `remap` {rotation, iterations,
 /// angle_max_deg}, `seconds` {features, match, remap, refine}. Never throws.
 Json feature_map_json(const FeatureMapResult& result);

@@ -108,57 +108,10 @@ TEST(FeatureMap, RefusesLandmarksOutOfRangeOrRepeatedNamingThem) {
   EXPECT_NE(std::string(range.what()).find("not a vertex of B"), std::string::npos) << range.what();
 }
 
-/// A morph of a mesh into a moved and rescaled copy of itself, features on: each vertex of A
-/// must reach its own copy at t = 1.
-double self_copy_error(FeatureMode mode, double* worst) {
-  const Mesh a = usable_mesh("spot.obj");
-  const Eigen::Matrix3d R =
-      Eigen::AngleAxisd(2.0, Eigen::Vector3d(0.3, -1, 0.5).normalized()).toRotationMatrix();
-  const Mesh b = moved_copy(a, R, 0.37, Eigen::Vector3d(4, -7, 2));
-  MorphOptions o;
-  o.features = mode;
-  o.map = equiareal();
-  const MorphResult m = morph_meshes(a, b, o);
-  EXPECT_TRUE(m.invariants.ok);
-  EXPECT_TRUE(m.map_b.certificate.certified);
-  const MergedMesh& g = m.overlay.merged;
-  double area = 0;
-  for (Eigen::Index f = 0; f < b.F.rows(); ++f) {
-    area += 0.5 * (b.V.row(b.F(f, 1)) - b.V.row(b.F(f, 0)))
-                      .cross(b.V.row(b.F(f, 2)) - b.V.row(b.F(f, 0)))
-                      .norm();
-  }
-  double sum = 0;
-  int count = 0;
-  *worst = 0;
-  for (Eigen::Index v = 0; v < g.vertex_count(); ++v) {
-    const MergedOrigin o2 = g.origin[static_cast<std::size_t>(v)];
-    if (o2 != MergedOrigin::VertexA && o2 != MergedOrigin::VertexAB) continue;
-    const double e = (g.PB.row(v) - b.V.row(g.source(v, 0))).norm() / std::sqrt(area);
-    sum += e;
-    *worst = std::max(*worst, e);
-    ++count;
-  }
-  EXPECT_EQ(count, a.V.rows());
-  return sum / count;
-}
-
-TEST(FeatureMorph, AMovedAndRescaledCopyMorphsEveryVertexOntoItsOwnCopy) {
-  double worst = 0;
-  const double mean = self_copy_error(FeatureMode::Auto, &worst);
-  std::printf("auto: mean %.2e, max %.2e of sqrt(area)\n", mean, worst);
-  EXPECT_LT(mean, 2e-3);
-  EXPECT_LT(worst, 0.05);
-  double off_worst = 0;
-  const double off = self_copy_error(FeatureMode::Off, &off_worst);
-  std::printf("off: mean %.3f\n", off);
-  EXPECT_GT(off, 10 * mean);  // without features the copy lands elsewhere
-}
-
 /// The ground-truth error of a morph of meshes whose first n vertices correspond: for each of
 /// them, where it lands at t = 1 against B's vertex, over √area(B): mean, median and p90.
 struct GroundTruthError {
-  double mean = 0, median = 0, p90 = 0;
+  double mean = 0, median = 0, p90 = 0, max = 0;
 };
 
 GroundTruthError ground_truth_error(const Mesh& a, const Mesh& b, FeatureMode mode) {
@@ -167,6 +120,7 @@ GroundTruthError ground_truth_error(const Mesh& a, const Mesh& b, FeatureMode mo
   o.map = equiareal();
   const MorphResult m = morph_meshes(a, b, o);
   EXPECT_TRUE(m.invariants.ok);
+  EXPECT_TRUE(m.map_b.certificate.certified);
   double area = 0;
   for (Eigen::Index f = 0; f < b.F.rows(); ++f) {
     area += 0.5 * (b.V.row(b.F(f, 1)) - b.V.row(b.F(f, 0)))
@@ -175,17 +129,40 @@ GroundTruthError ground_truth_error(const Mesh& a, const Mesh& b, FeatureMode mo
   }
   const MergedMesh& g = m.overlay.merged;
   std::vector<double> e;
+  e.reserve(static_cast<std::size_t>(a.V.rows()));
   for (Eigen::Index v = 0; v < g.vertex_count(); ++v) {
     const MergedOrigin k = g.origin[static_cast<std::size_t>(v)];
     if (k != MergedOrigin::VertexA && k != MergedOrigin::VertexAB) continue;
     e.push_back((g.PB.row(v) - b.V.row(g.source(v, 0))).norm() / std::sqrt(area));
   }
+  EXPECT_EQ(static_cast<Eigen::Index>(e.size()), a.V.rows());  // every vertex of A is merged
   std::sort(e.begin(), e.end());
   GroundTruthError r;
   for (const double x : e) r.mean += x / static_cast<double>(e.size());
   r.median = e[e.size() / 2];
   r.p90 = e[e.size() * 9 / 10];
+  r.max = e.back();
   return r;
+}
+
+/// A morph of a mesh into a moved and rescaled copy of itself, features on: each vertex of A
+/// must reach its own copy at t = 1.
+GroundTruthError self_copy_error(FeatureMode mode) {
+  const Mesh a = usable_mesh("spot.obj");
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(2.0, Eigen::Vector3d(0.3, -1, 0.5).normalized()).toRotationMatrix();
+  const Mesh b = moved_copy(a, R, 0.37, Eigen::Vector3d(4, -7, 2));
+  return ground_truth_error(a, b, mode);
+}
+
+TEST(FeatureMorph, AMovedAndRescaledCopyMorphsEveryVertexOntoItsOwnCopy) {
+  const GroundTruthError on = self_copy_error(FeatureMode::Auto);
+  std::printf("auto: mean %.2e, max %.2e of sqrt(area)\n", on.mean, on.max);
+  EXPECT_LT(on.mean, 2e-3);
+  EXPECT_LT(on.max, 0.05);
+  const GroundTruthError off = self_copy_error(FeatureMode::Off);
+  std::printf("off: mean %.3f\n", off.mean);
+  EXPECT_GT(off.mean, 10 * on.mean);  // without features the copy lands elsewhere
 }
 
 TEST(FeatureMorphGroundTruth, HumanManToHumanWomanWithAutoFeaturesIsWithinThreePercent) {

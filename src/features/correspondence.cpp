@@ -34,15 +34,6 @@ Eigen::MatrixX3d samples(const Mesh& m) {
   return S;
 }
 
-/// Mean over the rows of P of the distance to the nearest row of Q.
-double mean_nearest(const Eigen::MatrixX3d& P, const Eigen::MatrixX3d& Q) {
-  double sum = 0;
-  for (Eigen::Index i = 0; i < P.rows(); ++i) {
-    sum += std::sqrt((Q.rowwise() - P.row(i)).rowwise().squaredNorm().minCoeff());
-  }
-  return sum / static_cast<double>(std::max<Eigen::Index>(P.rows(), 1));
-}
-
 /// Regions in the order of the top-node choice: degree, then area, then id.
 std::vector<std::int32_t> by_degree(const Features& f) {
   std::vector<std::int32_t> order(f.regions.size());
@@ -76,7 +67,8 @@ Correspondence match_features(const Mesh& a, const Features& fa, const Mesh& b, 
 
   auto score_of = [&](const Similarity& T, double residual) {
     const Eigen::MatrixX3d moved = T.apply(sample_b);
-    const double chamfer = 0.5 * (mean_nearest(moved, sample_a) + mean_nearest(sample_a, moved));
+    const double chamfer = 0.5 * (detail::mean_nearest_distance(moved, sample_a, moved.rows()) +
+                                  detail::mean_nearest_distance(sample_a, moved, sample_a.rows()));
     const double area_term = std::abs(std::log(T.scale * T.scale * area_ratio));
     return (residual + chamfer / root_a) * (1 + area_term);
   };

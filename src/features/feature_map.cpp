@@ -28,20 +28,6 @@ double mismatch(const Mesh& A, const Eigen::MatrixX3d& S_a, const Eigen::MatrixX
   return sum / static_cast<double>(std::max<std::size_t>(rows.size(), 1)) / root_a;
 }
 
-/// The symmetric mean distance between up to 1000 rows of P and their nearest rows of Q and the
-/// other way round.
-double fit_residual(const Eigen::MatrixX3d& P, const Eigen::MatrixX3d& Q) {
-  auto one_way = [](const Eigen::MatrixX3d& X, const Eigen::MatrixX3d& Y) {
-    const std::vector<Eigen::Index> rows = detail::sample_rows(X.rows(), 1000);
-    double sum = 0;
-    for (const Eigen::Index i : rows) {
-      sum += std::sqrt((Y.rowwise() - X.row(i)).rowwise().squaredNorm().minCoeff());
-    }
-    return sum / static_cast<double>(std::max<std::size_t>(rows.size(), 1));
-  };
-  return 0.5 * (one_way(P, Q) + one_way(Q, P));
-}
-
 void check_landmarks(const Mesh& A, const Mesh& B, const std::vector<VertexPair>& landmarks) {
   std::vector<bool> seen_a(static_cast<std::size_t>(A.V.rows()), false),
       seen_b(static_cast<std::size_t>(B.V.rows()), false);
@@ -156,7 +142,10 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
   const double root_a = std::sqrt(out.a.area);
   const Eigen::MatrixX3d moved_b =
       options.refine ? bend_onto(A, B, T.apply(B.V), options.refine_samples) : T.apply(B.V);
-  out.fit = fit_residual(A.V, moved_b) / root_a;
+  out.fit = 0.5 *
+            (detail::mean_nearest_distance(A.V, moved_b, 1000) +
+             detail::mean_nearest_distance(moved_b, A.V, 1000)) /
+            root_a;
   // Proximity pairs are only as good as the fit: on shapes that do not lie on each other after
   // the bend, auto keeps the paper's sparse pairs alone.
   out.refined = options.refine && out.fit <= options.refine_fit;

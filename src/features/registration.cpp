@@ -76,19 +76,8 @@ Similarity icp(const Cloud& a, const Cloud& b, Similarity T) {
 /// Trimmed symmetric mean distance between the clouds under T.
 double score(const Cloud& a, const Cloud& b, const Similarity& T) {
   const Eigen::MatrixX3d moved = T.apply(b.P);
-  auto one_way = [](const Eigen::MatrixX3d& P, const Eigen::MatrixX3d& Q) {
-    std::vector<double> d(static_cast<std::size_t>(P.rows()));
-    for (Eigen::Index i = 0; i < P.rows(); ++i) {
-      d[static_cast<std::size_t>(i)] =
-          std::sqrt((Q.rowwise() - P.row(i)).rowwise().squaredNorm().minCoeff());
-    }
-    std::sort(d.begin(), d.end());
-    d.resize(d.size() - d.size() / 10);
-    double s = 0;
-    for (const double x : d) s += x;
-    return s / static_cast<double>(std::max<std::size_t>(d.size(), 1));
-  };
-  return 0.5 * (one_way(moved, a.P) + one_way(a.P, moved));
+  return 0.5 * (detail::mean_nearest_distance(moved, a.P, moved.rows(), 0.1) +
+                detail::mean_nearest_distance(a.P, moved, a.P.rows(), 0.1));
 }
 
 }  // namespace

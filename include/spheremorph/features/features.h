@@ -102,4 +102,9 @@ struct Features {
 Features detect_features(const Mesh& mesh, const FeatureOptions& options = {},
                          const ProgressFn& progress = {});
 
+/// A colour per vertex from its region (Features::region): region 0 (the base, the largest) light
+/// grey, every other a hue spaced by the golden angle so that neighbours in id differ; what the
+/// features PLY holds and the renderer shows. Never throws.
+Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 3> region_colours(const Eigen::VectorXi& region);
+
 }  // namespace spheremorph

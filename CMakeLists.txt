@@ -35,10 +35,15 @@ find_package(OpenMP REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GMP REQUIRED IMPORTED_TARGET gmp gmpxx)
 find_package(Qhull REQUIRED)  # Qhull::qhull_r, the reentrant C library (convex hulls, features/)
+# render/: off-screen OpenGL ES 3 through EGL (Mesa's llvmpipe without a GPU), PNG and GIF files.
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl glesv2)
+find_package(PNG REQUIRED)
+find_package(GIF REQUIRED)
 
 # One folder per stage of the pipeline (docs/architecture.md); each stage includes only the
-# stages before it: core <- io <- prepare <- sphere <- features <- overlay <- morph <- report (<- app).
-set(SPHEREMORPH_STAGES core io prepare sphere features overlay morph report)
+# stages before it: core <- io <- prepare <- sphere <- features <- overlay <- morph <- report <- render
+# (<- app).
+set(SPHEREMORPH_STAGES core io prepare sphere features overlay morph report render)
 set(SPHEREMORPH_SOURCES)
 foreach(stage ${SPHEREMORPH_STAGES})
   file(GLOB stage_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${stage}/*.cpp)
@@ -55,11 +60,12 @@ target_include_directories(spheremorph PUBLIC
 target_link_libraries(spheremorph
   # Reports are nlohmann::ordered_json values (report/json.h), so the JSON headers are public.
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE TinyGLTF::TinyGLTF PkgConfig::GMP Qhull::qhull_r OpenMP::OpenMP_CXX)
+  PRIVATE TinyGLTF::TinyGLTF PkgConfig::GMP Qhull::qhull_r OpenMP::OpenMP_CXX PkgConfig::EGL
+          PNG::PNG GIF::GIF)
 target_compile_options(spheremorph PRIVATE -Wall -Wextra)
 target_compile_definitions(spheremorph PRIVATE SPHEREMORPH_VERSION="${PROJECT_VERSION}")
 
-add_executable(spheremorph_cli app/main.cpp app/check.cpp app/repair.cpp app/convert.cpp app/describe.cpp app/input_output.cpp app/map.cpp app/features.cpp app/landmarks.cpp app/morph.cpp)
+add_executable(spheremorph_cli app/main.cpp app/check.cpp app/repair.cpp app/convert.cpp app/describe.cpp app/input_output.cpp app/map.cpp app/features.cpp app/landmarks.cpp app/morph.cpp app/render.cpp)
 target_include_directories(spheremorph_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/app)
 set_target_properties(spheremorph_cli PROPERTIES OUTPUT_NAME spheremorph)
 target_link_libraries(spheremorph_cli PRIVATE spheremorph CLI11::CLI11 nlohmann_json::nlohmann_json)

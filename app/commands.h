@@ -11,6 +11,7 @@
 #include "spheremorph/io/io.h"
 #include "spheremorph/morph/morph.h"
 #include "spheremorph/prepare/repair.h"
+#include "spheremorph/render/render.h"
 #include "spheremorph/sphere/sphere_map.h"
 
 namespace spheremorph::cli {
@@ -85,5 +86,20 @@ struct MorphArgs {
   int max_iterations = OptimiseOptions{}.max_iterations;
 };
 int run_morph(const MorphArgs& args, const ReadOptions& read, const Log& log);
+
+struct RenderArgs {
+  std::string input, output;
+  std::string colours_from;  ///< --colours-from: colour IN's vertices by this mesh's positions
+  bool regions = false;      ///< colour IN (a usable mesh) by its feature regions
+  double t = 0.5;            ///< the still picture's t (a morph)
+  std::string size = "512x512";
+  std::string view = view_name(RenderOptions{}.view);
+  bool wire = false, flat = false;
+  int frames = 48;  ///< an animation's frames
+  double fps = 24;
+  bool one_way = false;  ///< the animation plays 0 -> 1 only (default 0 -> 1 -> 0)
+  int sheet = 0;         ///< K > 0: K panels side by side at t = 0 ... 1
+};
+int run_render(const RenderArgs& args, const ReadOptions& read, const Log& log);
 
 }  // namespace spheremorph::cli

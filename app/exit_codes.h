@@ -15,6 +15,7 @@ enum Exit : int {
   kMapFailed =
       6,  ///< a usable mesh could not be mapped onto the sphere (MAP_FAILED, NOT_CERTIFIED)
   kOverlayFailed = 7,  ///< the maps could not be merged (OVERLAY_FAILED) or over --max-faces
+  kRenderFailed = 8,   ///< no off-screen OpenGL ES 3 context could be made (RENDER_FAILED)
 };
 
 /// The exit code for an error thrown after the input was read (preparing or writing): anything
@@ -32,6 +33,8 @@ inline int exit_code_for(ErrorCode code) {
       return kMapFailed;
     case ErrorCode::OverlayFailed:
       return kOverlayFailed;
+    case ErrorCode::RenderFailed:
+      return kRenderFailed;
     default:
       return kNotUsable;
   }

@@ -18,7 +18,8 @@ constexpr const char* kFooter = R"(
 Exit codes: 0 success; 1 a mesh is not usable (or could not be repaired); 2 an input could not be
 read (missing file, unknown format, parse error); 3 an output could not be written; 4 bad command
 line; 5 internal error; 6 a usable mesh could not be mapped onto the sphere (map, morph); 7 the
-two maps could not be merged, or the merged mesh would exceed --max-faces (morph).
+two maps could not be merged, or the merged mesh would exceed --max-faces (morph); 8 no
+off-screen OpenGL ES 3 context could be made (render).
 Formats read: OBJ, OFF, PLY (ascii and binary, faces or tristrips), STL (ascii and binary), glTF 2.0
 (.gltf, .glb). Formats written: .obj, .off, .ply (binary), .stl (binary), .glb.
 More: README.md and docs/ in the source tree.)";
@@ -71,7 +72,8 @@ int main(int argc, char** argv) {
   CLI::App app{
       "spheremorph: morph any closed genus-0 triangle mesh into any other (Athanasiadis, Fudos, "
       "Nikou, Stamati, SAC 2010).\nThis version reads, checks, repairs and converts meshes, maps "
-      "them onto the sphere, and morphs one into another (without feature alignment yet)."};
+      "them onto the sphere, morphs one into another (with or without the paper's feature "
+      "alignment), and draws the morph."};
   app.footer(kFooter);
   app.set_version_flag("--version", std::string("spheremorph ") + SPHEREMORPH_VERSION);
   app.require_subcommand(1);
@@ -312,6 +314,64 @@ A one-line summary goes to stderr; progress too for runs longer than half a seco
 --quiet); --verbose adds both certificates, the overlay's counts and the invariant figures.
 )") + kFooter);
 
+  RenderArgs render;
+  CLI::App* render_cmd = app.add_subcommand(
+      "render",
+      "Draw a morph .glb (a picture at t, a sheet of K pictures, a GIF or MP4), a mesh or a "
+      "sphere map, off-screen with OpenGL ES (no display needed)");
+  render_cmd->add_option("IN", render.input, "A morph .glb, a mesh or a sphere map (.obj .ply ...)")
+      ->required();
+  render_cmd
+      ->add_option("-o,--output", render.output, "Output picture (.png) or animation (.gif .mp4)")
+      ->required();
+  render_cmd->add_option("--t", render.t, "The morph's time for a .png (default 0.5)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->type_name("T");
+  render_cmd
+      ->add_option("--size", render.size,
+                   "Picture size; with --sheet, of each panel (default 512x512)")
+      ->type_name("WxH");
+  render_cmd
+      ->add_option(
+          "--view", render.view,
+          "Where the camera looks from: " + kViewNames.list() + " (default " + render.view + ")")
+      ->check(CLI::IsMember(kViewNames.names()))
+      ->type_name("VIEW");
+  render_cmd->add_flag("--wire", render.wire, "Draw the triangles' edges over the surface");
+  render_cmd->add_flag("--flat", render.flat, "Flat shading: one normal per face");
+  render_cmd->add_option("--frames", render.frames, "Frames of a .gif or .mp4 (default 48)")
+      ->check(CLI::Range(2, 10000))
+      ->type_name("N");
+  render_cmd->add_option("--fps", render.fps, "Frames per second of a .gif or .mp4 (default 24)")
+      ->check(CLI::Range(1.0, 100.0))
+      ->type_name("F");
+  render_cmd->add_flag("--one-way", render.one_way,
+                       "The animation plays t = 0 -> 1 only (default 0 -> 1 -> 0, a loop)");
+  render_cmd->add_option("--sheet", render.sheet, "K pictures side by side at t = 0 ... 1 (a .png)")
+      ->check(CLI::Range(1, 64))
+      ->type_name("K");
+  render_cmd
+      ->add_option("--colours-from", render.colours_from,
+                   "Colour IN's vertices by the positions of this mesh (same vertices): a sphere "
+                   "map in its mesh's colours")
+      ->type_name("MESH");
+  render_cmd->add_flag("--regions", render.regions,
+                       "Colour IN (a usable mesh) by its feature regions, as 'features' finds them "
+                       "(paper section 5)");
+  render_cmd->footer(R"(
+A morph .glb (from 'morph') is drawn as the paper interpolates it: a GLSL vertex shader blends A's
+and B's positions by t; its surface turns from A's colour (orange) to B's (blue). Any other file
+is one mesh, coloured by position (x red, y green, z blue): render a mesh and, with
+--colours-from MESH, its sphere map to see where each part of the mesh went on the sphere;
+--regions colours a usable mesh by its feature regions (grey the largest, as 'features' writes).
+The camera frames every shape of the morph, so all frames and panels share it; the silhouette is
+outlined. Drawing is OpenGL ES 3 through EGL: the GPU when there is one, Mesa's software
+rasteriser (llvmpipe) on a server without one; no X server or display is needed.
+.png: one picture (or --sheet K panels, like the paper's Figures 7-10). .gif: an animation with
+one 256-colour palette. .mp4: H.264 through ffmpeg, which must be on PATH (exit 3 if not).
+Nothing is written unless everything was drawn; each file is written atomically.
+)" + std::string(kFooter));
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -331,6 +391,7 @@ A one-line summary goes to stderr; progress too for runs longer than half a seco
     if (convert_cmd->parsed()) return run_convert(convert, read, log);
     if (map_cmd->parsed()) return run_map(map, read, log);
     if (features_cmd->parsed()) return run_features(features, read, log);
+    if (render_cmd->parsed()) return run_render(render, read, log);
     if (morph_cmd->parsed()) {
       // For morph, --max-faces is the merged budget wherever it was written: one given before
       // the subcommand (parsed as the global read limit) moves there, unless morph has its own.

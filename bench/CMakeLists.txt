@@ -25,3 +25,9 @@ target_link_libraries(bench_correspondence PRIVATE spheremorph)
 target_include_directories(bench_correspondence PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(bench_correspondence PRIVATE
   SPHEREMORPH_SHARED_DIR="${SPHEREMORPH_SHARED_DIR}")
+
+add_executable(bench_render render.cpp)
+target_link_libraries(bench_render PRIVATE spheremorph)
+target_include_directories(bench_render PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_definitions(bench_render PRIVATE
+  SPHEREMORPH_SHARED_DIR="${SPHEREMORPH_SHARED_DIR}")

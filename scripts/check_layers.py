@@ -1,13 +1,13 @@
 #!/usr/bin/env python3
 """Checks the layout of the library (docs/architecture.md): every source file lives in a stage
 folder, no stage includes a later one (core <- io <- prepare <- sphere <- features <- overlay <- morph <-
-report), and no file includes itself through a chain of includes. Prints each violation with the
+report <- render), and no file includes itself through a chain of includes. Prints each violation with the
 file and line and exits 1 when there is one."""
 import pathlib
 import re
 import sys
 
-STAGES = ["core", "io", "prepare", "sphere", "features", "overlay", "morph", "report"]
+STAGES = ["core", "io", "prepare", "sphere", "features", "overlay", "morph", "report", "render"]
 RANK = {s: i for i, s in enumerate(STAGES)}
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"')
 

@@ -39,11 +39,12 @@ TEST(NameTables, EveryTableRoundTrips) {
 
 TEST(NameTables, ErrorCodesAreAllNamedAndStable) {
   // Every code from 1 to the last has a name; the names are part of the public contract.
-  for (int c = 1; c <= static_cast<int>(ErrorCode::OverlayFailed); ++c) {
+  for (int c = 1; c <= static_cast<int>(ErrorCode::RenderFailed); ++c) {
     EXPECT_STRNE(error_code_name(static_cast<ErrorCode>(c)), "UNKNOWN") << c;
   }
   EXPECT_STREQ(error_code_name(ErrorCode::NotClosed), "NOT_CLOSED");
   EXPECT_STREQ(error_code_name(ErrorCode::OverlayFailed), "OVERLAY_FAILED");
+  EXPECT_STREQ(error_code_name(ErrorCode::RenderFailed), "RENDER_FAILED");
   EXPECT_STREQ(error_code_name(static_cast<ErrorCode>(999)), "UNKNOWN");
 }
 

@@ -50,6 +50,7 @@ enum class ErrorCode : int {
   MapFailed = 27,        ///< MAP_FAILED: an initial sphere map collapsed, stalled or left folds
   NotCertified = 28,     ///< NOT_CERTIFIED: a sphere map failed its certificate (names the faces)
   OverlayFailed = 29,    ///< OVERLAY_FAILED: a merged mesh failed an invariant check (names it)
+  RenderFailed = 30,     ///< RENDER_FAILED: no off-screen OpenGL ES 3 context (EGL) could be made
 };
 
 /// The stable upper-case names of the codes, e.g. "NOT_CLOSED".
@@ -83,6 +84,7 @@ inline constexpr auto kErrorCodeNames = make_name_table<ErrorCode>({
     {ErrorCode::MapFailed, "MAP_FAILED"},
     {ErrorCode::NotCertified, "NOT_CERTIFIED"},
     {ErrorCode::OverlayFailed, "OVERLAY_FAILED"},
+    {ErrorCode::RenderFailed, "RENDER_FAILED"},
 });
 
 /// The stable upper-case name of a code, e.g. "NOT_CLOSED" ("UNKNOWN" for a value the enum does

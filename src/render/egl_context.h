@@ -1,0 +1,32 @@
+// egl_context.h: an OpenGL ES 3 context with no window and no surface
+// (EGL_KHR_surfaceless_context), for drawing into framebuffer objects.
+//
+// Displays, tried in order: Mesa's surfaceless platform (EGL_MESA_platform_surfaceless: the GPU's
+// render node when Mesa drives one, llvmpipe otherwise, with no X server or Wayland), then the
+// first EGL device (EGL_EXT_platform_device: NVIDIA's driver on a headless GPU server), then the
+// default display. The first on which an ES 3 context can be made current serves.
+#pragma once
+
+#include <string>
+
+namespace spheremorph::detail {
+
+class EglContext {
+ public:
+  /// Makes the context current on this thread.
+  /// \throw Error(RenderFailed) naming every display tried and the call that failed on it.
+  EglContext();
+  ~EglContext();
+  EglContext(const EglContext&) = delete;
+  EglContext& operator=(const EglContext&) = delete;
+
+  /// The platform that served: "surfaceless", "device" or "default".
+  const std::string& platform() const { return platform_; }
+
+ private:
+  void* display_ = nullptr;
+  void* context_ = nullptr;
+  std::string platform_;
+};
+
+}  // namespace spheremorph::detail

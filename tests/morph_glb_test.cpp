@@ -298,6 +298,64 @@ TEST(MorphGlb, BadInputsAreRefused) {
   }
 }
 
+/// Options with every viewer attribute: the sphere, and region ids that differ between A and B.
+MorphGlbOptions viewer_options(const MergedMesh& m, Eigen::VectorXi* region_a = nullptr) {
+  const auto n = static_cast<Eigen::Index>(m.PA.rows());
+  Eigen::VectorXi ra(n), rb(n);
+  for (Eigen::Index v = 0; v < n; ++v) ra(v) = m.PA(v, 0) > 0 ? 1 : 0, rb(v) = v % 7;
+  if (region_a) *region_a = ra;
+  MorphGlbOptions o;
+  o.sphere = true;
+  // merged_of puts every vertex at a corner of its face: the corner's own region comes back.
+  o.region_a = merged_vertex_regions(m.face_a, m.bary_a, m.F, ra);
+  o.region_b = merged_vertex_regions(m.face_b, m.bary_b, m.F, rb);
+  return o;
+}
+
+TEST(MorphGlb, ViewerAttributesRoundTripAndStayOptional) {
+  const MergedMesh m = sphere_morph(2);
+  Eigen::VectorXi ra;
+  const MorphGlbOptions o = viewer_options(m, &ra);
+  for (Eigen::Index v = 0; v < ra.size(); ++v) ASSERT_EQ(o.region_a[v], ra(v)) << v;
+  const std::string path = (temp_dir() / "viewer_attributes.glb").string();
+  write_morph_glb(path, m, o);
+  const MorphGlbContents c = read_morph_glb(path);
+  ASSERT_EQ(c.sphere.rows(), m.S.rows());
+  EXPECT_LE((c.sphere - m.S).cwiseAbs().maxCoeff(), kU);
+  EXPECT_EQ(c.region_a, o.region_a);
+  EXPECT_EQ(c.region_b, o.region_b);
+  // The base and the target are those of the plain file.
+  const MorphGlbContents plain = read_morph_glb(write_temp("viewer_plain.glb", [&] {
+    const std::vector<unsigned char> b = encode_morph_glb(m);
+    return std::string(b.begin(), b.end());
+  }()));
+  EXPECT_EQ(plain.sphere.rows(), 0);
+  EXPECT_TRUE(plain.region_a.empty() && plain.region_b.empty());
+  EXPECT_EQ(plain.base, c.base);
+  EXPECT_EQ(plain.target, c.target);
+}
+
+TEST(MorphGlb, ViewerAttributesOfTheWrongSizeAreRefused) {
+  const MergedMesh m = sphere_morph(1);
+  MorphGlbOptions o = viewer_options(m);
+  o.region_b.pop_back();
+  EXPECT_EQ(test::thrown_error([&] { encode_morph_glb(m, o); }).code(), ErrorCode::InvalidArgument);
+  o = viewer_options(m);
+  o.region_a[0] = -1;
+  EXPECT_EQ(test::thrown_error([&] { encode_morph_glb(m, o); }).code(), ErrorCode::InvalidArgument);
+  MergedMesh no_sphere = m;
+  no_sphere.S.resize(0, 3);
+  o = MorphGlbOptions{};
+  o.sphere = true;
+  EXPECT_EQ(test::thrown_error([&] { encode_morph_glb(no_sphere, o); }).code(),
+            ErrorCode::InvalidArgument);
+  // A region list naming a corner without a region.
+  EXPECT_EQ(test::thrown_error([&] {
+              merged_vertex_regions(m.face_a, m.bary_a, m.F, Eigen::VectorXi::Zero(3));
+            }).code(),
+            ErrorCode::InvalidArgument);
+}
+
 TEST(MorphGlb, ReadingRefusesWhatIsNotAMorph) {
   EXPECT_EQ(test::thrown_error([] { read_morph_glb((temp_dir() / "absent.glb").string()); }).code(),
             ErrorCode::Io);
@@ -322,6 +380,9 @@ TEST(MorphGlb, KhronosValidatorFindsNoErrorsAndNoWarnings) {
     files.push_back((temp_dir() / name).string());
     write_morph_glb(files.back(), m);
   }
+  // With the viewer's custom attributes too.
+  files.push_back((temp_dir() / "validator_viewer_attributes.glb").string());
+  write_morph_glb(files.back(), cases[0].second, viewer_options(cases[0].second));
   const ValidatorRun run = expect_valid_gltf(files);
   for (const nlohmann::json& r : run.reports) {
     // Infos and hints are allowed; they are printed so that a change in them is noticed.

@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <cstring>
 #include <limits>
+#include <map>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -68,6 +69,35 @@ void check_merged(const MergedMesh& merged) {
                           (P == &merged.PA ? "A" : "B") +
                           " has a coordinate that is not a finite float32");
         }
+      }
+    }
+  }
+}
+
+/// Checks the optional attributes of `options` against the merged mesh of `n` vertices.
+/// \throw Error(InvalidArgument).
+void check_extras(const MergedMesh& merged, const MorphGlbOptions& options) {
+  const Eigen::Index n = merged.PA.rows();
+  if (options.sphere &&
+      (merged.S.rows() != n || !merged.S.allFinite() || merged.S.cwiseAbs().maxCoeff() > 2)) {
+    throw Error(ErrorCode::InvalidArgument,
+                "morph GLB: _SPHERE needs " + std::to_string(n) +
+                    " finite points on the unit sphere, the merged mesh has " +
+                    std::to_string(merged.S.rows()));
+  }
+  for (const auto* r : {&options.region_a, &options.region_b}) {
+    if (r->empty()) continue;
+    const char* name = r == &options.region_a ? "_REGION_A" : "_REGION_B";
+    if (static_cast<Eigen::Index>(r->size()) != n) {
+      throw Error(ErrorCode::InvalidArgument, std::string("morph GLB: ") + name + " has " +
+                                                  std::to_string(r->size()) + " ids for " +
+                                                  std::to_string(n) + " vertices");
+    }
+    for (const std::int32_t id : *r) {
+      if (id < 0 || id > (1 << 24)) {
+        throw Error(ErrorCode::InvalidArgument, std::string("morph GLB: ") + name +
+                                                    " holds the id " + std::to_string(id) +
+                                                    ", outside 0 .. 2^24");
       }
     }
   }
@@ -167,10 +197,12 @@ std::vector<float> deltas(const std::vector<float>& base, const std::vector<floa
   return out;
 }
 
-/// Adds a float32 SCALAR accessor (animation data: its view has no target) with min/max.
-int add_scalar_accessor(tinygltf::Model& model, const std::vector<float>& values) {
+/// Adds a float32 SCALAR accessor with min/max: animation data (`target` 0, as glTF requires for
+/// it) or a vertex attribute (TINYGLTF_TARGET_ARRAY_BUFFER).
+int add_scalar_accessor(tinygltf::Model& model, const std::vector<float>& values, int target = 0) {
   tinygltf::Accessor acc;
-  acc.bufferView = detail::add_buffer_view(model, values.data(), values.size() * sizeof(float), 0);
+  acc.bufferView =
+      detail::add_buffer_view(model, values.data(), values.size() * sizeof(float), target);
   acc.byteOffset = 0;
   acc.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
   acc.type = TINYGLTF_TYPE_SCALAR;
@@ -290,6 +322,25 @@ Eigen::MatrixX3d read_vec3(const tinygltf::Model& model, int index, const std::s
   return out;
 }
 
+/// Reads a float32 SCALAR accessor of region ids: each a whole number in 0 .. 2^24.
+std::vector<std::int32_t> read_ids(const tinygltf::Model& model, int index, Eigen::Index vertices,
+                                   const std::string& what, const std::string& path) {
+  const AccessorBytes a = checked_accessor(model, index, TINYGLTF_TYPE_SCALAR,
+                                           {TINYGLTF_COMPONENT_TYPE_FLOAT}, what, path);
+  if (a.count != static_cast<std::size_t>(vertices))
+    bad(path, what + " has " + std::to_string(a.count) + " ids for " + std::to_string(vertices) +
+                  " vertices");
+  std::vector<std::int32_t> out(a.count);
+  for (std::size_t i = 0; i < a.count; ++i) {
+    float x;
+    std::memcpy(&x, a.first + i * a.stride, sizeof x);
+    if (!(x >= 0 && x <= float(1 << 24)) || x != std::floor(x))
+      bad(path, what + " " + std::to_string(i) + " is not a region id");
+    out[i] = static_cast<std::int32_t>(x);
+  }
+  return out;
+}
+
 /// Reads the triangle indices (any unsigned component type), each checked against `vertices`.
 Eigen::MatrixX3i read_triangles(const tinygltf::Model& model, int index, Eigen::Index vertices,
                                 const std::string& path) {
@@ -330,6 +381,7 @@ Eigen::MatrixX3i read_triangles(const tinygltf::Model& model, int index, Eigen::
 std::vector<unsigned char> encode_morph_glb(const MergedMesh& merged,
                                             const MorphGlbOptions& options) {
   check_merged(merged);
+  check_extras(merged, options);
   const std::vector<float> times = key_times(options.seconds);
   const std::vector<float> pa = float_xyz(merged.PA);
   const std::vector<float> pb = float_xyz(merged.PB);
@@ -354,6 +406,19 @@ std::vector<unsigned char> encode_morph_glb(const MergedMesh& merged,
   mesh.name = options.mesh_name;
   mesh.weights = {0.0};  // the node shows A until the animation (or a user) moves the weight
   mesh.primitives[0].targets = {{{"POSITION", target_position}, {"NORMAL", target_normal}}};
+  // Custom attributes (glTF: application-specific, `_` first) after everything else, so that a
+  // file without them has the same layout as before.
+  std::map<std::string, int>& attributes = mesh.primitives[0].attributes;
+  if (options.sphere) {
+    attributes["_SPHERE"] =
+        detail::add_vec3_accessor(model, float_xyz(merged.S), TINYGLTF_TARGET_ARRAY_BUFFER);
+  }
+  for (const auto* r : {&options.region_a, &options.region_b}) {
+    if (r->empty()) continue;
+    const std::vector<float> ids(r->begin(), r->end());
+    attributes[r == &options.region_a ? "_REGION_A" : "_REGION_B"] =
+        add_scalar_accessor(model, ids, TINYGLTF_TARGET_ARRAY_BUFFER);
+  }
   // Where three.js (GLTFLoader) and Blender's importer look for the names of morph targets.
   tinygltf::Value::Object extras;
   extras["targetNames"] =
@@ -435,6 +500,17 @@ MorphGlbContents read_morph_glb(const std::string& path) {
       out.target_name = names.Get(0).Get<std::string>();
   }
   out.animations = static_cast<int>(model.animations.size());
+  // The viewer's optional attributes (encode_morph_glb's options).
+  if (const auto it = prim.attributes.find("_SPHERE"); it != prim.attributes.end()) {
+    out.sphere = read_vec3(model, it->second, "_SPHERE", path);
+    if (out.sphere.rows() != out.base.rows())
+      bad(path, "_SPHERE has " + std::to_string(out.sphere.rows()) + " points, the base " +
+                    std::to_string(out.base.rows()));
+  }
+  if (const auto it = prim.attributes.find("_REGION_A"); it != prim.attributes.end())
+    out.region_a = read_ids(model, it->second, out.base.rows(), "_REGION_A", path);
+  if (const auto it = prim.attributes.find("_REGION_B"); it != prim.attributes.end())
+    out.region_b = read_ids(model, it->second, out.base.rows(), "_REGION_B", path);
   return out;
 }
 

@@ -4,7 +4,10 @@
 // one morph target holding PB - PA, normals for both (the target's as normal deltas), accessor
 // min/max, the target named, and an animation that drives its weight 0 -> 1 -> 0 so that a
 // plain glTF viewer (Blender, three.js, ...) plays the morph. It passes the Khronos glTF
-// validator with no errors and no warnings. Frames are OBJ files of the in-between shapes.
+// validator with no errors and no warnings. Optionally the primitive also carries custom vertex
+// attributes for viewers (glTF's application-specific `_` names, which other viewers ignore):
+// _SPHERE, each vertex's point on the unit sphere, and _REGION_A / _REGION_B, the feature region
+// of the source vertex of A and of B nearest to it. Frames are OBJ files of the in-between shapes.
 // Every file is written atomically (a failed run leaves no partial file).
 #pragma once
 
@@ -21,12 +24,31 @@ struct MorphGlbOptions {
   std::string target_name = "B";  ///< the morph target's name (mesh.extras.targetNames)
   std::string mesh_name = "morph";
   double seconds = 4.0;  ///< length of the 0 -> 1 -> 0 weight animation
+  /// Write merged.S as _SPHERE (float32 VEC3). The overlay puts each merged vertex at one point
+  /// of the sphere, where A's map and B's map meet, so one attribute holds both maps.
+  bool sphere = false;
+  /// When not empty, one region id per merged vertex (merged_vertex_regions), written as
+  /// _REGION_A / _REGION_B: float32 SCALAR (exact for ids below 2^24), since a vertex
+  /// attribute's elements must be 4-byte aligned and shaders read floats anyway.
+  std::vector<std::int32_t> region_a, region_b;
 };
+
+/// Per merged vertex, the region of the corner of its source face (merged.face_a and bary_a for
+/// A, face_b and bary_b for B) with the largest barycentric coordinate: the region of the source
+/// vertex itself for a vertex of that mesh, of the nearer end of the crossed edge for a crossing.
+/// `F` is that mesh's faces and `region` its Features::region.
+/// \throw Error(InvalidArgument) when a face id is not a row of `F` or a corner has no region.
+std::vector<std::int32_t> merged_vertex_regions(const std::vector<std::int32_t>& face,
+                                                const Eigen::MatrixX3d& bary,
+                                                const Eigen::MatrixX3i& F,
+                                                const Eigen::VectorXi& region);
 
 /// The GLB bytes of the morph.
 /// \throw Error(InvalidArgument) on an empty mesh, PA and PB of different rows, a face index
 ///        that is not a row of PA, a position or a B − A delta that is not a finite float32,
-///        `options.seconds` that is not a positive float32 (with a smaller half), or over 4 GiB.
+///        `options.seconds` that is not a positive float32 (with a smaller half), or over 4 GiB;
+///        with options.sphere, S of other rows or not finite; a region list neither empty nor
+///        of #V ids in 0 .. 2^24.
 /// \throw Error(Internal) when tinygltf cannot serialise the model.
 std::vector<unsigned char> encode_morph_glb(const MergedMesh& merged,
                                             const MorphGlbOptions& options = {});
@@ -43,6 +65,8 @@ struct MorphGlbContents {
   Eigen::MatrixX3d target;  ///< POSITION + the first morph target's POSITION delta
   std::string target_name;
   int animations = 0;
+  Eigen::MatrixX3d sphere;                       ///< _SPHERE, 0 rows when absent
+  std::vector<std::int32_t> region_a, region_b;  ///< _REGION_A / _REGION_B, empty when absent
 };
 /// Reads a morph GLB written by write_morph_glb (or any one-mesh, one-target glTF binary).
 /// \throw Error(Io), Error(Empty), Error(Truncated), Error(TooLarge), Error(BadHeader) or

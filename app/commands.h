@@ -75,6 +75,7 @@ struct MorphArgs {
   std::string features = feature_mode_name(MorphOptions{}.features);
   std::string landmarks;  ///< the --landmarks file, "" when none
   bool aligned = false;   ///< export B moved onto A by the feature stage's similarity
+  bool plain = false;     ///< no custom attributes (_SPHERE, _REGION_A/B) in the .glb
   int frames = 0;         ///< in-between OBJ files (0: none; else >= 2, with frames_dir)
   std::string frames_dir;
   /// The merged mesh's face budget (OverlayOptions::max_faces; 0: none). For morph this is what
@@ -85,5 +86,12 @@ struct MorphArgs {
   int max_iterations = OptimiseOptions{}.max_iterations;
 };
 int run_morph(const MorphArgs& args, const ReadOptions& read, const Log& log);
+
+struct ViewArgs {
+  std::string file;        ///< the morph .glb
+  int port = 8123;         ///< 0: any free port
+  std::string viewer_dir;  ///< "" : $SPHEREMORPH_VIEWER_DIR, else the source tree's viewer/
+};
+int run_view(const ViewArgs& args, const Log& log);
 
 }  // namespace spheremorph::cli

@@ -15,6 +15,7 @@ enum Exit : int {
   kMapFailed =
       6,  ///< a usable mesh could not be mapped onto the sphere (MAP_FAILED, NOT_CERTIFIED)
   kOverlayFailed = 7,  ///< the maps could not be merged (OVERLAY_FAILED) or over --max-faces
+  kServeFailed = 8,    ///< view: the port is taken (or not allowed), or the viewer is not installed
 };
 
 /// The exit code for an error thrown after the input was read (preparing or writing): anything

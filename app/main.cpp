@@ -18,7 +18,8 @@ constexpr const char* kFooter = R"(
 Exit codes: 0 success; 1 a mesh is not usable (or could not be repaired); 2 an input could not be
 read (missing file, unknown format, parse error); 3 an output could not be written; 4 bad command
 line; 5 internal error; 6 a usable mesh could not be mapped onto the sphere (map, morph); 7 the
-two maps could not be merged, or the merged mesh would exceed --max-faces (morph).
+two maps could not be merged, or the merged mesh would exceed --max-faces (morph); 8 the viewer
+could not be served: the port is taken, or the page or three.js is not installed (view).
 Formats read: OBJ, OFF, PLY (ascii and binary, faces or tristrips), STL (ascii and binary), glTF 2.0
 (.gltf, .glb). Formats written: .obj, .off, .ply (binary), .stl (binary), .glb.
 More: README.md and docs/ in the source tree.)";
@@ -259,6 +260,9 @@ OUT.ply (binary) has the prepared mesh's vertices and faces with the vertex prop
   morph_cmd->add_flag("--aligned", morph.aligned,
                       "Export B moved onto A by the features' similarity (rotation, scale, "
                       "translation), so the morph shows the change of shape alone");
+  morph_cmd->add_flag("--plain", morph.plain,
+                      "Write only the standard glTF morph, without the viewer's _SPHERE and "
+                      "_REGION_A/_REGION_B vertex attributes");
   morph_cmd
       ->add_option("--frames", morph.frames,
                    "Also write N OBJ frames at evenly spaced t (0 and 1 included; N >= 2)")
@@ -285,8 +289,11 @@ every crossing of their edges, and its invariants are checked (closed, manifold,
 oriented, on both surfaces; exit 7 when one fails).
 
 OUT.glb holds one mesh: POSITION is the merged mesh on A (t = 0), one morph target holds the
-displacements to B (t = 1), with normals, and an animation plays t = 0 -> 1 -> 0. Open it in
-Blender (File > Import > glTF 2.0), the three.js editor or any glTF viewer (docs/morph_export.md).
+displacements to B (t = 1), with normals, and an animation plays t = 0 -> 1 -> 0. Unless
+--plain, the primitive also carries _SPHERE (each vertex on the unit sphere) and, with features,
+_REGION_A/_REGION_B (feature regions), which 'spheremorph view' shows. Open it with
+'spheremorph view OUT.glb', in Blender (File > Import > glTF 2.0), the three.js editor or any glTF
+viewer (docs/morph_export.md).
 With --frames N --frames-dir DIR, N OBJ files DIR/<OUT's stem>_<i>.obj hold the in-between shapes
 P(t) = (1 - t) A + t B at t = i / (N - 1).
 
@@ -310,6 +317,31 @@ refused (exit 4) naming the line. The report's feature_stage gives every pair's 
 instead of B in its own frame (t = 0 is always exactly A).
 A one-line summary goes to stderr; progress too for runs longer than half a second (not with
 --quiet); --verbose adds both certificates, the overlay's counts and the invariant figures.
+)") + kFooter);
+
+  ViewArgs view;
+  CLI::App* view_cmd = app.add_subcommand(
+      "view", "Serve the web viewer and a morph .glb on 127.0.0.1 and print its URL");
+  view_cmd->add_option("FILE", view.file, "A morph .glb written by 'spheremorph morph'")
+      ->required();
+  view_cmd
+      ->add_option("--port", view.port,
+                   "TCP port on 127.0.0.1 (default " + std::to_string(view.port) +
+                       "; 0: any free port, the URL names it)")
+      ->check(CLI::Range(0, 65535))
+      ->type_name("P");
+  view_cmd
+      ->add_option("--viewer-dir", view.viewer_dir,
+                   "The viewer page's folder (default $SPHEREMORPH_VIEWER_DIR, else the "
+                   "source tree's viewer/)")
+      ->type_name("DIR");
+  view_cmd->footer(std::string(R"(
+FILE is checked first (exit 2 when it is not a readable morph). The page plays the morph on the
+GPU (three.js morph targets): a t slider, play/pause and speed, orbit controls, wireframe and flat
+shading, side-by-side A | morph | B, and, when the file has them, the sphere map and the feature
+regions; another .glb can be dropped on it. It needs three.js: 'cd viewer && npm ci'. The URL goes
+to stdout; the command does not open a browser. Ctrl-C (or SIGTERM) stops it (exit 0).
+docs/viewer.md has the details.
 )") + kFooter);
 
   try {
@@ -344,6 +376,7 @@ A one-line summary goes to stderr; progress too for runs longer than half a seco
       }
       return run_morph(morph, read, log);
     }
+    if (view_cmd->parsed()) return run_view(view, log);
   } catch (const Error& e) {
     log.error(e.what());
     return exit_code_for(e.code());

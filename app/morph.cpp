@@ -229,6 +229,22 @@ bool usage_ok(const MorphArgs& args, const Log& log) {
   return true;
 }
 
+/// The .glb's options: the viewer's custom attributes (the sphere, and the feature regions when
+/// the feature stage found them) unless --plain.
+MorphGlbOptions glb_options(const MorphArgs& args, const MorphResult& morph, const Mesh& A,
+                            const Mesh& B) {
+  MorphGlbOptions o;
+  if (args.plain) return o;
+  o.sphere = true;
+  const MergedMesh& m = morph.overlay.merged;
+  const FeatureMapResult& f = morph.features;
+  if (f.a.region.size() == A.V.rows() && f.b.region.size() == B.V.rows()) {
+    o.region_a = merged_vertex_regions(m.face_a, m.bary_a, A.F, f.a.region);
+    o.region_b = merged_vertex_regions(m.face_b, m.bary_b, B.F, f.b.region);
+  }
+  return o;
+}
+
 }  // namespace
 
 int run_morph(const MorphArgs& args, const ReadOptions& read, const Log& log) {
@@ -322,7 +338,7 @@ int run_morph(const MorphArgs& args, const ReadOptions& read, const Log& log) {
           write_frames_obj(args.frames_dir, std::filesystem::path(args.output).stem().string(),
                            morph.overlay.merged, interpolator, args.frames);
     }
-    write_morph_glb(args.output, morph.overlay.merged);
+    write_morph_glb(args.output, morph.overlay.merged, glb_options(args, morph, A, B));
   } catch (const Error& e) {
     log.error(e.what() + std::string("; ") + args.output + " not written");
     const int code = e.code() == ErrorCode::Io ? kWriteFailed : kInternal;

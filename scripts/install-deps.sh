@@ -8,7 +8,7 @@ packages=(
   libeigen3-dev libgmp-dev libtinygltf-dev nlohmann-json3-dev libstb-dev libcli11-dev
   libqhull-dev libgtest-dev libgmock-dev clang libclang-rt-14-dev
   clang-format python3 python3-numpy python3-scipy
-  assimp-testmodels
+  assimp-testmodels chromium
 )
 
 missing=()
@@ -17,7 +17,7 @@ for p in "${packages[@]}"; do
   [[ $status == "install ok installed" ]] || missing+=("$p")
 done
 
-# Node.js and npm (for the glTF validator and the demo's bunny): Debian's packages unless a
+# Node.js and npm (for the glTF validator, the viewer and the demo's bunny): Debian's packages unless a
 # Node.js is already installed some other way (its npm then comes with it).
 if ! command -v npm >/dev/null 2>&1; then
   missing+=(nodejs npm)
@@ -47,3 +47,18 @@ if [[ $installed != "$wanted" ]]; then
   echo "install-deps: installing the npm package gltf-validator $wanted in $validator" >&2
   (cd "$validator" && npm ci --no-audit --no-fund --silent)
 fi
+
+# The web viewer's three.js and the playwright-core that drives chromium in its test (the versions
+# viewer/package-lock.json pins): `npm ci` only when an installed version is not the pinned one.
+viewer="$(cd "$(dirname "$0")/.." && pwd)/viewer"
+for pkg in three playwright-core; do
+  wanted=$(node -p 'require(process.argv[1]).packages["node_modules/" + process.argv[2]].version' \
+    "$viewer/package-lock.json" "$pkg")
+  installed=$(node -p 'require(process.argv[1]).version' \
+    "$viewer/node_modules/$pkg/package.json" 2>/dev/null || true)
+  if [[ $installed != "$wanted" ]]; then
+    echo "install-deps: installing the viewer's npm packages in $viewer" >&2
+    (cd "$viewer" && npm ci --no-audit --no-fund --silent)
+    break
+  fi
+done

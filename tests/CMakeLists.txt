@@ -26,3 +26,24 @@ endforeach()
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME layering COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check_layers.py
   ${PROJECT_SOURCE_DIR})
+
+# The web viewer in a real browser (viewer/test/viewer.test.mjs): Debian's chromium, headless,
+# driven by playwright-core, against `spheremorph view`. It skips (exit 77) only when chromium or
+# viewer/node_modules is missing; scripts/install-deps.sh installs both. Not under the sanitizers:
+# it tests the page, and chromium's start-up would dominate a sanitizer run.
+find_program(SPHEREMORPH_NODE node)
+if(NOT SPHEREMORPH_SANITIZE)
+  if(SPHEREMORPH_NODE)
+    set(viewer_test_command ${SPHEREMORPH_NODE} ${PROJECT_SOURCE_DIR}/viewer/test/viewer.test.mjs)
+  else()
+    set(viewer_test_command sh -c "echo 'node is not installed: run scripts/install-deps.sh'; exit 1")
+  endif()
+  add_test(NAME viewer_browser COMMAND ${viewer_test_command} $<TARGET_FILE:spheremorph_cli>
+    ${CMAKE_CURRENT_BINARY_DIR}/viewer_browser ${SPHEREMORPH_SHARED_DIR}/meshes/spot_small.obj
+    ${SPHEREMORPH_SHARED_DIR}/meshes/bunny_small.obj)
+  set_tests_properties(viewer_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+endif()
+# The viewer's time line (K morph targets in sequence) needs node only.
+if(SPHEREMORPH_NODE)
+  add_test(NAME viewer_player COMMAND ${SPHEREMORPH_NODE} ${PROJECT_SOURCE_DIR}/viewer/test/player.test.mjs)
+endif()

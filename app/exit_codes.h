@@ -15,7 +15,8 @@ enum Exit : int {
   kMapFailed =
       6,  ///< a usable mesh could not be mapped onto the sphere (MAP_FAILED, NOT_CERTIFIED)
   kOverlayFailed = 7,  ///< the maps could not be merged (OVERLAY_FAILED) or over --max-faces
-  kRenderFailed = 8,   ///< no off-screen OpenGL ES 3 context could be made (RENDER_FAILED)
+  kServeFailed = 8,    ///< view: the port is taken (or not allowed), or the viewer is not installed
+  kRenderFailed = 9,   ///< no off-screen OpenGL ES 3 context could be made (RENDER_FAILED)
 };
 
 /// The exit code for an error thrown after the input was read (preparing or writing): anything

@@ -18,7 +18,8 @@ constexpr const char* kFooter = R"(
 Exit codes: 0 success; 1 a mesh is not usable (or could not be repaired); 2 an input could not be
 read (missing file, unknown format, parse error); 3 an output could not be written; 4 bad command
 line; 5 internal error; 6 a usable mesh could not be mapped onto the sphere (map, morph); 7 the
-two maps could not be merged, or the merged mesh would exceed --max-faces (morph); 8 no
+two maps could not be merged, or the merged mesh would exceed --max-faces (morph); 8 the viewer
+could not be served: the port is taken, or the page or three.js is not installed (view); 9 no
 off-screen OpenGL ES 3 context could be made (render).
 Formats read: OBJ, OFF, PLY (ascii and binary, faces or tristrips), STL (ascii and binary), glTF 2.0
 (.gltf, .glb). Formats written: .obj, .off, .ply (binary), .stl (binary), .glb.
@@ -261,6 +262,9 @@ OUT.ply (binary) has the prepared mesh's vertices and faces with the vertex prop
   morph_cmd->add_flag("--aligned", morph.aligned,
                       "Export B moved onto A by the features' similarity (rotation, scale, "
                       "translation), so the morph shows the change of shape alone");
+  morph_cmd->add_flag("--plain", morph.plain,
+                      "Write only the standard glTF morph, without the viewer's _SPHERE and "
+                      "_REGION_A/_REGION_B vertex attributes");
   morph_cmd
       ->add_option("--frames", morph.frames,
                    "Also write N OBJ frames at evenly spaced t (0 and 1 included; N >= 2)")
@@ -287,8 +291,11 @@ every crossing of their edges, and its invariants are checked (closed, manifold,
 oriented, on both surfaces; exit 7 when one fails).
 
 OUT.glb holds one mesh: POSITION is the merged mesh on A (t = 0), one morph target holds the
-displacements to B (t = 1), with normals, and an animation plays t = 0 -> 1 -> 0. Open it in
-Blender (File > Import > glTF 2.0), the three.js editor or any glTF viewer (docs/morph_export.md).
+displacements to B (t = 1), with normals, and an animation plays t = 0 -> 1 -> 0. Unless
+--plain, the primitive also carries _SPHERE (each vertex on the unit sphere) and, with features,
+_REGION_A/_REGION_B (feature regions), which 'spheremorph view' shows. Open it with
+'spheremorph view OUT.glb', in Blender (File > Import > glTF 2.0), the three.js editor or any glTF
+viewer (docs/morph_export.md).
 With --frames N --frames-dir DIR, N OBJ files DIR/<OUT's stem>_<i>.obj hold the in-between shapes
 P(t) = (1 - t) A + t B at t = i / (N - 1).
 
@@ -369,8 +376,34 @@ outlined. Drawing is OpenGL ES 3 through EGL: the GPU when there is one, Mesa's 
 rasteriser (llvmpipe) on a server without one; no X server or display is needed.
 .png: one picture (or --sheet K panels, like the paper's Figures 7-10). .gif: an animation with
 one 256-colour palette. .mp4: H.264 through ffmpeg, which must be on PATH (exit 3 if not).
+Exit 9 (RENDER_FAILED) when no OpenGL ES 3 context can be made; the message names the call.
 Nothing is written unless everything was drawn; each file is written atomically.
 )" + std::string(kFooter));
+
+  ViewArgs view;
+  CLI::App* view_cmd = app.add_subcommand(
+      "view", "Serve the web viewer and a morph .glb on 127.0.0.1 and print its URL");
+  view_cmd->add_option("FILE", view.file, "A morph .glb written by 'spheremorph morph'")
+      ->required();
+  view_cmd
+      ->add_option("--port", view.port,
+                   "TCP port on 127.0.0.1 (default " + std::to_string(view.port) +
+                       "; 0: any free port, the URL names it)")
+      ->check(CLI::Range(0, 65535))
+      ->type_name("P");
+  view_cmd
+      ->add_option("--viewer-dir", view.viewer_dir,
+                   "The viewer page's folder (default $SPHEREMORPH_VIEWER_DIR, else the "
+                   "source tree's viewer/)")
+      ->type_name("DIR");
+  view_cmd->footer(std::string(R"(
+FILE is checked first (exit 2 when it is not a readable morph). The page plays the morph on the
+GPU (three.js morph targets): a t slider, play/pause and speed, orbit controls, wireframe and flat
+shading, side-by-side A | morph | B, and, when the file has them, the sphere map and the feature
+regions; another .glb can be dropped on it. It needs three.js: 'cd viewer && npm ci'. The URL goes
+to stdout; the command does not open a browser. Ctrl-C (or SIGTERM) stops it (exit 0).
+docs/viewer.md has the details.
+)") + kFooter);
 
   try {
     app.parse(argc, argv);
@@ -405,6 +438,7 @@ Nothing is written unless everything was drawn; each file is written atomically.
       }
       return run_morph(morph, read, log);
     }
+    if (view_cmd->parsed()) return run_view(view, log);
   } catch (const Error& e) {
     log.error(e.what());
     return exit_code_for(e.code());

@@ -1,5 +1,5 @@
 # Two commands for a fresh Debian 12 machine:
-#   make demo   installs what is missing, builds (Release) and runs the demo
+#   make demo   installs what is missing, builds the tool (Release) and runs the demo
 #   make test   installs what is missing, builds and runs the whole test suite
 BUILD ?= build
 ASAN_BUILD ?= build-asan
@@ -22,7 +22,9 @@ build: deps $(BUILD)/build.ninja
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
-demo: build
+# The demo needs the tool alone: not the tests and benchmarks.
+demo: deps $(BUILD)/build.ninja
+	cmake --build $(BUILD) -j $(JOBS) --target spheremorph_cli
 	bash scripts/demo.sh $(BUILD)
 
 # BENCH_ARGS=--quick limits the sphere-map table to meshes of at most 15k vertices (a minute or

@@ -91,7 +91,8 @@ int run_morph(const MorphArgs& args, const ReadOptions& read, const Log& log);
 struct RenderArgs {
   std::string input, output;
   std::string colours_from;  ///< --colours-from: colour IN's vertices by this mesh's positions
-  bool regions = false;      ///< colour IN (a usable mesh) by its feature regions
+  bool regions = false;      ///< colour by the feature regions (a mesh's own, a morph's of A)
+  bool sphere = false;       ///< a morph: its merged mesh on the sphere (the overlay)
   double t = 0.5;            ///< the still picture's t (a morph)
   std::string size = "512x512";
   std::string view = view_name(RenderOptions{}.view);

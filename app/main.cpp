@@ -363,14 +363,19 @@ A one-line summary goes to stderr; progress too for runs longer than half a seco
                    "map in its mesh's colours")
       ->type_name("MESH");
   render_cmd->add_flag("--regions", render.regions,
-                       "Colour IN (a usable mesh) by its feature regions, as 'features' finds them "
-                       "(paper section 5)");
+                       "Colour by feature regions (paper section 5): a usable mesh's own, as "
+                       "'features' finds them; a morph's, A's regions as the morph carries them");
+  render_cmd->add_flag("--sphere", render.sphere,
+                       "A morph: draw its merged mesh on the sphere, where the two maps are "
+                       "overlaid (with --wire: the paper's Figure 3), in the colours of A");
   render_cmd->footer(R"(
 A morph .glb (from 'morph') is drawn as the paper interpolates it: a GLSL vertex shader blends A's
 and B's positions by t; its surface turns from A's colour (orange) to B's (blue). Any other file
 is one mesh, coloured by position (x red, y green, z blue): render a mesh and, with
 --colours-from MESH, its sphere map to see where each part of the mesh went on the sphere;
---regions colours a usable mesh by its feature regions (grey the largest, as 'features' writes).
+--regions colours a usable mesh by its feature regions (grey the largest, as 'features' writes),
+or a morph made with --features by A's regions. --sphere draws a morph's merged mesh on the
+sphere (the overlay of the two maps; add --wire to see its edges).
 The camera frames every shape of the morph, so all frames and panels share it; the silhouette is
 outlined. Drawing is OpenGL ES 3 through EGL: the GPU when there is one, Mesa's software
 rasteriser (llvmpipe) on a server without one; no X server or display is needed.

@@ -115,7 +115,10 @@ int run_render(const RenderArgs& args, const ReadOptions& read, const Log& log) 
 
   const Clock::time_point start = Clock::now();
   RenderInput input;
-  if (args.regions) {
+  const Format format = format_from_extension(args.input);
+  const bool glb = format == Format::Glb || format == Format::Gltf;
+  if (args.regions && !glb) {
+    // A mesh's own regions: found here, as 'features' finds them.
     if (!args.colours_from.empty()) {
       log.error("--regions and --colours-from both colour the surface: give one");
       return kUsage;
@@ -123,7 +126,8 @@ int run_render(const RenderArgs& args, const ReadOptions& read, const Log& log) 
     if (const int code = read_regions(args, read, log, input); code != kOk) return code;
   } else {
     try {
-      input = read_render_input(args.input, args.colours_from, read);
+      input = read_render_input(
+          args.input, RenderInputOptions{args.colours_from, args.sphere, args.regions, read});
     } catch (const Error& e) {
       log.error(e.what());
       return e.code() == ErrorCode::InvalidArgument ? kUsage : kUnreadable;

@@ -82,6 +82,45 @@ TEST(CliRender, DrawsAMeshAndItsSphereMapInTheMeshsColours) {
   EXPECT_GT(count_foreground(ib, kWhite), count_foreground(ia, kWhite));
 }
 
+TEST(CliRender, DrawsTheOverlayOnTheSphereAndTheFeatureRegions) {
+  // A morph with features carries the sphere and A's regions; the plain morph has neither.
+  const std::string featured = tmp("featured.glb"), plain = tmp("plain.glb");
+  ASSERT_EQ(run_cli("-q morph " + q(shared_mesh("spot_small.obj")) + " " +
+                    q(shared_mesh("bunny_small.obj")) + " -o " + q(featured) + " --features paper")
+                .code,
+            0);
+  ASSERT_EQ(run_cli("-q morph " + q(shared_mesh("spot_small.obj")) + " " +
+                    q(shared_mesh("bunny_small.obj")) + " -o " + q(plain) + " --plain")
+                .code,
+            0);
+  const std::string sphere = tmp("overlay.png"), regions = tmp("regions.png");
+  CliRun r =
+      run_cli("render " + q(featured) + " -o " + q(sphere) + " --sphere --wire --size 96x96", true);
+  ASSERT_EQ(r.code, 0) << r.out;
+  // The unit sphere fills its disc: more of the picture than spot_small at t = 0 does.
+  const Image on_sphere = read_png(sphere);
+  EXPECT_GT(count_foreground(on_sphere, kWhite), 96 * 96 / 2);
+  r = run_cli("render " + q(featured) + " -o " + q(regions) + " --regions --t 1 --size 96x96",
+              true);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_GT(count_foreground(read_png(regions), kWhite), 500);
+  // A mesh's own regions.
+  r = run_cli("render " + q(shared_mesh("spot.obj")) + " -o " + q(regions) + " --regions", true);
+  ASSERT_EQ(r.code, 0) << r.out;
+  // Asked of a file without them: a usage error that says what to do.
+  r = run_cli("render " + q(plain) + " -o " + q(tmp("none.png")) + " --sphere", true);
+  EXPECT_EQ(r.code, 4) << r.out;
+  EXPECT_NE(r.out.find("_SPHERE"), std::string::npos) << r.out;
+  r = run_cli("render " + q(plain) + " -o " + q(tmp("none.png")) + " --regions", true);
+  EXPECT_EQ(r.code, 4) << r.out;
+  EXPECT_NE(r.out.find("--features"), std::string::npos) << r.out;
+  EXPECT_EQ(run_cli("render " + q(shared_mesh("spot_small.obj")) + " -o " + q(tmp("none.png")) +
+                    " --sphere")
+                .code,
+            4);
+  EXPECT_FALSE(fs::exists(tmp("none.png")));
+}
+
 TEST(CliRender, BadCommandLinesAndInputsFailCleanly) {
   const std::string out = tmp("never.png");
   fs::remove(out);

@@ -313,7 +313,7 @@ TEST(RenderInput, ReadsAMeshColouredByPositionOrByAnotherMesh) {
   EXPECT_LE(in.scene.colours.maxCoeff(), 0.9f + 1e-6f);
   // A mesh with other vertices cannot lend its colours.
   EXPECT_EQ(test::thrown_error([&] {
-              read_render_input(spot, test::shared_mesh("bunny_small.obj"));
+              read_render_input(spot, {test::shared_mesh("bunny_small.obj")});
             }).code(),
             ErrorCode::InvalidArgument);
   EXPECT_EQ(test::thrown_error([] { read_render_input("/nonexistent/x.obj"); }).code(),

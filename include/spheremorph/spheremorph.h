@@ -37,6 +37,9 @@
 #include "spheremorph/morph/morph.h"
 #include "spheremorph/morph/morph_export.h"
 // report: JSON values of every report
+#include "spheremorph/render/image_files.h"
+#include "spheremorph/render/render.h"
+#include "spheremorph/render/render_input.h"
 #include "spheremorph/report/check_json.h"
 #include "spheremorph/report/features_json.h"
 #include "spheremorph/report/json.h"

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "spheremorph/core/errors.h"
+#include "spheremorph/features/features.h"
 #include "spheremorph/io/io.h"
 #include "spheremorph/morph/morph_export.h"
 
@@ -37,6 +38,44 @@ bool is_gltf(const std::string& path) {
   return f == Format::Glb || f == Format::Gltf;
 }
 
+/// The region colours of features.h, as floats.
+Eigen::MatrixX3f colours_of_regions(const std::vector<std::int32_t>& region) {
+  Eigen::VectorXi r(static_cast<Eigen::Index>(region.size()));
+  for (std::size_t v = 0; v < region.size(); ++v) r[static_cast<Eigen::Index>(v)] = region[v];
+  return region_colours(r).cast<float>() / 255.0f;
+}
+
+RenderInput morph_input(const std::string& path, MorphGlbContents glb,
+                        const RenderInputOptions& options) {
+  if (!options.colours_from.empty())
+    throw Error(ErrorCode::InvalidArgument,
+                path + ": a morph .glb has its own colours (--colours-from is for a mesh)");
+  RenderInput in;
+  in.scene.F = std::move(glb.F);
+  if (options.regions) {
+    if (glb.region_a.empty())
+      throw Error(ErrorCode::InvalidArgument,
+                  path +
+                      ": the morph holds no feature regions (_REGION_A): morph with --features "
+                      "paper or auto");
+    in.scene.colours = colours_of_regions(glb.region_a);
+  }
+  if (options.sphere) {
+    if (glb.sphere.rows() == 0)
+      throw Error(ErrorCode::InvalidArgument,
+                  path +
+                      ": the morph holds no positions on the sphere (_SPHERE): morph without "
+                      "--plain");
+    if (!options.regions) in.scene.colours = position_colours(glb.base);
+    in.scene.shapes = {std::move(glb.sphere)};
+    in.scene.radial_normals = true;
+    return in;
+  }
+  in.morph = true;
+  in.scene.shapes = {std::move(glb.base), std::move(glb.target)};
+  return in;
+}
+
 }  // namespace
 
 Eigen::MatrixX3f position_colours(const Eigen::MatrixX3d& V) {
@@ -50,23 +89,30 @@ Eigen::MatrixX3f position_colours(const Eigen::MatrixX3d& V) {
   return C;
 }
 
-RenderInput read_render_input(const std::string& path, const std::string& colours_from,
-                              const ReadOptions& read) {
+RenderInput read_render_input(const std::string& path, const RenderInputOptions& options) {
   RenderInput in;
-  if (is_gltf(path) && colours_from.empty()) {
+  const std::string& colours_from = options.colours_from;
+  if (is_gltf(path)) {
     try {
       MorphGlbContents glb = read_morph_glb(path);
-      in.morph = true;
-      in.scene.F = std::move(glb.F);
-      in.scene.shapes = {std::move(glb.base), std::move(glb.target)};
-      return in;
+      return morph_input(path, std::move(glb), options);
     } catch (const Error& e) {
       if (e.code() != ErrorCode::BadHeader) throw;  // not a morph: read it as a mesh below
     }
   }
+  if (options.sphere || options.regions)
+    throw Error(ErrorCode::InvalidArgument,
+                path + ": not a morph .glb, so it has no " +
+                    (options.sphere ? "merged mesh on the sphere" : "feature regions") +
+                    " to draw (for a mesh's regions, render the mesh with --regions)");
+  const ReadOptions& read = options.read;
   const PolygonSoup soup = read_soup(path, read);
   in.scene.F = fans_of(soup);
   in.scene.shapes = {positions_of(soup)};
+  // A sphere map (every vertex on the unit sphere, as `map` writes them) shades as the sphere.
+  in.scene.radial_normals =
+      soup.vertex_count() > 0 &&
+      ((in.scene.shapes.front().rowwise().norm().array() - 1.0).abs() < 1e-9).all();
   if (colours_from.empty()) {
     in.scene.colours = position_colours(in.scene.shapes.front());
   } else {

@@ -90,8 +90,17 @@ GLuint link(const char* vertex, const char* fragment) {
 }
 
 /// Position and normal of every corner of every face, interleaved (6 floats a corner).
-std::vector<float> corners_of(const Eigen::MatrixX3d& S, const Eigen::MatrixX3i& F) {
-  const std::vector<float> normals = detail::unit_vertex_normals(S, F);
+std::vector<float> corners_of(const Eigen::MatrixX3d& S, const Eigen::MatrixX3i& F, bool radial) {
+  std::vector<float> normals;
+  if (radial) {
+    for (Eigen::Index v = 0; v < S.rows(); ++v) {
+      const Eigen::Vector3d n = S.row(v).normalized();
+      normals.insert(normals.end(), {static_cast<float>(n(0)), static_cast<float>(n(1)),
+                                     static_cast<float>(n(2))});
+    }
+  } else {
+    normals = detail::unit_vertex_normals(S, F);
+  }
   std::vector<float> out(static_cast<std::size_t>(F.rows()) * 18);
   std::size_t o = 0;
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
@@ -142,7 +151,7 @@ Renderer::Renderer(const RenderScene& scene, const RenderOptions& options) {
   st.outline = link(detail::kOutlineVertexShader, detail::kOutlineFragmentShader);
 
   for (const Eigen::MatrixX3d& S : scene.shapes) {
-    const std::vector<float> data = corners_of(S, scene.F);
+    const std::vector<float> data = corners_of(S, scene.F, scene.radial_normals);
     GLuint buffer = 0;
     glGenBuffers(1, &buffer);
     glBindBuffer(GL_ARRAY_BUFFER, buffer);

@@ -61,8 +61,8 @@ void main() {
   vec3 c = base_colour * light + vec3(highlight);
   if (wire) {
     vec3 d = fwidth(barycentric);
-    vec3 a = smoothstep(vec3(0.0), 1.5 * d, barycentric);
-    c = mix(0.3 * c, c, min(min(a.x, a.y), a.z));
+    vec3 a = smoothstep(0.25 * d, 1.25 * d, barycentric);  // about a pixel wide
+    c = mix(0.35 * c, c, min(min(a.x, a.y), a.z));
   }
   fragment = vec4(min(c, vec3(1.0)), 1.0);
 }

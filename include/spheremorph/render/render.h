@@ -35,6 +35,9 @@ struct RenderScene {
   /// Per-vertex colours in [0, 1] (a row per vertex), or empty: then the surface is `colour_a`
   /// at t = 0 turning into `colour_b` at t = 1 (one colour for A's side, one for B's).
   Eigen::MatrixX3f colours;
+  /// Shade as a sphere around the origin: each vertex's normal is its own direction (a sphere
+  /// map's crowded faces would otherwise shade by their rounding).
+  bool radial_normals = false;
 };
 
 struct RenderOptions {

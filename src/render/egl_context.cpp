@@ -78,9 +78,20 @@ std::vector<Candidate> candidates(std::string& notes) {
   return out;
 }
 
-}  // namespace
+/// The display every context of the process uses: chosen and initialised once, and never
+/// terminated. eglTerminate would unload Mesa's driver while some of its allocations are still
+/// held, and a display is cheap to keep; a renderer then only makes and destroys its context.
+struct Display {
+  EGLDisplay display = EGL_NO_DISPLAY;
+  EGLConfig config = nullptr;
+  std::string platform;
+  std::string failure;  ///< why there is none, when there is none
+};
 
-EglContext::EglContext() {
+/// Tries the candidates in order; the first that initialises, offers an ES 3 configuration and
+/// surfaceless contexts serves.
+Display choose_display() {
+  Display chosen;
   std::string notes;
   for (const Candidate& c : candidates(notes)) {
     const std::string where = c.platform + " display: ";
@@ -98,44 +109,59 @@ EglContext::EglContext() {
                                         EGL_OPENGL_ES3_BIT, EGL_NONE};
     EGLConfig config = nullptr;
     EGLint configs = 0;
-    EGLContext context = EGL_NO_CONTEXT;
     std::string failure;
     if (!has_extension(ext, "EGL_KHR_surfaceless_context")) {
       failure = "no EGL_KHR_surfaceless_context";
-    } else if (eglBindAPI(EGL_OPENGL_ES_API) != EGL_TRUE) {
-      failure = "eglBindAPI(EGL_OPENGL_ES_API): " + egl_error_name(eglGetError());
     } else if (eglChooseConfig(c.display, config_attributes, &config, 1, &configs) != EGL_TRUE ||
                configs < 1) {
       failure = "eglChooseConfig: no OpenGL ES 3 configuration";
-    } else {
-      const EGLint context_attributes[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_NONE};
-      context = eglCreateContext(c.display, config, EGL_NO_CONTEXT, context_attributes);
-      if (context == EGL_NO_CONTEXT) {
-        failure = "eglCreateContext(OpenGL ES 3): " + egl_error_name(eglGetError());
-      } else if (eglMakeCurrent(c.display, EGL_NO_SURFACE, EGL_NO_SURFACE, context) != EGL_TRUE) {
-        failure = "eglMakeCurrent: " + egl_error_name(eglGetError());
-        eglDestroyContext(c.display, context);
-      }
     }
     if (!failure.empty()) {
       notes += "; " + where + failure;
-      eglTerminate(c.display);
-      continue;
+      continue;  // left initialised: terminating it would unload its driver (see Display)
     }
-    display_ = c.display;
-    context_ = context;
-    platform_ = c.platform;
-    return;
+    chosen.display = c.display;
+    chosen.config = config;
+    chosen.platform = c.platform;
+    return chosen;
   }
-  throw Error(ErrorCode::RenderFailed,
-              "no off-screen OpenGL ES 3 context (EGL)" + notes +
-                  " (on a server without a GPU, install Mesa: libegl-mesa0 and libgl1-mesa-dri)");
+  chosen.failure = "no off-screen OpenGL ES 3 context (EGL)" + notes +
+                   " (on a server without a GPU, install Mesa: libegl-mesa0 and libgl1-mesa-dri)";
+  return chosen;
+}
+
+const Display& process_display() {
+  static const Display display = choose_display();  // thread-safe initialisation
+  return display;
+}
+
+}  // namespace
+
+EglContext::EglContext() {
+  const Display& d = process_display();
+  if (d.display == EGL_NO_DISPLAY) throw Error(ErrorCode::RenderFailed, d.failure);
+  const std::string where = d.platform + " display: ";
+  if (eglBindAPI(EGL_OPENGL_ES_API) != EGL_TRUE)
+    throw Error(ErrorCode::RenderFailed,
+                where + "eglBindAPI(EGL_OPENGL_ES_API): " + egl_error_name(eglGetError()));
+  const EGLint context_attributes[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_NONE};
+  EGLContext context = eglCreateContext(d.display, d.config, EGL_NO_CONTEXT, context_attributes);
+  if (context == EGL_NO_CONTEXT)
+    throw Error(ErrorCode::RenderFailed,
+                where + "eglCreateContext(OpenGL ES 3): " + egl_error_name(eglGetError()));
+  if (eglMakeCurrent(d.display, EGL_NO_SURFACE, EGL_NO_SURFACE, context) != EGL_TRUE) {
+    const EGLint e = eglGetError();
+    eglDestroyContext(d.display, context);
+    throw Error(ErrorCode::RenderFailed, where + "eglMakeCurrent: " + egl_error_name(e));
+  }
+  display_ = d.display;
+  context_ = context;
+  platform_ = d.platform;
 }
 
 EglContext::~EglContext() {
   eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
   eglDestroyContext(display_, context_);
-  eglTerminate(display_);
 }
 
 }  // namespace spheremorph::detail

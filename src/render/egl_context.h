@@ -4,7 +4,9 @@
 // Displays, tried in order: Mesa's surfaceless platform (EGL_MESA_platform_surfaceless: the GPU's
 // render node when Mesa drives one, llvmpipe otherwise, with no X server or Wayland), then the
 // first EGL device (EGL_EXT_platform_device: NVIDIA's driver on a headless GPU server), then the
-// default display. The first on which an ES 3 context can be made current serves.
+// default display. The first that offers an ES 3 configuration and surfaceless contexts serves the
+// whole process: it is chosen once and never terminated (terminating unloads Mesa's driver while
+// some of its allocations are still held); each EglContext makes and destroys only its context.
 #pragma once
 
 #include <string>

@@ -9,6 +9,7 @@
 #include "log.h"
 #include "spheremorph/features/features.h"
 #include "spheremorph/io/io.h"
+#include "spheremorph/morph/interpolate.h"
 #include "spheremorph/morph/morph.h"
 #include "spheremorph/prepare/repair.h"
 #include "spheremorph/render/render.h"
@@ -76,8 +77,10 @@ struct MorphArgs {
   std::string features = feature_mode_name(MorphOptions{}.features);
   std::string landmarks;  ///< the --landmarks file, "" when none
   bool aligned = false;   ///< export B moved onto A by the feature stage's similarity
-  bool plain = false;     ///< no custom attributes (_SPHERE, _REGION_A/B) in the .glb
-  int frames = 0;         ///< in-between OBJ files (0: none; else >= 2, with frames_dir)
+  std::string interpolation = interpolation_name(InterpolationMode::Linear);
+  int keyframes = 8;   ///< arap: the .glb's shapes from A to B (K − 1 in-betweens and B)
+  bool plain = false;  ///< no custom attributes (_SPHERE, _REGION_A/B) in the .glb
+  int frames = 0;      ///< in-between OBJ files (0: none; else >= 2, with frames_dir)
   std::string frames_dir;
   /// The merged mesh's face budget (OverlayOptions::max_faces; 0: none). For morph this is what
   /// --max-faces means, wherever it is written: main.cpp moves a global --max-faces here.

@@ -266,6 +266,18 @@ OUT.ply (binary) has the prepared mesh's vertices and faces with the vertex prop
                       "Write only the standard glTF morph, without the viewer's _SPHERE and "
                       "_REGION_A/_REGION_B vertex attributes");
   morph_cmd
+      ->add_option("--interpolation", morph.interpolation,
+                   "In-between shapes: " + kInterpolationNames.list() + " (default " +
+                       morph.interpolation + ")")
+      ->check(CLI::IsMember(kInterpolationNames.names()))
+      ->type_name("MODE");
+  morph_cmd
+      ->add_option("--keyframes", morph.keyframes,
+                   "arap: the .glb's shapes from A to B, played as a cross-fade (default " +
+                       std::to_string(morph.keyframes) + ")")
+      ->check(CLI::Range(2, 1000))
+      ->type_name("K");
+  morph_cmd
       ->add_option("--frames", morph.frames,
                    "Also write N OBJ frames at evenly spaced t (0 and 1 included; N >= 2)")
       ->type_name("N");
@@ -297,7 +309,15 @@ _REGION_A/_REGION_B (feature regions), which 'spheremorph view' shows. Open it w
 'spheremorph view OUT.glb', in Blender (File > Import > glTF 2.0), the three.js editor or any glTF
 viewer (docs/morph_export.md).
 With --frames N --frames-dir DIR, N OBJ files DIR/<OUT's stem>_<i>.obj hold the in-between shapes
-P(t) = (1 - t) A + t B at t = i / (N - 1).
+at t = i / (N - 1).
+--interpolation (docs/morph.md):
+  linear  the paper's P(t) = (1 - t) A + t B: whatever turns between A and B shrinks on the way.
+  arap    rotation-aware: each vertex's rotation and stretch from A to B interpolated apart (the
+          rotation on its shortest path, consistent over the mesh; the scale geometrically), the
+          shape rebuilt by one sparse solve per frame. The .glb then holds --keyframes K shapes
+          (t = 1/K ... 1) as morph targets, and its animation cross-fades from one to the next.
+  t = 0 and t = 1 are A and B exactly with either; the report's 'interpolation' gives the middle
+  frame's edge-length deviation and volume ratio for the chosen scheme and for linear.
 
 --max-faces here is the merged mesh's budget, wherever it is written on the command line (for
 morph it is not the read limit it is for the other commands). The merged size is predicted from

@@ -22,7 +22,9 @@
 #include "progress.h"
 #include "report_file.h"
 #include "spheremorph/io/io.h"
+#include "spheremorph/morph/frame_figures.h"
 #include "spheremorph/morph/interpolate.h"
+#include "spheremorph/morph/interpolate_arap.h"
 #include "spheremorph/morph/morph_export.h"
 #include "spheremorph/prepare/repair.h"
 #include "spheremorph/report/morph_json.h"
@@ -55,6 +57,7 @@ struct Report {
   std::int64_t max_faces = 0;
   bool written = false;               ///< the .glb was written
   std::vector<std::string> frames;    ///< frame files written
+  json interpolation = nullptr;       ///< the interpolation's figures (interpolation_json)
   std::string failure, failure_code;  ///< "" on success
   Stage failed_stage = Stage::None;
 };
@@ -76,6 +79,7 @@ json report_json(const Report& r) {
                     ? json{{"count", args.frames}, {"dir", args.frames_dir}, {"files", r.frames}}
                     : json(nullptr);
   j["features"] = args.features;
+  j["interpolation"] = r.interpolation;
   j["max_faces"] = r.max_faces > 0 ? json(r.max_faces) : json(nullptr);
   j["vertices_a"] = json_count(r.a.vertices);
   j["faces_a"] = json_count(r.a.faces);
@@ -226,7 +230,35 @@ bool usage_ok(const MorphArgs& args, const Log& log) {
     log.error("--max-faces must be >= 0 (0: no budget)");
     return false;
   }
+  if (!kInterpolationNames.parse(args.interpolation)) {
+    log.error("unknown --interpolation " + args.interpolation + " (use " +
+              kInterpolationNames.list() + ")");
+    return false;
+  }
+  if (args.keyframes < 2) {
+    log.error("--keyframes K needs K >= 2 (at least one in-between shape and B)");
+    return false;
+  }
   return true;
+}
+
+/// The interpolation's part of the report: its name, the .glb's shapes, its seconds, and the
+/// middle frame's figures (frame_figures.h) beside linear's.
+json interpolation_json(const MorphArgs& args, const Interpolator& interpolator,
+                        const MergedMesh& m, double seconds_setup, double seconds_factor,
+                        double seconds_frame) {
+  const auto figures = [&](const Eigen::MatrixX3d& P) {
+    const FrameFigures f = frame_figures(m.F, m.PA, m.PB, P, 0.5);
+    return json{{"edge_deviation", f.edge_deviation}, {"volume_ratio", f.volume_ratio}};
+  };
+  const bool arap = interpolator.name() == interpolation_name(InterpolationMode::Arap);
+  return json{{"mode", interpolator.name()},
+              {"keyframes", arap ? json(args.keyframes) : json(1)},
+              {"seconds_setup", seconds_setup},
+              {"seconds_factor", seconds_factor},
+              {"seconds_frame", seconds_frame},
+              {"middle", figures(interpolator.positions(0.5))},
+              {"middle_linear", figures(LinearInterpolator(m).positions(0.5))}};
 }
 
 /// The .glb's options: the viewer's custom attributes (the sphere, and the feature regions when
@@ -332,13 +364,33 @@ int run_morph(const MorphArgs& args, const ReadOptions& read, const Log& log) {
   // Frames first, the .glb last: a failed export never leaves a .glb that looks complete.
   t0 = Clock::now();
   try {
+    const MergedMesh& merged = morph.overlay.merged;
+    const InterpolationMode mode = *kInterpolationNames.parse(args.interpolation);
+    const Clock::time_point t_setup = Clock::now();
+    const std::unique_ptr<Interpolator> interpolator = make_interpolator(mode, merged);
+    const double seconds_setup = seconds_since(t_setup);
+    MorphGlbOptions glb = glb_options(args, morph, A, B);
+    // arap: the .glb carries the in-between shapes at t = k / K (a glTF target is a linear blend).
+    const Clock::time_point t_frames = Clock::now();
+    if (mode == InterpolationMode::Arap) {
+      for (int k = 1; k < args.keyframes; ++k) {
+        const double t = static_cast<double>(k) / args.keyframes;
+        glb.inbetween_times.push_back(t);
+        glb.inbetweens.push_back(interpolator->positions(t));
+      }
+    }
+    const double seconds_frame =
+        glb.inbetweens.empty() ? 0.0 : seconds_since(t_frames) / glb.inbetweens.size();
+    const auto* arap = dynamic_cast<const ArapInterpolator*>(interpolator.get());
+    report.interpolation =
+        interpolation_json(args, *interpolator, merged, seconds_setup,
+                           arap != nullptr ? arap->stats().seconds_factor : 0.0, seconds_frame);
     if (args.frames > 0) {
-      const LinearInterpolator interpolator(morph.overlay.merged);
       report.frames =
           write_frames_obj(args.frames_dir, std::filesystem::path(args.output).stem().string(),
-                           morph.overlay.merged, interpolator, args.frames);
+                           merged, *interpolator, args.frames);
     }
-    write_morph_glb(args.output, morph.overlay.merged, glb_options(args, morph, A, B));
+    write_morph_glb(args.output, merged, glb);
   } catch (const Error& e) {
     log.error(e.what() + std::string("; ") + args.output + " not written");
     const int code = e.code() == ErrorCode::Io ? kWriteFailed : kInternal;

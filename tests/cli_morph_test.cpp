@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "gltf_validator.h"
 #include "helpers.h"
 #include "spheremorph/io/io.h"
 #include "spheremorph/morph/morph_export.h"
@@ -181,6 +182,54 @@ TEST(CliMorph, SmallPairWritesTheGlbTheFramesAndTheReport) {
 
 // A mesh morphed into itself: both maps are the same, so every vertex of B lies on a vertex of
 // A, there are no crossings and the merged mesh is A.
+TEST(CliMorph, ArapCarriesKeyframesAndReportsTheMiddleFrame) {
+  const std::string out = tmp("arap.glb"), report = tmp("arap.json"), dir = tmp("arap_frames");
+  const CliRun r = run_cli("morph " + q(shared_mesh("spot_small.obj")) + " " +
+                               q(shared_mesh("bunny_small.obj")) + " -o " + q(out) +
+                               " --interpolation arap --keyframes 4 --frames 3 --frames-dir " +
+                               q(dir) + " --report " + q(report),
+                           true);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const MorphGlbContents glb = read_morph_glb(out);
+  ASSERT_EQ(glb.targets.size(), 4u);  // t = 1/4, 1/2, 3/4 and B
+  test::expect_valid_gltf({out});
+  const nlohmann::json j = nlohmann::json::parse(read_file(report));
+  const nlohmann::json& in = j.at("interpolation");
+  EXPECT_EQ(in.at("mode"), "arap");
+  EXPECT_EQ(in.at("keyframes"), 4);
+  for (const char* k : {"seconds_setup", "seconds_factor", "seconds_frame"})
+    EXPECT_GE(in.at(k).get<double>(), 0.0) << k;
+  for (const char* k : {"middle", "middle_linear"}) {
+    EXPECT_GE(in.at(k).at("edge_deviation").get<double>(), 0.0) << k;
+    EXPECT_GT(in.at(k).at("volume_ratio").get<double>(), 0.0) << k;
+  }
+  // The middle frame written as OBJ is the arap shape at t = 1/2, the .glb's second target.
+  const PolygonSoup middle = read_soup(dir + "/arap_1.obj");
+  ASSERT_EQ(middle.vertex_count(), glb.base.rows());
+  double worst = 0;
+  for (Eigen::Index v = 0; v < glb.base.rows(); ++v)
+    for (int c = 0; c < 3; ++c)
+      worst = std::max(
+          worst, std::abs(middle.positions[static_cast<std::size_t>(v)][c] - glb.targets[1](v, c)));
+  EXPECT_LT(worst, 1e-4);
+  // Linear is the default, with one target.
+  EXPECT_EQ(run_cli("-q morph " + q(shared_mesh("spot_small.obj")) + " " +
+                    q(shared_mesh("bunny_small.obj")) + " -o " + q(tmp("linear.glb")))
+                .code,
+            0);
+  EXPECT_EQ(read_morph_glb(tmp("linear.glb")).targets.size(), 1u);
+  EXPECT_EQ(run_cli("morph " + q(shared_mesh("spot_small.obj")) + " " +
+                    q(shared_mesh("bunny_small.obj")) + " -o " + q(tmp("x.glb")) +
+                    " --interpolation cubic")
+                .code,
+            4);
+  EXPECT_EQ(run_cli("morph " + q(shared_mesh("spot_small.obj")) + " " +
+                    q(shared_mesh("bunny_small.obj")) + " -o " + q(tmp("x.glb")) +
+                    " --interpolation arap --keyframes 1")
+                .code,
+            4);
+}
+
 TEST(CliMorph, MeshIntoItselfMergesIntoItself) {
   const std::string out = tmp("spot_spot.glb"), report = tmp("spot_spot.json");
   ASSERT_EQ(run_cli(morph_args(kA, kA, out) + " --report " + q(report)).code, 0);

@@ -356,6 +356,72 @@ TEST(MorphGlb, ViewerAttributesOfTheWrongSizeAreRefused) {
             ErrorCode::InvalidArgument);
 }
 
+/// K − 1 in-between shapes at t = k / K, the linear blend pushed outwards by 10% at its middle
+/// (so that they are not what a linear cross-fade of A and B would give).
+MorphGlbOptions inbetween_options(const MergedMesh& m, int K) {
+  MorphGlbOptions o;
+  for (int k = 1; k < K; ++k) {
+    const double t = static_cast<double>(k) / K;
+    o.inbetween_times.push_back(t);
+    o.inbetweens.push_back(((1 - t) * m.PA + t * m.PB) * (1 + 0.4 * t * (1 - t)));
+  }
+  return o;
+}
+
+TEST(MorphGlb, InbetweenShapesBecomeTargetsPlayedInOrderAndBack) {
+  const MergedMesh m = sphere_morph(1);
+  MorphGlbOptions options = inbetween_options(m, 4);
+  options.seconds = 4.0;
+  const std::vector<unsigned char> bytes = encode_morph_glb(m, options);
+  const tinygltf::Model model = load_model(bytes);
+  const tinygltf::Mesh& mesh = model.meshes.at(0);
+  ASSERT_EQ(mesh.primitives.at(0).targets.size(), 4u);  // three in-betweens and B
+  EXPECT_EQ(mesh.weights, std::vector<double>(4, 0.0));
+  const tinygltf::Value& names = mesh.extras.Get("targetNames");
+  ASSERT_EQ(names.ArrayLen(), 4u);
+  EXPECT_EQ(names.Get(0).Get<std::string>(), "t=0.25");
+  EXPECT_EQ(names.Get(3).Get<std::string>(), "B");
+  // Keys at each shape's time over the first half, then back: A, 1, 2, 3, B, 3, 2, 1, A.
+  const tinygltf::AnimationSampler& sampler = model.animations.at(0).samplers.at(0);
+  EXPECT_EQ(floats_of(model, sampler.input),
+            (std::vector<float>{0, 0.5f, 1, 1.5f, 2, 2.5f, 3, 3.5f, 4}));
+  const std::vector<float> w = floats_of(model, sampler.output);
+  ASSERT_EQ(w.size(), 9u * 4u);
+  const int shape_of_key[9] = {0, 1, 2, 3, 4, 3, 2, 1, 0};
+  for (int key = 0; key < 9; ++key) {
+    for (int target = 1; target <= 4; ++target)
+      EXPECT_EQ(w[static_cast<std::size_t>(key * 4 + target - 1)],
+                shape_of_key[key] == target ? 1.0f : 0.0f)
+          << key << " " << target;
+  }
+  // Read back: every target as a shape, the last B.
+  const std::string path = write_temp("inbetweens.glb", std::string(bytes.begin(), bytes.end()));
+  const MorphGlbContents c = read_morph_glb(path);
+  ASSERT_EQ(c.targets.size(), 4u);
+  for (std::size_t k = 0; k < 3; ++k)
+    EXPECT_LT((c.targets[k] - options.inbetweens[k]).cwiseAbs().maxCoeff(), 1e-5) << k;
+  EXPECT_EQ(c.target, c.targets.back());
+  EXPECT_LT((c.target - m.PB).cwiseAbs().maxCoeff(), 1e-5);
+  EXPECT_EQ(c.target_name, "B");
+  // Refused: times and shapes that do not match, times out of order or out of (0, 1).
+  MorphGlbOptions bad = options;
+  bad.inbetween_times.pop_back();
+  EXPECT_EQ(test::thrown_error([&] { encode_morph_glb(m, bad); }).code(),
+            ErrorCode::InvalidArgument);
+  bad = options;
+  std::swap(bad.inbetween_times[0], bad.inbetween_times[1]);
+  EXPECT_EQ(test::thrown_error([&] { encode_morph_glb(m, bad); }).code(),
+            ErrorCode::InvalidArgument);
+  bad = options;
+  bad.inbetween_times.back() = 1.0;
+  EXPECT_EQ(test::thrown_error([&] { encode_morph_glb(m, bad); }).code(),
+            ErrorCode::InvalidArgument);
+  bad = options;
+  bad.inbetweens[1] = m.PA.topRows(3);
+  EXPECT_EQ(test::thrown_error([&] { encode_morph_glb(m, bad); }).code(),
+            ErrorCode::InvalidArgument);
+}
+
 TEST(MorphGlb, ReadingRefusesWhatIsNotAMorph) {
   EXPECT_EQ(test::thrown_error([] { read_morph_glb((temp_dir() / "absent.glb").string()); }).code(),
             ErrorCode::Io);
@@ -380,9 +446,11 @@ TEST(MorphGlb, KhronosValidatorFindsNoErrorsAndNoWarnings) {
     files.push_back((temp_dir() / name).string());
     write_morph_glb(files.back(), m);
   }
-  // With the viewer's custom attributes too.
+  // With the viewer's custom attributes too, and with in-between shapes (an arap morph's).
   files.push_back((temp_dir() / "validator_viewer_attributes.glb").string());
   write_morph_glb(files.back(), cases[0].second, viewer_options(cases[0].second));
+  files.push_back((temp_dir() / "validator_inbetweens.glb").string());
+  write_morph_glb(files.back(), cases[0].second, inbetween_options(cases[0].second, 3));
   const ValidatorRun run = expect_valid_gltf(files);
   for (const nlohmann::json& r : run.reports) {
     // Infos and hints are allowed; they are printed so that a change in them is noticed.

@@ -46,4 +46,8 @@ inline constexpr std::size_t kParallelLaplaceFaces = std::size_t{1} << 18;
 /// costs more than it saves. The walk sets and cells give the same output for 1 or 2 threads.
 inline constexpr std::int64_t kParallelOverlay = 32768;
 
+/// Merged meshes with fewer vertices than this compute the arap interpolation's per-vertex
+/// transformations of a frame (interpolate_arap.cpp, a few 3 × 3 products each) on one thread.
+inline constexpr std::int64_t kParallelArapFrame = 50'000;
+
 }  // namespace spheremorph::detail

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "spheremorph/core/errors.h"
+#include "spheremorph/morph/interpolate_arap.h"
 
 namespace spheremorph {
 
@@ -44,6 +45,11 @@ Eigen::MatrixX3d LinearInterpolator::positions(double t) const {
   if (t == 0.0) return PA_;
   if (t == 1.0) return PB_;
   return (1.0 - t) * PA_ + t * PB_;
+}
+
+std::unique_ptr<Interpolator> make_interpolator(InterpolationMode mode, const MergedMesh& merged) {
+  if (mode == InterpolationMode::Arap) return std::make_unique<ArapInterpolator>(merged);
+  return std::make_unique<LinearInterpolator>(merged);
 }
 
 std::vector<double> frame_times(int n) {

@@ -79,6 +79,22 @@ void check_merged(const MergedMesh& merged) {
 /// \throw Error(InvalidArgument).
 void check_extras(const MergedMesh& merged, const MorphGlbOptions& options) {
   const Eigen::Index n = merged.PA.rows();
+  if (options.inbetweens.size() != options.inbetween_times.size())
+    throw Error(ErrorCode::InvalidArgument,
+                "morph GLB: " + std::to_string(options.inbetweens.size()) +
+                    " in-between shapes and " + std::to_string(options.inbetween_times.size()) +
+                    " times");
+  for (std::size_t k = 0; k < options.inbetweens.size(); ++k) {
+    const double t = options.inbetween_times[k];
+    if (options.inbetweens[k].rows() != n)
+      throw Error(ErrorCode::InvalidArgument, "morph GLB: in-between shape " + std::to_string(k) +
+                                                  " has " +
+                                                  std::to_string(options.inbetweens[k].rows()) +
+                                                  " rows for " + std::to_string(n) + " vertices");
+    if (!(t > 0 && t < 1) || (k > 0 && !(t > options.inbetween_times[k - 1])))
+      throw Error(ErrorCode::InvalidArgument,
+                  "morph GLB: the in-between times are not strictly increasing in (0, 1)");
+  }
   if (options.sphere &&
       (merged.S.rows() != n || !merged.S.allFinite() || merged.S.cwiseAbs().maxCoeff() > 2)) {
     throw Error(ErrorCode::InvalidArgument,
@@ -153,20 +169,36 @@ int add_scalar_accessor(tinygltf::Model& model, const std::vector<float>& values
   return static_cast<int>(model.accessors.size()) - 1;
 }
 
-/// The key times 0, seconds/2, seconds as float32. \throw Error(InvalidArgument) unless they are
-/// finite and strictly increasing (a glTF animation requires it).
-std::vector<float> key_times(double seconds) {
+/// The animation's key times and weights for `times` (the shapes' times in [0, 1]: 0 for A, then
+/// the in-betweens', then 1 for B; K = times.size() − 1 targets): forward over the first half of
+/// `seconds`, each key at its shape's time, then back, each shape's weights one-hot (A: all 0).
+/// \throw Error(InvalidArgument) unless the key times are finite float32s, strictly increasing
+/// (a glTF animation requires it).
+void animation_keys(double seconds, const std::vector<double>& times, std::vector<float>& keys,
+                    std::vector<float>& weights) {
   const bool in_range = seconds > 0 && seconds <= double{FLT_MAX};
-  const std::vector<float> times = {0.0f, in_range ? static_cast<float>(seconds / 2) : 0.0f,
-                                    in_range ? static_cast<float>(seconds) : 0.0f};
-  if (!(times[0] < times[1] && times[1] < times[2])) {
+  const std::size_t shapes = times.size(), targets = shapes - 1;
+  std::vector<std::size_t> order;  // the shape of each key: 0 .. K, then K − 1 .. 0
+  for (std::size_t k = 0; k < shapes; ++k) order.push_back(k);
+  for (std::size_t k = targets; k-- > 0;) order.push_back(k);
+  keys.clear();
+  weights.clear();
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    const double half = 0.5 * (in_range ? seconds : 0.0);
+    const double at = i < shapes ? half * times[order[i]] : half + half * (1 - times[order[i]]);
+    keys.push_back(static_cast<float>(at));
+    for (std::size_t target = 1; target <= targets; ++target)
+      weights.push_back(order[i] == target ? 1.0f : 0.0f);
+  }
+  bool increasing = in_range;
+  for (std::size_t i = 1; i < keys.size(); ++i) increasing = increasing && keys[i - 1] < keys[i];
+  if (!increasing) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "%.17g", seconds);
     throw Error(ErrorCode::InvalidArgument,
                 std::string("morph GLB: the animation length ") + buf +
-                    " s is not a positive float32 whose half is smaller");
+                    " s is not a positive float32 that separates every key time");
   }
-  return times;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -320,30 +352,41 @@ std::vector<unsigned char> encode_morph_glb(const MergedMesh& merged,
                                             const MorphGlbOptions& options) {
   check_merged(merged);
   check_extras(merged, options);
-  const std::vector<float> times = key_times(options.seconds);
+  std::vector<double> shape_times = {0.0};
+  shape_times.insert(shape_times.end(), options.inbetween_times.begin(),
+                     options.inbetween_times.end());
+  shape_times.push_back(1.0);
+  std::vector<float> key_times, key_weights;
+  animation_keys(options.seconds, shape_times, key_times, key_weights);
   const std::vector<float> pa = float_xyz(merged.PA);
-  const std::vector<float> pb = float_xyz(merged.PB);
   const std::vector<float> na = detail::unit_vertex_normals(merged.PA, merged.F);
-  const std::vector<float> nb = detail::unit_vertex_normals(merged.PB, merged.F);
-  const std::vector<float> position_delta = deltas(pa, pb, "position");
-  const std::vector<float> normal_delta = deltas(na, nb, "normal");
 
   const auto n = static_cast<std::size_t>(merged.PA.rows());
-  tinygltf::Model model =
-      detail::new_glb_model(n * 4 * 12 + static_cast<std::size_t>(merged.F.rows()) * 12 + 64);
+  const std::size_t targets = options.inbetweens.size() + 1;
+  tinygltf::Model model = detail::new_glb_model(
+      n * (2 + 2 * targets) * 12 + static_cast<std::size_t>(merged.F.rows()) * 12 + 64);
   const int position = detail::add_vec3_accessor(model, pa, TINYGLTF_TARGET_ARRAY_BUFFER);
   const int normal = detail::add_vec3_accessor(model, na, TINYGLTF_TARGET_ARRAY_BUFFER);
   const int indices = detail::add_index_accessor(model, merged.F);
-  const int target_position =
-      detail::add_vec3_accessor(model, position_delta, TINYGLTF_TARGET_ARRAY_BUFFER);
-  const int target_normal =
-      detail::add_vec3_accessor(model, normal_delta, TINYGLTF_TARGET_ARRAY_BUFFER);
+  // Each target (the in-betweens, then B): its position and normal deltas from A.
+  std::vector<std::map<std::string, int>> target_attributes;
+  for (std::size_t k = 0; k < targets; ++k) {
+    const Eigen::MatrixX3d& shape = k + 1 < targets ? options.inbetweens[k] : merged.PB;
+    const std::vector<float> p = float_xyz(shape);
+    const std::vector<float> normals = detail::unit_vertex_normals(shape, merged.F);
+    const int target_position =
+        detail::add_vec3_accessor(model, deltas(pa, p, "position"), TINYGLTF_TARGET_ARRAY_BUFFER);
+    const int target_normal = detail::add_vec3_accessor(model, deltas(na, normals, "normal"),
+                                                        TINYGLTF_TARGET_ARRAY_BUFFER);
+    target_attributes.push_back({{"POSITION", target_position}, {"NORMAL", target_normal}});
+  }
   const int mesh_index = detail::add_mesh_node(model, position, normal, indices);
 
   tinygltf::Mesh& mesh = model.meshes[static_cast<std::size_t>(mesh_index)];
   mesh.name = options.mesh_name;
-  mesh.weights = {0.0};  // the node shows A until the animation (or a user) moves the weight
-  mesh.primitives[0].targets = {{{"POSITION", target_position}, {"NORMAL", target_normal}}};
+  // The node shows A until the animation (or a user) moves the weights.
+  mesh.weights.assign(targets, 0.0);
+  mesh.primitives[0].targets = target_attributes;
   // Custom attributes (glTF: application-specific, `_` first) after everything else, so that a
   // file without them has the same layout as before.
   std::map<std::string, int>& attributes = mesh.primitives[0].attributes;
@@ -358,17 +401,24 @@ std::vector<unsigned char> encode_morph_glb(const MergedMesh& merged,
         add_scalar_accessor(model, ids, TINYGLTF_TARGET_ARRAY_BUFFER);
   }
   // Where three.js (GLTFLoader) and Blender's importer look for the names of morph targets.
+  tinygltf::Value::Array names;
+  for (std::size_t k = 0; k + 1 < targets; ++k) {
+    char name[64];
+    std::snprintf(name, sizeof name, "t=%.4g", options.inbetween_times[k]);
+    names.emplace_back(std::string(name));
+  }
+  names.emplace_back(options.target_name);
   tinygltf::Value::Object extras;
-  extras["targetNames"] =
-      tinygltf::Value(tinygltf::Value::Array{tinygltf::Value(options.target_name)});
+  extras["targetNames"] = tinygltf::Value(std::move(names));
   mesh.extras = tinygltf::Value(std::move(extras));
   const int node = static_cast<int>(model.nodes.size()) - 1;
   model.nodes[static_cast<std::size_t>(node)].name = options.mesh_name;
 
-  // The weight goes 0 -> 1 -> 0, linearly, so that a viewer's looping playback is seamless.
+  // From A through each target to B and back, linearly, so that a viewer's looping playback is
+  // seamless (one target: the weight 0 -> 1 -> 0).
   tinygltf::AnimationSampler sampler;
-  sampler.input = add_scalar_accessor(model, times);
-  sampler.output = add_scalar_accessor(model, {0.0f, 1.0f, 0.0f});
+  sampler.input = add_scalar_accessor(model, key_times);
+  sampler.output = add_scalar_accessor(model, key_weights);
   sampler.interpolation = "LINEAR";
   tinygltf::AnimationChannel channel;
   channel.sampler = 0;
@@ -415,27 +465,31 @@ MorphGlbContents read_morph_glb(const std::string& path) {
   const tinygltf::Primitive& prim = mesh.primitives[0];
   if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1)
     bad(path, "the primitive's mode is " + std::to_string(prim.mode) + ", not triangles");
-  if (prim.targets.size() != 1)
-    bad(path, "the primitive has " + std::to_string(prim.targets.size()) + " morph targets, not 1");
+  if (prim.targets.empty()) bad(path, "the primitive has no morph target");
   const auto base_it = prim.attributes.find("POSITION");
-  const auto delta_it = prim.targets[0].find("POSITION");
   if (base_it == prim.attributes.end()) bad(path, "the primitive has no POSITION");
-  if (delta_it == prim.targets[0].end()) bad(path, "the morph target has no POSITION");
   if (prim.indices < 0) bad(path, "the primitive has no indices");
 
   MorphGlbContents out;
   out.base = read_vec3(model, base_it->second, "POSITION", path);
-  const Eigen::MatrixX3d delta = read_vec3(model, delta_it->second, "the target's POSITION", path);
-  if (delta.rows() != out.base.rows()) {
-    bad(path, "the morph target has " + std::to_string(delta.rows()) + " positions, the base " +
-                  std::to_string(out.base.rows()));
+  for (std::size_t k = 0; k < prim.targets.size(); ++k) {
+    const std::string what = "morph target " + std::to_string(k);
+    const auto delta_it = prim.targets[k].find("POSITION");
+    if (delta_it == prim.targets[k].end()) bad(path, what + " has no POSITION");
+    const Eigen::MatrixX3d delta = read_vec3(model, delta_it->second, what + "'s POSITION", path);
+    if (delta.rows() != out.base.rows()) {
+      bad(path, what + " has " + std::to_string(delta.rows()) + " positions, the base " +
+                    std::to_string(out.base.rows()));
+    }
+    out.targets.push_back(out.base + delta);
   }
-  out.target = out.base + delta;
+  out.target = out.targets.back();
   out.F = read_triangles(model, prim.indices, out.base.rows(), path);
   if (mesh.extras.IsObject()) {
     const tinygltf::Value& names = mesh.extras.Get("targetNames");
-    if (names.IsArray() && names.ArrayLen() >= 1 && names.Get(0).IsString())
-      out.target_name = names.Get(0).Get<std::string>();
+    const int last = static_cast<int>(prim.targets.size()) - 1;
+    if (names.IsArray() && static_cast<int>(names.ArrayLen()) > last && names.Get(last).IsString())
+      out.target_name = names.Get(last).Get<std::string>();
   }
   out.animations = static_cast<int>(model.animations.size());
   // The viewer's optional attributes (encode_morph_glb's options).

@@ -71,8 +71,11 @@ RenderInput morph_input(const std::string& path, MorphGlbContents glb,
     in.scene.radial_normals = true;
     return in;
   }
+  // Every target in order (an arap morph carries its in-between shapes at t = k / K, evenly
+  // spaced, which is how the renderer spreads t over them).
   in.morph = true;
-  in.scene.shapes = {std::move(glb.base), std::move(glb.target)};
+  in.scene.shapes = {std::move(glb.base)};
+  for (Eigen::MatrixX3d& shape : glb.targets) in.scene.shapes.push_back(std::move(shape));
   return in;
 }
 

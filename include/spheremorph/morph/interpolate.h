@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "spheremorph/core/names.h"
 #include "spheremorph/overlay/merged_mesh.h"
 
 namespace spheremorph {
@@ -44,6 +45,21 @@ class LinearInterpolator final : public Interpolator {
  private:
   Eigen::MatrixX3d PA_, PB_;
 };
+
+/// The interpolations `morph --interpolation` offers: the paper's linear blend, and the
+/// rotation-aware one of interpolate_arap.h.
+enum class InterpolationMode { Linear, Arap };
+inline constexpr auto kInterpolationNames = make_name_table<InterpolationMode>({
+    {InterpolationMode::Linear, "linear"},
+    {InterpolationMode::Arap, "arap"},
+});
+inline const char* interpolation_name(InterpolationMode mode) {
+  return kInterpolationNames.name(mode);
+}
+
+/// The interpolator of `mode` for the merged mesh (its own copies of what it needs).
+/// \throw Error as the interpolator's constructor.
+std::unique_ptr<Interpolator> make_interpolator(InterpolationMode mode, const MergedMesh& merged);
 
 /// Evenly spaced times: t_i = i / (n - 1), so 0 and 1 are included (n >= 2; n = 1 gives {0}).
 /// \pre n >= 1.

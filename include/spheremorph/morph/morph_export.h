@@ -31,6 +31,14 @@ struct MorphGlbOptions {
   /// _REGION_A / _REGION_B: float32 SCALAR (exact for ids below 2^24), since a vertex
   /// attribute's elements must be 4-byte aligned and shaders read floats anyway.
   std::vector<std::int32_t> region_a, region_b;
+  /// In-between shapes to carry as morph targets before B's, in order (e.g. an arap
+  /// interpolation at t = k / K, k = 1 .. K − 1), each a row per merged vertex, with the time
+  /// each is at (strictly increasing in (0, 1)). A glTF morph target is a linear blend, so a
+  /// non-linear interpolation is played as a cross-fade from each shape to the next: the
+  /// animation's weights go one-hot from target to target (A, the in-betweens, B) and back.
+  /// Empty: one target, B, and the weight 0 -> 1 -> 0.
+  std::vector<Eigen::MatrixX3d> inbetweens;
+  std::vector<double> inbetween_times;
 };
 
 /// Per merged vertex, the region of the corner of its source face (merged.face_a and bary_a for
@@ -62,16 +70,19 @@ void write_morph_glb(const std::string& path, const MergedMesh& merged,
 struct MorphGlbContents {
   Eigen::MatrixX3i F;
   Eigen::MatrixX3d base;    ///< POSITION
-  Eigen::MatrixX3d target;  ///< POSITION + the first morph target's POSITION delta
+  Eigen::MatrixX3d target;  ///< POSITION + the last morph target's POSITION delta (B)
+  /// Every morph target as a shape (POSITION + its delta), in order; the last is `target`.
+  std::vector<Eigen::MatrixX3d> targets;
   std::string target_name;
   int animations = 0;
   Eigen::MatrixX3d sphere;                       ///< _SPHERE, 0 rows when absent
   std::vector<std::int32_t> region_a, region_b;  ///< _REGION_A / _REGION_B, empty when absent
 };
-/// Reads a morph GLB written by write_morph_glb (or any one-mesh, one-target glTF binary).
+/// Reads a morph GLB written by write_morph_glb (or any one-mesh glTF binary with one or more
+/// morph targets on its one primitive).
 /// \throw Error(Io), Error(Empty), Error(Truncated), Error(TooLarge), Error(BadHeader) or
 ///        Error(BadIndex) from read_file and the glTF reader (which refuses external buffers).
-/// \throw Error(BadHeader) when it is not a one-primitive, one-target triangle morph with
+/// \throw Error(BadHeader) when it is not a one-primitive triangle morph (targets >= 1) with
 ///        POSITION and indices in valid accessors.
 /// \throw Error(BadIndex) for an index that is not a vertex.
 MorphGlbContents read_morph_glb(const std::string& path);

@@ -36,6 +36,7 @@
 #include "spheremorph/morph/interpolate.h"
 #include "spheremorph/morph/morph.h"
 #include "spheremorph/morph/morph_export.h"
+#include "spheremorph/morph/self_intersections.h"
 // report: JSON values of every report
 #include "spheremorph/render/image_files.h"
 #include "spheremorph/render/render.h"

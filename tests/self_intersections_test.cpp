@@ -4,6 +4,7 @@
 // have, and thread counts.
 #include "spheremorph/morph/self_intersections.h"
 
+#include <gmpxx.h>
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -266,6 +267,133 @@ TEST(SelfIntersections, TheHierarchyFindsEveryPairThatAllPairsFind) {
     total += r.pairs;
   }
   EXPECT_GT(total, 100);  // the soups do intersect
+}
+
+// A reference decision written another way, in exact rationals: the intersection Q of the two
+// faces is computed (the first face's corners clipped, Sutherland-Hodgman, by the half-spaces that
+// make up the second face), and the pair counts when a corner of Q lies outside the hull of the
+// common corners (with three common corners: when their triangle has area).
+using Q3 = std::array<mpq_class, 3>;
+
+Q3 rational(const Eigen::MatrixX3d& P, Eigen::Index v) { return {P(v, 0), P(v, 1), P(v, 2)}; }
+Q3 minus(const Q3& a, const Q3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+mpq_class dot(const Q3& a, const Q3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+Q3 cross(const Q3& a, const Q3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+bool is_zero(const Q3& a) { return a[0] == 0 && a[1] == 0 && a[2] == 0; }
+
+/// The half-space w · x <= c.
+struct HalfSpace {
+  Q3 w;
+  mpq_class c;
+};
+
+/// The closed convex set of the points `pts` (1 to 3 distinct) as half-spaces.
+std::vector<HalfSpace> half_spaces(const std::vector<Q3>& pts) {
+  std::vector<HalfSpace> out;
+  const auto equal = [&](const Q3& w, const Q3& on) {
+    out.push_back({w, dot(w, on)});
+    out.push_back({{-w[0], -w[1], -w[2]}, -dot(w, on)});
+  };
+  if (pts.size() == 3) {
+    const Q3 n = cross(minus(pts[1], pts[0]), minus(pts[2], pts[0]));
+    if (!is_zero(n)) {
+      equal(n, pts[0]);
+      for (int i = 0; i < 3; ++i) {
+        const Q3& a = pts[static_cast<std::size_t>(i)];
+        const Q3 w = cross(minus(pts[static_cast<std::size_t>((i + 1) % 3)], a), n);
+        out.push_back({w, dot(w, a)});
+      }
+      return out;
+    }
+  }
+  if (pts.size() == 1) {
+    for (int k = 0; k < 3; ++k) equal(Q3{k == 0, k == 1, k == 2}, pts[0]);
+    return out;
+  }
+  // A segment: the two points farthest apart.
+  Q3 u = pts[0], v = pts[1];
+  for (const Q3& a : pts) {
+    for (const Q3& b : pts) {
+      if (dot(minus(a, b), minus(a, b)) > dot(minus(u, v), minus(u, v))) u = a, v = b;
+    }
+  }
+  const Q3 d = minus(v, u);
+  out.push_back({{-d[0], -d[1], -d[2]}, -dot(d, u)});
+  out.push_back({d, dot(d, v)});
+  for (int k = 0; k < 3; ++k) {
+    const Q3 m = cross(d, Q3{k == 0, k == 1, k == 2});
+    if (!is_zero(m)) equal(m, u);
+  }
+  return out;
+}
+
+/// The ring of points clipped by h (Sutherland-Hodgman; degenerate rings included).
+std::vector<Q3> clip(const std::vector<Q3>& ring, const HalfSpace& h) {
+  std::vector<Q3> out;
+  for (std::size_t i = 0; i < ring.size(); ++i) {
+    const Q3 &a = ring[i], &b = ring[(i + 1) % ring.size()];
+    const mpq_class ha = dot(h.w, a) - h.c, hb = dot(h.w, b) - h.c;
+    if (ha <= 0) out.push_back(a);
+    if ((ha < 0 && hb > 0) || (ha > 0 && hb < 0)) {
+      const mpq_class t = ha / (ha - hb);
+      out.push_back({a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2])});
+    }
+  }
+  return out;
+}
+
+bool reference_meet(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& P, Eigen::Index f,
+                    Eigen::Index g) {
+  const auto distinct = [&](Eigen::Index h) {
+    std::vector<Q3> d;
+    for (int k = 0; k < 3; ++k) {
+      const Q3 x = rational(P, F(h, k));
+      if (std::find(d.begin(), d.end(), x) == d.end()) d.push_back(x);
+    }
+    return d;
+  };
+  const std::vector<Q3> df = distinct(f), dg = distinct(g);
+  std::vector<Q3> common;
+  for (const Q3& x : df) {
+    if (std::find(dg.begin(), dg.end(), x) != dg.end()) common.push_back(x);
+  }
+  if (common.size() == 3) {
+    return !is_zero(cross(minus(common[1], common[0]), minus(common[2], common[0])));
+  }
+  std::vector<Q3> q = {rational(P, F(f, 0)), rational(P, F(f, 1)), rational(P, F(f, 2))};
+  for (const HalfSpace& h : half_spaces(dg)) q = clip(q, h);
+  const auto in_hull_of_common = [&](const Q3& x) {
+    if (common.empty()) return false;
+    if (common.size() == 1) return x == common[0];
+    const Q3 d = minus(common[1], common[0]), e = minus(x, common[0]);
+    return is_zero(cross(d, e)) && dot(e, d) >= 0 && dot(minus(x, common[1]), d) <= 0;
+  };
+  return std::any_of(q.begin(), q.end(), [&](const Q3& x) { return !in_hull_of_common(x); });
+}
+
+TEST(SelfIntersections, TheDecisionAgreesWithAnExactClippingReference) {
+  std::int64_t meeting = 0, checked = 0;
+  for (std::uint64_t seed = 1; seed <= 150; ++seed) {
+    auto [F, P] = grid_soup(seed, 10);
+    if (seed % 3 == 0) P *= 0.1;  // not dyadic: the filters see rounded near-zero values
+    for (std::int32_t f = 0; f < F.rows(); ++f) {
+      for (std::int32_t g = f + 1; g < F.rows(); ++g) {
+        const bool r = faces_intersect(F, P, f, g);
+        EXPECT_EQ(r, reference_meet(F, P, f, g))
+            << "seed " << seed << ": faces " << f << " " << g << "\n"
+            << F.row(f) << " / " << F.row(g) << "\n"
+            << P.row(F(f, 0)) << " | " << P.row(F(f, 1)) << " | " << P.row(F(f, 2)) << "\n"
+            << P.row(F(g, 0)) << " | " << P.row(F(g, 1)) << " | " << P.row(F(g, 2));
+        meeting += r;
+        ++checked;
+      }
+    }
+  }
+  // Both answers are frequent, so both are checked.
+  EXPECT_GT(meeting, checked / 20);
+  EXPECT_LT(meeting, checked - checked / 20);
 }
 
 TEST(SelfIntersections, TheDecisionIsSymmetricAndIgnoresCornerOrderAndAxes) {

@@ -294,13 +294,15 @@ bool faces_meet(const FaceCorners& f, const FaceCorners& g) {
   // edge pq, or a segment along the line pq reaching past p or q.
   if (nf == 0 || ng == 0) return false;
   const Point3 &p = common[0], &q = common[1], &a = own_f[0], &c = own_g[0];
-  const bool f_flat = collinear(p, q, a), g_flat = collinear(p, q, c);
+  // (projection_of rather than collinear: it tries the telling axis first, so a face parallel to
+  // a coordinate axis does not send an exactly-zero orient2d to the exact stage.)
+  const Projection pr = projection_of(p, q, a);
+  const bool f_flat = pr.sign == 0, g_flat = projection_of(p, q, c).sign == 0;
   if (f_flat != g_flat) return false;  // the triangle meets the line pq in the segment pq only
   if (!f_flat) {
     // Two triangles on the edge pq: a fold iff coplanar with a and c on the same side of pq. In
     // a projection one to one on the first's plane, sides are kept when they are coplanar, and c
     // projected onto the line pq means they are not: only "same side" needs orient3d.
-    const Projection pr = projection_of(p, q, a);
     return orient2d_along(pr.axis, p, q, c) == pr.sign && orient3d(p, q, a, c) == 0;
   }
   // Two segments on one line, each holding [p, q]: they overlap past it iff they reach past the

@@ -35,6 +35,7 @@ bench: build
 	$(BUILD)/bench/bench_sphere_map $(BENCH_ARGS)
 	$(BUILD)/bench/bench_overlay $(BENCH_ARGS)
 	$(BUILD)/bench/bench_correspondence $(BENCH_ARGS)
+	$(BUILD)/bench/bench_interpolation $(BENCH_ARGS)
 	$(BUILD)/bench/bench_render
 
 # The whole test suite under AddressSanitizer and UndefinedBehaviorSanitizer.

@@ -249,7 +249,9 @@ json interpolation_json(const MorphArgs& args, const Interpolator& interpolator,
                         double seconds_frame) {
   const auto figures = [&](const Eigen::MatrixX3d& P) {
     const FrameFigures f = frame_figures(m.F, m.PA, m.PB, P, 0.5);
-    return json{{"edge_deviation", f.edge_deviation}, {"volume_ratio", f.volume_ratio}};
+    return json{{"edge_deviation", f.edge_deviation},
+                {"edge_deviation_geometric", f.edge_deviation_geometric},
+                {"volume_ratio", f.volume_ratio}};
   };
   const bool arap = interpolator.name() == interpolation_name(InterpolationMode::Arap);
   return json{{"mode", interpolator.name()},

@@ -31,3 +31,9 @@ target_link_libraries(bench_render PRIVATE spheremorph)
 target_include_directories(bench_render PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(bench_render PRIVATE
   SPHEREMORPH_SHARED_DIR="${SPHEREMORPH_SHARED_DIR}")
+
+add_executable(bench_interpolation interpolation.cpp)
+target_link_libraries(bench_interpolation PRIVATE spheremorph)
+target_include_directories(bench_interpolation PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_definitions(bench_interpolation PRIVATE
+  SPHEREMORPH_SHARED_DIR="${SPHEREMORPH_SHARED_DIR}")

@@ -6,15 +6,17 @@
 //    ../shared/tools/deform_pair.py bends), stretched by 15% along the minor axis, turned by a
 //    fixed rotation of the row's angle, scaled by 1.7 and moved. The middle frame's
 //    length-weighted mean |edge length − interpolated length| / interpolated length and its
-//    enclosed volume over the geometric mean of the ends' (morph/frame_figures.h). Targets: arap's
-//    edge deviation at most half of linear's, arap's volume ratio in [0.8, 1.25].
+//    enclosed volume over the geometric mean of the ends' (morph/frame_figures.h); beside it the
+//    deviation from lengths interpolated geometrically (what a geometric scale gives). Targets, on
+//    the first (the issue's): arap's edge deviation at most half of linear's, arap's volume ratio
+//    in [0.8, 1.25].
 // 2. Paper-like pairs through the whole pipeline (morph_meshes, --features auto, B aligned onto A
 //    as `morph --aligned` exports it): face pairs that intersect (morph/self_intersections.h) at
 //    t = 0.25, 0.5, 0.75 for both, and at the ends. Target: arap has no frame with intersections
 //    that linear does not also have (arap's count <= linear's at each t, or 0).
-// 3. Time: the set-up (local frames, factorisation) and one frame, on bent pairs of 194k and 933k
-//    vertices (the horse subdivided once, armadillo three times). Targets: factorisation <= 2 s
-//    and a frame <= 0.1 s at 100k vertices (measured at 194k), a frame <= 1 s at 1M (933k).
+// 3. Time: the set-up (local frames, factorisation) and one frame, on bent pairs of 110k and 933k
+//    vertices (human_man subdivided twice, armadillo three times). Targets: factorisation <= 2 s
+//    and a frame <= 0.1 s at 100k vertices (measured at 110k), a frame <= 1 s at 1M (933k).
 //
 // usage: bench_interpolation [--quick]   (--quick: table 1 on the smaller meshes, no 933k row)
 #include <Eigen/Eigenvalues>
@@ -92,26 +94,34 @@ int main(int argc, char** argv) {
     const char* file;
     double bend, turn;
   };
-  std::vector<Pair> pairs = {{"spot.obj", 30, 40},      {"hand.obj", 60, 120},
-                             {"max_planck.obj", 30, 200}, {"armadillo.obj", 50, 90},
+  std::vector<Pair> pairs = {{"spot.obj", 30, 40},
+                             {"hand.obj", 60, 120},
+                             {"max_planck.obj", 30, 200},
+                             {"armadillo.obj", 50, 90},
                              {"human_man.obj", 70, 160}};
   if (!quick) pairs.push_back({"horse.ply", 70, 250});
   std::printf("\n1. bent pairs, middle frame (t = 0.5)\n");
-  std::printf("| mesh | bend | turn | edge dev linear | edge dev arap | arap / linear | volume linear "
-              "| volume arap | targets |\n|---|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| mesh | bend | turn | edge dev linear | edge dev arap | arap / linear | geometric: linear "
+      "| arap | arap / linear | volume linear | volume arap | targets |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   bool all1 = true;
   for (const Pair& p : pairs) {
     const Mesh A = shared_mesh(dir, p.file);
     const Eigen::MatrixX3d B = bent_partner(A, p.bend, p.turn);
     const ArapInterpolator arap(A.F, A.V, B);
-    const FrameFigures l = frame_figures(A.F, A.V, B, LinearInterpolator(A.V, B).positions(0.5), 0.5);
+    const FrameFigures l =
+        frame_figures(A.F, A.V, B, LinearInterpolator(A.V, B).positions(0.5), 0.5);
     const FrameFigures a = frame_figures(A.F, A.V, B, arap.positions(0.5), 0.5);
     const bool ok = a.edge_deviation <= 0.5 * l.edge_deviation && a.volume_ratio >= 0.8 &&
                     a.volume_ratio <= 1.25;
     all1 = all1 && ok;
-    std::printf("| %s | %.0f° | %.0f° | %.4f | %.4f | %.3f | %.3f | %.3f | %s |\n", p.file, p.bend,
-                p.turn, l.edge_deviation, a.edge_deviation, a.edge_deviation / l.edge_deviation,
-                l.volume_ratio, a.volume_ratio, verdict(ok));
+    std::printf(
+        "| %s | %.0f° | %.0f° | %.4f | %.4f | %.3f | %.4f | %.4f | %.3f | %.3f | %.3f | %s |\n",
+        p.file, p.bend, p.turn, l.edge_deviation, a.edge_deviation,
+        a.edge_deviation / l.edge_deviation, l.edge_deviation_geometric, a.edge_deviation_geometric,
+        a.edge_deviation_geometric / l.edge_deviation_geometric, l.volume_ratio, a.volume_ratio,
+        verdict(ok));
   }
   std::printf("target (arap edge deviation <= half of linear's, volume in [0.8, 1.25]): %s\n",
               verdict(all1));
@@ -124,8 +134,9 @@ int main(int argc, char** argv) {
   const std::vector<Morph> morphs = {
       {"spot.obj", "bunny.obj"}, {"fish.obj", "spot.obj"}, {"max_planck.obj", "goathead.obj"}};
   std::printf("\n2. paper-like pairs (features auto, B aligned onto A): intersecting face pairs\n");
-  std::printf("| pair | merged vertices | t = 0 | t = 1 | linear 0.25 / 0.5 / 0.75 | arap 0.25 / 0.5 / "
-              "0.75 | arap volume / linear volume at 0.5 | target |\n|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| pair | merged vertices | t = 0 | t = 1 | linear 0.25 / 0.5 / 0.75 | arap 0.25 / 0.5 / "
+      "0.75 | arap volume / linear volume at 0.5 | target |\n|---|---|---|---|---|---|---|---|\n");
   bool all2 = true;
   for (const Morph& p : morphs) {
     MorphOptions options;
@@ -150,8 +161,7 @@ int main(int argc, char** argv) {
                  vl = enclosed_volume(m.F, linear.positions(0.5));
     std::printf("| %s → %s | %lld | %lld | %lld | %s | %s | %.3f | %s |\n", p.a, p.b,
                 static_cast<long long>(m.vertex_count()), static_cast<long long>(count(m.PA)),
-                static_cast<long long>(count(m.PB)), lin.c_str(), ar.c_str(), va / vl,
-                verdict(ok));
+                static_cast<long long>(count(m.PB)), lin.c_str(), ar.c_str(), va / vl, verdict(ok));
   }
   std::printf("target (no arap frame with intersections that linear does not also have): %s\n",
               verdict(all2));
@@ -162,11 +172,12 @@ int main(int argc, char** argv) {
     int levels;
     double target_frame;
   };
-  std::vector<Timed> timed = {{"horse.ply", 1, 0.1}};
+  std::vector<Timed> timed = {{"human_man.obj", 2, 0.1}};
   if (!quick) timed.push_back({"armadillo.obj", 3, 1.0});
   std::printf("\n3. time (a bent pair of the subdivided mesh)\n");
-  std::printf("| mesh | vertices | set-up s | factorisation s | a frame s | targets |\n"
-              "|---|---|---|---|---|---|\n");
+  std::printf(
+      "| mesh | vertices | set-up s | factorisation s | a frame s | targets |\n"
+      "|---|---|---|---|---|---|\n");
   for (const Timed& x : timed) {
     const Mesh A = subdivide_midpoint(shared_mesh(dir, x.file), x.levels);
     const Eigen::MatrixX3d B = bent_partner(A, 60, 100);

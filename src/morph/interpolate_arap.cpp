@@ -30,6 +30,11 @@ using Vec3 = Eigen::Vector3d;
 /// ring that has none (all its vertices at one point).
 constexpr double kRegularisation = 1e-3;
 
+/// A local rotation may take the other branch (beyond 180°) only when it is this large: nearer to
+/// the identity the shortest way is the only sensible one, and a walk allowed to switch anywhere
+/// drifts onto the long way round through noisy regions.
+constexpr double kBranchAngle = 2 * std::numbers::pi / 3;
+
 Vec3 row(const Eigen::MatrixX3d& P, Eigen::Index i) { return P.row(i).transpose(); }
 
 /// The rotation vector (axis × angle, angle in [0, π]) of a rotation matrix.
@@ -235,7 +240,7 @@ ArapInterpolator::ArapInterpolator(const Eigen::MatrixX3i& F, Eigen::MatrixX3d P
           seen[static_cast<std::size_t>(j)] = 1;
           Vec3& wj = st.local[static_cast<std::size_t>(j)];
           const double angle = wj.norm();
-          if (angle > 0) {
+          if (angle > kBranchAngle) {
             const Vec3 other = wj * (1 - 2 * std::numbers::pi / angle);
             if ((other - wi).squaredNorm() < (wj - wi).squaredNorm()) wj = other;
           }

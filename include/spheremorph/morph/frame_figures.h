@@ -10,6 +10,11 @@ struct FrameFigures {
   /// The length-weighted mean of |ℓ(P) − ℓ(t)| / ℓ(t) over the edges, ℓ(t) = (1 − t) ℓ(A) + t ℓ(B)
   /// (edges of zero interpolated length left out): 0 when every edge has its interpolated length.
   double edge_deviation = 0;
+  /// The same against ℓ(t) = ℓ(A)^(1 − t) ℓ(B)^t (edges of zero length at an end left out): the
+  /// interpolated length of a scale that changes geometrically, as arap's does, so that a morph of
+  /// a shape into a scaled copy of itself has 0 here (and edge_deviation (1 + s)/2 − √s at t =
+  /// 1/2).
+  double edge_deviation_geometric = 0;
   /// The enclosed volume of P over the geometric mean of those of A and B (signed volumes, by the
   /// divergence theorem; 0 when an end encloses none).
   double volume_ratio = 0;

@@ -35,11 +35,15 @@ LinearInterpolator::LinearInterpolator(Eigen::MatrixX3d PA, Eigen::MatrixX3d PB)
   }
 }
 
-Eigen::MatrixX3d LinearInterpolator::positions(double t) const {
+void check_frame_time(double t) {
   if (!(t >= 0.0 && t <= 1.0)) {  // also refuses NaN
     throw Error(ErrorCode::InvalidArgument,
                 "interpolate: t = " + number_text(t) + " is outside [0, 1]");
   }
+}
+
+Eigen::MatrixX3d LinearInterpolator::positions(double t) const {
+  check_frame_time(t);
   // The ends are copies, not evaluations of the formula: 1·a + 0·b is not bit-exactly a when
   // a = -0.0 (the sum is +0.0), and a fused multiply-add could round differently.
   if (t == 0.0) return PA_;

@@ -74,12 +74,6 @@ Vec3 weighted_centroid(const Eigen::MatrixX3d& P, const Eigen::VectorXd& w) {
   return (P.transpose() * w) / w.sum();
 }
 
-std::string number_text(double t) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", t);
-  return buf;
-}
-
 }  // namespace
 
 struct ArapInterpolator::State {
@@ -277,9 +271,7 @@ ArapInterpolator::ArapInterpolator(const Eigen::MatrixX3i& F, Eigen::MatrixX3d P
 }
 
 Eigen::MatrixX3d ArapInterpolator::positions(double t) const {
-  if (!(t >= 0.0 && t <= 1.0))
-    throw Error(ErrorCode::InvalidArgument,
-                "interpolate: t = " + number_text(t) + " is outside [0, 1]");
+  check_frame_time(t);
   const State& st = *state_;
   if (t == 0.0) return st.PA;
   if (t == 1.0) return st.PB;

@@ -61,6 +61,10 @@ inline const char* interpolation_name(InterpolationMode mode) {
 /// \throw Error as the interpolator's constructor.
 std::unique_ptr<Interpolator> make_interpolator(InterpolationMode mode, const MergedMesh& merged);
 
+/// \throw Error(InvalidArgument) unless 0 <= t <= 1 (NaN included): what every Interpolator's
+/// positions(t) checks first.
+void check_frame_time(double t);
+
 /// Evenly spaced times: t_i = i / (n - 1), so 0 and 1 are included (n >= 2; n = 1 gives {0}).
 /// \pre n >= 1.
 /// \throw Error(InvalidArgument) for n < 1.

@@ -245,22 +245,26 @@ bool usage_ok(const MorphArgs& args, const Log& log) {
 /// The interpolation's part of the report: its name, the .glb's shapes, its seconds, and the
 /// middle frame's figures (frame_figures.h) beside linear's.
 json interpolation_json(const MorphArgs& args, const Interpolator& interpolator,
-                        const MergedMesh& m, double seconds_setup, double seconds_factor,
-                        double seconds_frame) {
+                        const MergedMesh& m, double seconds_setup, double seconds_frame) {
   const auto figures = [&](const Eigen::MatrixX3d& P) {
     const FrameFigures f = frame_figures(m.F, m.PA, m.PB, P, 0.5);
     return json{{"edge_deviation", f.edge_deviation},
                 {"edge_deviation_geometric", f.edge_deviation_geometric},
                 {"volume_ratio", f.volume_ratio}};
   };
-  const bool arap = interpolator.name() == interpolation_name(InterpolationMode::Arap);
-  return json{{"mode", interpolator.name()},
-              {"keyframes", arap ? json(args.keyframes) : json(1)},
-              {"seconds_setup", seconds_setup},
-              {"seconds_factor", seconds_factor},
-              {"seconds_frame", seconds_frame},
-              {"middle", figures(interpolator.positions(0.5))},
-              {"middle_linear", figures(LinearInterpolator(m).positions(0.5))}};
+  const auto* arap = dynamic_cast<const ArapInterpolator*>(&interpolator);
+  return json{
+      {"mode", interpolator.name()},
+      {"keyframes", arap != nullptr ? json(args.keyframes) : json(1)},
+      {"solved_on", arap == nullptr         ? json(nullptr)
+                    : arap->stats().carried ? json("inputs")
+                                            : json("merged")},
+      {"solved_vertices", arap != nullptr ? json(arap->stats().solved_vertices) : json(nullptr)},
+      {"seconds_setup", seconds_setup},
+      {"seconds_factor", arap != nullptr ? arap->stats().seconds_factor : 0.0},
+      {"seconds_frame", seconds_frame},
+      {"middle", figures(interpolator.positions(0.5))},
+      {"middle_linear", figures(LinearInterpolator(m).positions(0.5))}};
 }
 
 /// The .glb's options: the viewer's custom attributes (the sphere, and the feature regions when
@@ -383,10 +387,8 @@ int run_morph(const MorphArgs& args, const ReadOptions& read, const Log& log) {
     }
     const double seconds_frame =
         glb.inbetweens.empty() ? 0.0 : seconds_since(t_frames) / glb.inbetweens.size();
-    const auto* arap = dynamic_cast<const ArapInterpolator*>(interpolator.get());
     report.interpolation =
-        interpolation_json(args, *interpolator, merged, seconds_setup,
-                           arap != nullptr ? arap->stats().seconds_factor : 0.0, seconds_frame);
+        interpolation_json(args, *interpolator, merged, seconds_setup, seconds_frame);
     if (args.frames > 0) {
       report.frames =
           write_frames_obj(args.frames_dir, std::filesystem::path(args.output).stem().string(),

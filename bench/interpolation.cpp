@@ -7,13 +7,16 @@
 //    fixed rotation of the row's angle, scaled by 1.7 and moved. The middle frame's
 //    length-weighted mean |edge length − interpolated length| / interpolated length and its
 //    enclosed volume over the geometric mean of the ends' (morph/frame_figures.h); beside it the
-//    deviation from lengths interpolated geometrically (what a geometric scale gives). Targets, on
-//    the first (the issue's): arap's edge deviation at most half of linear's, arap's volume ratio
-//    in [0.8, 1.25].
+//    deviation from lengths interpolated geometrically (what a geometric scale gives). Targets:
+//    arap's edge deviation at most half of linear's, arap's volume ratio in [0.8, 1.25]; the
+//    edge target judged both ways (against linearly interpolated lengths, which a geometric
+//    scale by 1.7 alone misses by 1 − √1.7 / ((1 + 1.7)/2) = 3.4% however rigid the rest, and
+//    against geometrically interpolated ones, which the "scale geometrically" implies).
 // 2. Paper-like pairs through the whole pipeline (morph_meshes, --features auto, B aligned onto A
 //    as `morph --aligned` exports it): face pairs that intersect (morph/self_intersections.h) at
 //    t = 0.25, 0.5, 0.75 for both, and at the ends. Target: arap has no frame with intersections
-//    that linear does not also have (arap's count <= linear's at each t, or 0).
+//    that linear does not also have (arap's count <= linear's at each t, or 0). Beside it the
+//    arap set-up's seconds and a frame's, on the merged mesh (solved on A's and B's meshes).
 // 3. Time: the set-up (local frames, factorisation) and one frame, on bent pairs of 110k and 933k
 //    vertices (human_man subdivided twice, armadillo three times). Targets: factorisation <= 2 s
 //    and a frame <= 0.1 s at 100k vertices (measured at 110k), a frame <= 1 s at 1M (933k).
@@ -103,9 +106,10 @@ int main(int argc, char** argv) {
   std::printf("\n1. bent pairs, middle frame (t = 0.5)\n");
   std::printf(
       "| mesh | bend | turn | edge dev linear | edge dev arap | arap / linear | geometric: linear "
-      "| arap | arap / linear | volume linear | volume arap | targets |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-  bool all1 = true;
+      "| arap | arap / linear | volume linear | volume arap | targets (linear lengths) | targets "
+      "(geometric lengths) |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  bool all1 = true, all1_geometric = true;
   for (const Pair& p : pairs) {
     const Mesh A = shared_mesh(dir, p.file);
     const Eigen::MatrixX3d B = bent_partner(A, p.bend, p.turn);
@@ -113,18 +117,24 @@ int main(int argc, char** argv) {
     const FrameFigures l =
         frame_figures(A.F, A.V, B, LinearInterpolator(A.V, B).positions(0.5), 0.5);
     const FrameFigures a = frame_figures(A.F, A.V, B, arap.positions(0.5), 0.5);
-    const bool ok = a.edge_deviation <= 0.5 * l.edge_deviation && a.volume_ratio >= 0.8 &&
-                    a.volume_ratio <= 1.25;
+    const bool volume = a.volume_ratio >= 0.8 && a.volume_ratio <= 1.25;
+    const bool ok = a.edge_deviation <= 0.5 * l.edge_deviation && volume;
+    const bool ok_geometric =
+        a.edge_deviation_geometric <= 0.5 * l.edge_deviation_geometric && volume;
     all1 = all1 && ok;
+    all1_geometric = all1_geometric && ok_geometric;
     std::printf(
-        "| %s | %.0f° | %.0f° | %.4f | %.4f | %.3f | %.4f | %.4f | %.3f | %.3f | %.3f | %s |\n",
+        "| %s | %.0f° | %.0f° | %.4f | %.4f | %.3f | %.4f | %.4f | %.3f | %.3f | %.3f | %s | %s "
+        "|\n",
         p.file, p.bend, p.turn, l.edge_deviation, a.edge_deviation,
         a.edge_deviation / l.edge_deviation, l.edge_deviation_geometric, a.edge_deviation_geometric,
         a.edge_deviation_geometric / l.edge_deviation_geometric, l.volume_ratio, a.volume_ratio,
-        verdict(ok));
+        verdict(ok), verdict(ok_geometric));
   }
-  std::printf("target (arap edge deviation <= half of linear's, volume in [0.8, 1.25]): %s\n",
-              verdict(all1));
+  std::printf(
+      "target (arap edge deviation <= half of linear's, volume in [0.8, 1.25]): against linearly "
+      "interpolated lengths %s, against geometrically interpolated lengths %s\n",
+      verdict(all1), verdict(all1_geometric));
 
   // ---- 2. paper-like pairs, self-intersections ----
   struct Morph {
@@ -136,7 +146,8 @@ int main(int argc, char** argv) {
   std::printf("\n2. paper-like pairs (features auto, B aligned onto A): intersecting face pairs\n");
   std::printf(
       "| pair | merged vertices | t = 0 | t = 1 | linear 0.25 / 0.5 / 0.75 | arap 0.25 / 0.5 / "
-      "0.75 | arap volume / linear volume at 0.5 | target |\n|---|---|---|---|---|---|---|---|\n");
+      "0.75 | arap volume / linear volume at 0.5 | arap set-up s | arap frame s | target "
+      "|\n|---|---|---|---|---|---|---|---|---|---|\n");
   bool all2 = true;
   for (const Morph& p : morphs) {
     MorphOptions options;
@@ -145,7 +156,12 @@ int main(int argc, char** argv) {
     MorphResult r = morph_meshes(shared_mesh(dir, p.a), shared_mesh(dir, p.b), options);
     MergedMesh& m = r.overlay.merged;
     m.PB = r.features.refined_b_to_a.apply(m.PB);
+    const Clock::time_point t_setup = Clock::now();
     const ArapInterpolator arap(m);
+    const double seconds_setup = seconds_since(t_setup);
+    const Clock::time_point t_frame = Clock::now();
+    (void)arap.positions(0.5);
+    const double seconds_frame = seconds_since(t_frame);
     const LinearInterpolator linear(m);
     const auto count = [&](const Eigen::MatrixX3d& P) { return self_intersections(m.F, P).pairs; };
     std::string lin, ar;
@@ -159,9 +175,10 @@ int main(int argc, char** argv) {
     all2 = all2 && ok;
     const double va = enclosed_volume(m.F, arap.positions(0.5)),
                  vl = enclosed_volume(m.F, linear.positions(0.5));
-    std::printf("| %s → %s | %lld | %lld | %lld | %s | %s | %.3f | %s |\n", p.a, p.b,
+    std::printf("| %s → %s | %lld | %lld | %lld | %s | %s | %.3f | %.3f | %.3f | %s |\n", p.a, p.b,
                 static_cast<long long>(m.vertex_count()), static_cast<long long>(count(m.PA)),
-                static_cast<long long>(count(m.PB)), lin.c_str(), ar.c_str(), va / vl, verdict(ok));
+                static_cast<long long>(count(m.PB)), lin.c_str(), ar.c_str(), va / vl,
+                seconds_setup, seconds_frame, verdict(ok));
   }
   std::printf("target (no arap frame with intersections that linear does not also have): %s\n",
               verdict(all2));

@@ -17,6 +17,7 @@
 #include "spheremorph/core/subdivide.h"
 #include "spheremorph/morph/frame_figures.h"
 #include "spheremorph/morph/morph.h"
+#include "spheremorph/morph/self_intersections.h"
 
 namespace spheremorph {
 namespace {
@@ -177,6 +178,50 @@ TEST(ArapInterpolation, AMergedMeshOfTheOverlayGivesFiniteBoundedFrames) {
     EXPECT_LT((P.rowwise() - c).rowwise().norm().maxCoeff(), 2 * size) << t;
   }
   EXPECT_LT(arap.stats().fit_a, 1e-9);
+}
+
+TEST(ArapInterpolation, OnTheOverlaysMergedMeshItSolvesOnTheInputsAndKeepsSliversApart) {
+  const Mesh a = test::usable_mesh("spot_small.obj"), b = test::usable_mesh("bunny_small.obj");
+  const MorphResult r = morph_meshes(a, b, MorphOptions{});
+  const MergedMesh& merged = r.overlay.merged;
+  ASSERT_EQ(merged.FA.rows(), a.F.rows());
+  ASSERT_EQ(merged.FB.rows(), b.F.rows());
+  const ArapInterpolator carried(merged);
+  EXPECT_TRUE(carried.stats().carried);
+  EXPECT_EQ(carried.stats().solved_vertices, a.V.rows() + b.V.rows());
+  EXPECT_GT(carried.stats().carry_detail, 0.0);
+  EXPECT_TRUE((carried.positions(0.0).array() == merged.PA.array()).all());
+  EXPECT_TRUE((carried.positions(1.0).array() == merged.PB.array()).all());
+  EXPECT_LT((carried.positions(1e-9) - merged.PA).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_LT((carried.positions(1 - 1e-9) - merged.PB).cwiseAbs().maxCoeff(), 1e-6);
+  // The same merged mesh made by hand (no input faces): solved on itself.
+  MergedMesh by_hand = merged;
+  by_hand.FA.resize(0, 3);
+  by_hand.FB.resize(0, 3);
+  const ArapInterpolator direct(by_hand);
+  EXPECT_FALSE(direct.stats().carried);
+  EXPECT_EQ(direct.stats().solved_vertices, merged.vertex_count());
+  // Solved on the merged mesh, its slivers' frames are noise and nearly coincident faces cross
+  // in between; carried from the inputs they stay apart, at least as well as with linear.
+  const LinearInterpolator linear(merged);
+  std::int64_t sum_carried = 0, sum_linear = 0;
+  for (const double t : {0.25, 0.5, 0.75}) {
+    const std::int64_t c = self_intersections(merged.F, carried.positions(t)).pairs;
+    const std::int64_t d = self_intersections(merged.F, direct.positions(t)).pairs;
+    sum_carried += c;
+    sum_linear += self_intersections(merged.F, linear.positions(t)).pairs;
+    EXPECT_LE(4 * c, d) << t;
+  }
+  EXPECT_LE(sum_carried, sum_linear);
+  // Input faces that do not fit the merged mesh are refused.
+  MergedMesh short_a = merged;
+  short_a.FA = merged.FA.topRows(merged.FA.rows() / 2);
+  EXPECT_EQ(test::thrown_error([&] { ArapInterpolator{short_a}; }).code(),
+            ErrorCode::InvalidArgument);
+  MergedMesh bad_source = merged;
+  bad_source.source(0, 0) = static_cast<std::int32_t>(a.V.rows());
+  EXPECT_EQ(test::thrown_error([&] { ArapInterpolator{bad_source}; }).code(),
+            ErrorCode::InvalidArgument);
 }
 
 }  // namespace

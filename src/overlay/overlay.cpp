@@ -659,6 +659,8 @@ Overlay overlay_sphere_maps(const Mesh& A, const Eigen::MatrixX3d& SA, const Mes
   // --- 4. Attributes.
   t0 = Clock::now();
   vertex_attributes(A, wa, B, wb, walks, vertices, ids, size.vertices, result.merged);
+  result.merged.FA = A.F;
+  result.merged.FB = B.F;
   st.seconds_attributes = seconds_since(t0);
   st.actual = size;
   st.sliver_faces = count_slivers(result.merged, kSliverDegrees);

@@ -57,6 +57,13 @@ struct MergedMesh {
   /// Per merged face: the face of A and the face of B it lies inside.
   std::vector<std::int32_t> cell_face_a, cell_face_b;
 
+  /// The faces of A and of B, as the overlay read them: face_a, cell_face_a index the rows of
+  /// FA, face_b, cell_face_b those of FB, and their corners are the ids of `source`. With them
+  /// the merged mesh says, for each vertex, which input vertices it is a blend of (the arap
+  /// interpolation solves on the inputs and carries the result over). Empty where a merged mesh
+  /// is made by hand; whatever consumes them then does without.
+  Eigen::MatrixX3i FA, FB;
+
   /// #V (the rows of PA). Never throws.
   std::int64_t vertex_count() const { return PA.rows(); }
   /// #F. Never throws.

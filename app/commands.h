@@ -77,7 +77,7 @@ struct MorphArgs {
   std::string features = feature_mode_name(MorphOptions{}.features);
   std::string landmarks;  ///< the --landmarks file, "" when none
   bool aligned = false;   ///< export B moved onto A by the feature stage's similarity
-  std::string interpolation = interpolation_name(InterpolationMode::Linear);
+  std::string interpolation = interpolation_name(InterpolationMode::Arap);
   int keyframes = 8;   ///< arap: the .glb's shapes from A to B (K − 1 in-betweens and B)
   bool plain = false;  ///< no custom attributes (_SPHERE, _REGION_A/B) in the .glb
   int frames = 0;      ///< in-between OBJ files (0: none; else >= 2, with frames_dir)

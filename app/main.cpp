@@ -302,20 +302,23 @@ the two maps are overlaid into one merged mesh whose vertices are the vertices o
 every crossing of their edges, and its invariants are checked (closed, manifold, genus 0,
 oriented, on both surfaces; exit 7 when one fails).
 
-OUT.glb holds one mesh: POSITION is the merged mesh on A (t = 0), one morph target holds the
-displacements to B (t = 1), with normals, and an animation plays t = 0 -> 1 -> 0. Unless
+OUT.glb holds one mesh: POSITION is the merged mesh on A (t = 0), morph target 0 holds the
+displacements to B (t = 1), with normals, and an animation plays t = 0 -> 1 -> 0 (with arap, the
+default, through the in-between shapes that follow B as targets 1 .. K - 1). Unless
 --plain, the primitive also carries _SPHERE (each vertex on the unit sphere) and, with features,
 _REGION_A/_REGION_B (feature regions), which 'spheremorph view' shows. Open it with
 'spheremorph view OUT.glb', in Blender (File > Import > glTF 2.0), the three.js editor or any glTF
 viewer (docs/morph_export.md).
 With --frames N --frames-dir DIR, N OBJ files DIR/<OUT's stem>_<i>.obj hold the in-between shapes
 at t = i / (N - 1).
---interpolation (docs/morph.md):
-  linear  the paper's P(t) = (1 - t) A + t B: whatever turns between A and B shrinks on the way.
-  arap    rotation-aware: each vertex's rotation and stretch from A to B interpolated apart (the
-          rotation on its shortest path, consistent over the mesh; the scale geometrically), the
-          shape rebuilt by one sparse solve per frame. The .glb then holds --keyframes K shapes
+--interpolation (docs/interpolation.md):
+  arap    (default) rotation-aware: each vertex's rotation and stretch from A to B interpolated
+          apart (the rotation on its shortest path, consistent over the mesh; the scale
+          geometrically), the shape rebuilt by one sparse solve per frame on A's and on B's own
+          meshes and carried to the merged one. The .glb then holds --keyframes K shapes
           (t = 1/K ... 1) as morph targets, and its animation cross-fades from one to the next.
+  linear  the paper's P(t) = (1 - t) A + t B: whatever turns between A and B shrinks on the way;
+          one morph target.
   t = 0 and t = 1 are A and B exactly with either; the report's 'interpolation' gives the middle
   frame's edge-length deviation and volume ratio for the chosen scheme and for linear.
 

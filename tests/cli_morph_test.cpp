@@ -82,8 +82,8 @@ TEST(CliMorph, Help) {
 TEST(CliMorph, SmallPairWritesTheGlbTheFramesAndTheReport) {
   const std::string out = tmp("spot_fish.glb"), report = tmp("spot_fish.json");
   const std::string frames = tmp("spot_fish_frames");
-  const CliRun r = run_cli(morph_args(kA, kB, out) + " --frames 5 --frames-dir " + q(frames) +
-                           " --report " + q(report));
+  const CliRun r = run_cli(morph_args(kA, kB, out) + " --interpolation linear --frames 5" +
+                           " --frames-dir " + q(frames) + " --report " + q(report));
   ASSERT_EQ(r.code, 0);
   ASSERT_TRUE(fs::exists(out));
 
@@ -197,6 +197,8 @@ TEST(CliMorph, ArapCarriesKeyframesAndReportsTheMiddleFrame) {
   const nlohmann::json& in = j.at("interpolation");
   EXPECT_EQ(in.at("mode"), "arap");
   EXPECT_EQ(in.at("keyframes"), 4);
+  EXPECT_EQ(in.at("solved_on"), "inputs");          // carried from A's and B's own meshes
+  EXPECT_EQ(in.at("solved_vertices"), 829 + 1839);  // spot_small and bunny_small
   for (const char* k : {"seconds_setup", "seconds_factor", "seconds_frame"})
     EXPECT_GE(in.at(k).get<double>(), 0.0) << k;
   for (const char* k : {"middle", "middle_linear"}) {
@@ -212,22 +214,20 @@ TEST(CliMorph, ArapCarriesKeyframesAndReportsTheMiddleFrame) {
       worst = std::max(
           worst, std::abs(middle.positions[static_cast<std::size_t>(v)][c] - glb.targets[1](v, c)));
   EXPECT_LT(worst, 1e-4);
-  // Linear is the default, with one target.
-  EXPECT_EQ(run_cli("-q morph " + q(shared_mesh("spot_small.obj")) + " " +
-                    q(shared_mesh("bunny_small.obj")) + " -o " + q(tmp("linear.glb")))
-                .code,
-            0);
+  // arap is the default, with 8 shapes; linear has one target.
+  const auto small_morph = [](const std::string& out, const std::string& options) {
+    return run_cli(
+               "-q " +
+               morph_args(shared_mesh("spot_small.obj"), shared_mesh("bunny_small.obj"), tmp(out)) +
+               options)
+        .code;
+  };
+  EXPECT_EQ(small_morph("default.glb", ""), 0);
+  EXPECT_EQ(read_morph_glb(tmp("default.glb")).targets.size(), 8u);
+  EXPECT_EQ(small_morph("linear.glb", " --interpolation linear"), 0);
   EXPECT_EQ(read_morph_glb(tmp("linear.glb")).targets.size(), 1u);
-  EXPECT_EQ(run_cli("morph " + q(shared_mesh("spot_small.obj")) + " " +
-                    q(shared_mesh("bunny_small.obj")) + " -o " + q(tmp("x.glb")) +
-                    " --interpolation cubic")
-                .code,
-            4);
-  EXPECT_EQ(run_cli("morph " + q(shared_mesh("spot_small.obj")) + " " +
-                    q(shared_mesh("bunny_small.obj")) + " -o " + q(tmp("x.glb")) +
-                    " --interpolation arap --keyframes 1")
-                .code,
-            4);
+  EXPECT_EQ(small_morph("x.glb", " --interpolation cubic"), 4);
+  EXPECT_EQ(small_morph("x.glb", " --interpolation arap --keyframes 1"), 4);
 }
 
 TEST(CliMorph, MeshIntoItselfMergesIntoItself) {

@@ -377,10 +377,16 @@ TEST(MorphGlb, InbetweenShapesBecomeTargetsPlayedInOrderAndBack) {
   const tinygltf::Mesh& mesh = model.meshes.at(0);
   ASSERT_EQ(mesh.primitives.at(0).targets.size(), 4u);  // three in-betweens and B
   EXPECT_EQ(mesh.weights, std::vector<double>(4, 0.0));
+  // Target 0 is B (a tool that knows one target shows A -> B), the in-betweens follow.
   const tinygltf::Value& names = mesh.extras.Get("targetNames");
   ASSERT_EQ(names.ArrayLen(), 4u);
-  EXPECT_EQ(names.Get(0).Get<std::string>(), "t=0.25");
-  EXPECT_EQ(names.Get(3).Get<std::string>(), "B");
+  EXPECT_EQ(names.Get(0).Get<std::string>(), "B");
+  EXPECT_EQ(names.Get(1).Get<std::string>(), "t=0.25");
+  EXPECT_EQ(names.Get(3).Get<std::string>(), "t=0.75");
+  const tinygltf::Value& times = mesh.extras.Get("targetTimes");
+  ASSERT_EQ(times.ArrayLen(), 4u);
+  const double want_times[4] = {1, 0.25, 0.5, 0.75};
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(times.Get(k).GetNumberAsDouble(), want_times[k]) << k;
   // Keys at each shape's time over the first half, then back: A, 1, 2, 3, B, 3, 2, 1, A.
   const tinygltf::AnimationSampler& sampler = model.animations.at(0).samplers.at(0);
   EXPECT_EQ(floats_of(model, sampler.input),
@@ -388,13 +394,26 @@ TEST(MorphGlb, InbetweenShapesBecomeTargetsPlayedInOrderAndBack) {
   const std::vector<float> w = floats_of(model, sampler.output);
   ASSERT_EQ(w.size(), 9u * 4u);
   const int shape_of_key[9] = {0, 1, 2, 3, 4, 3, 2, 1, 0};
+  const int shape_of_target[4] = {4, 1, 2, 3};
   for (int key = 0; key < 9; ++key) {
-    for (int target = 1; target <= 4; ++target)
-      EXPECT_EQ(w[static_cast<std::size_t>(key * 4 + target - 1)],
-                shape_of_key[key] == target ? 1.0f : 0.0f)
+    for (int target = 0; target < 4; ++target)
+      EXPECT_EQ(w[static_cast<std::size_t>(key * 4 + target)],
+                shape_of_key[key] == shape_of_target[target] ? 1.0f : 0.0f)
           << key << " " << target;
   }
-  // Read back: every target as a shape, the last B.
+  // The first target alone is B: what a tool that knows one target shows.
+  {
+    const tinygltf::Primitive& prim = mesh.primitives.at(0);
+    const std::vector<float> base = floats_of(model, prim.attributes.at("POSITION"));
+    const std::vector<float> delta = floats_of(model, prim.targets.at(0).at("POSITION"));
+    ASSERT_EQ(base.size(), static_cast<std::size_t>(3 * m.vertex_count()));
+    ASSERT_EQ(delta.size(), base.size());
+    double off = 0;
+    for (std::size_t i = 0; i < base.size(); ++i)
+      off = std::max(off, std::abs(double{base[i]} + delta[i] - m.PB(i / 3, i % 3)));
+    EXPECT_LT(off, 1e-5);
+  }
+  // Read back: every target as a shape, in the order of their times, the last B.
   const std::string path = write_temp("inbetweens.glb", std::string(bytes.begin(), bytes.end()));
   const MorphGlbContents c = read_morph_glb(path);
   ASSERT_EQ(c.targets.size(), 4u);

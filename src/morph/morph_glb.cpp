@@ -17,6 +17,7 @@
 #include <cstring>
 #include <limits>
 #include <map>
+#include <numeric>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -169,9 +170,18 @@ int add_scalar_accessor(tinygltf::Model& model, const std::vector<float>& values
   return static_cast<int>(model.accessors.size()) - 1;
 }
 
+/// The morph target that holds shape k (0 for A, 1 .. K − 1 the in-betweens, K for B): target 0
+/// is B, so that a tool that knows only one target still shows A -> B; the in-betweens follow in
+/// order. -1 for A (no target: all weights 0).
+int target_of_shape(std::size_t k, std::size_t targets) {
+  if (k == 0) return -1;
+  return k == targets ? 0 : static_cast<int>(k);
+}
+
 /// The animation's key times and weights for `times` (the shapes' times in [0, 1]: 0 for A, then
-/// the in-betweens', then 1 for B; K = times.size() − 1 targets): forward over the first half of
-/// `seconds`, each key at its shape's time, then back, each shape's weights one-hot (A: all 0).
+/// the in-betweens', then 1 for B; K = times.size() − 1 targets, in target_of_shape's order):
+/// forward over the first half of `seconds`, each key at its shape's time, then back, each
+/// shape's weights one-hot (A: all 0).
 /// \throw Error(InvalidArgument) unless the key times are finite float32s, strictly increasing
 /// (a glTF animation requires it).
 void animation_keys(double seconds, const std::vector<double>& times, std::vector<float>& keys,
@@ -187,8 +197,9 @@ void animation_keys(double seconds, const std::vector<double>& times, std::vecto
     const double half = 0.5 * (in_range ? seconds : 0.0);
     const double at = i < shapes ? half * times[order[i]] : half + half * (1 - times[order[i]]);
     keys.push_back(static_cast<float>(at));
-    for (std::size_t target = 1; target <= targets; ++target)
-      weights.push_back(order[i] == target ? 1.0f : 0.0f);
+    const int on = target_of_shape(order[i], targets);
+    for (std::size_t target = 0; target < targets; ++target)
+      weights.push_back(static_cast<int>(target) == on ? 1.0f : 0.0f);
   }
   bool increasing = in_range;
   for (std::size_t i = 1; i < keys.size(); ++i) increasing = increasing && keys[i - 1] < keys[i];
@@ -207,6 +218,31 @@ void animation_keys(double seconds, const std::vector<double>& times, std::vecto
 
 [[noreturn]] void bad(const std::string& path, const std::string& message) {
   throw Error(ErrorCode::BadHeader, "morph GLB: " + message, Location{path});
+}
+
+/// The file's morph targets in the order of their times: by mesh.extras.targetTimes when it
+/// gives `count` distinct numbers in (0, 1] (ours: B first, at 1, then the in-betweens), else
+/// the file's own order (one target, or a file that says nothing: the last is B).
+std::vector<std::size_t> target_order(const tinygltf::Value& extras, std::size_t count) {
+  std::vector<std::size_t> order(count);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  if (!extras.IsObject() || !extras.Has("targetTimes")) return order;
+  const tinygltf::Value& times = extras.Get("targetTimes");
+  if (!times.IsArray() || times.ArrayLen() != count) return order;
+  std::vector<double> t(count);
+  for (std::size_t k = 0; k < count; ++k) {
+    const tinygltf::Value& v = times.Get(static_cast<int>(k));
+    if (!v.IsNumber()) return order;
+    t[k] = v.GetNumberAsDouble();
+    if (!(t[k] > 0 && t[k] <= 1)) return order;
+  }
+  std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) { return t[i] < t[j]; });
+  for (std::size_t k = 1; k < count; ++k)
+    if (!(t[order[k - 1]] < t[order[k]])) {
+      std::iota(order.begin(), order.end(), std::size_t{0});
+      return order;
+    }
+  return order;
 }
 
 /// Accepts any image without decoding it (a morph GLB has none; only geometry is read).
@@ -368,10 +404,11 @@ std::vector<unsigned char> encode_morph_glb(const MergedMesh& merged,
   const int position = detail::add_vec3_accessor(model, pa, TINYGLTF_TARGET_ARRAY_BUFFER);
   const int normal = detail::add_vec3_accessor(model, na, TINYGLTF_TARGET_ARRAY_BUFFER);
   const int indices = detail::add_index_accessor(model, merged.F);
-  // Each target (the in-betweens, then B): its position and normal deltas from A.
+  // Each target (B, then the in-betweens: target_of_shape): its position and normal deltas
+  // from A.
   std::vector<std::map<std::string, int>> target_attributes;
   for (std::size_t k = 0; k < targets; ++k) {
-    const Eigen::MatrixX3d& shape = k + 1 < targets ? options.inbetweens[k] : merged.PB;
+    const Eigen::MatrixX3d& shape = k == 0 ? merged.PB : options.inbetweens[k - 1];
     const std::vector<float> p = float_xyz(shape);
     const std::vector<float> normals = detail::unit_vertex_normals(shape, merged.F);
     const int target_position =
@@ -401,15 +438,17 @@ std::vector<unsigned char> encode_morph_glb(const MergedMesh& merged,
         add_scalar_accessor(model, ids, TINYGLTF_TARGET_ARRAY_BUFFER);
   }
   // Where three.js (GLTFLoader) and Blender's importer look for the names of morph targets.
-  tinygltf::Value::Array names;
-  for (std::size_t k = 0; k + 1 < targets; ++k) {
+  // targetTimes (ours): the t of each target, for viewers that play the in-betweens in order.
+  tinygltf::Value::Array names{tinygltf::Value(options.target_name)}, times{tinygltf::Value(1.0)};
+  for (const double t : options.inbetween_times) {
     char name[64];
-    std::snprintf(name, sizeof name, "t=%.4g", options.inbetween_times[k]);
+    std::snprintf(name, sizeof name, "t=%.4g", t);
     names.emplace_back(std::string(name));
+    times.emplace_back(t);
   }
-  names.emplace_back(options.target_name);
   tinygltf::Value::Object extras;
   extras["targetNames"] = tinygltf::Value(std::move(names));
+  extras["targetTimes"] = tinygltf::Value(std::move(times));
   mesh.extras = tinygltf::Value(std::move(extras));
   const int node = static_cast<int>(model.nodes.size()) - 1;
   model.nodes[static_cast<std::size_t>(node)].name = options.mesh_name;
@@ -472,6 +511,7 @@ MorphGlbContents read_morph_glb(const std::string& path) {
 
   MorphGlbContents out;
   out.base = read_vec3(model, base_it->second, "POSITION", path);
+  std::vector<Eigen::MatrixX3d> shapes;  // in the file's order
   for (std::size_t k = 0; k < prim.targets.size(); ++k) {
     const std::string what = "morph target " + std::to_string(k);
     const auto delta_it = prim.targets[k].find("POSITION");
@@ -481,13 +521,15 @@ MorphGlbContents read_morph_glb(const std::string& path) {
       bad(path, what + " has " + std::to_string(delta.rows()) + " positions, the base " +
                     std::to_string(out.base.rows()));
     }
-    out.targets.push_back(out.base + delta);
+    shapes.push_back(out.base + delta);
   }
+  const std::vector<std::size_t> order = target_order(mesh.extras, prim.targets.size());
+  for (const std::size_t k : order) out.targets.push_back(std::move(shapes[k]));
   out.target = out.targets.back();
   out.F = read_triangles(model, prim.indices, out.base.rows(), path);
   if (mesh.extras.IsObject()) {
     const tinygltf::Value& names = mesh.extras.Get("targetNames");
-    const int last = static_cast<int>(prim.targets.size()) - 1;
+    const int last = static_cast<int>(order.back());
     if (names.IsArray() && static_cast<int>(names.ArrayLen()) > last && names.Get(last).IsString())
       out.target_name = names.Get(last).Get<std::string>();
   }

@@ -6,7 +6,7 @@ import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 import { displayGeometry, morphData } from './morph_geometry.js';
-import { influencesAt, Player } from './player.js';
+import { influencesAt, Player, timeOrder } from './player.js';
 
 const $ = (id) => document.getElementById(id);
 const ui = {
@@ -142,7 +142,8 @@ function show(gltf, name) {
     }
   });
   if (!found) throw new Error('the file has no mesh');
-  data = morphData(found.geometry);
+  const targets = (found.geometry.morphAttributes.position || []).length;
+  data = morphData(found.geometry, timeOrder(found.userData.targetTimes, targets));
   ui.sphereToggle.hidden = !data.sphere;
   if (!data.sphere) ui.sphere.checked = false;
   ui.colourRegions.hidden = !(data.regionA && data.regionB);

@@ -35,16 +35,18 @@ function boxOf(position, delta, box) {
 /**
  * Everything the viewer needs of a glTF mesh with morph targets (relative, as glTF stores them).
  * The box holds the base and every target shape, so that the framing fits the whole morph.
+ * `order` lists the targets in the order of their times (timeOrder), identity when absent.
  */
-export function morphData(source) {
+export function morphData(source, order = null) {
   let geometry = source;
   if (!geometry.attributes.normal) {
     geometry = source.clone();
     geometry.computeVertexNormals();
   }
   const position = floats(geometry.attributes.position);
-  const deltas = (geometry.morphAttributes.position || []).map(floats);
-  const normalDeltas = (geometry.morphAttributes.normal || []).map(floats);
+  const inOrder = (list) => (order && order.length === list.length ? order.map((k) => list[k]) : list);
+  const deltas = inOrder((geometry.morphAttributes.position || []).map(floats));
+  const normalDeltas = inOrder((geometry.morphAttributes.normal || []).map(floats));
   const box = boxOf(position, null, new THREE.Box3());
   for (const d of deltas) boxOf(position, d, box);
   const attr = (name) => floats(geometry.attributes[name]);

@@ -24,6 +24,24 @@ export function influencesAt(t, count, out = new Array(count)) {
 }
 
 /**
+ * The morph targets' indices in the order of their times: a .glb of ours holds B first (t = 1,
+ * so that a tool that knows one target shows A -> B) and the in-betweens after it, and says so
+ * in mesh.extras.targetTimes. Without valid times (count distinct numbers in (0, 1]) the file's
+ * own order is the order.
+ * @param {unknown} times mesh.userData.targetTimes as three.js's GLTFLoader gives it
+ * @param {number} count the number of morph targets
+ * @returns {number[]}
+ */
+export function timeOrder(times, count) {
+  const identity = Array.from({ length: count }, (_, k) => k);
+  if (!Array.isArray(times) || times.length !== count) return identity;
+  if (!times.every((t) => typeof t === 'number' && t > 0 && t <= 1)) return identity;
+  const order = [...identity].sort((i, j) => times[i] - times[j]);
+  for (let k = 1; k < count; ++k) if (!(times[order[k - 1]] < times[order[k]])) return identity;
+  return order;
+}
+
+/**
  * A ping-pong clock: t goes 0 -> 1 -> 0 in `period` seconds at speed 1, as the .glb's own
  * animation does, so that looping playback has no jump.
  */

@@ -1,6 +1,6 @@
 // The player's time line without a browser: the weights of K morph targets played in sequence
 // (player.js), and the ping-pong clock. Exit 0: passed; 1: failed.
-import { influencesAt, Player } from '../src/player.js';
+import { influencesAt, Player, timeOrder } from '../src/player.js';
 
 let failures = 0;
 function near(a, b) { return Math.abs(a - b) < 1e-12; }
@@ -34,6 +34,14 @@ for (const K of [2, 3, 5]) {
   check(sumsOk, `K = ${K}: at most two neighbouring weights, summing to 1`);
   check(near(influencesAt(1, K)[K - 1], 1), `K = ${K}: t = 1 is the last target`);
 }
+
+// The targets' order: ours hold B first (t = 1) and the in-betweens after it.
+const same = (a, b) => a.length === b.length && a.every((x, i) => x === b[i]);
+check(same(timeOrder([1, 0.25, 0.5, 0.75], 4), [1, 2, 3, 0]), 'targetTimes: B last in time order');
+check(same(timeOrder([1], 1), [0]) && same(timeOrder(undefined, 2), [0, 1]), 'no times: file order');
+check(same(timeOrder([1, 0.5], 3), [0, 1, 2]), 'times of another length: file order');
+check(same(timeOrder([1, 'x'], 2), [0, 1]) && same(timeOrder([0.5, 0.5], 2), [0, 1]) &&
+      same(timeOrder([0, 1], 2), [0, 1]), 'times not distinct numbers in (0, 1]: file order');
 
 // The clock: 0 -> 1 in half a period, back to 0 in the other half; only when playing.
 const p = new Player(4);

@@ -1,7 +1,8 @@
 // morph_export.h: a morph as files.
 //
 // The glTF 2.0 binary holds one mesh whose base POSITION is the merged mesh at t = 0 (PA) and
-// one morph target holding PB - PA, normals for both (the target's as normal deltas), accessor
+// one morph target holding PB - PA (target 0; the in-between shapes of a non-linear
+// interpolation follow it), normals for both (the target's as normal deltas), accessor
 // min/max, the target named, and an animation that drives its weight 0 -> 1 -> 0 so that a
 // plain glTF viewer (Blender, three.js, ...) plays the morph. It passes the Khronos glTF
 // validator with no errors and no warnings. Optionally the primitive also carries custom vertex
@@ -31,12 +32,13 @@ struct MorphGlbOptions {
   /// _REGION_A / _REGION_B: float32 SCALAR (exact for ids below 2^24), since a vertex
   /// attribute's elements must be 4-byte aligned and shaders read floats anyway.
   std::vector<std::int32_t> region_a, region_b;
-  /// In-between shapes to carry as morph targets before B's, in order (e.g. an arap
+  /// In-between shapes to carry as morph targets after B's, in order (e.g. an arap
   /// interpolation at t = k / K, k = 1 .. K − 1), each a row per merged vertex, with the time
-  /// each is at (strictly increasing in (0, 1)). A glTF morph target is a linear blend, so a
-  /// non-linear interpolation is played as a cross-fade from each shape to the next: the
-  /// animation's weights go one-hot from target to target (A, the in-betweens, B) and back.
-  /// Empty: one target, B, and the weight 0 -> 1 -> 0.
+  /// each is at (strictly increasing in (0, 1)). Target 0 is always B, so that a tool that
+  /// knows one target shows A -> B; mesh.extras.targetTimes gives each target's t (1 first).
+  /// A glTF morph target is a linear blend, so a non-linear interpolation is played as a
+  /// cross-fade from each shape to the next: the animation's weights go one-hot from target to
+  /// target (A, the in-betweens, B) and back. Empty: one target, B, and the weight 0 -> 1 -> 0.
   std::vector<Eigen::MatrixX3d> inbetweens;
   std::vector<double> inbetween_times;
 };
@@ -70,8 +72,9 @@ void write_morph_glb(const std::string& path, const MergedMesh& merged,
 struct MorphGlbContents {
   Eigen::MatrixX3i F;
   Eigen::MatrixX3d base;    ///< POSITION
-  Eigen::MatrixX3d target;  ///< POSITION + the last morph target's POSITION delta (B)
-  /// Every morph target as a shape (POSITION + its delta), in order; the last is `target`.
+  Eigen::MatrixX3d target;  ///< B: POSITION + the delta of the target at t = 1
+  /// Every morph target as a shape (POSITION + its delta), in the order of their times
+  /// (mesh.extras.targetTimes; without it the file's order); the last is `target`.
   std::vector<Eigen::MatrixX3d> targets;
   std::string target_name;
   int animations = 0;

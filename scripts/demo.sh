@@ -62,8 +62,9 @@ Demo done. Outputs are in $out:
 $morphs
 $(printf '  %-20s %s' "${stem}_sheet.png" "the morph at t = 0, 0.25, 0.5, 0.75, 1 ('spheremorph render --sheet 5')")
 $(printf '  %-20s %s' "$stem.gif" "the morph playing, t = 0 -> 1 -> 0 ('spheremorph render OUT.gif')")
-                       each .glb is one mesh with one morph target and an animation that plays
-                       t = 0 -> 1 -> 0 over 4 s; to look at it:
+                       each .glb is one mesh whose morph targets are B and 7 in-between
+                       shapes (arap), and an animation that plays t = 0 -> 1 -> 0 over 4 s;
+                       to look at it:
                          in a browser: $tool view $view
                            (then open the URL it prints; Ctrl-C stops it)
                          Blender: File > Import > glTF 2.0, then play the timeline (Space)

@@ -411,8 +411,9 @@ ArapInterpolator::ArapInterpolator(const MergedMesh& merged) : state_(std::make_
   st.carry_b = b.carry;
   st.PA = merged.PA;
   st.PB = merged.PB;
-  const Eigen::MatrixX3d miss_a1 = st.PB - st.carry_a.apply(st.on_a->positions(1.0)),
-                         miss_b0 = st.PA - st.carry_b.apply(st.on_b->positions(0.0));
+  // Each side's shape at its far end is its vertices' positions there (a.PB, b.PA).
+  const Eigen::MatrixX3d miss_a1 = st.PB - st.carry_a.apply(a.PB),
+                         miss_b0 = st.PA - st.carry_b.apply(b.PA);
   st.miss_0 = st.PA - st.carry_a.apply(a.PA);
   st.miss_1 = st.PB - st.carry_b.apply(b.PB);
   st.miss_01 = miss_a1 + miss_b0;

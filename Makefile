@@ -59,15 +59,19 @@ format-check:
 clean:
 	rm -rf $(BUILD) $(ASAN_BUILD) out
 
-# libFuzzer run of every fuzz target (clang), FUZZ_SECONDS each, seeded with the test corpus.
-# FUZZ_RUNS=N instead makes a reproducible run: N inputs from a fixed seed (what CI does).
+# libFuzzer run of every fuzz target (clang), FUZZ_SECONDS each, seeded with its corpus.
+# FUZZ_RUNS=N instead makes a reproducible run from a fixed seed (what CI does): N inputs for
+# the readers and the predicates, N / 10 for the repairs, FUZZ_PIPELINE_RUNS whole morphs.
 FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 60
 FUZZ_RUNS ?=
-FUZZ_LIMIT = $(if $(FUZZ_RUNS),-runs=$(FUZZ_RUNS) -seed=1,-max_total_time=$(FUZZ_SECONDS))
+FUZZ_PIPELINE_RUNS ?= 300
+FUZZ_TARGETS = read repair predicates pipeline
+fuzz_limit = $(if $(FUZZ_RUNS),-runs=$(if $(filter pipeline,$(1)),$(FUZZ_PIPELINE_RUNS),$(if $(filter repair,$(1)),$(shell expr $(FUZZ_RUNS) / 10),$(FUZZ_RUNS))) -seed=1,-max_total_time=$(FUZZ_SECONDS))
+fuzz_seeds = $(if $(filter read repair,$(1)),tests/corpus,fuzz/corpus/$(1)) $(wildcard fuzz/regressions/$(1))
 fuzz: deps
 	CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPHEREMORPH_FUZZ=ON -DSPHEREMORPH_BUILD_BENCH=OFF
 	cmake --build $(FUZZ_BUILD) -j $(JOBS)
-	rm -rf $(FUZZ_BUILD)/corpus-read && mkdir -p $(FUZZ_BUILD)/corpus-read
-	$(FUZZ_BUILD)/fuzz/fuzz_read $(FUZZ_LIMIT) -max_len=65536 -rss_limit_mb=2048 -timeout=10 \
-	  -artifact_prefix=$(FUZZ_BUILD)/ $(FUZZ_BUILD)/corpus-read tests/corpus
+	$(foreach t,$(FUZZ_TARGETS),rm -rf $(FUZZ_BUILD)/corpus-$(t) && mkdir -p $(FUZZ_BUILD)/corpus-$(t) && \
+	  $(FUZZ_BUILD)/fuzz/fuzz_$(t) $(call fuzz_limit,$(t)) -max_len=65536 -rss_limit_mb=2048 -timeout=20 \
+	  -artifact_prefix=$(FUZZ_BUILD)/$(t)- $(FUZZ_BUILD)/corpus-$(t) $(call fuzz_seeds,$(t)) &&) true

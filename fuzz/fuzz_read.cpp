@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string_view>
 
+#include "fuzz_input.h"
 #include "spheremorph/io/io.h"
 #include "spheremorph/prepare/repair.h"
 #include "spheremorph/prepare/validate.h"
@@ -13,17 +14,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   using namespace spheremorph;
   if (size == 0) return 0;
   // The first byte picks the reader (or content sniffing), the rest is the file.
-  static constexpr Format kFormats[] = {Format::Unknown, Format::Obj,  Format::Off, Format::Ply,
-                                        Format::Stl,     Format::Gltf, Format::Glb};
-  const Format format = kFormats[data[0] % 7];
+  const Format format = fuzz::kFormats[data[0] % 7];
   const std::string_view bytes(reinterpret_cast<const char*>(data + 1), size - 1);
-  ReadOptions options;
-  // Small limits keep out-of-memory reports meaningful under the fuzzer.
-  options.max_vertices = options.max_faces = 100000;
-  options.max_corners = 400000;
-  options.max_face_corners = 1000;
   try {
-    PolygonSoup soup = parse_soup(bytes, format, "fuzz", options);
+    PolygonSoup soup = parse_soup(bytes, format, "fuzz", fuzz::small_read_limits(100000));
     if (soup.face_count() <= 20000) {
       PrepareResult p = prepare(soup);
       (void)p.usable();

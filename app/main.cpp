@@ -37,6 +37,14 @@ void add_repair_flags(CLI::App* cmd, RepairOptions& o) {
   cmd->add_option("--weld", o.weld_epsilon, "Merge vertices closer than EPS (in the file's units)")
       ->check(CLI::NonNegativeNumber)
       ->type_name("EPS");
+  cmd->add_flag("--remove-duplicate-faces", o.remove_duplicate_faces,
+                "Drop both faces of a back-to-back pair and the extra copies of a face");
+  cmd->add_flag("--split-degenerate-polygons", o.split_degenerate_polygons,
+                "Split polygons with no valid triangulation (bow-ties) into non-zero-area "
+                "triangles, or drop them");
+  cmd->add_flag("--auto", o.auto_repair,
+                "Every safe repair, in order (docs/repair.md): duplicates, non-manifold, "
+                "degenerate, largest component, reorient, fill holes");
 }
 
 /// The fallback order of --init auto as prose: "progressive, then thermal, then ...".

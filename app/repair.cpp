@@ -1,5 +1,8 @@
 // spheremorph repair IN -o OUT [repairs...]
+#include <algorithm>
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include "commands.h"
 #include "describe.h"
@@ -7,6 +10,35 @@
 #include "spheremorph/report/check_json.h"
 
 namespace spheremorph::cli {
+
+namespace {
+
+// What --auto did and could not do, always (with --quiet too: an automatic repair is never
+// silent). The fixes themselves are listed by print_details unless --quiet; then here.
+void print_auto_summary(const PrepareResult& p, bool quiet) {
+  if (quiet) {
+    for (const auto& f : p.fixes) std::fprintf(stderr, "  fixed: %s\n", f.message.c_str());
+  }
+  std::vector<std::string> steps;  // that changed the mesh, once each, in order
+  for (const auto& f : p.fixes) {
+    if (f.count == 0 || f.step == "weld_left") continue;
+    if (std::find(steps.begin(), steps.end(), f.step) == steps.end()) steps.push_back(f.step);
+  }
+  std::string did;
+  for (const auto& s : steps) did += (did.empty() ? "" : ", ") + s;
+  std::fprintf(stderr, "  auto: %s\n",
+               did.empty() ? "nothing needed changing" : ("changed the mesh by: " + did).c_str());
+  if (p.usable()) return;
+  std::string codes;
+  for (const auto& d : p.after.problems) {
+    codes += (codes.empty() ? "" : ", ") + std::string(error_code_name(d.code));
+  }
+  const bool genus = p.after.problems.front().code == ErrorCode::Genus;
+  std::fprintf(stderr, "  auto: could not make it usable: %s%s\n", codes.c_str(),
+               genus ? " (no repair changes the genus: only genus 0 maps onto a sphere)" : "");
+}
+
+}  // namespace
 
 int run_repair(const RepairArgs& args, const ReadOptions& read, const Log& log) {
   const Format out_format = writable_format(args.output, log);
@@ -16,6 +48,7 @@ int run_repair(const RepairArgs& args, const ReadOptions& read, const Log& log) 
   const PrepareResult prepared = prepare(soup, args.options);
   log.info(args.input + ": " + describe_counts(prepared.before));
   print_details(soup.warnings, prepared, Subject::Result, log.quiet, log.verbose);
+  if (args.options.auto_repair) print_auto_summary(prepared, log.quiet);
   if (!args.report.empty()) {
     const std::string written = prepared.usable() ? args.output : "";
     try {

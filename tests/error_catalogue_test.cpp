@@ -8,6 +8,7 @@
 #include <string>
 
 #include "helpers.h"
+#include "prepare/hints.h"
 #include "spheremorph/io/io.h"
 #include "spheremorph/prepare/repair.h"
 
@@ -142,7 +143,8 @@ TEST(ErrorCatalogue, PolygonThatCannotBeTriangulated) {
   EXPECT_EQ(d.message,
             "face 1 (line 12), a polygon of 4 corners, cannot be split into triangles of "
             "non-zero area (left untriangulated): its corners are collinear or its shape "
-            "cancels out (no plane)");
+            "cancels out (no plane)" +
+                std::string(detail::kBadPolygonHint));
   EXPECT_EQ(p.after.faces, 11);  // 5 quads as 10 triangles, and the bow tie
   EXPECT_EQ(p.after.faces_by_size, (std::map<std::int64_t, std::int64_t>{{3, 10}, {4, 1}}));
   EXPECT_FALSE(p.usable());

@@ -847,6 +847,254 @@ TEST(RepairMeshes, HorseFlipped) {
   EXPECT_EQ(r.fixes[0].message, "flipped all 96966 faces: the mesh was oriented inward");
 }
 
+// ---- degenerate polygons ----------------------------------------------------------------------
+
+// The unit cube of quads with vertex 3 moved to (1.2, 1, 0): the bottom quad (0, 3, 2, 1) and the
+// side quad (2, 3, 7, 6) cross over themselves (edges 0-3 and 2-1 cross, as do 3-7 and 6-2), so
+// no split of them faces their way. The mesh is closed and manifold as the faces stand.
+PolygonSoup cube_with_crossed_quads() {
+  PolygonSoup s = test::cube_quads();
+  s.positions[3] = {1.2, 1, 0};
+  return s;
+}
+
+// The unit cube of quads with the positions of vertices 2 and 3 swapped: the bottom quad becomes a
+// symmetric bow tie (its halves cancel: no plane), the others stay valid.
+PolygonSoup cube_with_bow_tie() {
+  PolygonSoup s = test::cube_quads();
+  std::swap(s.positions[2], s.positions[3]);
+  return s;
+}
+
+// The faces of a soup with 4 corners.
+std::int64_t quads(const PolygonSoup& s) {
+  std::int64_t n = 0;
+  for (std::int64_t f = 0; f < s.face_count(); ++f) n += s.face_size(f) == 4;
+  return n;
+}
+
+TEST(RepairPolygons, BadPolygonNamesTheFlagsThatGetItThrough) {
+  for (const bool crossed : {false, true}) {
+    SCOPED_TRACE(crossed ? "crossed quads" : "bow tie");
+    const PrepareResult r = prepare(crossed ? cube_with_crossed_quads() : cube_with_bow_tie());
+    ASSERT_FALSE(r.after.problems.empty());
+    EXPECT_EQ(r.after.problems.front().code, ErrorCode::BadPolygon);
+    for (const char* flag : {"--split-degenerate-polygons", "--fill-holes", "repair --auto"}) {
+      EXPECT_NE(r.after.problems.front().message.find(flag), std::string::npos)
+          << r.after.problems.front().message;
+    }
+    ASSERT_FALSE(r.before.problems.empty());
+    EXPECT_NE(r.before.problems.front().message.find("--split-degenerate-polygons"),
+              std::string::npos);
+  }
+}
+
+TEST(RepairPolygons, BowTieAndCrossedQuadsAreSplitIntoNonZeroTriangles) {
+  for (const bool crossed : {false, true}) {
+    SCOPED_TRACE(crossed ? "crossed quads" : "bow tie");
+    const PolygonSoup s = crossed ? cube_with_crossed_quads() : cube_with_bow_tie();
+    const std::int64_t bad = quads(prepare(s).soup);  // left untriangulated without the repair
+    EXPECT_EQ(bad, 2);  // the bottom (face 0) and one side (face 4) cross over
+    const PrepareResult r = prepare(s, {.split_degenerate_polygons = true});
+    EXPECT_TRUE(r.usable()) << r.after.problems.front().message;
+    const FixNote split = note(r.fixes, "split_degenerate_polygons");
+    EXPECT_EQ(split.count, bad);
+    EXPECT_EQ(note(r.fixes, "drop_degenerate_polygons").count, -1);
+    EXPECT_EQ(r.soup.face_count(), 12);
+    EXPECT_EQ(quads(r.soup), 0);
+    EXPECT_EQ(r.after.zero_area_faces.count, 0);
+    EXPECT_TRUE(r.after.closed());
+    EXPECT_TRUE(r.after.manifold());
+    // The note names the polygons by their ids.
+    EXPECT_NE(split.message.find("faces 0, 4"), std::string::npos) << split.message;
+  }
+}
+
+TEST(RepairPolygons, APolygonWithNoNonZeroSplitIsDroppedThenFilled) {
+  // A square pyramid whose base (face 0) has 4 collinear corners and whose apex lifts it off the
+  // line: the base is no plane and every fan of it has a zero-area triangle.
+  const PolygonSoup s =
+      soup_of({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}, {1.5, 1, 1}, {1.5, -1, 1}},
+              {{0, 1, 2, 3}, {1, 0, 4}, {2, 1, 4}, {3, 2, 4}, {0, 3, 4}});
+  const PrepareResult r = prepare(s, {.split_degenerate_polygons = true});
+  const FixNote dropped = note(r.fixes, "drop_degenerate_polygons");
+  EXPECT_EQ(dropped.count, 1);
+  EXPECT_NE(dropped.message.find("face 0"), std::string::npos) << dropped.message;
+  EXPECT_NE(dropped.message.find("--fill-holes"), std::string::npos) << dropped.message;
+  EXPECT_EQ(r.soup.face_count(), 4);
+  EXPECT_EQ(r.after.boundary_edges, 4);
+  // With --fill-holes the hole left is closed by the fill step (the apex side stays open here:
+  // the fill of 4 collinear corners is reported, whatever it manages).
+  const PrepareResult filled = prepare(s, {.fill_holes = true, .split_degenerate_polygons = true});
+  EXPECT_EQ(note(filled.fixes, "drop_degenerate_polygons").count, 1);
+  EXPECT_NE(note(filled.fixes, "fill_holes").count, -1);
+}
+
+TEST(RepairPolygons, ValidPolygonsAreLeftToTheLosslessTriangulation) {
+  const PolygonSoup s = test::cube_quads();
+  const PrepareResult plain = prepare(s);
+  const PrepareResult r = prepare(s, {.split_degenerate_polygons = true});
+  EXPECT_EQ(note(r.fixes, "split_degenerate_polygons").count, -1);
+  EXPECT_EQ(r.soup.indices, plain.soup.indices);
+  const PolygonSoup spot = read_soup(test::shared_mesh("spot_quads.obj"));
+  EXPECT_EQ(prepare(spot, {.split_degenerate_polygons = true}).soup.indices,
+            prepare(spot).soup.indices);
+}
+
+// ---- duplicate faces --------------------------------------------------------------------------
+
+// Two unit cubes side by side sharing the 4 vertices of x = 1, each with its own face there
+// (back to back): the edges of that square have four faces.
+PolygonSoup glued_cubes() {
+  return soup_of({{0, 0, 0},
+                  {1, 0, 0},
+                  {1, 1, 0},
+                  {0, 1, 0},
+                  {0, 0, 1},
+                  {1, 0, 1},
+                  {1, 1, 1},
+                  {0, 1, 1},
+                  {2, 0, 0},
+                  {2, 1, 0},
+                  {2, 0, 1},
+                  {2, 1, 1}},
+                 {// cube A
+                  {0, 3, 2, 1},
+                  {4, 5, 6, 7},
+                  {0, 1, 5, 4},
+                  {1, 2, 6, 5},
+                  {2, 3, 7, 6},
+                  {3, 0, 4, 7},
+                  // cube B: bottom, top, front, back, far side, the shared side reversed
+                  {1, 2, 9, 8},
+                  {5, 10, 11, 6},
+                  {1, 8, 10, 5},
+                  {2, 6, 11, 9},
+                  {8, 9, 11, 10},
+                  {5, 6, 2, 1}});
+}
+
+TEST(RepairDuplicates, TheMessageNamesTheRepair) {
+  PolygonSoup s = test::tetrahedron();
+  s.add_face(s.face_begin(1), 3);  // an extra copy of face 1
+  const PrepareResult r = prepare(s);
+  ASSERT_TRUE(has_problem(r.after, ErrorCode::DuplicateFace));
+  for (const auto& d : r.after.problems) {
+    if (d.code == ErrorCode::DuplicateFace) {
+      EXPECT_NE(d.message.find("--remove-duplicate-faces"), std::string::npos) << d.message;
+    }
+  }
+}
+
+TEST(RepairDuplicates, AnExtraCopyIsDroppedAndTheFirstKept) {
+  PolygonSoup s = test::tetrahedron();
+  s.add_face(s.face_begin(1), 3);
+  s.add_face(s.face_begin(1), 3);
+  const PrepareResult r = prepare(s, {.remove_duplicate_faces = true});
+  EXPECT_TRUE(r.usable()) << r.after.problems.front().message;
+  const FixNote n = note(r.fixes, "remove_duplicate_faces");
+  EXPECT_EQ(n.count, 2);
+  EXPECT_NE(n.message.find("0 as back-to-back pairs, 2 extra copies): faces 4, 5"),
+            std::string::npos)
+      << n.message;
+  EXPECT_EQ(faces_of(r.soup), faces_of(test::tetrahedron()));
+}
+
+TEST(RepairDuplicates, BothFacesOfABackToBackPairAreDropped) {
+  const PolygonSoup s = glued_cubes();
+  const PrepareResult plain = prepare(s);
+  EXPECT_TRUE(has_problem(plain.before, ErrorCode::DuplicateFace));
+  EXPECT_TRUE(has_problem(plain.after, ErrorCode::NonManifoldEdge));
+  const PrepareResult r = prepare(s, {.remove_duplicate_faces = true});
+  EXPECT_TRUE(r.usable()) << r.after.problems.front().message;
+  const FixNote n = note(r.fixes, "remove_duplicate_faces");
+  EXPECT_EQ(n.count, 2);
+  EXPECT_NE(n.message.find("2 as back-to-back pairs, 0 extra copies): faces 3, 11"),
+            std::string::npos)
+      << n.message;
+  EXPECT_EQ(r.soup.face_count(), 20);  // the 10 outer quads of the 2 x 1 x 1 box
+  EXPECT_NEAR(r.after.signed_volume, 2.0, 1e-12);
+}
+
+TEST(RepairDuplicates, APairAndACopyLeaveOneFace) {
+  // Face 1 of the tetrahedron twice more: once reversed, once as it is. One pair goes, one stays.
+  PolygonSoup s = test::tetrahedron();
+  const std::int32_t a = s.face_begin(1)[0], b = s.face_begin(1)[1], c = s.face_begin(1)[2];
+  const std::int32_t reversed[3] = {a, c, b};
+  s.add_face(reversed, 3);
+  s.add_face(s.face_begin(1), 3);
+  const PrepareResult r = prepare(s, {.remove_duplicate_faces = true});
+  EXPECT_TRUE(r.usable()) << r.after.problems.front().message;
+  EXPECT_EQ(r.soup.face_count(), 4);
+  EXPECT_EQ(note(r.fixes, "remove_duplicate_faces").count, 2);
+}
+
+// ---- zero volume --------------------------------------------------------------------------------
+
+TEST(RepairZeroVolume, TheMessageSaysWhyAndWhatToTry) {
+  // An open square sheet closed by --fill-holes: the filling covers it from the other side.
+  const PolygonSoup s = soup_of({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0.5, 0.5, 0}},
+                                {{0, 1, 4}, {1, 2, 4}, {2, 3, 4}, {3, 0, 4}});
+  const PrepareResult r = prepare(s, {.fill_holes = true});
+  ASSERT_TRUE(has_problem(r.after, ErrorCode::ZeroVolume));
+  for (const auto& d : r.after.problems) {
+    if (d.code != ErrorCode::ZeroVolume) continue;
+    for (const char* what : {"two-sided sheet", "--fill-holes", "solidify"}) {
+      EXPECT_NE(d.message.find(what), std::string::npos) << d.message;
+    }
+  }
+}
+
+// ---- repair --auto ------------------------------------------------------------------------------
+
+TEST(RepairAuto, TheOptionsAreTheSafeRepairs) {
+  const RepairOptions a = auto_repair_options();
+  EXPECT_TRUE(a.remove_duplicate_faces && a.split_nonmanifold && a.remove_degenerate &&
+              a.split_degenerate_polygons && a.largest_component && a.reorient && a.fill_holes);
+  EXPECT_EQ(a.weld_epsilon, 0);
+  EXPECT_FALSE(a.auto_repair);
+  const RepairOptions e = effective_options({.weld_epsilon = 0.5, .auto_repair = true});
+  EXPECT_EQ(e.weld_epsilon, 0.5);
+  EXPECT_TRUE(e.fill_holes && e.reorient && e.remove_duplicate_faces);
+  EXPECT_FALSE(effective_options({}).fill_holes);
+}
+
+TEST(RepairAuto, SeveralDefectsAtOnceAreRepaired) {
+  // An icosphere with a hole (face 0 gone), a flipped face, an extra copy of a face, a separate
+  // tetrahedron far away, and a crossed quad cube glued on nowhere: each needs its own repair.
+  const Mesh m = test::icosphere(2);
+  std::vector<std::array<double, 3>> P;
+  for (Eigen::Index v = 0; v < m.V.rows(); ++v) P.push_back({m.V(v, 0), m.V(v, 1), m.V(v, 2)});
+  Faces F;
+  for (Eigen::Index f = 1; f < m.F.rows(); ++f) F.push_back({m.F(f, 0), m.F(f, 1), m.F(f, 2)});
+  std::reverse(F[10].begin(), F[10].end());
+  F.push_back(F[20]);
+  const auto base = static_cast<std::int32_t>(P.size());
+  for (const auto& p : test::tetrahedron().positions) P.push_back({p[0] + 10, p[1], p[2]});
+  for (std::int64_t f = 0; f < 4; ++f) {
+    const auto t = test::face(test::tetrahedron(), f);
+    F.push_back({t[0] + base, t[1] + base, t[2] + base});
+  }
+  const PolygonSoup s = soup_of(P, F);
+  EXPECT_FALSE(prepare(s).usable());
+  const PrepareResult r = prepare(s, {.auto_repair = true});
+  EXPECT_TRUE(r.usable()) << r.after.problems.front().message;
+  for (const char* step :
+       {"remove_duplicate_faces", "largest_component", "reorient", "fill_holes"}) {
+    EXPECT_GT(note(r.fixes, step).count, 0) << step;
+  }
+  EXPECT_EQ(r.soup.face_count(), m.F.rows());
+  EXPECT_EQ(r.soup.vertex_count(), m.V.rows());
+}
+
+TEST(RepairAuto, GenusOneIsRefusedWithTheReason) {
+  const PrepareResult r = prepare_file("bob.ply", {.auto_repair = true});
+  EXPECT_FALSE(r.usable());
+  EXPECT_EQ(first_problem(r), "GENUS");
+  EXPECT_NE(r.after.problems.front().message.find("only genus 0 maps to a sphere"),
+            std::string::npos);
+}
+
 TEST(RepairMeshes, HourglassNeedsOnlyTheLargestComponent) {
   EXPECT_EQ(first_problem(prepare_file("hourglass.obj")), "NONMANIFOLD_VERTEX");
   EXPECT_EQ(first_problem(prepare_file("hourglass.obj", {.fill_holes = true})),
@@ -867,9 +1115,10 @@ TEST(RepairMeshes, SuzanneNeedsTheLargestComponentAndFilledHoles) {
     const PrepareResult plain = prepare_file(name);
     EXPECT_FALSE(plain.usable());
     EXPECT_EQ(first_problem(prepare_file(name, {.largest_component = true})), "NOT_CLOSED");
-    // Welding pinches the eyes to the head; filling alone leaves the pinches, and splitting them
-    // leaves three pieces.
-    EXPECT_EQ(first_problem(prepare_file(name, {.fill_holes = true})), "NONMANIFOLD_VERTEX");
+    // The eyes touch the head at two points; the weld leaves them apart there (one vertex would
+    // pinch them to the head), so filling alone leaves three pieces, as does splitting.
+    EXPECT_EQ(first_problem(prepare_file(name, {.fill_holes = true})), "COMPONENTS");
+    EXPECT_EQ(note(prepare_file(name).fixes, "weld_left").count, 2);
     EXPECT_EQ(first_problem(prepare_file(name, {.split_nonmanifold = true, .fill_holes = true})),
               "COMPONENTS");
     const PrepareResult r = prepare_file(name, {.largest_component = true, .fill_holes = true});
@@ -879,8 +1128,9 @@ TEST(RepairMeshes, SuzanneNeedsTheLargestComponentAndFilledHoles) {
     EXPECT_EQ(note(r.fixes, "fill_holes").message,
               "filled 2 holes (26 boundary edges) with 22 triangles");
   }
+  // 1461 equal positions; at the 2 where the eyes touch the head, one vertex per sheet.
   EXPECT_EQ(note(prepare_file("suzanne_soup.ply").fixes, "weld").message,
-            "welded 1461 exactly equal positions");
+            "welded 1459 exactly equal positions");
 }
 
 TEST(RepairMeshes, TeapotNeedsTheLargestComponentAndFilledHoles) {

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "prepare/weld.h"
+#include "prepare/weld_guard.h"
 #include "spheremorph/prepare/repair.h"
 
 namespace spheremorph::detail {
@@ -19,9 +20,11 @@ void check_input(const PolygonSoup& soup, const RepairOptions& options);
 /// a note per step that changed something to `fixes`, and returns the result: all triangles but
 /// the polygons that cannot be triangulated, which stay as they are, get a "triangulate" note
 /// with count 0, and a BAD_POLYGON Diagnostic in `problems` (when not null).
-/// Order: weld within weld_epsilon, weld exactly equal positions, collapse or drop faces that
-/// repeat an index, split non-manifold, remove degenerate, keep the largest patch, reorient, fill
-/// holes, drop unreferenced vertices, triangulate polygons. (The last lossless fix, flipping an
+/// Order: weld within weld_epsilon, weld exactly equal positions (where that keeps the mesh
+/// manifold), collapse or drop faces that repeat an index, remove duplicate faces, split
+/// non-manifold, remove degenerate, split degenerate polygons, keep the largest patch, reorient,
+/// fill holes, drop unreferenced vertices, triangulate polygons. `options.auto_repair` turns on
+/// every repair of auto_repair_options() first. (The last lossless fix, flipping an
 /// inward mesh, needs the validation of the result: prepare() does it with flip_if_inward.)
 /// \throw what check_input throws.
 PolygonSoup apply_fixes(const PolygonSoup& soup, const RepairOptions& options,

@@ -13,12 +13,17 @@
 #include <limits>
 
 #include "core/numeric.h"
+#include "prepare/degenerate_polygons.h"
+#include "prepare/duplicate_faces.h"
 #include "prepare/fill_holes.h"
+#include "prepare/hints.h"
 #include "prepare/prepare.h"
+#include "prepare/repeats.h"
 #include "prepare/soup_edit.h"
 #include "prepare/soup_topology.h"
 #include "prepare/triangulate.h"
 #include "prepare/weld.h"
+#include "prepare/weld_guard.h"
 #include "spheremorph/core/predicates.h"
 
 namespace spheremorph {
@@ -27,10 +32,14 @@ namespace {
 
 using detail::build_edges;
 using detail::count_of;
+using detail::FaceCompaction;
 using detail::finite;
+using detail::fix_repeats;
 using detail::Id;
+using detail::kBadPolygonHint;
 using detail::referenced;
 using detail::renumber_vertices;
+using detail::RepeatCounts;
 using detail::shortest;
 using detail::SoupEdges;
 using Point = std::array<double, 3>;
@@ -38,6 +47,16 @@ using Point = std::array<double, 3>;
 // "face 12 (line 20)": an element of the working soup by its original id and source.
 std::string face_name(const PolygonSoup& s, std::int64_t f) {
   return "face " + std::to_string(s.original_face(f)) + source_suffix(s, false, f);
+}
+
+// "faces 3, 8, 12, ... (40 in all)": original face ids, the first few of `count`.
+std::string id_list(const std::vector<std::int64_t>& first, std::int64_t count) {
+  std::string s = count == 1 ? "face " : "faces ";
+  for (std::size_t i = 0; i < first.size(); ++i) s += (i ? ", " : "") + std::to_string(first[i]);
+  if (count > static_cast<std::int64_t>(first.size())) {
+    s += ", ... (" + std::to_string(count) + " in all)";
+  }
+  return s;
 }
 
 // Fills vertex_original / face_original with the identity where they are empty.
@@ -53,29 +72,6 @@ void make_ids_explicit(PolygonSoup& s) {
     for (std::int64_t f = 0; f < s.face_count(); ++f) s.face_original[f] = f;
   }
 }
-
-// Rewrites the faces of a soup in place and in order: emit() each face that stays (face f >= every
-// face emitted before, its corners read before they can be overwritten), then finish().
-struct FaceCompaction {
-  PolygonSoup& s;
-  std::int64_t out_face = 0;
-  std::int64_t out_corner = 0;
-
-  template <typename It>
-  void emit(std::int64_t f, It first, It last) {
-    for (; first != last; ++first) s.indices[out_corner++] = *first;
-    s.face_original[out_face] = s.face_original[f];
-    if (!s.face_source.empty()) s.face_source[out_face] = s.face_source[f];
-    ++out_face;
-    s.offsets[out_face] = out_corner;
-  }
-  void finish() {
-    s.indices.resize(out_corner);
-    s.offsets.resize(out_face + 1);
-    s.face_original.resize(out_face);
-    if (!s.face_source.empty()) s.face_source.resize(out_face);
-  }
-};
 
 // Keeps the faces f with keep[f] != 0, in order.
 void keep_faces(PolygonSoup& s, const std::vector<std::uint8_t>& keep) {
@@ -93,50 +89,6 @@ void keep_faces(PolygonSoup& s, const std::vector<std::uint8_t>& keep) {
 // Reverses face f, keeping its first corner: (a, b, c, d) becomes (a, d, c, b).
 void reverse_face(PolygonSoup& s, std::int64_t f) {
   std::reverse(s.indices.begin() + s.offsets[f] + 1, s.indices.begin() + s.offsets[f + 1]);
-}
-
-// ---- lossless: faces that repeat an index ---------------------------------------------------
-
-struct RepeatCounts {
-  std::int64_t collapsed = 0;  // faces that lost consecutive repeats and were kept
-  std::int64_t dropped = 0;    // faces with < 3 distinct corners or a non-consecutive repeat
-};
-
-// Removes cyclically consecutive repeated corners; drops a face left with fewer than 3 corners
-// or with a repeat that is not consecutive (and any face that had fewer than 3 corners).
-RepeatCounts fix_repeats(PolygonSoup& s) {
-  RepeatCounts counts;
-  const std::int64_t nf = s.face_count();
-  std::vector<std::int32_t> ring, sorted;
-  FaceCompaction out{s};
-  std::int64_t e = 0;  // offsets[f + 1] as read, before the compaction overwrites it
-  for (std::int64_t f = 0; f < nf; ++f) {
-    const std::int64_t b = e;
-    e = s.offsets[f + 1];
-    ring.clear();
-    for (std::int64_t c = b; c < e; ++c) {
-      if (ring.empty() || ring.back() != s.indices[c]) ring.push_back(s.indices[c]);
-    }
-    while (ring.size() > 1 && ring.back() == ring.front()) ring.pop_back();
-    bool keep = ring.size() >= 3;
-    if (keep && ring.size() <= 16) {
-      for (std::size_t i = 0; i < ring.size() && keep; ++i) {
-        for (std::size_t j = i + 1; j < ring.size() && keep; ++j) keep = ring[i] != ring[j];
-      }
-    } else if (keep) {
-      sorted = ring;
-      std::sort(sorted.begin(), sorted.end());
-      keep = std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end();
-    }
-    if (!keep) {
-      ++counts.dropped;
-      continue;
-    }
-    if (static_cast<std::int64_t>(ring.size()) != e - b) ++counts.collapsed;
-    out.emit(f, ring.begin(), ring.end());
-  }
-  out.finish();
-  return counts;
 }
 
 // ---- opt-in: split non-manifold vertices and edges ------------------------------------------
@@ -423,7 +375,7 @@ Diagnostic polygon_problem(const TriangulateCounts& r) {
       m += "; ... (" + std::to_string(r.failed) + " in all)";
     }
   }
-  return Diagnostic{ErrorCode::BadPolygon, m};
+  return Diagnostic{ErrorCode::BadPolygon, m + kBadPolygonHint};
 }
 
 // A hint naming the repair that may fix a problem, when it was not asked for.
@@ -440,6 +392,10 @@ std::string repair_hint(ErrorCode code, const RepairOptions& o) {
       return o.reorient ? "" : " (the repair --reorient may fix it)";
     case ErrorCode::ZeroArea:
       return o.remove_degenerate ? "" : " (the repair --remove-degenerate drops such faces)";
+    case ErrorCode::BadPolygon:
+    case ErrorCode::DuplicateFace:
+    case ErrorCode::ZeroVolume:
+      return "";  // their messages say what to try
     default:
       break;
   }
@@ -495,9 +451,10 @@ void check_input(const PolygonSoup& soup, const RepairOptions& options) {
   }
 }
 
-PolygonSoup apply_fixes(const PolygonSoup& soup, const RepairOptions& options,
+PolygonSoup apply_fixes(const PolygonSoup& soup, const RepairOptions& asked,
                         std::vector<FixNote>& fixes, std::vector<Diagnostic>* problems) {
-  check_input(soup, options);
+  check_input(soup, asked);
+  const RepairOptions options = effective_options(asked);
   PolygonSoup s = soup;
   make_ids_explicit(s);
   const auto note = [&fixes](const char* step, std::int64_t count, std::string message) {
@@ -512,8 +469,23 @@ PolygonSoup apply_fixes(const PolygonSoup& soup, const RepairOptions& options,
                shortest(options.weld_epsilon) + " to another");
     }
   }
-  if (const std::int64_t n = weld_exact(s)) {
-    note("weld", n, "welded " + std::to_string(n) + " exactly equal positions");
+  {
+    const detail::GuardedWeld r = detail::weld_exact(s);
+    if (r.merged)
+      note("weld", r.merged, "welded " + std::to_string(r.merged) + " exactly equal positions");
+    if (r.left) {
+      std::string m = "left " + count_of(r.left, "vertex", "vertices") + " unwelded at " +
+                      count_of(r.kept_apart + r.per_sheet, "position") +
+                      " where one vertex would make the mesh non-manifold (";
+      if (r.pinch) m += "pinched at " + std::to_string(r.pinch);
+      if (r.pinch && r.edge) m += ", ";
+      if (r.edge) m += "on an edge of more than two faces at " + std::to_string(r.edge);
+      m += "): " + std::to_string(r.kept_apart) + " kept apart, " + std::to_string(r.per_sheet) +
+           " welded into one vertex per sheet of faces; ";
+      for (std::size_t i = 0; i < r.examples.size(); ++i) m += (i ? "; " : "") + r.examples[i];
+      if (r.kept_apart + r.per_sheet > static_cast<std::int64_t>(r.examples.size())) m += "; ...";
+      note("weld_left", r.left, m);
+    }
   }
   {
     const RepeatCounts r = fix_repeats(s);
@@ -525,6 +497,16 @@ PolygonSoup apply_fixes(const PolygonSoup& soup, const RepairOptions& options,
       note("drop_repeating", r.dropped,
            "dropped " + count_of(r.dropped, "face") +
                " with fewer than 3 distinct corners or a repeated corner");
+    }
+  }
+  if (options.remove_duplicate_faces) {
+    const detail::DuplicateCounts r = detail::remove_duplicate_faces(s);
+    if (r.copies + r.back_to_back) {
+      note("remove_duplicate_faces", r.copies + r.back_to_back,
+           "dropped " + count_of(r.copies + r.back_to_back, "duplicate face") + " (" +
+               std::to_string(r.back_to_back) + " as back-to-back pairs, " +
+               std::to_string(r.copies) +
+               " extra copies): " + id_list(r.first_dropped, r.copies + r.back_to_back));
     }
   }
   if (options.split_nonmanifold) {
@@ -542,6 +524,22 @@ PolygonSoup apply_fixes(const PolygonSoup& soup, const RepairOptions& options,
   if (options.remove_degenerate) {
     if (const std::int64_t n = remove_degenerate(s)) {
       note("remove_degenerate", n, "dropped " + count_of(n, "zero-area face"));
+    }
+  }
+  if (options.split_degenerate_polygons) {
+    const detail::DegenerateCounts r = detail::split_degenerate_polygons(s);
+    if (r.split) {
+      note("split_degenerate_polygons", r.split,
+           "split " + count_of(r.split, "polygon") + " without a valid triangulation into " +
+               count_of(r.triangles, "triangle") +
+               " of non-zero area (a fan; it may fold): " + id_list(r.split_faces, r.split));
+    }
+    if (r.dropped) {
+      note("drop_degenerate_polygons", r.dropped,
+           "dropped " + count_of(r.dropped, "polygon") +
+               " that no fan splits into triangles of non-zero area" +
+               (options.fill_holes ? "" : " (--fill-holes closes the holes left)") + ": " +
+               id_list(r.dropped_faces, r.dropped));
     }
   }
   if (options.largest_component) {
@@ -643,6 +641,32 @@ void add_polygon_problems(ValidationReport& report, const std::vector<Diagnostic
 
 }  // namespace detail
 
+RepairOptions auto_repair_options() {
+  RepairOptions o;
+  o.remove_duplicate_faces = true;
+  o.split_nonmanifold = true;
+  o.remove_degenerate = true;
+  o.split_degenerate_polygons = true;
+  o.largest_component = true;
+  o.reorient = true;
+  o.fill_holes = true;
+  return o;
+}
+
+RepairOptions effective_options(const RepairOptions& options) {
+  RepairOptions o = options;
+  if (!o.auto_repair) return o;
+  const RepairOptions a = auto_repair_options();
+  o.remove_duplicate_faces = o.remove_duplicate_faces || a.remove_duplicate_faces;
+  o.split_nonmanifold = o.split_nonmanifold || a.split_nonmanifold;
+  o.remove_degenerate = o.remove_degenerate || a.remove_degenerate;
+  o.split_degenerate_polygons = o.split_degenerate_polygons || a.split_degenerate_polygons;
+  o.largest_component = o.largest_component || a.largest_component;
+  o.reorient = o.reorient || a.reorient;
+  o.fill_holes = o.fill_holes || a.fill_holes;
+  return o;
+}
+
 PrepareResult prepare(const PolygonSoup& soup, const RepairOptions& options) {
   detail::check_input(soup, options);  // the one place where prepare() throws
   PrepareResult result;
@@ -662,7 +686,8 @@ Mesh prepare_usable_mesh(const PolygonSoup& soup, const RepairOptions& options,
   if (!result.usable()) {
     const Diagnostic& first = result.after.problems.front();
     throw Error(first.code,
-                "not usable after the fixes: " + first.message + repair_hint(first.code, options),
+                "not usable after the fixes: " + first.message +
+                    repair_hint(first.code, effective_options(options)),
                 Location{soup.name});
   }
   return to_mesh(result.soup);

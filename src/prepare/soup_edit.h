@@ -38,4 +38,27 @@ inline void renumber_vertices(PolygonSoup& s, const std::vector<std::int32_t>& r
   for (std::int32_t& i : s.indices) i = new_id[rep[i]];
 }
 
+/// Rewrites the faces of a soup in place and in order: emit() each face that stays (face f >= every
+/// face emitted before, its corners read before they can be overwritten), then finish().
+struct FaceCompaction {
+  PolygonSoup& s;
+  std::int64_t out_face = 0;
+  std::int64_t out_corner = 0;
+
+  template <typename It>
+  void emit(std::int64_t f, It first, It last) {
+    for (; first != last; ++first) s.indices[out_corner++] = *first;
+    s.face_original[out_face] = s.face_original[f];
+    if (!s.face_source.empty()) s.face_source[out_face] = s.face_source[f];
+    ++out_face;
+    s.offsets[out_face] = out_corner;
+  }
+  void finish() {
+    s.indices.resize(out_corner);
+    s.offsets.resize(out_face + 1);
+    s.face_original.resize(out_face);
+    if (!s.face_source.empty()) s.face_source.resize(out_face);
+  }
+};
+
 }  // namespace spheremorph::detail

@@ -24,6 +24,7 @@
 #include <utility>
 
 #include "core/numeric.h"
+#include "prepare/hints.h"
 #include "prepare/soup_topology.h"
 #include "spheremorph/core/predicates.h"
 
@@ -998,13 +999,15 @@ void describe(const PolygonSoup& soup, const Details& d, ValidationReport& r) {
       s += ", ... (" + std::to_string(r.duplicate_faces.count) + " in all)";
     }
     problem(ErrorCode::DuplicateFace, count_of(r.duplicate_faces.count, "face uses", "faces use") +
-                                          " the same vertices as an earlier face: " + s);
+                                          " the same vertices as an earlier face: " + s +
+                                          detail::kDuplicateFaceHint);
   }
   if (r.polygons_without_fan.count) {
     problem(ErrorCode::BadPolygon,
             count_of(r.polygons_without_fan.count, "polygon has", "polygons have") +
                 " no fan from a corner that splits it into triangles facing its way: " +
-                list_ids(soup, false, d.no_fan, r.polygons_without_fan.count));
+                list_ids(soup, false, d.no_fan, r.polygons_without_fan.count) +
+                detail::kBadPolygonHint);
   }
   if (r.components > 1) {
     std::vector<i64> first(
@@ -1086,8 +1089,8 @@ void describe(const PolygonSoup& soup, const Details& d, ValidationReport& r) {
   if (d.zero_volume) {
     problem(ErrorCode::ZeroVolume, "the closed surface encloses no volume (signed volume " +
                                        detail::six_digits(r.signed_volume) + ", area " +
-                                       detail::six_digits(r.surface_area) +
-                                       "): a flat or folded sheet");
+                                       detail::six_digits(r.surface_area) + ")" +
+                                       detail::kZeroVolumeHint);
   }
 
   if (r.orientation == Orientation::Inward) {

@@ -299,9 +299,7 @@ std::int64_t weld_within(PolygonSoup& s, double eps) {
 
 // ---- weld exactly equal positions -----------------------------------------------------------
 
-// Merges referenced vertices at exactly equal positions (-0.0 == 0.0, NaN equal to nothing) into
-// the smallest id. Returns the number of vertices merged away.
-std::int64_t weld_exact(PolygonSoup& s) {
+std::vector<std::int32_t> exact_classes(const PolygonSoup& s) {
   const auto nv = static_cast<std::int32_t>(s.positions.size());
   const std::vector<std::uint8_t> used = referenced(s);
   std::vector<std::int32_t> order;
@@ -319,17 +317,12 @@ std::int64_t weld_exact(PolygonSoup& s) {
   });
   std::vector<std::int32_t> rep(static_cast<std::size_t>(nv));
   for (std::int32_t v = 0; v < nv; ++v) rep[v] = v;
-  std::int64_t merged = 0;
   for (std::size_t i = 1; i < order.size(); ++i) {
     const Point& a = P[order[i - 1]];
     const Point& b = P[order[i]];
-    if (a[0] == b[0] && a[1] == b[1] && a[2] == b[2]) {
-      rep[order[i]] = rep[order[i - 1]];
-      ++merged;
-    }
+    if (a[0] == b[0] && a[1] == b[1] && a[2] == b[2]) rep[order[i]] = rep[order[i - 1]];
   }
-  if (merged) renumber_vertices(s, rep);
-  return merged;
+  return rep;
 }
 
 }  // namespace spheremorph::detail

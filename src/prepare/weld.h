@@ -29,9 +29,10 @@ std::vector<std::int32_t> weld_classes(const std::vector<std::array<double, 3>>&
 /// of vertices merged away. eps must be finite and > 0.
 std::int64_t weld_within(PolygonSoup& soup, double eps);
 
-/// The lossless "weld" fix: merges referenced vertices at exactly equal positions (-0.0 == 0.0,
-/// NaN equal to nothing) into the smallest of them, keeping every other vertex and the order.
-/// `soup` must have an explicit vertex_original. Returns the number of vertices merged away.
-std::int64_t weld_exact(PolygonSoup& soup);
+/// The classes of exactly equal positions among the referenced vertices of `soup` (-0.0 == 0.0,
+/// NaN equal to nothing): per vertex, the smallest vertex at its position (itself for a vertex
+/// that is unreferenced, has a NaN coordinate or shares its position with no other). The lossless
+/// "weld" fix (weld_guard.h) merges these classes where that keeps the mesh manifold.
+std::vector<std::int32_t> exact_classes(const PolygonSoup& soup);
 
 }  // namespace spheremorph::detail

@@ -4,7 +4,9 @@
 // an index, drop unreferenced vertices, triangulate polygons (fan when convex, ear clipping
 // otherwise), flip a mesh that validate() finds oriented inward (Orientation::Inward).
 // Opt-in repairs (RepairOptions): weld within a distance, split non-manifold vertices and edges,
-// remove zero-area faces, keep the largest component, make the orientation consistent, fill holes.
+// remove zero-area faces, remove duplicate faces, split polygons that have no valid triangulation,
+// keep the largest component, make the orientation consistent, fill holes; or all of the safe
+// ones at once (auto_repair, `repair --auto`). See docs/repair.md.
 #pragma once
 
 #include <string>
@@ -25,11 +27,31 @@ struct RepairOptions {
   bool largest_component = false;  ///< keep only the component with the most faces
   bool reorient = false;           ///< flip faces so neighbours agree (then outward by volume)
   bool fill_holes = false;         ///< triangulate each boundary loop
+  /// Drop duplicate faces (the same vertex set as another face): of a back-to-back pair (the two
+  /// orders of one cycle) both, of copies in one order all but the first.
+  bool remove_duplicate_faces = false;
+  /// Split each polygon that has no triangulation facing its way (bow-ties, corners overlapping in
+  /// its plane) into triangles of non-zero area on its own corners (a fan, possibly folded), or,
+  /// when it has none, drop it (leaving a hole for fill_holes).
+  bool split_degenerate_polygons = false;
+  /// Turn on every repair of auto_repair_options() (`repair --auto`).
+  bool auto_repair = false;
 };
+
+/// The repairs of `repair --auto`, applied in apply_fixes' order: remove duplicate faces, split
+/// non-manifold vertices and edges, remove zero-area faces, split degenerate polygons, keep the
+/// largest component, reorient, fill holes. Not the weld within a distance (it needs a distance
+/// that only the user knows). Never throws.
+RepairOptions auto_repair_options();
+
+/// `options` with the repairs of auto_repair_options() turned on when options.auto_repair.
+/// Never throws.
+RepairOptions effective_options(const RepairOptions& options);
 
 /// One thing a fix or repair did, for the log and the JSON report.
 struct FixNote {
-  std::string step;  ///< "weld", "drop_repeating", "drop_unreferenced", "triangulate", "flip", ...
+  std::string step;  ///< "weld", "weld_left", "drop_repeating", "drop_unreferenced", "triangulate",
+                     ///< "flip", ...
   std::int64_t count;   ///< how many elements it changed
   std::string message;  ///< one line for people
 };

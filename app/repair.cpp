@@ -33,9 +33,18 @@ void print_auto_summary(const PrepareResult& p, bool quiet) {
   for (const auto& d : p.after.problems) {
     codes += (codes.empty() ? "" : ", ") + std::string(error_code_name(d.code));
   }
-  const bool genus = p.after.problems.front().code == ErrorCode::Genus;
-  std::fprintf(stderr, "  auto: could not make it usable: %s%s\n", codes.c_str(),
-               genus ? " (no repair changes the genus: only genus 0 maps onto a sphere)" : "");
+  // The problems that no repair can take away, and why.
+  const char* why = "";
+  for (const auto& d : p.after.problems) {
+    if (d.code == ErrorCode::Genus) {
+      why = " (no repair changes the genus: only genus 0 maps onto a sphere)";
+    } else if (d.code == ErrorCode::NonOrientable && !*why) {
+      why =
+          " (a one-sided surface, like a Moebius strip, has no inside: no repair makes it a "
+          "sphere)";
+    }
+  }
+  std::fprintf(stderr, "  auto: could not make it usable: %s%s\n", codes.c_str(), why);
 }
 
 }  // namespace

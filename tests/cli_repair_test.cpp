@@ -64,6 +64,15 @@ TEST(CliRepair, AutoRefusesGenusOneWithTheReason) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+TEST(CliRepair, AutoRefusesAOneSidedSurfaceWithTheReason) {
+  const std::string out = (temp_dir() / "moebius_fixed.obj").string();
+  const test::CliRun r =
+      run_cli("repair " + q(shared_mesh("moebius.obj")) + " -o " + q(out) + " --auto", true);
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("NON_ORIENTABLE (a one-sided surface"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 TEST(CliRepair, TheNewFlagsAreAccepted) {
   const std::string in = write_temp("dup.obj", several_defects());
   const std::string out = (temp_dir() / "dup_fixed.obj").string();

@@ -322,6 +322,9 @@ TEST(Validate, DuplicateFace) {
   EXPECT_EQ(r.nonmanifold_edges, 3);
   EXPECT_NE(message(r, ErrorCode::DuplicateFace).find("4 repeats 0"), std::string::npos)
       << message(r, ErrorCode::DuplicateFace);
+  EXPECT_NE(message(r, ErrorCode::DuplicateFace).find("--remove-duplicate-faces"),
+            std::string::npos)
+      << message(r, ErrorCode::DuplicateFace);
 }
 
 TEST(Validate, BackToBackFaceIsADuplicate) {
@@ -407,6 +410,13 @@ TEST(Validate, FlatSheetHasZeroVolume) {
   EXPECT_EQ(*r.genus, 0);
   EXPECT_EQ(r.signed_volume, 0.0);
   EXPECT_EQ(r.orientation, Orientation::Undefined);
+}
+
+TEST(Validate, ZeroVolumeSaysWhyAndWhatToTry) {
+  const std::string m = message(validate(flat_sheet()), ErrorCode::ZeroVolume);
+  for (const char* what : {"folded or two-sided sheet", "solidify", "--remove-duplicate-faces"}) {
+    EXPECT_NE(m.find(what), std::string::npos) << what << ": " << m;
+  }
 }
 
 TEST(Validate, ZeroVolumeMessageFormatsNumbersWithoutTheLocale) {

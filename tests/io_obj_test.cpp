@@ -94,6 +94,28 @@ TEST(ObjRead, CrlfNoFinalNewlineBlankLinesLeadingBlanks) {
   EXPECT_EQ(face(s, 1), (std::vector<std::int32_t>{2, 1, 0}));
 }
 
+TEST(ObjRead, CrOnlyLineEndsAreLineBreaks) {
+  // Old Mac OS text: every line ends in a lone '\r'; the lines are counted as such.
+  const PolygonSoup s = parse("# cr only\rv 0 0 0\rv 1 0 0\r\rv 0 1 0\rf 1 2 3\rf 3 2 \\\r1\r");
+  ASSERT_EQ(s.vertex_count(), 3);
+  ASSERT_EQ(s.face_count(), 2);
+  EXPECT_EQ(s.positions[1], (std::array<double, 3>{1, 0, 0}));
+  EXPECT_EQ(s.vertex_source, (std::vector<std::int64_t>{2, 3, 5}));
+  EXPECT_EQ(s.face_source, (std::vector<std::int64_t>{6, 7}));
+  EXPECT_EQ(face(s, 1), (std::vector<std::int32_t>{2, 1, 0}));
+  // Errors name the right line; "\r\n" is one line end, a lone '\r' another.
+  expect_error("v 0 0 0\rv 0 0 0\r\nv 1.2.3 0 0\r", ErrorCode::BadNumber, 3);
+  expect_error("v 0 0 0\rv 0 0 0\rv 0 1 0\rf 1 2 4\r", ErrorCode::BadIndex, 4);
+}
+
+TEST(ObjRead, CrOnlyFileIsSniffedAndReadFromDisk) {
+  const std::string path =
+      test::write_temp("cr_only.mesh", "# made on a Mac\rv 0 0 0\rv 1 0 0\rv 0 1 0\rf 1 2 3\r");
+  const PolygonSoup s = read_soup(path);
+  EXPECT_EQ(s.format, "obj");
+  EXPECT_EQ(s.face_count(), 1);
+}
+
 TEST(ObjRead, Comments) {
   const PolygonSoup s = parse(
       "# header comment\n"

@@ -80,6 +80,18 @@ TEST(OffRead, CrlfAndNoFinalNewline) {
   EXPECT_EQ(s.face_source.back(), 10);
 }
 
+TEST(OffRead, CrOnlyLineEnds) {
+  const PolygonSoup s = parse(
+      "OFF\r# comment\r4 4 0\r1 1 1\r1 -1 -1\r-1 1 -1\r-1 -1 1\r3 0 1 2\r3 0 3 1\r"
+      "3 0 2 3\r3 1 3 2\r");
+  expect_tetrahedron(s);
+  EXPECT_EQ(s.face_source.back(), 11);
+  expect_error(
+      "OFF\r4 4 0\r1 1 1\r1 -1 x\r-1 1 -1\r-1 -1 1\r3 0 1 2\r3 0 3 1\r3 0 2 3\r"
+      "3 1 3 2\r",
+      ErrorCode::BadNumber, 4);
+}
+
 TEST(OffRead, VariantsWithExtraVertexValues) {
   for (const char* header : {"COFF", "NOFF", "CNOFF", "STOFF", "STCOFF", "STNOFF", "STCNOFF"}) {
     SCOPED_TRACE(header);

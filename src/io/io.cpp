@@ -47,11 +47,11 @@ std::string_view skip_ws(std::string_view s) {
   return s.substr(i);
 }
 
-// The first line that is neither blank nor a '#' comment.
+// The first line that is neither blank nor a '#' comment (lines end at '\n' or '\r').
 std::string_view first_content_line(std::string_view s) {
   while (!s.empty()) {
     s = skip_ws(s);
-    const auto nl = s.find('\n');
+    const auto nl = s.find_first_of("\n\r");
     std::string_view line = s.substr(0, nl);
     if (!line.empty() && line[0] != '#') return line;
     if (nl == std::string_view::npos) break;

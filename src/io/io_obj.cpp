@@ -115,7 +115,7 @@ class IgnoredLines {
 class ObjReader {
  public:
   ObjReader(std::string_view text, const std::string& name, const ReadOptions& options)
-      : text_(text), cur_(text, name), options_(options) {
+      : text_(text), cur_(text, name, /*cr_line_ends=*/true), options_(options) {
     soup_.name = name;
     soup_.source_kind = SourceKind::Line;
   }

@@ -28,7 +28,7 @@ constexpr std::int64_t kMinLineBytes = 6;
 class OffReader {
  public:
   OffReader(std::string_view text, const std::string& name, const ReadOptions& options)
-      : text_(text), cur_(text, name), options_(options) {
+      : text_(text), cur_(text, name, /*cr_line_ends=*/true), options_(options) {
     soup_.name = name;
     soup_.source_kind = SourceKind::Line;
   }
@@ -52,7 +52,7 @@ class OffReader {
       cur_.skip_blanks();
       if (cur_.at_end()) return false;
       const char c = cur_.peek();
-      if (c != '\n' && c != '#') {
+      if (!cur_.is_line_end(c) && c != '#') {
         last_data_line_ = cur_.line();
         return true;
       }

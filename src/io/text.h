@@ -26,28 +26,37 @@ struct TokenRules {
 };
 
 /// A cursor over one buffer that knows its line number. Never reads outside [begin, end).
+/// Lines end at '\n' ("\r\n" too, the '\r' being a blank); with `cr_line_ends`, a lone '\r'
+/// (old Mac OS files) also ends a line, and "\r\n" counts as one line end.
 class TextCursor {
  public:
-  TextCursor(std::string_view text, std::string name) : text_(text), name_(std::move(name)) {}
+  TextCursor(std::string_view text, std::string name, bool cr_line_ends = false)
+      : text_(text), name_(std::move(name)), cr_(cr_line_ends) {}
 
   bool at_end() const { return pos_ >= text_.size(); }
   std::size_t pos() const { return pos_; }
   std::int64_t line() const { return line_; }
   const std::string& name() const { return name_; }
 
-  /// Skips spaces and tabs (and '\r'), not newlines.
+  /// True for a character that ends a line.
+  bool is_line_end(char c) const { return c == '\n' || (cr_ && c == '\r'); }
+  /// True for a character that separates tokens within a line.
+  bool is_blank(char c) const { return is_space(c) && !(cr_ && c == '\r'); }
+
+  /// Skips spaces and tabs (and '\r' unless it ends lines), not line ends.
   void skip_blanks() {
-    while (pos_ < text_.size() && is_space(text_[pos_])) ++pos_;
+    while (pos_ < text_.size() && is_blank(text_[pos_])) ++pos_;
   }
-  /// True at '\n' or end (after blanks).
+  /// True at a line end or the end (after blanks).
   bool at_line_end() {
     skip_blanks();
-    return pos_ >= text_.size() || text_[pos_] == '\n';
+    return pos_ >= text_.size() || is_line_end(text_[pos_]);
   }
-  /// Moves past the next '\n' (or to the end).
+  /// Moves past the next line end (or to the end).
   void next_line() {
-    while (pos_ < text_.size() && text_[pos_] != '\n') ++pos_;
+    while (pos_ < text_.size() && !is_line_end(text_[pos_])) ++pos_;
     if (pos_ < text_.size()) {
+      if (text_[pos_] == '\r' && pos_ + 1 < text_.size() && text_[pos_ + 1] == '\n') ++pos_;
       ++pos_;
       ++line_;
     }
@@ -55,7 +64,7 @@ class TextCursor {
   /// The rest of the current line, not consumed.
   std::string_view rest_of_line() const {
     std::size_t e = pos_;
-    while (e < text_.size() && text_[e] != '\n') ++e;
+    while (e < text_.size() && !is_line_end(text_[e])) ++e;
     return text_.substr(pos_, e - pos_);
   }
   /// The next blank-separated token on this line ("" at line end).
@@ -78,6 +87,7 @@ class TextCursor {
  private:
   std::string_view text_;
   std::string name_;
+  bool cr_ = false;
   std::size_t pos_ = 0;
   std::int64_t line_ = 1;
 };
@@ -92,15 +102,15 @@ inline std::string_view TextCursor::next_token(const TokenRules& rules) {
       next_line();
       continue;
     }
-    if (c == '\n') {
+    if (is_line_end(c)) {
       if (!rules.cross_lines) return {};
       next_line();
       continue;
     }
     if (rules.continuation && c == '\\') {
       std::size_t i = pos_ + 1;
-      while (i < text_.size() && is_space(text_[i])) ++i;
-      if (i >= text_.size() || text_[i] == '\n') {
+      while (i < text_.size() && is_blank(text_[i])) ++i;
+      if (i >= text_.size() || is_line_end(text_[i])) {
         pos_ = i;
         next_line();
         continue;

@@ -457,6 +457,62 @@ TEST(GltfErrors, DataUriShorterThanByteLengthIsTruncated) {
                [&] { parse_text(b.gltf(48)); });
 }
 
+TEST(GltfErrors, BadBase64InADataUriIsBadHeaderNamingTheBuffer) {
+  Builder b;
+  const int pos = b.positions(kTriangle);
+  b.mesh(json::array({Builder::primitive(pos)}));
+  json doc = json::parse(b.gltf());
+  std::string uri = doc["buffers"][0]["uri"];
+  const std::size_t data = uri.find(',') + 1;
+  uri[data + 5] = '!';  // same length, one character outside the alphabet
+  doc["buffers"][0]["uri"] = uri;
+  const Error e = expect_error(ErrorCode::BadHeader, "buffer 0: its data URI is not valid base64",
+                               [&] { parse_text(doc.dump()); });
+  EXPECT_NE(e.message().find("character 5"), std::string::npos) << e.message();
+  EXPECT_NE(e.message().find("'!'"), std::string::npos) << e.message();
+  uri[data + 5] = 'A';
+  doc["buffers"][0]["uri"] = uri + "===";
+  expect_error(ErrorCode::BadHeader, "buffer 0: its data URI is not valid base64",
+               [&] { parse_text(doc.dump()); });
+}
+
+TEST(GltfErrors, NodeInstancesAreBoundedBeforeAnythingIsDecoded) {
+  // One triangle drawn by five nodes: five copies, five triangles, fifteen vertices.
+  Builder b;
+  const int pos = b.positions(kTriangle);
+  b.mesh(json::array({Builder::primitive(pos)}));
+  for (int i = 0; i < 4; ++i) b.doc["nodes"].push_back({{"mesh", 0}});
+  const std::string text = b.gltf();
+  EXPECT_EQ(parse_text(text).face_count(), 5);
+  ReadOptions faces;
+  faces.max_faces = 4;
+  const Error e = expect_error(ErrorCode::TooLarge, "5 node(s) with a mesh",
+                               [&] { parse_soup(text, Format::Gltf, "t.gltf", faces); });
+  EXPECT_NE(e.message().find("5 triangles in all, over the limit of 4 faces (--max-faces)"),
+            std::string::npos)
+      << e.message();
+  ReadOptions vertices;
+  vertices.max_vertices = 14;
+  expect_error(ErrorCode::TooLarge, "15 vertices in all, over the limit of 14",
+               [&] { parse_soup(text, Format::Gltf, "t.gltf", vertices); });
+  ReadOptions corners;
+  corners.max_corners = 14;
+  expect_error(ErrorCode::TooLarge, "15 face corners in all, over the limit of 14",
+               [&] { parse_soup(text, Format::Gltf, "t.gltf", corners); });
+}
+
+TEST(GltfErrors, ManyInstancesOfABigMeshFailFast) {
+  // 2000 nodes drawing one mesh whose accessors claim 2^24 triangles (the data is never
+  // decoded): refused from the counts alone, before any allocation for the copies.
+  Builder b;
+  const int pos = b.positions(kTriangle);
+  const int idx =
+      b.accessor(b.view(std::string(12, '\0')), kUint, 3 * (std::size_t{1} << 24), "SCALAR");
+  b.mesh(json::array({Builder::primitive(pos, idx)}));
+  for (int i = 1; i < 2000; ++i) b.doc["nodes"].push_back({{"mesh", 0}});
+  expect_error(ErrorCode::TooLarge, "2000 node(s) with a mesh", [&] { parse_text(b.gltf()); });
+}
+
 TEST(GltfErrors, NoTrianglesIsEmpty) {
   Builder b;
   const int pos = b.positions(kTriangle);

@@ -353,6 +353,33 @@ std::size_t base64_decoded_size(std::string_view text) {
   return n / 4 * 3 + (n % 4 == 3 ? 2 : n % 4 == 2 ? 1 : 0);
 }
 
+/// What is wrong with a base64 text ("" when nothing): a character outside the alphabet, '='
+/// padding that is not at the end or longer than 2, or a length that no base64 text has.
+std::string base64_problem(std::string_view text) {
+  const auto in_alphabet = [](char c) {
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '+' ||
+           c == '/';
+  };
+  std::size_t n = text.size();
+  std::size_t pad = 0;
+  while (n > 0 && text[n - 1] == '=') {
+    --n;
+    ++pad;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!in_alphabet(text[i])) {
+      return "character " + std::to_string(i) + " of the base64 data is " +
+             quote_token(text.substr(i, 1)) + ", which is not base64";
+    }
+  }
+  if (pad > 2) return "the base64 data ends in " + std::to_string(pad) + " '=' (at most 2)";
+  if (n % 4 == 1) {
+    return "the base64 data has " + std::to_string(n) +
+           " characters before its padding, which no base64 text has (4k + 1)";
+  }
+  return "";
+}
+
 /// A URI with its %XX escapes decoded (as tinygltf does before it opens a file).
 std::string percent_decode(const std::string& uri) {
   std::string out;
@@ -451,7 +478,12 @@ void check_external_uri(const std::string& uri, const std::string& base_dir,
             uri.compare(comma >= 7 ? comma - 7 : 0, 7, ";base64") != 0) {
           throw Error(ErrorCode::BadHeader, label + ": the data URI is not base64", where);
         }
-        const std::size_t have = base64_decoded_size(std::string_view(uri).substr(comma + 1));
+        const std::string_view data = std::string_view(uri).substr(comma + 1);
+        if (const std::string problem = base64_problem(data); !problem.empty()) {
+          throw Error(ErrorCode::BadHeader,
+                      label + ": its data URI is not valid base64: " + problem, where);
+        }
+        const std::size_t have = base64_decoded_size(data);
         if (have < want) {
           throw Error(ErrorCode::Truncated,
                       label + " has byteLength " + std::to_string(want) +
@@ -778,6 +810,90 @@ void grow(std::vector<T>& v, std::size_t size) {
   if (v.capacity() < size) v.reserve(std::max(size, 2 * v.capacity()));
 }
 
+/// The triangles and vertices a mesh adds each time a node draws it, from its accessors' counts
+/// (nothing decoded; an accessor that does not exist counts 0, for the reader to refuse).
+struct MeshSize {
+  std::uint64_t triangles = 0, vertices = 0;
+};
+MeshSize mesh_size(const tinygltf::Model& model, int mesh_index) {
+  MeshSize size;
+  const auto count_of = [&](int accessor) -> std::uint64_t {
+    if (accessor < 0 || static_cast<std::size_t>(accessor) >= model.accessors.size()) return 0;
+    return model.accessors[static_cast<std::size_t>(accessor)].count;
+  };
+  for (const tinygltf::Primitive& prim :
+       model.meshes[static_cast<std::size_t>(mesh_index)].primitives) {
+    const int mode = prim.mode;
+    if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
+        mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+      continue;
+    }
+    const auto pos = prim.attributes.find("POSITION");
+    const std::uint64_t nv = pos == prim.attributes.end() ? 0 : count_of(pos->second);
+    const std::uint64_t n = prim.indices >= 0 ? count_of(prim.indices) : nv;
+    size.vertices += nv;
+    size.triangles += mode == TINYGLTF_MODE_TRIANGLES ? n / 3 : n >= 3 ? n - 2 : 0;
+  }
+  return size;
+}
+
+/// a + b, or UINT64_MAX when that overflows.
+std::uint64_t saturating_add(std::uint64_t a, std::uint64_t b) {
+  return a > UINT64_MAX - b ? UINT64_MAX : a + b;
+}
+
+/// Refuses a scene that draws a mesh at several nodes (each a copy of the mesh) whose nodes add
+/// up to more triangles, corners or vertices than the limits, before any accessor is decoded: a
+/// small file can draw one mesh at hundreds of thousands of nodes. `instance_meshes` holds the
+/// mesh of each node that has one.
+/// \throw Error(TooLarge) naming the node count and the totals.
+void check_instanced_size(const tinygltf::Model& model, const std::vector<int>& instance_meshes,
+                          const std::string& name, const ReadOptions& options) {
+  std::vector<MeshSize> sizes(model.meshes.size());
+  std::vector<char> known(model.meshes.size(), 0);
+  std::uint64_t triangles = 0, vertices = 0;
+  bool copies = false;  // some mesh drawn by two nodes or more
+  for (const int m : instance_meshes) {
+    const auto i = static_cast<std::size_t>(m);
+    if (!known[i]) {
+      sizes[i] = mesh_size(model, m);
+      known[i] = 1;
+    } else {
+      copies = true;
+    }
+    triangles = saturating_add(triangles, sizes[i].triangles);
+    vertices = saturating_add(vertices, sizes[i].vertices);
+  }
+  // Without copies the elements are those of the file's own accessors, which the reader bounds
+  // one by one as it decodes them (with messages naming the accessor).
+  if (!copies) return;
+  const std::string scene = "glTF: the scene's " + std::to_string(instance_meshes.size()) +
+                            " node(s) with a mesh (a mesh counts once per node that draws it) "
+                            "hold ";
+  const auto over = [](std::uint64_t total, std::int64_t limit) {
+    return limit >= 0 && total > static_cast<std::uint64_t>(limit);
+  };
+  if (over(triangles, options.max_faces)) {
+    throw Error(ErrorCode::TooLarge,
+                scene + std::to_string(triangles) + " triangles in all, over the limit of " +
+                    std::to_string(options.max_faces) + " faces (--max-faces)",
+                Location{name});
+  }
+  if (triangles <= UINT64_MAX / 3 && over(3 * triangles, options.max_corners)) {
+    throw Error(ErrorCode::TooLarge,
+                scene + std::to_string(3 * triangles) + " face corners in all, over the limit of " +
+                    std::to_string(options.max_corners) + " corners",
+                Location{name});
+  }
+  const std::int64_t max_v = std::min<std::int64_t>(options.max_vertices, INT32_MAX);
+  if (over(vertices, max_v)) {
+    throw Error(ErrorCode::TooLarge,
+                scene + std::to_string(vertices) + " vertices in all, over the limit of " +
+                    std::to_string(max_v) + " vertices (--max-vertices)",
+                Location{name});
+  }
+}
+
 /// One primitive, with its world transform, appended to the soup.
 struct PrimitiveReader {
   const ReadContext& ctx;
@@ -945,10 +1061,22 @@ PolygonSoup parse_gltf(std::string_view bytes, bool binary, const std::string& n
   check_asset_version(model.asset.version, kind, name);
   // The file callbacks kept every read inside base_dir; an absolute URI is refused even when the
   // file it names from there exists.
+  // tinygltf also stops decoding base64 at the first '=' and ignores what follows: a data URI
+  // that is not valid base64 throughout is refused here.
   for (std::size_t i = 0; i < model.buffers.size(); ++i) {
     const std::string& uri = model.buffers[i].uri;
-    if (!uri.empty() && uri.compare(0, 5, "data:") != 0) {
-      check_external_uri(uri, base_dir, kind + ": buffer " + std::to_string(i), Location{name});
+    const std::string label = kind + ": buffer " + std::to_string(i);
+    if (uri.compare(0, 5, "data:") == 0) {
+      const auto comma = uri.find(',');
+      const std::string problem = comma == std::string::npos
+                                      ? "it has no ','"
+                                      : base64_problem(std::string_view(uri).substr(comma + 1));
+      if (!problem.empty()) {
+        throw Error(ErrorCode::BadHeader, label + ": its data URI is not valid base64: " + problem,
+                    Location{name});
+      }
+    } else if (!uri.empty()) {
+      check_external_uri(uri, base_dir, label, Location{name});
     }
   }
 
@@ -999,6 +1127,12 @@ PolygonSoup parse_gltf(std::string_view bytes, bool binary, const std::string& n
     Eigen::Matrix4d parent;
     bool parent_identity;
   };
+  struct Instance {
+    int mesh;
+    Eigen::Matrix4d world;
+    bool identity;
+  };
+  std::vector<Instance> instances;  // the nodes with a mesh, in the order they are read
   std::vector<char> visited(node_count, 0);
   std::vector<Item> stack;
   for (auto it = roots.rbegin(); it != roots.rend(); ++it) {
@@ -1034,13 +1168,23 @@ PolygonSoup parse_gltf(std::string_view bytes, bool binary, const std::string& n
                         std::to_string(model.meshes.size()) + " meshes)",
                     Location{name});
       }
-      const auto& mesh = model.meshes[static_cast<std::size_t>(node.mesh)];
-      for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
-        reader.add(node.mesh, static_cast<int>(p), world, identity);
-      }
+      instances.push_back({node.mesh, world, identity});
     }
     for (auto it = node.children.rbegin(); it != node.children.rend(); ++it) {
       stack.push_back({*it, world, identity});
+    }
+  }
+  // Every instance copies its mesh: bound the whole scene by the limits before decoding any.
+  {
+    std::vector<int> meshes;
+    meshes.reserve(instances.size());
+    for (const Instance& in : instances) meshes.push_back(in.mesh);
+    check_instanced_size(model, meshes, name, options);
+  }
+  for (const Instance& in : instances) {
+    const auto& mesh = model.meshes[static_cast<std::size_t>(in.mesh)];
+    for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
+      reader.add(in.mesh, static_cast<int>(p), in.world, in.identity);
     }
   }
 

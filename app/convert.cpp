@@ -4,12 +4,14 @@
 #include "commands.h"
 #include "describe.h"
 #include "exit_codes.h"
+#include "report_file.h"
 
 namespace spheremorph::cli {
 
 int run_convert(const ConvertArgs& args, const ReadOptions& read, const Log& log) {
   const Format out_format = writable_format(args.output, log);
   if (out_format == Format::Unknown) return kUsage;
+  if (const int code = check_outputs({args.output}, "", log); code != kOk) return code;
   PolygonSoup soup;
   if (!read_input(args.input, read, log, soup)) return kUnreadable;
   const PrepareResult prepared = prepare(soup);

@@ -24,6 +24,7 @@ int run_features(const FeaturesArgs& args, const ReadOptions& read, const Log& l
     log.error(args.output + ": features writes .ply (per-vertex concavity, region and colour)");
     return kUsage;
   }
+  if (const int code = check_outputs({args.output, args.json}, "", log); code != kOk) return code;
   const Clock::time_point t_start = Clock::now();
   PolygonSoup soup;
   if (!read_input(args.input, read, log, soup)) return kUnreadable;
@@ -59,8 +60,10 @@ int run_features(const FeaturesArgs& args, const ReadOptions& read, const Log& l
     return exit_code_for(e.code());
   }
   try {
-    write_file_atomically(args.output, ply);
-    if (!args.json.empty()) write_file_atomically(args.json, json);
+    StagedOutputs out;  // both or neither
+    out.stage(args.output, ply);
+    if (!args.json.empty()) out.stage(args.json, json);
+    out.commit();
   } catch (const Error& e) {
     log.error(e.what());
     return kWriteFailed;

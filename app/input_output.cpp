@@ -2,7 +2,9 @@
 #include "commands.h"
 #include "describe.h"
 #include "exit_codes.h"
+#include "report_file.h"
 #include "spheremorph/io/io.h"
+#include "spheremorph/io/output_files.h"
 
 namespace spheremorph::cli {
 
@@ -19,8 +21,16 @@ bool read_input(const std::string& path, const ReadOptions& read, const Log& log
 
 int write_result(const std::string& path, const PrepareResult& prepared, Format format,
                  const Log& log) {
+  return write_result_and_report(path, prepared, format, log, "", Json(nullptr));
+}
+
+int write_result_and_report(const std::string& path, const PrepareResult& prepared, Format format,
+                            const Log& log, const std::string& report_path, const Json& report) {
   try {
-    write_mesh(path, to_mesh(prepared.soup), format);
+    StagedOutputs out;
+    stage_mesh(out, path, to_mesh(prepared.soup), format);
+    if (!report_path.empty()) out.stage(report_path, report_text(report));
+    out.commit();
   } catch (const Error& e) {
     log.error(e.what());
     return e.code() == ErrorCode::Internal ? kInternal : kWriteFailed;

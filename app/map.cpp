@@ -1,8 +1,9 @@
 // spheremorph map IN -o OUT [--init NAME] [--objective NAME] [--max-iterations N] [--report R]
 //
 // Read, the lossless fixes, map_to_sphere, write OUT = the prepared faces with the unit vectors
-// as positions. OUT is written only for a certified map; the report (when asked for) is written
-// in every case after the input was read, so a failed run leaves its reason on disk.
+// as positions. Both paths are checked before any work. OUT is written only for a certified map,
+// together with the report (both or neither); a failed run writes the report alone (when asked
+// for, once the input was read), so it leaves its reason on disk.
 #include <memory>
 #include <string>
 
@@ -14,6 +15,7 @@
 #include "progress.h"
 #include "report_file.h"
 #include "spheremorph/io/io.h"
+#include "spheremorph/io/output_files.h"
 #include "spheremorph/report/sphere_map_json.h"
 #include "spheremorph/sphere/sphere_map.h"
 
@@ -61,6 +63,7 @@ int run_map(const MapArgs& args, const ReadOptions& read, const Log& log) {
   if (!parse_map_options(args.init, args.objective, args.max_iterations, log, options)) {
     return kUsage;
   }
+  if (const int code = check_outputs({args.output, args.report}, "", log); code != kOk) return code;
   auto progress = std::make_shared<ProgressPrinter>(!log.quiet, "map");
   options.progress = [progress](const std::string& stage, double fraction,
                                 const std::string& note) { (*progress)(stage, fraction, note); };
@@ -106,25 +109,28 @@ int run_map(const MapArgs& args, const ReadOptions& read, const Log& log) {
     return code == kNotUsable || code == kUsage ? kMapFailed : code;
   }
 
+  // OUT and the report are staged and renamed into place together: both or neither.
   t0 = Clock::now();
   try {
-    write_mesh(args.output, Mesh{map.S, mesh.F}, out_format);
+    StagedOutputs out;
+    stage_mesh(out, args.output, Mesh{map.S, mesh.F}, out_format);
+    sec.write = seconds_since(t0);
+    sec.total = seconds_since(t_start);
+    if (!args.report.empty()) {
+      out.stage(args.report,
+                report_text(report_object(args.input, &args.output, sphere_map_json(map, options),
+                                          sec, prepared.fixes)));
+    }
+    out.commit();
   } catch (const Error& e) {
-    log.error(e.what());
+    log.error(e.what() + std::string("; ") + args.output + " not written");
+    sec.write = -1;
     sec.total = seconds_since(t_start);
     write_report(
         args.report,
         report_object(args.input, nullptr, sphere_map_json(map, options), sec, prepared.fixes),
         log);
     return e.code() == ErrorCode::Internal ? kInternal : kWriteFailed;
-  }
-  sec.write = seconds_since(t0);
-  sec.total = seconds_since(t_start);
-  if (!write_report(args.report,
-                    report_object(args.input, &args.output, sphere_map_json(map, options), sec,
-                                  prepared.fixes),
-                    log)) {
-    return kWriteFailed;
   }
 
   const SphereMapStats& s = map.stats;

@@ -2,11 +2,14 @@
 //                    [--max-faces N] [--init NAME] [--objective NAME] [--max-iterations N]
 //
 // Read both, the lossless fixes, morph_meshes (map A, map B, overlay, invariant checks), then
-// the frames and the .glb. Every file is written atomically and the .glb last, so a failed run
-// leaves no morph behind; the report (when asked for) is written in every case once both inputs
-// were read, so a failed run leaves its reason on disk.
+// the frames and the .glb. Every output path is checked before any work; the frames, the .glb
+// and the report are staged beside their destinations and renamed into place together, so a
+// failed run leaves no morph, no frame and no frames folder behind; the report (when asked
+// for) is written in every case once both inputs were read, so a failed run leaves its reason
+// on disk.
 #include "spheremorph/morph/morph.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 #include <new>
@@ -22,6 +25,7 @@
 #include "progress.h"
 #include "report_file.h"
 #include "spheremorph/io/io.h"
+#include "spheremorph/io/output_files.h"
 #include "spheremorph/morph/frame_figures.h"
 #include "spheremorph/morph/interpolate.h"
 #include "spheremorph/morph/interpolate_arap.h"
@@ -225,6 +229,11 @@ bool usage_ok(const MorphArgs& args, const Log& log) {
       log.error("--frames N needs N >= 2 (t = 0 and t = 1 are both written)");
       return false;
     }
+    if (args.frames > FramesBudget{}.max_count) {
+      log.error("--frames " + std::to_string(args.frames) + ": at most " +
+                std::to_string(FramesBudget{}.max_count) + " frames are written");
+      return false;
+    }
   }
   if (args.max_faces < 0) {
     log.error("--max-faces must be >= 0 (0: no budget)");
@@ -299,6 +308,11 @@ int run_morph(const MorphArgs& args, const ReadOptions& read, const Log& log) {
   if (!args.landmarks.empty() && !read_landmarks(args.landmarks, log, landmark_lines)) {
     return kUsage;
   }
+  if (const int code =
+          check_outputs({args.output, args.report}, args.frames > 0 ? args.frames_dir : "", log);
+      code != kOk) {
+    return code;
+  }
   auto printer = std::make_shared<ProgressPrinter>(!log.quiet, "morph");
   options.progress = [printer](const std::string& stage, double fraction, const std::string& note) {
     (*printer)(stage, fraction, note);
@@ -339,6 +353,17 @@ int run_morph(const MorphArgs& args, const ReadOptions& read, const Log& log) {
   }
   const Mesh A = to_mesh(prepared_a.soup);
   const Mesh B = to_mesh(prepared_b.soup);
+  if (args.frames > 0) {
+    // The merged mesh has at least the vertices and faces of each input: frames over the budget
+    // at those counts are over it whatever the overlay gives, so they are refused before it.
+    try {
+      check_frames_size(std::max(A.V.rows(), B.V.rows()), std::max(A.F.rows(), B.F.rows()),
+                        args.frames);
+    } catch (const Error& e) {
+      log.error(e.what() + std::string("; ") + args.output + " not written");
+      return fail(report, Stage::Export, e, kUsage, log, t_start);
+    }
+  }
   if (!landmark_pairs(args.landmarks, landmark_lines, prepared_a.soup, prepared_b.soup,
                       soup_a.vertex_count(), soup_b.vertex_count(), log,
                       options.feature_map.landmarks)) {
@@ -367,8 +392,10 @@ int run_morph(const MorphArgs& args, const ReadOptions& read, const Log& log) {
   if (args.aligned)
     morph.overlay.merged.PB = morph.features.refined_b_to_a.apply(morph.overlay.merged.PB);
 
-  // Frames first, the .glb last: a failed export never leaves a .glb that looks complete.
+  // Everything is made and staged beside its destination first, then renamed into place
+  // together: a failed export leaves no frame, no .glb and no frames folder behind.
   t0 = Clock::now();
+  StagedOutputs out;
   try {
     const MergedMesh& merged = morph.overlay.merged;
     const InterpolationMode mode = *kInterpolationNames.parse(args.interpolation);
@@ -389,21 +416,30 @@ int run_morph(const MorphArgs& args, const ReadOptions& read, const Log& log) {
         glb.inbetweens.empty() ? 0.0 : seconds_since(t_frames) / glb.inbetweens.size();
     report.interpolation =
         interpolation_json(args, *interpolator, merged, seconds_setup, seconds_frame);
+    const std::vector<unsigned char> glb_bytes = encode_morph_glb(merged, glb);
     if (args.frames > 0) {
       report.frames =
-          write_frames_obj(args.frames_dir, std::filesystem::path(args.output).stem().string(),
+          stage_frames_obj(out, args.frames_dir, std::filesystem::path(args.output).stem().string(),
                            merged, *interpolator, args.frames);
     }
-    write_morph_glb(args.output, merged, glb);
+    out.stage(args.output,
+              std::string_view(reinterpret_cast<const char*>(glb_bytes.data()), glb_bytes.size()));
+    report.written = true;
+    report.sec.export_ = seconds_since(t0);
+    report.sec.total = seconds_since(t_start);
+    if (!args.report.empty()) out.stage(args.report, report_text(report_json(report)));
+    out.commit();
   } catch (const Error& e) {
+    out.discard();
+    report.written = false;
+    report.frames.clear();
+    report.sec.export_ = -1;
     log.error(e.what() + std::string("; ") + args.output + " not written");
-    const int code = e.code() == ErrorCode::Io ? kWriteFailed : kInternal;
+    const int code = e.code() == ErrorCode::Io         ? kWriteFailed
+                     : e.code() == ErrorCode::TooLarge ? kUsage
+                                                       : kInternal;
     return fail(report, Stage::Export, e, code, log, t_start);
   }
-  report.written = true;
-  report.sec.export_ = seconds_since(t0);
-  report.sec.total = seconds_since(t_start);
-  if (!write_report(args.report, report_json(report), log)) return kWriteFailed;
 
   print_details_of(morph, log);
   warn_unmet_landmarks(args.landmarks, landmark_lines, morph.features, log);

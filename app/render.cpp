@@ -3,8 +3,8 @@
 //
 // Reads IN (a morph .glb, or any mesh or sphere map), draws it off-screen (render/render.h) and
 // writes one picture (.png), K pictures side by side (.png with --sheet K), or an animation (.gif
-// in-process, .mp4 through ffmpeg). Everything is drawn before anything is written, and each file
-// is written atomically, so a failure leaves no file.
+// in-process, .mp4 through ffmpeg). OUT's path is checked before any work; everything is drawn
+// before anything is written, and each file is written atomically, so a failure leaves no file.
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -15,6 +15,7 @@
 #include "exit_codes.h"
 #include "numbers.h"
 #include "progress.h"
+#include "report_file.h"
 #include "spheremorph/features/features.h"
 #include "spheremorph/io/io.h"
 #include "spheremorph/render/image_files.h"
@@ -92,6 +93,7 @@ int run_render(const RenderArgs& args, const ReadOptions& read, const Log& log) 
     log.error(args.output + ": render writes .png, .gif or .mp4");
     return kUsage;
   }
+  if (const int code = check_outputs({args.output}, "", log); code != kOk) return code;
   RenderOptions options;
   if (!parse_size(args.size, options.width, options.height)) {
     log.error("--size " + args.size + ": expected WxH, each from 1 to 8192 (e.g. 512x512)");

@@ -276,6 +276,41 @@ TEST(CliMap, UsageErrorsExit4AndWriteNothing) {
   }
 }
 
+TEST(CliMap, UnwritableReportExits3BeforeAnyWorkAndWritesNoOutput) {
+  const std::string in = shared_mesh("spot_small.obj");
+  const std::string out = tmp("no_report.obj");
+  const std::string report = tmp("no-such-dir") + "/r.json";
+  const CliRun r = run_cli("map " + q(in) + " -o " + q(out) + " --report " + q(report), true);
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find(report), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("does not exist"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out));  // it used to be written before the report failed
+  // Checked before the input is read: a missing input is not even looked at.
+  EXPECT_EQ(
+      run_cli("map " + q(tmp("missing.obj")) + " -o " + q(out) + " --report " + q(report)).code, 3);
+  // An output that is a folder, or lies under a file.
+  const fs::path folder = temp_dir() / "a_folder.obj";
+  fs::create_directories(folder);
+  const CliRun f = run_cli("map " + q(in) + " -o " + q(folder.string()), true);
+  EXPECT_EQ(f.code, 3) << f.out;
+  EXPECT_NE(f.out.find("is a directory"), std::string::npos) << f.out;
+  const std::string file = write_temp("map_plain_file", "x");
+  EXPECT_EQ(run_cli("map " + q(in) + " -o " + q(file + "/m.obj")).code, 3);
+  EXPECT_EQ(read_file(file), "x");
+}
+
+TEST(CliMap, OutputAndReportAreWrittenTogether) {
+  const std::string in = shared_mesh("spot_small.obj");
+  const std::string out = tmp("together.obj"), report = tmp("together.json");
+  ASSERT_EQ(run_cli("map " + q(in) + " -o " + q(out) + " --report " + q(report)).code, 0);
+  EXPECT_TRUE(fs::exists(out));
+  EXPECT_EQ(read_json(report)["output"], out);
+  // No temporary file is left beside them.
+  for (const auto& e : fs::directory_iterator(temp_dir())) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+  }
+}
+
 TEST(CliMap, UnreadableInputExits2) {
   const std::string out = tmp("unreadable.obj");
   EXPECT_EQ(run_cli("map " + q(tmp("does-not-exist.obj")) + " -o " + q(out)).code, 2);

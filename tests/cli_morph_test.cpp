@@ -373,20 +373,73 @@ TEST(CliMorph, QuietPrintsNothingAndTheSummaryNamesTheFigures) {
 }
 
 // A failed export is exit 3 and leaves no .glb: the frames go first, the .glb last.
-TEST(CliMorph, UnwritableOutputsExit3AndLeaveNoGlb) {
+TEST(CliMorph, UnwritableOutputsExit3BeforeAnyWorkAndLeaveNothing) {
+  // Every output's path is checked before the inputs are read: a missing input is not even
+  // looked at (exit 3, not 2), and nothing is written, not even the report.
+  const std::string missing_input = tmp("no-such-input.obj");
   const std::string report = tmp("unwritable.json");
+  const std::string out = tmp("unwritable.glb");
   const std::string missing_dir = tmp("no-such-dir") + "/x.glb";
-  EXPECT_EQ(run_cli(morph_args(kA, kB, missing_dir) + " --report " + q(report)).code, 3);
+  const CliRun glb =
+      run_cli(morph_args(missing_input, kB, missing_dir) + " --report " + q(report), true);
+  EXPECT_EQ(glb.code, 3) << glb.out;
+  EXPECT_NE(glb.out.find("does not exist"), std::string::npos) << glb.out;
   EXPECT_FALSE(fs::exists(missing_dir));
-  const json j = read_json(report);
-  EXPECT_EQ(j["failed_stage"], "export");
-  EXPECT_EQ(j["failure_code"], "IO");
-  EXPECT_TRUE(j["output"].is_null());
-  EXPECT_EQ(j["invariants"]["ok"], true);  // the morph itself was made
+  EXPECT_FALSE(fs::exists(report));
 
-  // The frames folder is a file: the frames fail, and the .glb is not written either.
-  const std::string not_a_dir = write_temp("frames_is_a_file", "x");
-  const std::string out = tmp("unwritable_frames.glb");
-  EXPECT_EQ(run_cli(morph_args(kA, kB, out) + " --frames 3 --frames-dir " + q(not_a_dir)).code, 3);
+  // The report's folder is missing: the .glb is not written (it used to be).
+  const std::string bad_report = tmp("no-such-report-dir") + "/r.json";
+  const CliRun r = run_cli(morph_args(kA, kB, out) + " --report " + q(bad_report), true);
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find(bad_report), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(out));
+
+  // The frames folder is a file, or lies under one: no frame, no .glb, no folder made.
+  const std::string not_a_dir = write_temp("frames_is_a_file", "x");
+  for (const std::string& dir : {not_a_dir, not_a_dir + "/sub"}) {
+    EXPECT_EQ(run_cli(morph_args(kA, kB, out) + " --frames 3 --frames-dir " + q(dir)).code, 3)
+        << dir;
+    EXPECT_FALSE(fs::exists(out)) << dir;
+  }
+  EXPECT_EQ(read_file(not_a_dir), "x");
+
+  // With a frames folder to make and an unwritable report, the folder is not made.
+  const std::string frames_dir = tmp("frames_never_made");
+  EXPECT_EQ(run_cli(morph_args(kA, kB, out) + " --frames 3 --frames-dir " + q(frames_dir) +
+                    " --report " + q(bad_report))
+                .code,
+            3);
+  EXPECT_FALSE(fs::exists(frames_dir));
+  EXPECT_FALSE(fs::exists(out));
+
+  // -o and --report on one file would overwrite each other: a usage error.
+  const CliRun same = run_cli(morph_args(kA, kB, out) + " --report " + q(out), true);
+  EXPECT_EQ(same.code, 4) << same.out;
+  EXPECT_NE(same.out.find("the same file"), std::string::npos) << same.out;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(CliMorph, FramesOverTheCapAreRefusedBeforeAnyWork) {
+  const std::string out = tmp("many_frames.glb");
+  const std::string dir = tmp("many_frames");
+  for (const char* n : {"1000000000", "100000000", "10001"}) {
+    const CliRun r =
+        run_cli(morph_args(kA, kB, out) + " --frames " + n + " --frames-dir " + q(dir), true);
+    EXPECT_EQ(r.code, 4) << n << r.out;
+    EXPECT_NE(r.out.find("at most 10000 frames"), std::string::npos) << r.out;
+    EXPECT_FALSE(fs::exists(dir)) << n;
+    EXPECT_FALSE(fs::exists(out)) << n;
+  }
+}
+
+TEST(CliMorph, OutputOnASymlinkWritesThroughTheLink) {
+  const fs::path dir = temp_dir() / "morph_symlink";
+  fs::create_directories(dir / "real");
+  const std::string target = (dir / "real" / "m.glb").string();
+  write_temp("morph_symlink/real/m.glb", "old");
+  fs::create_symlink("real/m.glb", dir / "link.glb");
+  ASSERT_EQ(run_cli(morph_args(kA, kB, (dir / "link.glb").string()) + " --features off").code, 0);
+  EXPECT_TRUE(fs::is_symlink(dir / "link.glb"));
+  EXPECT_GT(fs::file_size(target), 1000u);
+  EXPECT_EQ(read_morph_glb((dir / "link.glb").string()).F.rows(), read_morph_glb(target).F.rows());
 }

@@ -138,6 +138,11 @@ TEST(CliRender, BadCommandLinesAndInputsFailCleanly) {
   // A missing input is unreadable; a folder that does not exist cannot be written.
   EXPECT_EQ(run_cli("render " + q(tmp("absent.glb")) + " -o " + q(out)).code, 2);
   EXPECT_EQ(run_cli("render " + q(morph_glb()) + " -o " + q(tmp("no/such/dir/x.png"))).code, 3);
+  // That is found before anything is read or drawn: a missing input is not even looked at.
+  const CliRun early =
+      run_cli("render " + q(tmp("absent.glb")) + " -o " + q(tmp("no/x.png")), true);
+  EXPECT_EQ(early.code, 3) << early.out;
+  EXPECT_NE(early.out.find("does not exist"), std::string::npos) << early.out;
   EXPECT_FALSE(fs::exists(out));
   EXPECT_FALSE(fs::exists(tmp("x.jpg")));
   EXPECT_FALSE(fs::exists(tmp("m.gif")));

@@ -1,5 +1,6 @@
 // End-to-end tests of the spheremorph command: exit codes, --help, --json, no partial outputs.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -213,6 +214,67 @@ TEST(Cli, WriteFailureExit3) {
       run_cli("convert " + q(shared_mesh("bunny.obj")) + " /proc/spheremorph-cannot-write.obj")
           .code,
       3);
+}
+
+TEST(Cli, AFifoOrADeviceAsInputIsRefusedWithoutBlocking) {
+  const std::string fifo = (temp_dir() / "input_pipe.obj").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  // A reader blocked in open() would be killed by `timeout` (exit 124).
+  const CliRun r = spheremorph::test::run_shell("timeout 20 " + spheremorph::test::cli_path() +
+                                                " check " + q(fifo) + " 2>&1");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("FIFO"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(fifo), std::string::npos) << r.out;
+  const CliRun z = run_cli("convert /dev/zero " + q((temp_dir() / "zero.ply").string()), true);
+  EXPECT_EQ(z.code, 2) << z.out;
+  EXPECT_NE(z.out.find("character device"), std::string::npos) << z.out;
+  EXPECT_EQ(z.out.find("empty"), std::string::npos) << z.out;
+}
+
+TEST(Cli, RepairWithAnUnwritableReportWritesNothing) {
+  const std::string out = (temp_dir() / "unwritten_repair.obj").string();
+  const std::string report = (temp_dir() / "no-such-dir" / "r.json").string();
+  const CliRun r = run_cli(
+      "repair " + q(shared_mesh("capsule.obj")) + " -o " + q(out) + " --report " + q(report), true);
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("does not exist"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out));
+  // Both writable: both written, the report naming the output.
+  const std::string good_report = (temp_dir() / "repair_report.json").string();
+  ASSERT_EQ(run_cli("repair " + q(shared_mesh("capsule.obj")) + " -o " + q(out) + " --report " +
+                    q(good_report))
+                .code,
+            0);
+  EXPECT_TRUE(fs::exists(out));
+  EXPECT_NE(spheremorph::read_file(good_report).find(out), std::string::npos);
+}
+
+TEST(Cli, FeaturesWithAnUnwritableJsonWritesNoPly) {
+  const std::string out = (temp_dir() / "unwritten_features.ply").string();
+  const std::string json = (temp_dir() / "no-such-dir" / "f.json").string();
+  const CliRun r = run_cli(
+      "features " + q(shared_mesh("spot_small.obj")) + " -o " + q(out) + " --json " + q(json),
+      true);
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Cli, ConvertOntoASymlinkWritesThroughIt) {
+  const fs::path dir = temp_dir() / "convert_symlink";
+  fs::create_directories(dir / "real");
+  write_temp("convert_symlink/real/mesh.ply", "old");
+  fs::create_symlink("real/mesh.ply", dir / "link.ply");
+  ASSERT_EQ(
+      run_cli("convert " + q(shared_mesh("bunny.obj")) + " " + q((dir / "link.ply").string())).code,
+      0);
+  EXPECT_TRUE(fs::is_symlink(dir / "link.ply"));
+  EXPECT_EQ(run_cli("check " + q((dir / "real" / "mesh.ply").string())).code, 0);
+  // A FIFO where the output goes is refused before reading (rename would replace it).
+  const std::string fifo = (dir / "out_pipe.ply").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const CliRun r = run_cli("convert " + q(shared_mesh("bunny.obj")) + " " + q(fifo), true);
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("FIFO"), std::string::npos) << r.out;
 }
 
 #ifdef SPHEREMORPH_ASSIMP_DIR

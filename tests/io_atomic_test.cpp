@@ -1,8 +1,12 @@
 // Tests of io.cpp's plumbing: atomic writes (no partial or temporary file survives a failure),
-// write_mesh's format choice, format_from_extension and sniff_format.
+// write_mesh's format choice, format_from_extension and sniff_format, reading only regular
+// files; and of output_files.h: output paths checked before the work, several outputs written
+// all or none, writes through symbolic links.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -12,6 +16,7 @@
 #include "helpers.h"
 #include "spheremorph/core/errors.h"
 #include "spheremorph/io/io.h"
+#include "spheremorph/io/output_files.h"
 
 namespace spheremorph {
 namespace {
@@ -194,11 +199,154 @@ TEST(ReadFile, MissingFileAndFolderAreIo) {
   expect_error(ErrorCode::Io, [&] { read_file(dir.string()); });
 }
 
+TEST(ReadFile, AFifoIsRefusedWithoutBlocking) {
+  const fs::path dir = fresh_dir("read_fifo");
+  const std::string fifo = (dir / "pipe.obj").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  // No writer ever opens the FIFO: a reader that opened it for a blocking read would wait
+  // forever, and the ctest timeout would end this test.
+  const std::string message = expect_error(ErrorCode::Io, [&] { read_file(fifo); });
+  EXPECT_NE(message.find("FIFO"), std::string::npos) << message;
+  EXPECT_NE(message.find(fifo), std::string::npos) << message;
+  const Error e = test::thrown_error([&] { read_soup(fifo); });
+  EXPECT_EQ(e.code(), ErrorCode::Io);
+}
+
+TEST(ReadFile, DevicesAndFoldersAreNamedByTheirKind) {
+  const fs::path dir = fresh_dir("read_kinds");
+  EXPECT_NE(expect_error(ErrorCode::Io, [&] { read_file("/dev/zero"); }).find("character device"),
+            std::string::npos);
+  const std::string from_soup = test::thrown_error([&] { read_soup("/dev/zero"); }).what();
+  EXPECT_NE(from_soup.find("character device"), std::string::npos) << from_soup;
+  EXPECT_EQ(from_soup.find("empty"), std::string::npos) << from_soup;
+  EXPECT_NE(expect_error(ErrorCode::Io, [&] { read_file(dir.string()); }).find("directory"),
+            std::string::npos);
+}
+
 TEST(ReadFile, OverTheLimitIsTooLarge) {
   const fs::path dir = fresh_dir("read_file_limit");
   write_file_atomically((dir / "big.obj").string(), std::string(101, 'x'));
   expect_error(ErrorCode::TooLarge, [&] { read_file((dir / "big.obj").string(), 100); });
   EXPECT_EQ(read_file((dir / "big.obj").string(), 101).size(), 101u);
+}
+
+// ---------------------------------------------------------------------------------------------
+// output_files.h: output paths checked before the work, outputs all or none, symbolic links
+// ---------------------------------------------------------------------------------------------
+
+/// The Error `f` throws, with its code checked and a part of its message.
+template <typename F>
+Error expect_io(const std::string& part, F&& f) {
+  const Error e = test::thrown_error(f);
+  EXPECT_EQ(e.code(), ErrorCode::Io) << e.what();
+  EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+  return e;
+}
+
+TEST(CheckOutputFile, AcceptsANewOrExistingFileAndLeavesNoProbe) {
+  const fs::path dir = fresh_dir("outputs_ok");
+  check_output_file((dir / "new.obj").string());
+  write_file_atomically((dir / "old.obj").string(), "x");
+  check_output_file((dir / "old.obj").string());
+  EXPECT_EQ(names_in(dir), std::vector<std::string>{"old.obj"});
+}
+
+TEST(CheckOutputFile, RefusesMissingFoldersFoldersAndSpecialFiles) {
+  const fs::path dir = fresh_dir("outputs_refused");
+  const std::string missing = (dir / "no_such_folder" / "r.json").string();
+  const Error e = expect_io("does not exist", [&] { check_output_file(missing); });
+  EXPECT_EQ(e.where().file, missing);
+  write_file_atomically((dir / "file").string(), "x");
+  expect_io("is not a folder", [&] { check_output_file((dir / "file" / "r.json").string()); });
+  expect_io("is a directory", [&] { check_output_file(dir.string()); });
+  const std::string fifo = (dir / "pipe.obj").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  expect_io("FIFO", [&] { check_output_file(fifo); });
+  expect_io("empty", [&] { check_output_file(""); });
+  expect_io("character device", [&] { check_output_file("/dev/null"); });
+}
+
+TEST(CheckOutputFolder, AnExistingOrCreatableFolderPassesAndNothingIsMade) {
+  const fs::path dir = fresh_dir("outputs_folder");
+  check_output_folder(dir.string());
+  check_output_folder((dir / "a" / "b").string());
+  EXPECT_TRUE(names_in(dir).empty());
+  write_file_atomically((dir / "file").string(), "x");
+  expect_io("not a folder", [&] { check_output_folder((dir / "file").string()); });
+  expect_io("not a folder", [&] { check_output_folder((dir / "file" / "sub").string()); });
+}
+
+TEST(StagedOutputs, NothingIsInPlaceBeforeCommitAndAllAfter) {
+  const fs::path dir = fresh_dir("outputs_commit");
+  write_file_atomically((dir / "b.txt").string(), "old");
+  {
+    StagedOutputs out;
+    out.stage((dir / "a.txt").string(), "A");
+    out.stage((dir / "b.txt").string(), "B");
+    EXPECT_FALSE(fs::exists(dir / "a.txt"));
+    EXPECT_EQ(read_file((dir / "b.txt").string()), "old");
+    EXPECT_EQ(out.paths().size(), 2u);
+    out.commit();
+  }
+  EXPECT_EQ(read_file((dir / "a.txt").string()), "A");
+  EXPECT_EQ(read_file((dir / "b.txt").string()), "B");
+  EXPECT_EQ(names_in(dir), (std::vector<std::string>{"a.txt", "b.txt"}));
+}
+
+TEST(StagedOutputs, WithoutCommitNothingIsLeftNotEvenTheFoldersItMade) {
+  const fs::path dir = fresh_dir("outputs_discard");
+  {
+    StagedOutputs out;
+    out.create_folder((dir / "frames" / "deep").string());
+    EXPECT_TRUE(fs::is_directory(dir / "frames" / "deep"));
+    out.stage((dir / "frames" / "deep" / "f_0.obj").string(), "0");
+    out.stage((dir / "m.glb").string(), "glb");
+  }  // destroyed: as after a failure
+  EXPECT_TRUE(names_in(dir).empty());
+}
+
+TEST(StagedOutputs, AFailedRenameUndoesTheOnesDoneAndRestoresReplacedFiles) {
+  const fs::path dir = fresh_dir("outputs_rollback");
+  write_file_atomically((dir / "old.txt").string(), "kept");
+  StagedOutputs out;
+  out.stage((dir / "new.txt").string(), "new");
+  out.stage((dir / "old.txt").string(), "replaced");
+  out.stage((dir / "last.txt").string(), "last");
+  // A folder appears where the last file goes: its rename fails after the first two.
+  fs::create_directory(dir / "last.txt");
+  expect_io("no output was changed", [&] { out.commit(); });
+  out.discard();
+  EXPECT_FALSE(fs::exists(dir / "new.txt"));
+  EXPECT_EQ(read_file((dir / "old.txt").string()), "kept");
+  EXPECT_EQ(names_in(dir), (std::vector<std::string>{"last.txt", "old.txt"}));
+}
+
+TEST(WriteThroughSymlinks, TheLinkStaysAndItsTargetIsReplaced) {
+  const fs::path dir = fresh_dir("outputs_symlink");
+  fs::create_directory(dir / "real");
+  write_file_atomically((dir / "real" / "mesh.obj").string(), "old");
+  fs::create_symlink("real/mesh.obj", dir / "link.obj");  // relative to the link's folder
+  fs::create_symlink("link.obj", dir / "link2.obj");      // a chain
+  EXPECT_EQ(write_target((dir / "link2.obj").string()), (dir / "real" / "mesh.obj").string());
+  check_output_file((dir / "link2.obj").string());
+  write_file_atomically((dir / "link2.obj").string(), "new");
+  EXPECT_TRUE(fs::is_symlink(dir / "link.obj"));
+  EXPECT_TRUE(fs::is_symlink(dir / "link2.obj"));
+  EXPECT_EQ(read_file((dir / "real" / "mesh.obj").string()), "new");
+  EXPECT_EQ(names_in(dir / "real"), std::vector<std::string>{"mesh.obj"});
+}
+
+TEST(WriteThroughSymlinks, ADanglingLinkCreatesItsTargetAndALoopIsRefused) {
+  const fs::path dir = fresh_dir("outputs_dangling");
+  fs::create_symlink("made.txt", dir / "link.txt");
+  write_file_atomically((dir / "link.txt").string(), "made");
+  EXPECT_TRUE(fs::is_symlink(dir / "link.txt"));
+  EXPECT_EQ(read_file((dir / "made.txt").string()), "made");
+  fs::create_symlink("loop_b", dir / "loop_a");
+  fs::create_symlink("loop_a", dir / "loop_b");
+  expect_io("symbolic links", [&] { check_output_file((dir / "loop_a").string()); });
+  fs::create_symlink("nowhere/x.txt", dir / "into_missing.txt");
+  expect_io("does not exist", [&] { check_output_file((dir / "into_missing.txt").string()); });
 }
 
 }  // namespace

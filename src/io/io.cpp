@@ -1,4 +1,4 @@
-// io.cpp: format detection, file reading and atomic writing; per-format work is in io_*.cpp.
+// io.cpp: format detection, file reading, and writing a mesh; per-format work is in io_*.cpp.
 #include "spheremorph/io/io.h"
 
 #include <fcntl.h>
@@ -6,15 +6,14 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 
 #include "io/readers.h"
 #include "spheremorph/core/errors.h"
+#include "spheremorph/io/output_files.h"
 
 namespace spheremorph {
 
@@ -102,28 +101,75 @@ Format sniff_format(std::string_view bytes) {
   return Format::Unknown;
 }
 
+const char* detail::file_kind(unsigned mode) {
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISFIFO(mode)) return "a FIFO (named pipe)";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a regular file";
+}
+
+namespace {
+
+/// Refuses what is not a regular file (a FIFO would block in open() and read forever, a device
+/// has no size), naming its kind.
+void require_regular(const struct stat& st, const std::string& path) {
+  if (S_ISREG(st.st_mode)) return;
+  throw Error(ErrorCode::Io,
+              std::string("is ") + detail::file_kind(st.st_mode) +
+                  ", not a regular file; only regular "
+                  "files are read",
+              Location{path});
+}
+
+}  // namespace
+
 std::string read_file(const std::string& path, std::uint64_t max_bytes) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    throw Error(ErrorCode::Io, "is a directory, not a mesh file", Location{path});
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+  // stat before open, so that a FIFO is refused without blocking; then open without blocking
+  // and check the descriptor again (the path may have changed in between).
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
     throw Error(ErrorCode::Io, std::string("cannot open: ") + std::strerror(errno), Location{path});
   }
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  if (size < 0) throw Error(ErrorCode::Io, "cannot determine the file size", Location{path});
-  if (static_cast<std::uint64_t>(size) > max_bytes) {
+  require_regular(st, path);
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    throw Error(ErrorCode::Io, std::string("cannot open: ") + std::strerror(errno), Location{path});
+  }
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  if (::fstat(fd, &st) != 0) {
+    throw Error(ErrorCode::Io,
+                std::string("cannot determine the file size: ") + std::strerror(errno),
+                Location{path});
+  }
+  require_regular(st, path);
+  const auto size = static_cast<std::uint64_t>(st.st_size);
+  if (size > max_bytes) {
     throw Error(ErrorCode::TooLarge,
                 "file has " + std::to_string(size) + " bytes, over the limit of " +
                     std::to_string(max_bytes),
                 Location{path});
   }
-  in.seekg(0, std::ios::beg);
   std::string data(static_cast<std::size_t>(size), '\0');
-  if (size > 0 && !in.read(data.data(), size)) {
-    throw Error(ErrorCode::Io, "read failed", Location{path});
+  std::size_t done = 0;
+  while (done < data.size()) {
+    const ssize_t r = ::read(fd, data.data() + done, data.size() - done);
+    if (r < 0 && errno == EINTR) continue;
+    if (r < 0) {
+      throw Error(ErrorCode::Io, std::string("read failed: ") + std::strerror(errno),
+                  Location{path});
+    }
+    if (r == 0) {
+      throw Error(ErrorCode::Io,
+                  "read failed: the file shrank while it was read (" + std::to_string(done) +
+                      " of " + std::to_string(size) + " bytes)",
+                  Location{path});
+    }
+    done += static_cast<std::size_t>(r);
   }
   return data;
 }
@@ -209,6 +255,12 @@ void write_mesh(const std::string& path, const Mesh& mesh, Format format) {
                 ".stl, .glb)",
                 Location{path});
   }
+  StagedOutputs out;
+  stage_mesh(out, path, mesh, format);
+  out.commit();
+}
+
+void stage_mesh(StagedOutputs& out, const std::string& path, const Mesh& mesh, Format format) {
   std::string bytes;
   try {
     bytes = encode_mesh(mesh, format);
@@ -216,58 +268,7 @@ void write_mesh(const std::string& path, const Mesh& mesh, Format format) {
     if (!e.where().file.empty()) throw;
     throw Error(e.code(), e.message(), Location{path});
   }
-  write_file_atomically(path, bytes);
-}
-
-namespace {
-
-// Creates a new file beside `target` with open(O_CREAT | O_EXCL, 0666), so that the process umask
-// applies as for any new file (mkstemp would force 0600, and reading the umask races with other
-// threads). The name is short and hidden: ".<stem>.tmp-<pid>-<n>", with the stem cut to keep the
-// whole name well under NAME_MAX.
-int create_temp_beside(const std::filesystem::path& target, std::string& tmp_path) {
-  static std::atomic<unsigned> counter{0};
-  const std::filesystem::path dir =
-      target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
-  const std::string stem = target.filename().string().substr(0, 64);
-  for (int attempt = 0; attempt < 100; ++attempt) {
-    tmp_path = (dir / ("." + stem + ".tmp-" + std::to_string(::getpid()) + "-" +
-                       std::to_string(counter.fetch_add(1))))
-                   .string();
-    const int fd = ::open(tmp_path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (fd >= 0 || errno != EEXIST) return fd;
-  }
-  errno = EEXIST;
-  return -1;
-}
-
-}  // namespace
-
-void write_file_atomically(const std::string& path, std::string_view bytes) {
-  std::string tmp;
-  const int fd = create_temp_beside(std::filesystem::path(path), tmp);
-  if (fd < 0) {
-    throw Error(ErrorCode::Io,
-                std::string("cannot create a temporary file: ") + std::strerror(errno),
-                Location{path});
-  }
-  const auto fail = [&](const char* what, int err) {
-    ::unlink(tmp.c_str());
-    throw Error(ErrorCode::Io, std::string(what) + ": " + std::strerror(err), Location{path});
-  };
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t w = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (w < 0) {
-      if (errno == EINTR) continue;
-      const int err = errno;
-      ::close(fd);
-      fail("write failed", err);
-    }
-    done += static_cast<std::size_t>(w);
-  }
-  if (::close(fd) != 0) fail("close failed", errno);
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) fail("cannot rename into place", errno);
+  out.stage(path, bytes);
 }
 
 }  // namespace spheremorph

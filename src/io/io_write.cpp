@@ -4,6 +4,7 @@
 // into one preallocated buffer (no streams, no locale), and formats doubles with std::to_chars,
 // whose shortest form reads back to the same double.
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <bit>
 #include <cfloat>
 #include <charconv>
@@ -215,6 +216,15 @@ std::string encode_stl(const Mesh& mesh) {
 }  // namespace spheremorph::detail
 
 namespace spheremorph {
+
+std::uint64_t obj_bytes_bound(std::int64_t vertices, std::int64_t faces) {
+  // The longest shortest form of a double is 24 characters ("-2.2250738585072014e-308"); a
+  // 1-based index of an int32 row has at most 10 digits.
+  constexpr std::uint64_t kVertexLine = 2 + 3 * 24 + 2 + 1;  // "v x y z\n"
+  constexpr std::uint64_t kFaceLine = 1 + 3 * (1 + 10) + 1;  // "f a b c\n"
+  return 14 + static_cast<std::uint64_t>(std::max<std::int64_t>(vertices, 0)) * kVertexLine +
+         static_cast<std::uint64_t>(std::max<std::int64_t>(faces, 0)) * kFaceLine;
+}
 
 std::string encode_ply(const Mesh& mesh, const PlyVertexProperties& properties) {
   detail::check_faces(mesh, "PLY");

@@ -34,4 +34,8 @@ void check_faces(const Mesh& mesh, const char* format);
 /// float32 range (it would be written as infinity).
 std::vector<float> float_positions(const Mesh& mesh, const char* format);
 
+/// What a file of st_mode `mode` is, for messages: "a directory", "a FIFO (named pipe)", "a
+/// character device", "a block device", "a socket", else "not a regular file".
+const char* file_kind(unsigned mode);
+
 }  // namespace spheremorph::detail

@@ -55,7 +55,8 @@ struct ReadOptions {
 
 /// Reads a file: the format comes from the content, else from the extension. Every error names
 /// the file and, where it applies, the line or byte offset.
-/// \throw Error(Io) when the file is a folder or cannot be opened or read, or a .gltf's external
+/// \throw Error(Io) when the file is not a regular file (a folder, FIFO, device or socket) or
+///        cannot be opened or read, or a .gltf's external
 ///        buffer is missing or lies outside the file's folder.
 /// \throw Error(UnknownFormat) when neither the content nor the extension names a format.
 /// \throw Error(Empty) for an empty file, or one without vertices or faces.
@@ -104,12 +105,26 @@ std::string encode_ply(const Mesh& mesh, const PlyVertexProperties& properties);
 /// \throw Error(Io) when writing fails.
 void write_mesh(const std::string& path, const Mesh& mesh, Format format = Format::Unknown);
 
-/// Writes bytes to `path` through a temporary file in the same folder and a rename.
+class StagedOutputs;  // output_files.h
+
+/// encode_mesh of `mesh` staged for `path` in `out` (written when out.commit() runs).
+/// \throw Error(InvalidArgument), Error(NonFinite), Error(Empty) or Error(Internal) as
+///        encode_mesh, located at `path`; Error(Io) when the temporary file cannot be written.
+void stage_mesh(StagedOutputs& out, const std::string& path, const Mesh& mesh, Format format);
+
+/// An upper bound on the bytes of encode_mesh(mesh, Format::Obj) for a mesh of these counts
+/// (every number at its longest text). Never throws.
+std::uint64_t obj_bytes_bound(std::int64_t vertices, std::int64_t faces);
+
+/// Writes bytes to `path` through a temporary file in the same folder and a rename. A path that
+/// is a symbolic link is written through: its target is replaced, the link kept
+/// (output_files.h).
 /// \throw Error(Io) naming the path; the temporary file is removed on failure.
 void write_file_atomically(const std::string& path, std::string_view bytes);
 
-/// Reads a whole file.
-/// \throw Error(Io) when `path` is a folder or cannot be opened, sized or read.
+/// Reads a whole file. What is not a regular file (a folder, a FIFO, a device, a socket) is
+/// refused without opening it for a blocking read.
+/// \throw Error(Io) when `path` is not a regular file or cannot be opened, sized or read.
 /// \throw Error(TooLarge) when the file has more than `max_bytes` bytes.
 std::string read_file(const std::string& path, std::uint64_t max_bytes = std::uint64_t{1} << 34);
 

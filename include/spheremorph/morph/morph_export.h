@@ -9,7 +9,8 @@
 // attributes for viewers (glTF's application-specific `_` names, which other viewers ignore):
 // _SPHERE, each vertex's point on the unit sphere, and _REGION_A / _REGION_B, the feature region
 // of the source vertex of A and of B nearest to it. Frames are OBJ files of the in-between shapes.
-// Every file is written atomically (a failed run leaves no partial file).
+// Every file is written atomically (a failed run leaves no partial file); several outputs are
+// staged and renamed into place together (io/output_files.h).
 #pragma once
 
 #include <cstdint>
@@ -20,6 +21,8 @@
 #include "spheremorph/overlay/merged_mesh.h"
 
 namespace spheremorph {
+
+class StagedOutputs;  // spheremorph/io/output_files.h
 
 struct MorphGlbOptions {
   std::string target_name = "B";  ///< the morph target's name (mesh.extras.targetNames)
@@ -90,16 +93,48 @@ struct MorphGlbContents {
 /// \throw Error(BadIndex) for an index that is not a vertex.
 MorphGlbContents read_morph_glb(const std::string& path);
 
-/// Writes `count` OBJ files DIR/<stem>_<i>.obj (i zero-padded) at frame_times(count), one per
-/// in-between shape of `interpolator` on the faces of `merged`. Creates DIR when missing.
-/// Returns the paths written.
-/// \pre count >= 2; `stem` is a non-empty name without '/'; `interpolator` has a row per vertex
-///      of `merged` (e.g. LinearInterpolator(merged)).
+/// Limits on a morph's OBJ frames, checked before any frame is made or written.
+struct FramesBudget {
+  int max_count = 10000;  ///< frames (render's --frames has the same cap)
+  /// All frames together, by frames_obj_bytes (an upper bound of their size): 16 GiB.
+  std::uint64_t max_bytes = std::uint64_t{16} << 30;
+};
+
+/// An upper bound on the bytes of `count` OBJ frames of a mesh of these counts: count ×
+/// obj_bytes_bound(vertices, faces), saturating at UINT64_MAX. Never throws.
+std::uint64_t frames_obj_bytes(std::int64_t vertices, std::int64_t faces, int count);
+
+/// Checks the number of frames: at least 2, at most budget.max_count.
+/// \throw Error(InvalidArgument) when count < 2; Error(TooLarge) over the cap, naming both.
+void check_frame_count(int count, const FramesBudget& budget = {});
+
+/// Checks the count, then the frames' predicted size (frames_obj_bytes) against the budget.
+/// \throw Error(InvalidArgument) or Error(TooLarge) as check_frame_count; Error(TooLarge) when
+///        the predicted size is over budget.max_bytes, naming the count, the bytes per frame and
+///        the total.
+void check_frames_size(std::int64_t vertices, std::int64_t faces, int count,
+                       const FramesBudget& budget = {});
+
+/// Stages in `out` the `count` OBJ files DIR/<stem>_<i>.obj (i zero-padded) at
+/// frame_times(count), one per in-between shape of `interpolator` on the faces of `merged`,
+/// after check_frames_size; DIR is made through out.create_folder when missing. Nothing is in
+/// place until out.commit(). Returns the paths staged.
+/// \pre `interpolator` has a row per vertex of `merged` (e.g. LinearInterpolator(merged)).
 /// \throw Error(InvalidArgument) when count < 2, `stem` is empty or has a '/', or a face of
 ///        `merged` names a row the interpolator's positions lack.
+/// \throw Error(TooLarge) over `budget` (before anything is made).
 /// \throw Error(Io) when DIR cannot be created or a frame cannot be written.
+std::vector<std::string> stage_frames_obj(StagedOutputs& out, const std::string& dir,
+                                          const std::string& stem, const MergedMesh& merged,
+                                          const Interpolator& interpolator, int count,
+                                          const FramesBudget& budget = {});
+
+/// stage_frames_obj, then commit: all frames are written, or none (and a DIR made for them is
+/// removed again). Returns the paths written.
+/// \throw as stage_frames_obj; Error(Io) when a frame cannot be renamed into place.
 std::vector<std::string> write_frames_obj(const std::string& dir, const std::string& stem,
                                           const MergedMesh& merged,
-                                          const Interpolator& interpolator, int count);
+                                          const Interpolator& interpolator, int count,
+                                          const FramesBudget& budget = {});
 
 }  // namespace spheremorph

@@ -432,6 +432,31 @@ TEST(CliMorph, FramesOverTheCapAreRefusedBeforeAnyWork) {
   }
 }
 
+TEST(CliMorph, FramesOverTheSizeBudgetAreRefusedBeforeAnythingIsWritten) {
+  const auto run = [](const std::string& a, const std::string& b, const std::string& name) {
+    const std::string out = tmp(name + ".glb"), dir = tmp(name + "_frames");
+    const CliRun r = run_cli("morph " + q(shared_mesh(a)) + " " + q(shared_mesh(b)) + " -o " +
+                                 q(out) + " --frames 10000 --frames-dir " + q(dir) + " --report " +
+                                 q(tmp(name + ".json")),
+                             true);
+    EXPECT_EQ(r.code, 4) << r.out;
+    EXPECT_NE(r.out.find("over the budget of 17179869184 bytes"), std::string::npos) << r.out;
+    EXPECT_FALSE(fs::exists(out));
+    EXPECT_FALSE(fs::exists(dir));
+    const json j = read_json(tmp(name + ".json"));
+    EXPECT_EQ(j["failure_code"], "TOO_LARGE");
+    EXPECT_TRUE(j["output"].is_null());
+    EXPECT_TRUE(j["frames"]["files"].empty());
+    return j;
+  };
+  // Armadillo alone (14587 vertices, 29170 faces) makes frames of up to 2.1 MB by the bound:
+  // 21 GB for 10000, refused from the inputs' sizes before any map is made.
+  EXPECT_TRUE(run("armadillo.obj", "spot_small.obj", "budget_inputs")["map_a"].is_null());
+  // bunny (3301 vertices) and spot (2930) fit alone; their merged mesh of 23721 vertices does
+  // not: refused after the overlay, before any file is written.
+  EXPECT_EQ(run("bunny.obj", "spot.obj", "budget_merged")["invariants"]["ok"], true);
+}
+
 TEST(CliMorph, OutputOnASymlinkWritesThroughTheLink) {
   const fs::path dir = temp_dir() / "morph_symlink";
   fs::create_directories(dir / "real");

@@ -3,9 +3,11 @@
 //
 // Reads IN (a morph .glb, or any mesh or sphere map), draws it off-screen (render/render.h) and
 // writes one picture (.png), K pictures side by side (.png with --sheet K), or an animation (.gif
-// in-process, .mp4 through ffmpeg). OUT's path is checked before any work; everything is drawn
-// before anything is written, and each file is written atomically, so a failure leaves no file.
+// in-process, .mp4 through ffmpeg). OUT's path and the pictures' memory (at most 4 GiB) are
+// checked before any work; everything is drawn before anything is written, and each file is
+// written atomically, so a failure leaves no file.
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -25,6 +27,9 @@ namespace spheremorph::cli {
 namespace {
 
 enum class Output { Png, Gif, Mp4, Unknown };
+
+/// The most bytes of RGB pictures a run holds before it encodes them: 4 GiB.
+constexpr std::uint64_t kPictureBudget = std::uint64_t{4} << 30;
 
 Output output_of(const std::string& path) {
   const auto ends = [&](const char* ext) {
@@ -105,6 +110,19 @@ int run_render(const RenderArgs& args, const ReadOptions& read, const Log& log) 
   const bool animation = output != Output::Png;
   if (animation && args.sheet > 0) {
     log.error("--sheet makes one picture: write it to a .png");
+    return kUsage;
+  }
+  // Every picture is held in memory until the file is encoded: bound them before any work.
+  const std::uint64_t pictures = animation        ? static_cast<std::uint64_t>(args.frames)
+                                 : args.sheet > 0 ? static_cast<std::uint64_t>(args.sheet)
+                                                  : 1;
+  const std::uint64_t pixel_bytes = pictures * static_cast<std::uint64_t>(options.width) *
+                                    static_cast<std::uint64_t>(options.height) * 3;
+  if (pixel_bytes > kPictureBudget) {
+    log.error(std::to_string(pictures) + " pictures of " + args.size + " take " +
+              std::to_string(pixel_bytes) + " bytes in memory before " + args.output +
+              " is written, over the budget of " + std::to_string(kPictureBudget) +
+              " bytes (4 GiB): ask for fewer frames or panels, or a smaller --size");
     return kUsage;
   }
   const std::string ffmpeg = output == Output::Mp4 ? find_ffmpeg() : std::string();

@@ -143,6 +143,13 @@ TEST(CliRender, BadCommandLinesAndInputsFailCleanly) {
       run_cli("render " + q(tmp("absent.glb")) + " -o " + q(tmp("no/x.png")), true);
   EXPECT_EQ(early.code, 3) << early.out;
   EXPECT_NE(early.out.find("does not exist"), std::string::npos) << early.out;
+  // 10000 frames of 4096x4096 would hold 503 GB of pictures: refused before anything is read.
+  const CliRun big = run_cli("render " + q(tmp("absent.glb")) + " -o " + q(tmp("big.gif")) +
+                                 " --frames 10000 --size 4096x4096",
+                             true);
+  EXPECT_EQ(big.code, 4) << big.out;
+  EXPECT_NE(big.out.find("over the budget of 4294967296 bytes"), std::string::npos) << big.out;
+  EXPECT_FALSE(fs::exists(tmp("big.gif")));
   EXPECT_FALSE(fs::exists(out));
   EXPECT_FALSE(fs::exists(tmp("x.jpg")));
   EXPECT_FALSE(fs::exists(tmp("m.gif")));

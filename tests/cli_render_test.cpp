@@ -138,6 +138,18 @@ TEST(CliRender, BadCommandLinesAndInputsFailCleanly) {
   // A missing input is unreadable; a folder that does not exist cannot be written.
   EXPECT_EQ(run_cli("render " + q(tmp("absent.glb")) + " -o " + q(out)).code, 2);
   EXPECT_EQ(run_cli("render " + q(morph_glb()) + " -o " + q(tmp("no/such/dir/x.png"))).code, 3);
+  // That is found before anything is read or drawn: a missing input is not even looked at.
+  const CliRun early =
+      run_cli("render " + q(tmp("absent.glb")) + " -o " + q(tmp("no/x.png")), true);
+  EXPECT_EQ(early.code, 3) << early.out;
+  EXPECT_NE(early.out.find("does not exist"), std::string::npos) << early.out;
+  // 10000 frames of 4096x4096 would hold 503 GB of pictures: refused before anything is read.
+  const CliRun big = run_cli("render " + q(tmp("absent.glb")) + " -o " + q(tmp("big.gif")) +
+                                 " --frames 10000 --size 4096x4096",
+                             true);
+  EXPECT_EQ(big.code, 4) << big.out;
+  EXPECT_NE(big.out.find("over the budget of 4294967296 bytes"), std::string::npos) << big.out;
+  EXPECT_FALSE(fs::exists(tmp("big.gif")));
   EXPECT_FALSE(fs::exists(out));
   EXPECT_FALSE(fs::exists(tmp("x.jpg")));
   EXPECT_FALSE(fs::exists(tmp("m.gif")));

@@ -17,6 +17,7 @@ enum Exit : int {
   kOverlayFailed = 7,  ///< the maps could not be merged (OVERLAY_FAILED) or over --max-faces
   kServeFailed = 8,    ///< view: the port is taken (or not allowed), or the viewer is not installed
   kRenderFailed = 9,   ///< no off-screen OpenGL ES 3 context could be made (RENDER_FAILED)
+  kTimeout = 10,       ///< the run took longer than --timeout (TIMEOUT); nothing was written
 };
 
 /// The exit code for an error thrown after the input was read (preparing or writing): anything
@@ -36,6 +37,8 @@ inline int exit_code_for(ErrorCode code) {
       return kOverlayFailed;
     case ErrorCode::RenderFailed:
       return kRenderFailed;
+    case ErrorCode::Timeout:
+      return kTimeout;
     default:
       return kNotUsable;
   }

@@ -51,6 +51,7 @@ enum class ErrorCode : int {
   NotCertified = 28,     ///< NOT_CERTIFIED: a sphere map failed its certificate (names the faces)
   OverlayFailed = 29,    ///< OVERLAY_FAILED: a merged mesh failed an invariant check (names it)
   RenderFailed = 30,     ///< RENDER_FAILED: no off-screen OpenGL ES 3 context (EGL) could be made
+  Timeout = 31,          ///< TIMEOUT: the run took longer than --timeout (names the stage)
 };
 
 /// The stable upper-case names of the codes, e.g. "NOT_CLOSED".
@@ -85,6 +86,7 @@ inline constexpr auto kErrorCodeNames = make_name_table<ErrorCode>({
     {ErrorCode::NotCertified, "NOT_CERTIFIED"},
     {ErrorCode::OverlayFailed, "OVERLAY_FAILED"},
     {ErrorCode::RenderFailed, "RENDER_FAILED"},
+    {ErrorCode::Timeout, "TIMEOUT"},
 });
 
 /// The stable upper-case name of a code, e.g. "NOT_CLOSED" ("UNKNOWN" for a value the enum does

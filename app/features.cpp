@@ -16,6 +16,7 @@
 #include "report_file.h"
 #include "spheremorph/io/io.h"
 #include "spheremorph/report/features_json.h"
+#include "timeout.h"
 
 namespace spheremorph::cli {
 
@@ -59,6 +60,7 @@ int run_features(const FeaturesArgs& args, const ReadOptions& read, const Log& l
     return exit_code_for(e.code());
   }
   try {
+    commit_outputs();  // writing begins: a --timeout no longer ends the run
     write_file_atomically(args.output, ply);
     if (!args.json.empty()) write_file_atomically(args.json, json);
   } catch (const Error& e) {

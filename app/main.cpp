@@ -1,13 +1,19 @@
 // spheremorph: the command-line tool. Parses arguments, calls the library, maps errors to the
 // exit codes of exit_codes.h. No algorithm lives here.
+#include <omp.h>
+
 #include <CLI/CLI.hpp>
+#include <cctype>
 #include <cstdio>
 #include <new>
 #include <string>
+#include <vector>
 
 #include "commands.h"
 #include "exit_codes.h"
 #include "numbers.h"
+#include "stages.h"
+#include "timeout.h"
 
 using namespace spheremorph;
 using namespace spheremorph::cli;
@@ -20,7 +26,8 @@ read (missing file, unknown format, parse error); 3 an output could not be writt
 line; 5 internal error; 6 a usable mesh could not be mapped onto the sphere (map, morph); 7 the
 two maps could not be merged, or the merged mesh would exceed --max-faces (morph); 8 the viewer
 could not be served: the port is taken, or the page or three.js is not installed (view); 9 no
-off-screen OpenGL ES 3 context could be made (render).
+off-screen OpenGL ES 3 context could be made (render); 10 the run took longer than --timeout
+(map, morph, features, render; nothing written).
 Formats read: OBJ, OFF, PLY (ascii and binary, faces or tristrips), STL (ascii and binary), glTF 2.0
 (.gltf, .glb). Formats written: .obj, .off, .ply (binary), .stl (binary), .glb.
 More: README.md and docs/ in the source tree.)";
@@ -37,6 +44,66 @@ void add_repair_flags(CLI::App* cmd, RepairOptions& o) {
   cmd->add_option("--weld", o.weld_epsilon, "Merge vertices closer than EPS (in the file's units)")
       ->check(CLI::NonNegativeNumber)
       ->type_name("EPS");
+}
+
+/// --timeout SECONDS of a long command (0: none, the default).
+void add_timeout_option(CLI::App* cmd, double& seconds) {
+  cmd->add_option("--timeout", seconds,
+                  "Stop (exit 10, TIMEOUT) when the run takes longer than this, naming the stage "
+                  "it was in; nothing is written then (docs/limits.md)")
+      ->check(CLI::Range(0.001, 1e9))
+      ->type_name("SECONDS");
+}
+
+/// `text` with every number of more than 15 digits before its point shortened to its first digits
+/// and its magnitude: CLI11 prints a value like 1e300 in full, 301 digits, in its range errors.
+std::string shorten_long_numbers(const std::string& text) {
+  std::string out;
+  std::size_t i = 0;
+  while (i < text.size()) {
+    if (!std::isdigit(static_cast<unsigned char>(text[i]))) {
+      out += text[i++];
+      continue;
+    }
+    std::size_t end = i;
+    while (end < text.size() && std::isdigit(static_cast<unsigned char>(text[end]))) ++end;
+    const std::size_t digits = end - i;
+    std::size_t tail = end;  // the fraction, if any
+    if (tail + 1 < text.size() && text[tail] == '.' &&
+        std::isdigit(static_cast<unsigned char>(text[tail + 1]))) {
+      ++tail;
+      while (tail < text.size() && std::isdigit(static_cast<unsigned char>(text[tail]))) ++tail;
+    }
+    if (digits <= 15) {
+      out.append(text, i, tail - i);
+    } else {
+      out += text.substr(i, 6) + "... (a " + std::to_string(digits) + "-digit number, about " +
+             text.substr(i, 1) + "." + text.substr(i + 1, 2) + "e+" + std::to_string(digits - 1) +
+             ")";
+    }
+    i = tail;
+  }
+  return out;
+}
+
+/// CLI11's message for a command line it refuses, its long numbers shortened.
+std::string failure_message(const CLI::App* app, const CLI::Error& e) {
+  return shorten_long_numbers(CLI::FailureMessage::simple(app, e));
+}
+
+/// The message for a command line without a known command: the word that is no command, or
+/// that there is none, then the commands.
+std::string no_command_message(CLI::App& app) {
+  std::string names;
+  for (const CLI::App* cmd : app.get_subcommands([](CLI::App*) { return true; })) {
+    names += (names.empty() ? "" : ", ") + cmd->get_name();
+  }
+  const std::vector<std::string> extra = app.remaining();
+  const std::string what = extra.empty()
+                               ? std::string("no command given")
+                               : "'" + shorten_long_numbers(extra.front()) + "' is not a command";
+  return "spheremorph: error: " + what + "; the commands are " + names +
+         " ('spheremorph --help' says what each does)\n";
 }
 
 /// The fallback order of --init auto as prose: "progressive, then thermal, then ...".
@@ -79,8 +146,15 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("spheremorph ") + SPHEREMORPH_VERSION);
   app.require_subcommand(1);
   app.fallthrough();  // global options may also follow the subcommand
+  app.failure_message(failure_message);
   Log log;
   ReadOptions read;
+  int threads = 0;  // 0: OpenMP's default, all hardware threads
+  app.add_option("--threads", threads,
+                 "Threads for the parallel stages (default: all hardware threads); the outputs "
+                 "are the same bytes for any N")
+      ->check(CLI::Range(1, 4096))
+      ->type_name("N");
   app.add_flag("-q,--quiet", log.quiet, "Print only results and errors");
   app.add_flag("-v,--verbose", log.verbose,
                "Print details (the input's own problems before fixes)");
@@ -143,6 +217,8 @@ a file usable, check says so; 'spheremorph repair IN -o OUT' then writes the fix
   map_cmd->add_option("IN", map.input, "Input mesh (must be usable: see 'check')")->required();
   map_cmd->add_option("-o,--output", map.output, "Output mesh (.obj or .ply)")->required();
   add_sphere_map_flags(map_cmd, map.init, map.objective, map.max_iterations);
+  double map_timeout = 0;
+  add_timeout_option(map_cmd, map_timeout);
   map_cmd->add_option("--report", map.report,
                       "Write a JSON report of the map to this file (also when it fails)");
   map_cmd->footer(std::string(R"(
@@ -207,6 +283,8 @@ A one-line summary goes to stderr; progress too for runs longer than half a seco
   features_cmd->add_option("-o,--output", features.output, "Output mesh (.ply)")->required();
   features_cmd->add_option("--json", features.json,
                            "Write the regions, the region graph and the feature points as JSON");
+  double features_timeout = 0;
+  add_timeout_option(features_cmd, features_timeout);
   FeatureOptions& fo = features.options;
   // A number option of `features` with its range and its default in the help.
   const auto add_range = [features_cmd](const char* name, double& value, const std::string& help,
@@ -293,6 +371,8 @@ OUT.ply (binary) has the prepared mesh's vertices and faces with the vertex prop
       ->check(CLI::NonNegativeNumber)
       ->type_name("N");
   add_sphere_map_flags(morph_cmd, morph.init, morph.objective, morph.max_iterations);
+  double morph_timeout = 0;
+  add_timeout_option(morph_cmd, morph_timeout);
   morph_cmd->footer(std::string(R"(
 A and B are read and given the lossless fixes only (see 'check'); a mesh that is still not usable
 is refused (exit 1): run 'spheremorph repair' first. Both are mapped onto the sphere with the same
@@ -367,6 +447,8 @@ A one-line summary goes to stderr; progress too for runs longer than half a seco
           "Where the camera looks from: " + kViewNames.list() + " (default " + render.view + ")")
       ->check(CLI::IsMember(kViewNames.names()))
       ->type_name("VIEW");
+  double render_timeout = 0;
+  add_timeout_option(render_cmd, render_timeout);
   render_cmd->add_flag("--wire", render.wire, "Draw the triangles' edges over the surface");
   render_cmd->add_flag("--flat", render.flat, "Flat shading: one normal per face");
   render_cmd->add_option("--frames", render.frames, "Frames of a .gif or .mp4 (default 48)")
@@ -433,6 +515,42 @@ to stdout; the command does not open a browser. Ctrl-C (or SIGTERM) stops it (ex
 docs/viewer.md has the details.
 )") + kFooter);
 
+  // The command, its errors mapped to exit codes.
+  const auto run_command = [&]() -> int {
+    try {
+      if (check_cmd->parsed()) return run_check(check, read, log);
+      if (repair_cmd->parsed()) return run_repair(repair, read, log);
+      if (convert_cmd->parsed()) return run_convert(convert, read, log);
+      if (map_cmd->parsed()) return run_map(map, read, log);
+      if (features_cmd->parsed()) return run_features(features, read, log);
+      if (render_cmd->parsed()) return run_render(render, read, log);
+      if (morph_cmd->parsed()) {
+        // For morph, --max-faces is the merged budget wherever it was written: one given before
+        // the subcommand (parsed as the global read limit) moves there, unless morph has its own.
+        if (app.get_option("--max-faces")->count() > 0) {
+          if (morph_cmd->get_option("--max-faces")->count() == 0) morph.max_faces = read.max_faces;
+          read.max_faces = ReadOptions{}.max_faces;
+        }
+        // With features, the maps default to the equiareal objective (the remap's own).
+        if (morph.features != "off" && morph_cmd->get_option("--objective")->count() == 0) {
+          morph.objective = sphere_objective_name(SphereObjective::Equiareal);
+        }
+        return run_morph(morph, read, log);
+      }
+      if (view_cmd->parsed()) return run_view(view, log);
+    } catch (const Error& e) {
+      log.error(e.what());
+      return exit_code_for(e.code());
+    } catch (const std::bad_alloc&) {
+      log.error("out of memory");
+      return kInternal;
+    } catch (const std::exception& e) {
+      log.error(std::string("internal error: ") + e.what());
+      return kInternal;
+    }
+    return kUsage;
+  };
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -442,40 +560,34 @@ docs/viewer.md has the details.
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    app.exit(e);
+    // Without a known command CLI11 says "A subcommand is required", even after an unknown one.
+    const bool no_command =
+        app.get_subcommands().empty() && (dynamic_cast<const CLI::RequiredError*>(&e) != nullptr ||
+                                          dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr);
+    if (no_command) {
+      std::fputs(no_command_message(app).c_str(), stderr);
+    } else {
+      app.exit(e);
+    }
     return kUsage;
   }
-
-  try {
-    if (check_cmd->parsed()) return run_check(check, read, log);
-    if (repair_cmd->parsed()) return run_repair(repair, read, log);
-    if (convert_cmd->parsed()) return run_convert(convert, read, log);
-    if (map_cmd->parsed()) return run_map(map, read, log);
-    if (features_cmd->parsed()) return run_features(features, read, log);
-    if (render_cmd->parsed()) return run_render(render, read, log);
-    if (morph_cmd->parsed()) {
-      // For morph, --max-faces is the merged budget wherever it was written: one given before
-      // the subcommand (parsed as the global read limit) moves there, unless morph has its own.
-      if (app.get_option("--max-faces")->count() > 0) {
-        if (morph_cmd->get_option("--max-faces")->count() == 0) morph.max_faces = read.max_faces;
-        read.max_faces = ReadOptions{}.max_faces;
-      }
-      // With features, the maps default to the equiareal objective (the remap's own).
-      if (morph.features != "off" && morph_cmd->get_option("--objective")->count() == 0) {
-        morph.objective = sphere_objective_name(SphereObjective::Equiareal);
-      }
-      return run_morph(morph, read, log);
-    }
-    if (view_cmd->parsed()) return run_view(view, log);
-  } catch (const Error& e) {
-    log.error(e.what());
-    return exit_code_for(e.code());
-  } catch (const std::bad_alloc&) {
-    log.error("out of memory");
-    return kInternal;
-  } catch (const std::exception& e) {
-    log.error(std::string("internal error: ") + e.what());
-    return kInternal;
+  // --frames-dir alone: say which option is missing (morph.cpp's own check speaks of N).
+  if (morph_cmd->parsed() && morph_cmd->get_option("--frames-dir")->count() > 0 &&
+      morph_cmd->get_option("--frames")->count() == 0) {
+    log.error(
+        "--frames-dir DIR needs --frames N, the number of OBJ frames to write into DIR "
+        "(N >= 2)");
+    return kUsage;
   }
-  return kUsage;
+  if (threads > 0) omp_set_num_threads(threads);
+  for (const auto& [cmd, seconds] : {std::pair{map_cmd, map_timeout},
+                                     {features_cmd, features_timeout},
+                                     {morph_cmd, morph_timeout},
+                                     {render_cmd, render_timeout}}) {
+    if (cmd->parsed() && seconds > 0) start_timeout(seconds, cmd->get_name());
+  }
+  enter_stage("read");  // until the command names its own stages
+  const int code = run_command();
+  commit_outputs();  // the command returned: whatever it wrote stands
+  return code;
 }

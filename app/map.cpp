@@ -16,6 +16,7 @@
 #include "spheremorph/io/io.h"
 #include "spheremorph/report/sphere_map_json.h"
 #include "spheremorph/sphere/sphere_map.h"
+#include "timeout.h"
 
 namespace spheremorph::cli {
 namespace {
@@ -108,6 +109,7 @@ int run_map(const MapArgs& args, const ReadOptions& read, const Log& log) {
 
   t0 = Clock::now();
   try {
+    commit_outputs();  // writing begins: a --timeout no longer ends the run
     write_mesh(args.output, Mesh{map.S, mesh.F}, out_format);
   } catch (const Error& e) {
     log.error(e.what());

@@ -29,6 +29,8 @@
 #include "spheremorph/prepare/repair.h"
 #include "spheremorph/report/morph_json.h"
 #include "spheremorph/report/sphere_map_json.h"
+#include "stages.h"
+#include "timeout.h"
 
 namespace spheremorph::cli {
 namespace {
@@ -104,6 +106,8 @@ json report_json(const Report& r) {
       r.failed_stage != Stage::None ? json(stage_name(r.failed_stage)) : json(nullptr);
   j["fixes_a"] = fixes_json(r.a.fixes);
   j["fixes_b"] = fixes_json(r.b.fixes);
+  j["memory"] = stage_memory_json(
+      {"read", "validate", "map A", "map B", "features", "overlay", "check", "export"});
   return j;
 }
 
@@ -311,12 +315,14 @@ int run_morph(const MorphArgs& args, const ReadOptions& read, const Log& log) {
   report.max_faces = args.max_faces;
 
   Clock::time_point t0 = Clock::now();
+  enter_stage("read");
   PolygonSoup soup_a, soup_b;
   if (!read_input(args.input_a, read, log, soup_a)) return kUnreadable;
   if (!read_input(args.input_b, read, log, soup_b)) return kUnreadable;
   report.sec.read = seconds_since(t0);
 
   t0 = Clock::now();
+  enter_stage("validate");
   const PrepareResult prepared_a = prepare(soup_a);
   const PrepareResult prepared_b = prepare(soup_b);
   report.sec.validate = seconds_since(t0);
@@ -369,6 +375,7 @@ int run_morph(const MorphArgs& args, const ReadOptions& read, const Log& log) {
 
   // Frames first, the .glb last: a failed export never leaves a .glb that looks complete.
   t0 = Clock::now();
+  enter_stage("export");
   try {
     const MergedMesh& merged = morph.overlay.merged;
     const InterpolationMode mode = *kInterpolationNames.parse(args.interpolation);
@@ -389,6 +396,7 @@ int run_morph(const MorphArgs& args, const ReadOptions& read, const Log& log) {
         glb.inbetweens.empty() ? 0.0 : seconds_since(t_frames) / glb.inbetweens.size();
     report.interpolation =
         interpolation_json(args, *interpolator, merged, seconds_setup, seconds_frame);
+    commit_outputs();  // writing begins: a --timeout no longer ends the run
     if (args.frames > 0) {
       report.frames =
           write_frames_obj(args.frames_dir, std::filesystem::path(args.output).stem().string(),

@@ -19,6 +19,7 @@
 #include "spheremorph/io/io.h"
 #include "spheremorph/render/image_files.h"
 #include "spheremorph/render/render_input.h"
+#include "timeout.h"
 
 namespace spheremorph::cli {
 namespace {
@@ -161,6 +162,7 @@ int run_render(const RenderArgs& args, const ReadOptions& read, const Log& log) 
       progress("draw", static_cast<double>(i + 1) / static_cast<double>(times.size()),
                "frame " + std::to_string(i + 1) + " of " + std::to_string(times.size()));
     }
+    commit_outputs();  // writing begins: a --timeout no longer ends the run
     switch (output) {
       case Output::Png:
         write_file_atomically(args.output,

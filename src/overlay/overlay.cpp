@@ -17,6 +17,8 @@
 // The walks decide everything combinatorial exactly; only step 4 computes coordinates.
 #include "spheremorph/overlay/overlay.h"
 
+#include <omp.h>
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
@@ -171,8 +173,10 @@ void timed_walk_set(const WalkMesh& walker, const WalkMesh& ground, std::int64_t
 /// walks is reported before one of B's, whichever happened first.
 Walks walk_both(const WalkMesh& wa, const WalkMesh& wb, std::int64_t max_crossings,
                 const ProgressFn& progress, OverlayStats& st) {
+  // Two threads only where OpenMP may use two (--threads 1 means one).
   const bool parallel =
-      static_cast<std::int64_t>(wa.adj.vertices) + wb.adj.vertices >= kParallelOverlay;
+      static_cast<std::int64_t>(wa.adj.vertices) + wb.adj.vertices >= kParallelOverlay &&
+      omp_get_max_threads() > 1;
   Walks walks;
   std::exception_ptr walk_error[2];
 #pragma omp parallel sections num_threads(2) if (parallel)

@@ -99,9 +99,12 @@ std::string no_command_message(CLI::App& app) {
     names += (names.empty() ? "" : ", ") + cmd->get_name();
   }
   const std::vector<std::string> extra = app.remaining();
-  const std::string what = extra.empty()
-                               ? std::string("no command given")
-                               : "'" + shorten_long_numbers(extra.front()) + "' is not a command";
+  std::string what = "no command given";
+  if (!extra.empty()) {
+    const std::string word = shorten_long_numbers(extra.front());
+    what = word.rfind('-', 0) == 0 ? "unknown option '" + word + "' and no command given"
+                                   : "'" + word + "' is not a command";
+  }
   return "spheremorph: error: " + what + "; the commands are " + names +
          " ('spheremorph --help' says what each does)\n";
 }

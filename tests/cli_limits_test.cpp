@@ -22,11 +22,7 @@
 
 namespace fs = std::filesystem;
 using namespace spheremorph;
-using spheremorph::test::cli_path;
-using spheremorph::test::q;
-using spheremorph::test::run_shell;
-using spheremorph::test::shared_mesh;
-using spheremorph::test::temp_dir;
+using namespace spheremorph::test;  // cli_path, q, run_shell, shared_mesh, temp_dir
 using json = nlohmann::json;
 
 namespace {
@@ -60,8 +56,7 @@ struct Outcome {
 
 Outcome run(const std::string& args) {
   const std::string err_file = (temp_dir() / "stderr.txt").string();
-  const spheremorph::test::CliRun r =
-      run_shell("timeout 300 " + cli_path() + " " + args + " 2>" + q(err_file));
+  const CliRun r = run_shell("timeout 300 " + cli_path() + " " + args + " 2>" + q(err_file));
   return Outcome{r.code, r.out, read_file(err_file)};
 }
 
@@ -282,6 +277,10 @@ TEST(CliLimits, UnknownCommandIsNamedWithTheCommands) {
   EXPECT_EQ(none.code, 4);
   EXPECT_NE(none.err.find("no command given"), std::string::npos) << none.err;
   EXPECT_NE(none.err.find("morph"), std::string::npos) << none.err;
+  const Outcome option = run("--bogus");
+  EXPECT_EQ(option.code, 4);
+  EXPECT_NE(option.err.find("unknown option '--bogus' and no command given"), std::string::npos)
+      << option.err;
 }
 
 TEST(CliLimits, FramesDirWithoutFramesNamesTheMissingOption) {

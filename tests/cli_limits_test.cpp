@@ -147,6 +147,16 @@ TEST(CliLimits, ThreadsDoNotChangeTheMorph) {
   EXPECT_TRUE(bytes == read_file((d / "watched.glb").string()));
 }
 
+TEST(CliLimits, ThreadsDoNotChangeALargerMorph) {
+  // 80498 merged vertices: the overlay's per-crossing and per-face loops and the arap frames run
+  // in parallel at this size (src/core/parallel.h), unlike the small pair's.
+  const fs::path d = fresh_dir("threads_large");
+  const std::string a = shared_mesh("armadillo.obj"), b = shared_mesh("cat.obj");
+  ASSERT_EQ(run(morph_args(a, b, d / "one.glb") + " --threads 1").code, 0);
+  ASSERT_EQ(run(morph_args(a, b, d / "two.glb") + " --threads 2").code, 0);
+  EXPECT_TRUE(read_file((d / "one.glb").string()) == read_file((d / "two.glb").string()));
+}
+
 TEST(CliLimits, ThreadsMustBePositive) {
   for (const char* n : {"0", "-2", "two"}) {
     const Outcome r = run("--threads " + std::string(n) + " check " + q(kSmallA));

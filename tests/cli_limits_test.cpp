@@ -199,6 +199,23 @@ TEST(CliLimits, MapTimeoutWritesNothing) {
   EXPECT_TRUE(fs::is_empty(d));
 }
 
+TEST(CliLimits, FeaturesAndRenderTimeoutsWriteNothing) {
+  const fs::path d = fresh_dir("other_timeouts");
+  const fs::path glb = temp_dir() / "for_render.glb";
+  ASSERT_EQ(run(morph_args(kSmallA, kSmallB, glb)).code, 0);
+  // Reading the armadillo and finding its features takes over a tenth of a second; a render
+  // starts an OpenGL context and draws 48 frames: both take far longer than 1 ms.
+  for (const std::string& args :
+       {"features " + q(shared_mesh("armadillo.obj")) + " -o " + q((d / "f.ply").string()) +
+            " --json " + q((d / "f.json").string()),
+        "render " + q(glb.string()) + " -o " + q((d / "r.gif").string())}) {
+    const Outcome r = run(args + " --timeout 0.001");
+    EXPECT_EQ(r.code, 10) << args << ": " << r.err;
+    EXPECT_NE(r.err.find("TIMEOUT: "), std::string::npos) << r.err;
+    EXPECT_TRUE(fs::is_empty(d)) << args;
+  }
+}
+
 TEST(CliLimits, TimeoutMustBePositive) {
   for (const char* s : {"0", "-1", "soon"}) {
     const Outcome r = run("map " + q(kSmallA) + " -o x.obj --timeout " + std::string(s));

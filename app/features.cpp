@@ -16,6 +16,7 @@
 #include "report_file.h"
 #include "spheremorph/io/io.h"
 #include "spheremorph/report/features_json.h"
+#include "timeout.h"
 
 namespace spheremorph::cli {
 
@@ -60,6 +61,7 @@ int run_features(const FeaturesArgs& args, const ReadOptions& read, const Log& l
     return exit_code_for(e.code());
   }
   try {
+    commit_outputs();  // writing begins: a --timeout no longer ends the run
     StagedOutputs out;  // both or neither
     out.stage(args.output, ply);
     if (!args.json.empty()) out.stage(args.json, json);

@@ -18,6 +18,7 @@
 #include "spheremorph/io/output_files.h"
 #include "spheremorph/report/sphere_map_json.h"
 #include "spheremorph/sphere/sphere_map.h"
+#include "timeout.h"
 
 namespace spheremorph::cli {
 namespace {
@@ -112,6 +113,7 @@ int run_map(const MapArgs& args, const ReadOptions& read, const Log& log) {
   // OUT and the report are staged and renamed into place together: both or neither.
   t0 = Clock::now();
   try {
+    commit_outputs();  // writing begins: a --timeout no longer ends the run
     StagedOutputs out;
     stage_mesh(out, args.output, Mesh{map.S, mesh.F}, out_format);
     sec.write = seconds_since(t0);

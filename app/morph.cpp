@@ -33,6 +33,8 @@
 #include "spheremorph/prepare/repair.h"
 #include "spheremorph/report/morph_json.h"
 #include "spheremorph/report/sphere_map_json.h"
+#include "stages.h"
+#include "timeout.h"
 
 namespace spheremorph::cli {
 namespace {
@@ -108,6 +110,8 @@ json report_json(const Report& r) {
       r.failed_stage != Stage::None ? json(stage_name(r.failed_stage)) : json(nullptr);
   j["fixes_a"] = fixes_json(r.a.fixes);
   j["fixes_b"] = fixes_json(r.b.fixes);
+  j["memory"] = stage_memory_json(
+      {"read", "validate", "map A", "map B", "features", "overlay", "check", "export"});
   return j;
 }
 
@@ -325,12 +329,14 @@ int run_morph(const MorphArgs& args, const ReadOptions& read, const Log& log) {
   report.max_faces = args.max_faces;
 
   Clock::time_point t0 = Clock::now();
+  enter_stage("read");
   PolygonSoup soup_a, soup_b;
   if (!read_input(args.input_a, read, log, soup_a)) return kUnreadable;
   if (!read_input(args.input_b, read, log, soup_b)) return kUnreadable;
   report.sec.read = seconds_since(t0);
 
   t0 = Clock::now();
+  enter_stage("validate");
   const PrepareResult prepared_a = prepare(soup_a);
   const PrepareResult prepared_b = prepare(soup_b);
   report.sec.validate = seconds_since(t0);
@@ -396,6 +402,7 @@ int run_morph(const MorphArgs& args, const ReadOptions& read, const Log& log) {
   // together: a failed export leaves no frame, no .glb and no frames folder behind.
   t0 = Clock::now();
   StagedOutputs out;
+  enter_stage("export");
   try {
     const MergedMesh& merged = morph.overlay.merged;
     const InterpolationMode mode = *kInterpolationNames.parse(args.interpolation);
@@ -417,6 +424,7 @@ int run_morph(const MorphArgs& args, const ReadOptions& read, const Log& log) {
     report.interpolation =
         interpolation_json(args, *interpolator, merged, seconds_setup, seconds_frame);
     const std::vector<unsigned char> glb_bytes = encode_morph_glb(merged, glb);
+    commit_outputs();  // writing begins: a --timeout no longer ends the run
     if (args.frames > 0) {
       report.frames =
           stage_frames_obj(out, args.frames_dir, std::filesystem::path(args.output).stem().string(),

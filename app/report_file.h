@@ -13,6 +13,7 @@
 #include "spheremorph/io/output_files.h"
 #include "spheremorph/prepare/repair.h"
 #include "spheremorph/report/json.h"
+#include "timeout.h"
 
 namespace spheremorph::cli {
 
@@ -57,6 +58,7 @@ inline std::string report_text(const Json& report) { return json_text(report, 2)
 /// run stages its report with its other outputs.
 inline bool write_report(const std::string& path, const Json& report, const Log& log) {
   if (path.empty()) return true;
+  commit_outputs();  // writing begins: a --timeout no longer ends the run
   try {
     write_file_atomically(path, report_text(report));
     return true;

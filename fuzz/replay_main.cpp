@@ -15,7 +15,10 @@ namespace {
 void run_file(const std::filesystem::path& p, long& count) {
   std::ifstream in(p, std::ios::binary);
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  // Try the file under every reader choice (the first byte of a fuzz input picks the reader).
+  // The file as it is (a saved fuzz input), then under every reader choice (a mesh file of the
+  // corpus: the first byte of an input picks the reader or the options).
+  LLVMFuzzerTestOneInput(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+  ++count;
   for (std::uint8_t k = 0; k < 7; ++k) {
     std::vector<std::uint8_t> input;
     input.reserve(bytes.size() + 1);

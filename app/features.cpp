@@ -61,7 +61,7 @@ int run_features(const FeaturesArgs& args, const ReadOptions& read, const Log& l
     return exit_code_for(e.code());
   }
   try {
-    commit_outputs();  // writing begins: a --timeout no longer ends the run
+    commit_outputs();   // writing begins: a --timeout no longer ends the run
     StagedOutputs out;  // both or neither
     out.stage(args.output, ply);
     if (!args.json.empty()) out.stage(args.json, json);

@@ -192,8 +192,8 @@ int main(int argc, char** argv) {
 A mesh is usable when it is one component, closed, edge- and vertex-manifold, consistently
 oriented, genus 0, with no zero-area, repeated-index or duplicate faces, at least 4 vertices,
 finite coordinates and a non-zero volume, and stays so after the lossless fixes (welding exactly
-equal positions, dropping unreferenced vertices and faces that repeat an index, triangulating
-polygons, flipping an inward mesh). Counts are those of the file as read. When only the fixes make
+equal positions where that keeps the mesh manifold, dropping unreferenced vertices and faces that
+repeat an index, triangulating polygons, flipping an inward mesh). Counts are those of the file as read. When only the fixes make
 a file usable, check says so; 'spheremorph repair IN -o OUT' then writes the fixed mesh.
 )") + kFooter);
 

@@ -43,11 +43,12 @@ sanitize: deps
 	cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPHEREMORPH_SANITIZE=ON -DSPHEREMORPH_BUILD_BENCH=OFF
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
 	# The whole-corpus sphere-map matrices (the laplace initial map's included), the ground-truth
-	# feature morphs and the moved-copy morph (minutes under the sanitizers) run in `make test`;
+	# feature morphs, the moved-copy morph and the progress-printing morphs (minutes under the
+	# sanitizers) run in `make test`;
 	# under the sanitizers every other test runs, each stage on its smaller cases.
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS) \
-	  -E '^(SphereMapLaplace|SphereMapTutte|SphereMapThermal)\.|^LaplaceInit\.SharedMeshes$$|EveryUsableSharedMesh|MillionVertex|SubdividedTwice|FeatureMorphGroundTruth|^FeatureMorph\.AMovedAndRescaledCopy'
+	  -E '^(SphereMapLaplace|SphereMapTutte|SphereMapThermal)\.|^LaplaceInit\.SharedMeshes$$|EveryUsableSharedMesh|MillionVertex|SubdividedTwice|FeatureMorphGroundTruth|^FeatureMorph\.AMovedAndRescaledCopy|^CliLimits\.ProgressIs'
 
 FORMAT_FILES = $(shell git ls-files '*.cpp' '*.h')
 format:

@@ -27,6 +27,8 @@ inline Json number_or_null(double x) { return x >= 0 ? Json(x) : Json(nullptr); 
 inline int check_outputs(const std::vector<std::string>& files, const std::string& folder,
                          const Log& log) {
   std::vector<std::pair<std::filesystem::path, std::string>> seen;
+  // The checks create and remove probe files: a --timeout must not end the run in between.
+  const TimeoutHold hold;
   try {
     for (const std::string& f : files) {
       if (f.empty()) continue;

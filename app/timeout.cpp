@@ -64,4 +64,8 @@ void commit_outputs() {
   watchdog->wake.notify_all();
 }
 
+TimeoutHold::TimeoutHold() {
+  if (watchdog != nullptr) lock_ = std::unique_lock<std::mutex>(watchdog->mutex);
+}
+
 }  // namespace spheremorph::cli

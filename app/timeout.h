@@ -2,6 +2,7 @@
 // nothing (docs/limits.md says why a watchdog and not a cancellation flag).
 #pragma once
 
+#include <mutex>
 #include <string>
 
 namespace spheremorph::cli {
@@ -17,5 +18,19 @@ void start_timeout(double seconds, const std::string& command);
 /// returns, so no output is begun. Call it before the first file is written, and again freely;
 /// without a timeout it does nothing. Thread-safe.
 void commit_outputs();
+
+/// Holds the watchdog off for its lifetime: a timeout that falls due meanwhile ends the run
+/// only once the hold is released. For the short steps that create and remove a file of their
+/// own before any output (the probes of check_output_file), so that none is left behind.
+/// Without a timeout it does nothing. Never call commit_outputs while holding one.
+class TimeoutHold {
+ public:
+  TimeoutHold();
+  TimeoutHold(const TimeoutHold&) = delete;
+  TimeoutHold& operator=(const TimeoutHold&) = delete;
+
+ private:
+  std::unique_lock<std::mutex> lock_;
+};
 
 }  // namespace spheremorph::cli

@@ -54,6 +54,7 @@ int run_repair(const RepairArgs& args, const ReadOptions& read, const Log& log);
 struct ConvertArgs {
   std::string input, output;
   bool require_usable = false;
+  double scale = 1;  ///< --scale: every coordinate is multiplied by it (finite, > 0)
 };
 int run_convert(const ConvertArgs& args, const ReadOptions& read, const Log& log);
 

@@ -25,6 +25,7 @@ enum Exit : int {
 inline int exit_code_for(ErrorCode code) {
   switch (code) {
     case ErrorCode::Io:
+    case ErrorCode::OutOfRange:
       return kWriteFailed;
     case ErrorCode::InvalidArgument:
       return kUsage;

@@ -6,6 +6,7 @@
 // before either is written, so a failure leaves neither.
 #include "spheremorph/features/features.h"
 
+#include <cmath>
 #include <string>
 
 #include "commands.h"
@@ -14,6 +15,7 @@
 #include "numbers.h"
 #include "progress.h"
 #include "report_file.h"
+#include "spheremorph/core/scale_frame.h"
 #include "spheremorph/io/io.h"
 #include "spheremorph/report/features_json.h"
 #include "timeout.h"
@@ -37,16 +39,22 @@ int run_features(const FeaturesArgs& args, const ReadOptions& read, const Log& l
     return kNotUsable;
   }
   const Mesh mesh = to_mesh(prepared.soup);
+  // Detected in the mesh's power-of-two frame (core/scale_frame.h), so that a mesh of size 1e-150
+  // or 1e150 has the features it has at size 1; the identity for meshes of ordinary size.
+  const ScaleFrame frame = scale_frame_of(mesh.V);
   ProgressPrinter progress(!log.quiet, "features");
   Features features;
   std::string ply, json;
   try {
     features =
-        detect_features(mesh, args.options,
+        detect_features(frame.identity() ? mesh : scaled_into(mesh, frame), args.options,
                         [&progress](const std::string& stage, double fraction,
                                     const std::string& note) { progress(stage, fraction, note); });
     PlyVertexProperties props;
-    props.floats.emplace_back("concavity", features.concavity.intensity.cast<float>());
+    // The concavity is a distance: in the input's units in the .ply.
+    const Eigen::VectorXd concavity = features.concavity.intensity.unaryExpr(
+        [e = frame.exponent](double x) { return std::ldexp(x, e); });
+    props.floats.emplace_back("concavity", concavity.cast<float>());
     props.ints.emplace_back("region", features.region);
     props.colours = region_colours(features.region);
     ply = encode_ply(mesh, props);
@@ -54,6 +62,8 @@ int run_features(const FeaturesArgs& args, const ReadOptions& read, const Log& l
       Json report = features_json(features, args.options, mesh.F.rows());
       report["file"] = args.input;
       report["output"] = args.output;
+      // The report's lengths and areas are in units of 2^scale_exponent input units.
+      report["scale_exponent"] = frame.exponent;
       json = json_text(report, 2) + "\n";
     }
   } catch (const Error& e) {

@@ -218,6 +218,13 @@ a file usable, check says so; 'spheremorph repair IN -o OUT' then writes the fix
       ->required();
   convert_cmd->add_flag("--require-usable", convert.require_usable,
                         "Refuse (exit 1) to convert a mesh that is not usable");
+  convert_cmd
+      ->add_option("--scale", convert.scale,
+                   "Multiply every coordinate by S (> 0) before writing: to bring a mesh into "
+                   "the range float32 outputs hold (.glb, .stl, the morph's .glb), or into "
+                   "your units")
+      ->type_name("S")
+      ->check(CLI::PositiveNumber);
   convert_cmd->footer(kFooter);
 
   MapArgs map;

@@ -24,6 +24,8 @@
 #include "numbers.h"
 #include "progress.h"
 #include "report_file.h"
+#include "spheremorph/core/scale_frame.h"
+#include "spheremorph/io/float32_range.h"
 #include "spheremorph/io/io.h"
 #include "spheremorph/io/output_files.h"
 #include "spheremorph/morph/frame_figures.h"
@@ -66,6 +68,7 @@ struct Report {
   json interpolation = nullptr;       ///< the interpolation's figures (interpolation_json)
   std::string failure, failure_code;  ///< "" on success
   Stage failed_stage = Stage::None;
+  int scale_exponent = 0;  ///< the common power-of-two frame the morph ran in (scale_frame.h)
 };
 
 /// The report: inputs and outputs, then the library's part (maps, overlay, merged mesh,
@@ -87,6 +90,9 @@ json report_json(const Report& r) {
   j["features"] = args.features;
   j["interpolation"] = r.interpolation;
   j["max_faces"] = r.max_faces > 0 ? json(r.max_faces) : json(nullptr);
+  // Lengths in the report are relative (to a diagonal or a square root of an area) but for
+  // those of the feature stage, which are in units of 2^scale_exponent input units.
+  j["scale_exponent"] = r.scale_exponent;
   j["vertices_a"] = json_count(r.a.vertices);
   j["faces_a"] = json_count(r.a.faces);
   j["vertices_b"] = json_count(r.b.vertices);
@@ -357,8 +363,28 @@ int run_morph(const MorphArgs& args, const ReadOptions& read, const Log& log) {
     return fail(report, Stage::Validate, Error(first.code, path + ": " + first.message), kNotUsable,
                 log, t_start);
   }
-  const Mesh A = to_mesh(prepared_a.soup);
-  const Mesh B = to_mesh(prepared_b.soup);
+  Mesh A = to_mesh(prepared_a.soup);
+  Mesh B = to_mesh(prepared_b.soup);
+  // The .glb holds float32 positions: inputs it cannot hold are refused now, before any work.
+  try {
+    const std::string what_to_do =
+        "scale both inputs by the same factor first ('spheremorph convert IN OUT --scale S'), "
+        "and the morph by its inverse in the 3D tool";
+    check_float32_range(A.V, args.input_a + " (A), for the float32 positions of " + args.output,
+                        what_to_do, kFloat32MorphLargest);
+    check_float32_range(B.V, args.input_b + " (B), for the float32 positions of " + args.output,
+                        what_to_do, kFloat32MorphLargest);
+  } catch (const Error& e) {
+    log.error(e.what() + std::string(" (checked before any work; nothing was written)"));
+    return fail(report, Stage::Export, e, kWriteFailed, log, t_start);
+  }
+  // Everything from here runs in the inputs' common power-of-two frame (core/scale_frame.h), so
+  // that meshes of size 1e-150 or 1e150 morph as those of size 1 do: exact, and the identity for
+  // meshes of ordinary size. The positions written are scaled back.
+  const ScaleFrame frame = common_frame(scale_frame_of(A.V), scale_frame_of(B.V));
+  scale_into(A.V, frame);
+  scale_into(B.V, frame);
+  report.scale_exponent = frame.exponent;
   if (args.frames > 0) {
     // The merged mesh has at least the vertices and faces of each input: frames over the budget
     // at those counts are over it whatever the overlay gives, so they are refused before it.
@@ -409,6 +435,15 @@ int run_morph(const MorphArgs& args, const ReadOptions& read, const Log& log) {
     const Clock::time_point t_setup = Clock::now();
     const std::unique_ptr<Interpolator> interpolator = make_interpolator(mode, merged);
     const double seconds_setup = seconds_since(t_setup);
+    // What is written is in the inputs' units.
+    const RescaledInterpolator written(*interpolator, frame);
+    MergedMesh merged_back;  // a copy only for a frame other than the identity
+    if (!frame.identity()) {
+      merged_back = merged;
+      scale_back(merged_back.PA, frame);
+      scale_back(merged_back.PB, frame);
+    }
+    const MergedMesh& merged_written = frame.identity() ? merged : merged_back;
     MorphGlbOptions glb = glb_options(args, morph, A, B);
     // arap: the .glb carries the in-between shapes at t = k / K (a glTF target is a linear blend).
     const Clock::time_point t_frames = Clock::now();
@@ -416,19 +451,19 @@ int run_morph(const MorphArgs& args, const ReadOptions& read, const Log& log) {
       for (int k = 1; k < args.keyframes; ++k) {
         const double t = static_cast<double>(k) / args.keyframes;
         glb.inbetween_times.push_back(t);
-        glb.inbetweens.push_back(interpolator->positions(t));
+        glb.inbetweens.push_back(written.positions(t));
       }
     }
     const double seconds_frame =
         glb.inbetweens.empty() ? 0.0 : seconds_since(t_frames) / glb.inbetweens.size();
     report.interpolation =
         interpolation_json(args, *interpolator, merged, seconds_setup, seconds_frame);
-    const std::vector<unsigned char> glb_bytes = encode_morph_glb(merged, glb);
+    const std::vector<unsigned char> glb_bytes = encode_morph_glb(merged_written, glb);
     commit_outputs();  // writing begins: a --timeout no longer ends the run
     if (args.frames > 0) {
       report.frames =
           stage_frames_obj(out, args.frames_dir, std::filesystem::path(args.output).stem().string(),
-                           merged, *interpolator, args.frames);
+                           merged_written, written, args.frames);
     }
     out.stage(args.output,
               std::string_view(reinterpret_cast<const char*>(glb_bytes.data()), glb_bytes.size()));

@@ -300,7 +300,8 @@ TEST(Encode, Float32FormatsRejectValuesOutsideFloat) {
       encode_mesh(awkward_mesh(), f);
       ADD_FAILURE() << format_name(f) << ": no error";
     } catch (const Error& e) {
-      EXPECT_EQ(e.code(), ErrorCode::NonFinite) << format_name(f);
+      // A finite double beyond float32 is out of the format's range, not a NaN (docs/limits.md).
+      EXPECT_EQ(e.code(), ErrorCode::OutOfRange) << format_name(f);
       EXPECT_NE(e.message().find("vertex 1 has coordinate 1e+300"), std::string::npos)
           << e.message();
     }

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "io/readers.h"
+#include "spheremorph/io/float32_range.h"
 
 namespace spheremorph::detail {
 namespace {
@@ -114,9 +115,11 @@ void check_faces(const Mesh& mesh, const char* format) {
 }
 
 /// The float32 positions of a mesh, for the formats that store float32.
-/// \throw Error(NonFinite) naming the vertex when a coordinate is NaN, infinite, or outside the
-/// float32 range (it would be written as infinity).
+/// \throw Error(OutOfRange) when the finite coordinates do not fit a float32 output
+/// (check_float32_range), Error(NonFinite) naming the vertex when a coordinate is NaN or
+/// infinite.
 std::vector<float> float_positions(const Mesh& mesh, const char* format) {
+  check_float32_range(mesh.V, std::string("cannot write ") + format);
   std::vector<float> out(static_cast<std::size_t>(mesh.V.rows()) * 3);
   for (Eigen::Index v = 0; v < mesh.V.rows(); ++v) {
     for (int k = 0; k < 3; ++k) {

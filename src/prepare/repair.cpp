@@ -25,6 +25,7 @@
 #include "prepare/weld.h"
 #include "prepare/weld_guard.h"
 #include "spheremorph/core/predicates.h"
+#include "spheremorph/core/scale_frame.h"
 
 namespace spheremorph {
 
@@ -457,13 +458,18 @@ PolygonSoup apply_fixes(const PolygonSoup& soup, const RepairOptions& asked,
   const RepairOptions options = effective_options(asked);
   PolygonSoup s = soup;
   make_ids_explicit(s);
+  // The repairs that build geometry (hole filling, splitting polygons, epsilon welding) compare
+  // areas and squared lengths: they work in the soup's power-of-two frame (core/scale_frame.h),
+  // which is exact, and the result is scaled back at the end.
+  const ScaleFrame frame = scale_frame_of(s.positions);
+  scale_into(s.positions, frame);
   const auto note = [&fixes](const char* step, std::int64_t count, std::string message) {
     fixes.push_back(FixNote{step, count, std::move(message)});
   };
 
   // Welding first, so that the topological repairs see the connectivity the positions mean.
   if (options.weld_epsilon > 0) {
-    if (const std::int64_t n = weld_within(s, options.weld_epsilon)) {
+    if (const std::int64_t n = weld_within(s, std::ldexp(options.weld_epsilon, -frame.exponent))) {
       note("weld_epsilon", n,
            "welded " + count_of(n, "vertex", "vertices") + " closer than " +
                shortest(options.weld_epsilon) + " to another");
@@ -596,6 +602,7 @@ PolygonSoup apply_fixes(const PolygonSoup& soup, const RepairOptions& asked,
       if (problems) problems->push_back(polygon_problem(r));
     }
   }
+  scale_back(s.positions, frame);
   return s;
 }
 

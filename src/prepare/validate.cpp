@@ -27,6 +27,7 @@
 #include "prepare/hints.h"
 #include "prepare/soup_topology.h"
 #include "spheremorph/core/predicates.h"
+#include "spheremorph/core/scale_frame.h"
 
 namespace spheremorph {
 namespace {
@@ -341,9 +342,16 @@ struct Analysis {
   std::vector<PatchInfo> info;         // number_patches: per patch, in order of first face
   std::vector<i64> first_face;         // number_patches: per patch, its first face
   std::vector<HalfEdge<Id>> boundary;  // classify_edges: the boundary edges, in bucket order
-  double diag = 0;                     // bounding_box: the length of the bbox diagonal
-  long double volume_origin = 0;       // face_geometry: 6 x the signed volume about the origin
-  long double volume_centred = 0;      // face_geometry: the same about the bbox centre
+  // bounding_box: the frame the geometry is computed in (core/scale_frame.h), the positions in
+  // it (`G`: `P` itself for the identity) and the bbox and its diagonal there.
+  ScaleFrame frame;
+  std::vector<Vec3> framed;
+  const std::vector<Vec3>* G = &P;
+  Vec3 lo{0, 0, 0}, hi{0, 0, 0};
+  double diag = 0;
+  double area = 0;                 // face_geometry: the surface area in the frame
+  long double volume_origin = 0;   // face_geometry: 6 x the signed volume about the origin
+  long double volume_centred = 0;  // face_geometry: the same about the bbox centre
 };
 
 /// Face sizes, faces with fewer than 3 corners and faces that repeat an index (`repeats`).
@@ -808,7 +816,19 @@ void bounding_box(Analysis<Id>& ctx) {
       any[k] = true;
     }
   }
-  const Vec3 diagonal = sub(r.bbox_max, r.bbox_min);
+  // Areas and volumes of a mesh far from unit size would underflow or overflow: they are
+  // computed in its power-of-two frame, exactly the same points.
+  ctx.frame = scale_frame_of(ctx.P);
+  if (!ctx.frame.identity()) {
+    ctx.framed = ctx.P;
+    scale_into(ctx.framed, ctx.frame);
+    ctx.G = &ctx.framed;
+  }
+  for (int k = 0; k < 3; ++k) {
+    ctx.lo[k] = std::ldexp(r.bbox_min[k], -ctx.frame.exponent);
+    ctx.hi[k] = std::ldexp(r.bbox_max[k], -ctx.frame.exponent);
+  }
+  const Vec3 diagonal = sub(ctx.hi, ctx.lo);
   ctx.diag = std::sqrt(dot(diagonal, diagonal));
 }
 
@@ -816,13 +836,13 @@ void bounding_box(Analysis<Id>& ctx) {
 /// or near-zero area, and for a polygon whether it has a fan and is planar.
 template <class Id>
 void face_geometry(Analysis<Id>& ctx) {
-  const auto& P = ctx.P;
+  const auto& P = *ctx.G;  // in the frame
   const auto& I = ctx.I;
   const auto& O = ctx.O;
   ValidationReport& r = ctx.r;
   Details& d = ctx.d;
-  const Vec3 centre{0.5 * (r.bbox_min[0] + r.bbox_max[0]), 0.5 * (r.bbox_min[1] + r.bbox_max[1]),
-                    0.5 * (r.bbox_min[2] + r.bbox_max[2])};
+  const Vec3 centre{0.5 * (ctx.lo[0] + ctx.hi[0]), 0.5 * (ctx.lo[1] + ctx.hi[1]),
+                    0.5 * (ctx.lo[2] + ctx.hi[2])};
   const double tiny = 1e-14 * ctx.diag * ctx.diag;
   for (Id f = 0; f < ctx.nf; ++f) {
     const i64 n = O[f + 1] - O[f];
@@ -849,7 +869,7 @@ void face_geometry(Analysis<Id>& ctx) {
                             q[0][2] * (q[1][0] * q[2][1] - q[1][1] * q[2][0]);
       degenerate = degenerate && collinear(p0, p1, p2);
     }
-    r.surface_area += fa;
+    ctx.area += fa;
     if (degenerate) {
       add_sample(ctx.soup, false, f, r.zero_area_faces, &d.zero_area);
     } else if (!ctx.repeats[f] && fa < tiny) {  // including fa == 0 where rounding hides the area
@@ -871,20 +891,25 @@ void enclosed_volume(Analysis<Id>& ctx) {
   // depend on the origin: the sum about the bbox centre is then the accurate one.
   const bool oriented = r.closed() && r.orientable && r.misoriented_edges == 0;
   const bool cycle = oriented && r.nonmanifold_edges == 0;
-  r.signed_volume = static_cast<double>((cycle ? ctx.volume_centred : ctx.volume_origin) / 6.0L);
+  // In the frame; the report's figures are scaled back (and may then be 0 or infinite for a
+  // mesh near the ends of the double range: the decisions here do not use them).
+  const double volume =
+      static_cast<double>((cycle ? ctx.volume_centred : ctx.volume_origin) / 6.0L);
+  const int e = ctx.frame.exponent;
+  r.surface_area = std::ldexp(ctx.area, 2 * e);
+  r.signed_volume = std::ldexp(volume, 3 * e);
   // Zero volume to within a tight bound. The terms are summed in long double about the centre,
   // so arithmetic adds little; what remains is the rounding of the coordinates themselves: a
   // sheet whose vertices are flat up to rounding (at most ulp(max |coordinate|) off its plane)
   // encloses at most about area * that. Hence area * (1e-12 diagonal + 16 eps max |coordinate|).
   double max_abs = 0;
   for (int k = 0; k < 3; ++k) {
-    max_abs = std::max({max_abs, std::fabs(r.bbox_min[k]), std::fabs(r.bbox_max[k])});
+    max_abs = std::max({max_abs, std::fabs(ctx.lo[k]), std::fabs(ctx.hi[k])});
   }
-  const double flat_bound = r.surface_area * (1e-12 * ctx.diag + 16 * 0x1p-53 * max_abs);
-  ctx.d.zero_volume =
-      oriented && r.manifold() && ctx.nf > 0 && std::fabs(r.signed_volume) <= flat_bound;
-  if (oriented && !ctx.d.zero_volume && std::isfinite(r.signed_volume) && r.signed_volume != 0) {
-    r.orientation = r.signed_volume > 0 ? Orientation::Outward : Orientation::Inward;
+  const double flat_bound = ctx.area * (1e-12 * ctx.diag + 16 * 0x1p-53 * max_abs);
+  ctx.d.zero_volume = oriented && r.manifold() && ctx.nf > 0 && std::fabs(volume) <= flat_bound;
+  if (oriented && !ctx.d.zero_volume && std::isfinite(volume) && volume != 0) {
+    r.orientation = volume > 0 ? Orientation::Outward : Orientation::Inward;
   }
 }
 

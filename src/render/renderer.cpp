@@ -113,6 +113,34 @@ std::vector<float> corners_of(const Eigen::MatrixX3d& S, const Eigen::MatrixX3i&
   return out;
 }
 
+/// The shapes centred on their common bounding box (unless `radial`: normals from the origin
+/// need it where it is) and scaled by a power of two (exact) to a half-extent in [1, 2). The GPU
+/// computes in float32, where a mesh far from the origin or far from unit size loses its shading
+/// (its squared lengths overflow or cancel); the camera frames the shapes, so the picture is the
+/// same. \pre every shape has finite coordinates.
+std::vector<Eigen::MatrixX3d> unit_shapes(const std::vector<Eigen::MatrixX3d>& shapes,
+                                          bool radial) {
+  if (shapes.front().rows() == 0) return shapes;
+  Eigen::RowVector3d lo = shapes.front().colwise().minCoeff();
+  Eigen::RowVector3d hi = shapes.front().colwise().maxCoeff();
+  for (const Eigen::MatrixX3d& S : shapes) {
+    lo = lo.cwiseMin(S.colwise().minCoeff());
+    hi = hi.cwiseMax(S.colwise().maxCoeff());
+  }
+  const Eigen::RowVector3d centre =
+      radial ? Eigen::RowVector3d::Zero() : Eigen::RowVector3d(lo / 2 + hi / 2);  // no overflow
+  const double half = radial ? std::max(hi.cwiseAbs().maxCoeff(), lo.cwiseAbs().maxCoeff())
+                             : (hi / 2 - lo / 2).maxCoeff();
+  const int exponent = half > 0 ? std::ilogb(half) : 0;
+  std::vector<Eigen::MatrixX3d> out;
+  out.reserve(shapes.size());
+  for (const Eigen::MatrixX3d& S : shapes) {
+    Eigen::MatrixX3d U = S.rowwise() - centre;
+    out.push_back(U.unaryExpr([exponent](double x) { return std::ldexp(x, -exponent); }));
+  }
+  return out;
+}
+
 }  // namespace
 
 struct Renderer::State {
@@ -135,7 +163,8 @@ Renderer::Renderer(const RenderScene& scene, const RenderOptions& options) {
   state_ = std::make_unique<State>();
   State& st = *state_;
   st.options = options;
-  st.camera = detail::frame_camera(scene.shapes, options.view,
+  const std::vector<Eigen::MatrixX3d> shapes = unit_shapes(scene.shapes, scene.radial_normals);
+  st.camera = detail::frame_camera(shapes, options.view,
                                    static_cast<double>(options.width) / options.height);
   st.corners = static_cast<GLsizei>(scene.F.rows() * 3);
   st.segments = scene.shapes.size() - 1;
@@ -150,7 +179,7 @@ Renderer::Renderer(const RenderScene& scene, const RenderOptions& options) {
   st.surface = link(detail::kSurfaceVertexShader, detail::kSurfaceFragmentShader);
   st.outline = link(detail::kOutlineVertexShader, detail::kOutlineFragmentShader);
 
-  for (const Eigen::MatrixX3d& S : scene.shapes) {
+  for (const Eigen::MatrixX3d& S : shapes) {
     const std::vector<float> data = corners_of(S, scene.F, scene.radial_normals);
     GLuint buffer = 0;
     glGenBuffers(1, &buffer);

@@ -88,17 +88,16 @@ function requestRender() {
   if (frameOfRender === null) frameOfRender = requestAnimationFrame(render);
 }
 
-/** Puts the camera where the whole box (base and every target) fits the panel. */
+/** Puts the camera where the whole morph (base and every target) fits the panel: the unit
+ * sphere, in the unit frame rebuildGeometry draws in. */
 function frame() {
-  const sphere = data.box.getBoundingSphere(new THREE.Sphere());
   const width = ui.canvas.clientWidth / (ui.panels.checked ? 3 : 1);
   const aspect = width / Math.max(1, ui.canvas.clientHeight);
   const vertical = THREE.MathUtils.degToRad(camera.fov) / 2;
   const horizontal = Math.atan(Math.tan(vertical) * aspect);
-  const radius = Math.max(sphere.radius, 1e-9);
-  const distance = (radius / Math.sin(Math.min(vertical, horizontal))) * 1.05;
-  controls.target.copy(sphere.center);
-  camera.position.copy(sphere.center).addScaledVector(viewDirection, distance);
+  const distance = (1 / Math.sin(Math.min(vertical, horizontal))) * 1.05;
+  controls.target.set(0, 0, 0);
+  camera.position.copy(viewDirection).multiplyScalar(distance);
   camera.near = distance / 100;
   camera.far = distance * 100;
   camera.updateProjectionMatrix();
@@ -114,10 +113,14 @@ function rebuildGeometry() {
   mesh.geometry = displayGeometry(data, { sphere, colour });
   old.dispose();
   mesh.updateMorphTargets();
-  // The unit sphere is drawn where the shape is, at its size, so the framing stays.
+  // Drawn in a unit frame: the mesh's own transform centres the shape and scales it to radius 1
+  // (the unit sphere needs neither), so that the GPU's float32 sees lengths near 1 in view space
+  // whatever the file's units (a shape 1e30 across would lose its shading), and the framing is
+  // the same for the shape and its sphere.
   const bound = data.box.getBoundingSphere(new THREE.Sphere());
-  mesh.scale.setScalar(sphere ? bound.radius : 1);
-  mesh.position.copy(sphere ? bound.center : new THREE.Vector3());
+  const radius = bound.radius > 0 ? bound.radius : 1;
+  mesh.scale.setScalar(sphere ? 1 : 1 / radius);
+  mesh.position.copy(sphere ? new THREE.Vector3() : bound.center.clone().multiplyScalar(-1 / radius));
   material.vertexColors = colour !== 'plain';
   material.color.set(colour === 'plain' ? 0xd8c3a0 : 0xffffff);
   material.needsUpdate = true;

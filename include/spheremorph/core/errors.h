@@ -52,6 +52,7 @@ enum class ErrorCode : int {
   OverlayFailed = 29,    ///< OVERLAY_FAILED: a merged mesh failed an invariant check (names it)
   RenderFailed = 30,     ///< RENDER_FAILED: no off-screen OpenGL ES 3 context (EGL) could be made
   Timeout = 31,          ///< TIMEOUT: the run took longer than --timeout (names the stage)
+  OutOfRange = 32,       ///< OUT_OF_RANGE: coordinates a float32 output (.glb, .stl) cannot hold
 };
 
 /// The stable upper-case names of the codes, e.g. "NOT_CLOSED".
@@ -87,6 +88,7 @@ inline constexpr auto kErrorCodeNames = make_name_table<ErrorCode>({
     {ErrorCode::OverlayFailed, "OVERLAY_FAILED"},
     {ErrorCode::RenderFailed, "RENDER_FAILED"},
     {ErrorCode::Timeout, "TIMEOUT"},
+    {ErrorCode::OutOfRange, "OUT_OF_RANGE"},
 });
 
 /// The stable upper-case name of a code, e.g. "NOT_CLOSED" ("UNKNOWN" for a value the enum does

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "spheremorph/core/names.h"
+#include "spheremorph/core/scale_frame.h"
 #include "spheremorph/overlay/merged_mesh.h"
 
 namespace spheremorph {
@@ -44,6 +45,28 @@ class LinearInterpolator final : public Interpolator {
 
  private:
   Eigen::MatrixX3d PA_, PB_;
+};
+
+/// An interpolator that ran in a power-of-two frame (core/scale_frame.h), with its positions
+/// scaled back to the input's units: exact, so P(0) and P(1) are still the ends to the bit.
+class RescaledInterpolator final : public Interpolator {
+ public:
+  /// `inner` must outlive this. Never throws.
+  RescaledInterpolator(const Interpolator& inner, ScaleFrame frame)
+      : inner_(inner), frame_(frame) {}
+  /// The inner one's name. Never throws.
+  std::string name() const override { return inner_.name(); }
+  /// inner.positions(t) times 2^frame.exponent.
+  /// \throw as the inner interpolator.
+  Eigen::MatrixX3d positions(double t) const override {
+    Eigen::MatrixX3d P = inner_.positions(t);
+    scale_back(P, frame_);
+    return P;
+  }
+
+ private:
+  const Interpolator& inner_;
+  ScaleFrame frame_;
 };
 
 /// The interpolations `morph --interpolation` offers: the paper's linear blend, and the

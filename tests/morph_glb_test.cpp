@@ -52,11 +52,12 @@ MergedMesh collapsed_morph(int* collapsed_vertex) {
 }
 
 /// A tinygltf model of GLB bytes (our own files: the test trusts their layout).
-tinygltf::Model load_model(const std::vector<unsigned char>& bytes) {
+tinygltf::Model load_model(const std::string& bytes) {
   tinygltf::TinyGLTF loader;
   tinygltf::Model model;
   std::string err, warn;
-  EXPECT_TRUE(loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(),
+  EXPECT_TRUE(loader.LoadBinaryFromMemory(&model, &err, &warn,
+                                          reinterpret_cast<const unsigned char*>(bytes.data()),
                                           static_cast<unsigned int>(bytes.size())))
       << err;
   return model;
@@ -229,13 +230,13 @@ TEST(MorphGlb, AnimationPlaysZeroOneZeroOnTheNode) {
 
 TEST(MorphGlb, BytesAreDeterministicAndTheFileHoldsThem) {
   const MergedMesh m = sphere_morph(3);
-  const std::vector<unsigned char> first = encode_morph_glb(m);
-  const std::vector<unsigned char> second = encode_morph_glb(sphere_morph(3));
+  const std::string first = encode_morph_glb(m);
+  const std::string second = encode_morph_glb(sphere_morph(3));
   EXPECT_EQ(first, second);
   const std::string path = (temp_dir() / "deterministic.glb").string();
   write_morph_glb(path, m);
   const std::string file = read_file(path);
-  EXPECT_EQ(std::vector<unsigned char>(file.begin(), file.end()), first);
+  EXPECT_EQ(file, first);
 }
 
 TEST(MorphGlb, BaseIsWhatThePlainGltfReaderSees) {
@@ -325,10 +326,8 @@ TEST(MorphGlb, ViewerAttributesRoundTripAndStayOptional) {
   EXPECT_EQ(c.region_a, o.region_a);
   EXPECT_EQ(c.region_b, o.region_b);
   // The base and the target are those of the plain file.
-  const MorphGlbContents plain = read_morph_glb(write_temp("viewer_plain.glb", [&] {
-    const std::vector<unsigned char> b = encode_morph_glb(m);
-    return std::string(b.begin(), b.end());
-  }()));
+  const MorphGlbContents plain =
+      read_morph_glb(write_temp("viewer_plain.glb", encode_morph_glb(m)));
   EXPECT_EQ(plain.sphere.rows(), 0);
   EXPECT_TRUE(plain.region_a.empty() && plain.region_b.empty());
   EXPECT_EQ(plain.base, c.base);
@@ -372,7 +371,7 @@ TEST(MorphGlb, InbetweenShapesBecomeTargetsPlayedInOrderAndBack) {
   const MergedMesh m = sphere_morph(1);
   MorphGlbOptions options = inbetween_options(m, 4);
   options.seconds = 4.0;
-  const std::vector<unsigned char> bytes = encode_morph_glb(m, options);
+  const std::string bytes = encode_morph_glb(m, options);
   const tinygltf::Model model = load_model(bytes);
   const tinygltf::Mesh& mesh = model.meshes.at(0);
   ASSERT_EQ(mesh.primitives.at(0).targets.size(), 4u);  // three in-betweens and B
@@ -447,9 +446,8 @@ TEST(MorphGlb, ReadingRefusesWhatIsNotAMorph) {
   const std::string plain = (temp_dir() / "plain.glb").string();
   write_mesh(plain, icosphere(1));  // a GLB without a morph target
   EXPECT_EQ(test::thrown_error([&] { read_morph_glb(plain); }).code(), ErrorCode::BadHeader);
-  const std::vector<unsigned char> bytes = encode_morph_glb(sphere_morph(1));
-  const std::string cut = write_temp(
-      "cut.glb", std::string(bytes.begin(), bytes.begin() + static_cast<long>(bytes.size() / 2)));
+  const std::string bytes = encode_morph_glb(sphere_morph(1));
+  const std::string cut = write_temp("cut.glb", bytes.substr(0, bytes.size() / 2));
   EXPECT_EQ(test::thrown_error([&] { read_morph_glb(cut); }).code(), ErrorCode::Truncated);
 }
 

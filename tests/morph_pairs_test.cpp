@@ -106,7 +106,7 @@ TEST(MorphPairs, EveryOrderedPairMergesChecksAndValidates) {
         EXPECT_GT(s.actual.crossings, 0);
       }
 
-      std::vector<unsigned char> bytes;
+      std::string bytes;
       try {
         bytes = encode_morph_glb(m);
       } catch (const Error& e) {
@@ -115,8 +115,7 @@ TEST(MorphPairs, EveryOrderedPairMergesChecksAndValidates) {
       }
       ASSERT_FALSE(bytes.empty());
       const std::string path = (dir / (a.name + "_" + b.name + ".glb")).string();
-      write_file_atomically(
-          path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+      write_file_atomically(path, bytes);
       written.push_back(path);
     }
   }

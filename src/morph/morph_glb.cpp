@@ -384,8 +384,7 @@ Eigen::MatrixX3i read_triangles(const tinygltf::Model& model, int index, Eigen::
 
 }  // namespace
 
-std::vector<unsigned char> encode_morph_glb(const MergedMesh& merged,
-                                            const MorphGlbOptions& options) {
+std::string encode_morph_glb(const MergedMesh& merged, const MorphGlbOptions& options) {
   check_merged(merged);
   check_extras(merged, options);
   std::vector<double> shape_times = {0.0};
@@ -399,8 +398,15 @@ std::vector<unsigned char> encode_morph_glb(const MergedMesh& merged,
 
   const auto n = static_cast<std::size_t>(merged.PA.rows());
   const std::size_t targets = options.inbetweens.size() + 1;
+  // The buffer's exact size up front (positions and normals, each target's two deltas, the
+  // indices, the sphere and region attributes, the animation keys, 4-byte alignment), so that it
+  // never regrows: a regrowth would hold the old and the doubled buffer at once.
+  const std::size_t region_bytes =
+      (options.region_a.empty() ? 0 : n * 4) + (options.region_b.empty() ? 0 : n * 4);
   tinygltf::Model model = detail::new_glb_model(
-      n * (2 + 2 * targets) * 12 + static_cast<std::size_t>(merged.F.rows()) * 12 + 64);
+      n * (2 + 2 * targets) * 12 + static_cast<std::size_t>(merged.F.rows()) * 12 +
+      (options.sphere ? n * 12 : 0) + region_bytes + (key_times.size() + key_weights.size()) * 4 +
+      4 * (8 + 2 * targets));
   const int position = detail::add_vec3_accessor(model, pa, TINYGLTF_TARGET_ARRAY_BUFFER);
   const int normal = detail::add_vec3_accessor(model, na, TINYGLTF_TARGET_ARRAY_BUFFER);
   const int indices = detail::add_index_accessor(model, merged.F);
@@ -469,15 +475,12 @@ std::vector<unsigned char> encode_morph_glb(const MergedMesh& merged,
   animation.channels.push_back(channel);
   model.animations.push_back(std::move(animation));
 
-  const std::string glb = detail::serialize_glb(model);
-  return std::vector<unsigned char>(glb.begin(), glb.end());
+  return detail::serialize_glb(model);
 }
 
 void write_morph_glb(const std::string& path, const MergedMesh& merged,
                      const MorphGlbOptions& options) {
-  const std::vector<unsigned char> bytes = encode_morph_glb(merged, options);
-  write_file_atomically(
-      path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  write_file_atomically(path, encode_morph_glb(merged, options));
 }
 
 MorphGlbContents read_morph_glb(const std::string& path) {

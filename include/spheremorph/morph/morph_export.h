@@ -63,8 +63,9 @@ std::vector<std::int32_t> merged_vertex_regions(const std::vector<std::int32_t>&
 ///        with options.sphere, S of other rows or not finite; a region list neither empty nor
 ///        of #V ids in 0 .. 2^24.
 /// \throw Error(Internal) when tinygltf cannot serialise the model.
-std::vector<unsigned char> encode_morph_glb(const MergedMesh& merged,
-                                            const MorphGlbOptions& options = {});
+/// The bytes of the file (a string, as encode_mesh gives: no copy of the file is made on the way
+/// out).
+std::string encode_morph_glb(const MergedMesh& merged, const MorphGlbOptions& options = {});
 /// Writes encode_morph_glb to `path` atomically.
 /// \throw Error(InvalidArgument) or Error(Internal) as encode_morph_glb.
 /// \throw Error(Io) when writing fails.

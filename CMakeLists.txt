@@ -18,12 +18,17 @@ set(SPHEREMORPH_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH
     "The shared folder with test meshes (../shared beside the checkout)")
 
 if(SPHEREMORPH_FUZZ)
-  # libFuzzer with AddressSanitizer and UndefinedBehaviorSanitizer on the library too.
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -g)
+  # libFuzzer with AddressSanitizer and UndefinedBehaviorSanitizer on the library too. Line tables
+  # (after RelWithDebInfo's -g, so they win) are all a sanitizer's stack trace needs, and the
+  # build is faster without the rest of the debug information.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -gline-tables-only)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(SPHEREMORPH_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # -g1: line tables for the stack traces, as in the fuzz build.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
+                      -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

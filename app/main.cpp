@@ -180,6 +180,9 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--max-file-bytes", read.max_file_bytes, "Refuse larger input files (TOO_LARGE)")
       ->check(CLI::PositiveNumber);
+  app.add_flag("--lenient", read.lenient,
+               "Read a binary STL whose facet count disagrees with its size: take the smaller "
+               "count and warn (default: TRUNCATED or BAD_HEADER)");
 
   CheckArgs check;
   CLI::App* check_cmd = app.add_subcommand(

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "helpers.h"
+#include "spheremorph/io/io.h"
 
 namespace fs = std::filesystem;
 using spheremorph::test::cli_path;
@@ -174,6 +175,27 @@ TEST(Cli, GlobalOptionsBeforeOrAfterTheSubcommand) {
   CliRun r = run_cli("check --max-faces 6000 " + q(shared_mesh("bunny.obj")), true);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("TOO_LARGE"), std::string::npos) << r.out;
+}
+
+// Catalogue item 5: a binary STL whose facet count disagrees with its size is unreadable, unless
+// --lenient, which reads the facets present and says so.
+TEST(Cli, LenientReadsABinaryStlWithAWrongFacetCount) {
+  std::string stl =
+      spheremorph::encode_mesh(spheremorph::test::tetrahedron_mesh(), spheremorph::Format::Stl);
+  ASSERT_EQ(stl.size(), 84u + 50 * 4);
+  stl[80] = 5;  // declares 5 facets, holds 4
+  const std::string path = write_temp("count_5_of_4.stl", stl);
+  const CliRun strict = run_cli("check " + q(path), true);
+  EXPECT_EQ(strict.code, 2) << strict.out;
+  EXPECT_NE(strict.out.find("TRUNCATED"), std::string::npos) << strict.out;
+  const CliRun lenient = run_cli("check --lenient " + q(path), true);
+  EXPECT_EQ(lenient.code, 0) << lenient.out;
+  EXPECT_NE(lenient.out.find("declares 5 facets at byte 80 but its 284 bytes hold 4; read 4 "
+                             "facets (--lenient)"),
+            std::string::npos)
+      << lenient.out;
+  // A global option: after the file too.
+  EXPECT_EQ(run_cli("check " + q(path) + " --lenient").code, 0);
 }
 
 TEST(Cli, QuietRepairStillSaysWhy) {

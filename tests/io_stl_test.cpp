@@ -191,6 +191,51 @@ TEST(StlReader, BinarySizeMismatchErrors) {
   EXPECT_EQ(e.code(), ErrorCode::Empty);
 }
 
+// Catalogue item 5: --lenient (ReadOptions::lenient) reads min(count, whole facets) and warns.
+TEST(StlReader, LenientSizeMismatchReadsTheSmallerCountAndWarns) {
+  ReadOptions lenient;
+  lenient.lenient = true;
+  // 3 facets declared, 2 and 10 bytes present (194 bytes): the 2 whole facets.
+  PolygonSoup s = parse(binary_stl("binary", 3, kTwo) + std::string(10, '\1'), lenient);
+  EXPECT_EQ(s.face_count(), 2);
+  EXPECT_EQ(s.vertex_count(), 4);
+  EXPECT_EQ(s.face_source, (std::vector<std::int64_t>{84, 134}));
+  EXPECT_EQ(s.warnings,
+            (std::vector<std::string>{"welded 6 STL corners into 4 vertices",
+                                      "the binary STL declares 3 facets at byte 80 but its 194 "
+                                      "bytes hold 2 and 10 bytes more; read 2 facets and ignored "
+                                      "the bytes from byte 184 (--lenient)"}));
+  // 5 declared, exactly 2 present: nothing is left unread.
+  s = parse(binary_stl("solid but binary", 5, kTwo), lenient);
+  EXPECT_EQ(s.face_count(), 2);
+  ASSERT_EQ(s.warnings.size(), 2u);
+  EXPECT_EQ(s.warnings[1],
+            "the binary STL declares 5 facets at byte 80 but its 184 bytes hold 2; read 2 facets "
+            "(--lenient)");
+  // 1 declared, 2 present: the first facet only, the second is ignored.
+  s = parse(binary_stl("binary", 1, kTwo), lenient);
+  EXPECT_EQ(s.face_count(), 1);
+  EXPECT_EQ(s.vertex_count(), 3);
+  ASSERT_EQ(s.warnings.size(), 2u);
+  EXPECT_EQ(s.warnings[1],
+            "the binary STL declares 1 facets at byte 80 but its 184 bytes hold 2; read 1 facets "
+            "and ignored the bytes from byte 134 (--lenient)");
+  // The largest count: the facets present, and the limits apply to those only.
+  ReadOptions limited = lenient;
+  limited.max_faces = 2;
+  s = parse(binary_stl("binary", 0xffffffffu, kTwo), limited);
+  EXPECT_EQ(s.face_count(), 2);
+  EXPECT_NE(s.warnings[1].find("declares 4294967295 facets"), std::string::npos) << s.warnings[1];
+  // A file of the right size has no warning of it.
+  EXPECT_EQ(parse(binary_stl("binary", 2, kTwo), lenient).warnings.size(), 1u);
+  // Nothing to read either way: the errors stay.
+  Error e = error_of(binary_stl("binary", 0, kTwo), lenient);
+  EXPECT_EQ(e.code(), ErrorCode::BadHeader) << e.what();
+  e = error_of(binary_stl("binary", 2, {}) + std::string(49, '\1'), lenient);
+  EXPECT_EQ(e.code(), ErrorCode::Truncated) << e.what();
+  EXPECT_EQ(e.where().byte, 84);
+}
+
 TEST(StlReader, AsciiErrorsCarryCodeAndLine) {
   struct Case {
     std::string file;

@@ -5,7 +5,8 @@
 // file that starts with "solid" and holds only text is parsed as ascii STL. STL stores every
 // facet corner separately, so corners are merged into shared vertices when their three coordinates
 // are exactly equal (-0.0 and 0.0 count as equal); each vertex keeps the location of the first
-// corner that created it.
+// corner that created it. A count that disagrees with the size is an error, unless
+// ReadOptions::lenient asks to read the facets that both allow (with a warning).
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -135,7 +136,8 @@ std::uint32_t facet_count(std::string_view bytes) {
          static_cast<std::uint32_t>(p[2]) << 16 | static_cast<std::uint32_t>(p[3]) << 24;
 }
 
-/// Parses a binary STL whose size is exactly 84 + 50·n.
+/// Parses the first n facets of a binary STL (the caller checked that the bytes hold them: the
+/// size is exactly 84 + 50·n, or larger under ReadOptions::lenient).
 PolygonSoup parse_binary(std::string_view bytes, std::uint32_t n, const std::string& name,
                          const ReadOptions& options) {
   if (n == 0) {
@@ -159,6 +161,28 @@ PolygonSoup parse_binary(std::string_view bytes, std::uint32_t n, const std::str
     }
   }
   return weld(corners, name, SourceKind::ByteOffset, options);
+}
+
+/// Parses a binary STL whose count `n` at byte 80 disagrees with its size (ReadOptions::lenient):
+/// the facets that both the count and the size allow, and one warning that names both counts and
+/// the bytes left unread. The caller checked that at least one facet is read.
+PolygonSoup parse_lenient(std::string_view bytes, std::uint32_t n, const std::string& name,
+                          const ReadOptions& options) {
+  const std::uint64_t size = bytes.size();
+  const std::uint64_t whole = (size - kHeaderBytes) / kFacetBytes;
+  const auto read = static_cast<std::uint32_t>(std::min<std::uint64_t>(n, whole));
+  const std::uint64_t end = kHeaderBytes + kFacetBytes * static_cast<std::uint64_t>(read);
+  // parse_binary reads the first `read` facets only; the bytes after them stay unread.
+  PolygonSoup soup = parse_binary(bytes, read, name, options);
+  std::string w = "the binary STL declares " + std::to_string(n) + " facets at byte 80 but its " +
+                  std::to_string(size) + " bytes hold " + std::to_string(whole);
+  if (kHeaderBytes + kFacetBytes * whole < size) {
+    w += " and " + std::to_string(size - kHeaderBytes - kFacetBytes * whole) + " bytes more";
+  }
+  w += "; read " + std::to_string(read) + " facets";
+  if (end < size) w += " and ignored the bytes from byte " + std::to_string(end);
+  soup.warnings.push_back(w + " (--lenient)");
+  return soup;
 }
 
 /// True when `a` equals the lower-case keyword `k`, ignoring ASCII case.
@@ -341,8 +365,13 @@ PolygonSoup parse_stl(std::string_view bytes, const std::string& name, const Rea
   }
   const std::uint32_t n = facet_count(bytes);
   const std::uint64_t expected = kHeaderBytes + kFacetBytes * static_cast<std::uint64_t>(n);
+  const std::uint64_t whole = (size - kHeaderBytes) / kFacetBytes;
+  // --lenient reads what both the count and the size allow; with no such facet it cannot help,
+  // and the error below stays.
+  if (options.lenient && std::min<std::uint64_t>(n, whole) > 0) {
+    return parse_lenient(bytes, n, name, options);
+  }
   if (size < expected) {
-    const std::uint64_t whole = (size - kHeaderBytes) / kFacetBytes;
     const std::uint64_t at = kHeaderBytes + kFacetBytes * whole;
     throw Error(ErrorCode::Truncated,
                 "the binary STL declares " + std::to_string(n) + " facets (84 + 50*" +

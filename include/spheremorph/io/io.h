@@ -51,6 +51,12 @@ struct ReadOptions {
   /// Corners of one polygon. Validating and triangulating a non-convex polygon costs time
   /// quadratic in its size, so one huge polygon could stall a run; real meshes stay far below.
   std::int64_t max_face_corners = 10000;
+  /// A binary STL whose facet count at byte 80 disagrees with its size (84 + 50·n) is an error
+  /// (TRUNCATED when the data is short, BAD_HEADER when it is long). With `lenient`, such a file
+  /// is read as far as both agree: min(the count, the whole facets in the file) facets, with one
+  /// warning naming both counts; bytes after those facets are ignored. When that minimum is 0
+  /// the error stays, since nothing could be read.
+  bool lenient = false;
 };
 
 /// Reads a file: the format comes from the content, else from the extension. Every error names

@@ -198,6 +198,14 @@ TEST(Cli, LenientReadsABinaryStlWithAWrongFacetCount) {
   EXPECT_EQ(run_cli("check " + q(path) + " --lenient").code, 0);
 }
 
+// Catalogue R1: --max-file-bytes refuses a larger file as TOO_LARGE before reading it.
+TEST(Cli, MaxFileBytesRefusesALargerFile) {
+  const CliRun r = run_cli("check --max-file-bytes 100 " + q(shared_mesh("bunny.obj")), true);
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("TOO_LARGE"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("over the limit of 100"), std::string::npos) << r.out;
+}
+
 TEST(Cli, QuietRepairStillSaysWhy) {
   const std::string out = (temp_dir() / "hand_quiet.obj").string();
   CliRun r = run_cli("-q repair " + q(shared_mesh("hand_open.obj")) + " -o " + q(out), true);

@@ -230,6 +230,17 @@ TEST(ReadFile, OverTheLimitIsTooLarge) {
   EXPECT_EQ(read_file((dir / "big.obj").string(), 101).size(), 101u);
 }
 
+// Catalogue R1: read_soup passes ReadOptions::max_file_bytes to read_file, so a larger file is
+// refused by its size, before its bytes are read or parsed.
+TEST(ReadSoup, OverMaxFileBytesIsTooLarge) {
+  ReadOptions options;
+  options.max_file_bytes = 100;
+  const std::string message = expect_error(
+      ErrorCode::TooLarge, [&] { read_soup(test::shared_mesh("bunny.obj"), options); });
+  EXPECT_NE(message.find("over the limit of 100"), std::string::npos) << message;
+  EXPECT_NE(message.find("bunny.obj"), std::string::npos) << message;
+}
+
 // ---------------------------------------------------------------------------------------------
 // output_files.h: output paths checked before the work, outputs all or none, symbolic links
 // ---------------------------------------------------------------------------------------------

@@ -631,6 +631,64 @@ TEST(PlyReader, AsciiDataErrorsCarryCodeAndLine) {
   }
 }
 
+// Catalogue item 6: an ascii list count that its count type cannot hold (as no binary file could
+// write it) is BAD_NUMBER naming the record, the count and the type.
+TEST(PlyReader, AsciiListCountOverItsTypeIsBadNumber) {
+  auto file = [](const std::string& count_type, int n) {
+    std::string f =
+        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+        "property float z\nelement face 2\nproperty list " +
+        count_type + " int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n" +
+        std::to_string(n);
+    for (int i = 0; i < n; ++i) f += " " + std::to_string(i % 3);
+    return f + "\n";
+  };
+  Error e = error_of(file("uchar", 256));
+  EXPECT_EQ(e.code(), ErrorCode::BadNumber) << e.what();
+  EXPECT_EQ(e.where().line, 14);
+  EXPECT_EQ(e.message(),
+            "face 1 has a list count of 256 for property 'vertex_indices', more than its count "
+            "type 'uchar' holds (at most 255)");
+  // The type as the header spells it; each integer type's largest count.
+  struct Case {
+    const char* type;
+    int most;
+  };
+  for (const Case c : {Case{"uint8", 255}, Case{"char", 127}, Case{"int8", 127},
+                       Case{"short", 32767}, Case{"int16", 32767}}) {
+    SCOPED_TRACE(c.type);
+    ReadOptions wide;
+    wide.max_face_corners = 100000;
+    e = error_of(file(c.type, c.most + 1), wide);
+    EXPECT_EQ(e.code(), ErrorCode::BadNumber) << e.what();
+    EXPECT_NE(e.message().find("count type '" + std::string(c.type) + "' holds (at most " +
+                               std::to_string(c.most) + ")"),
+              std::string::npos)
+        << e.what();
+    EXPECT_EQ(parse(file(c.type, c.most), wide).face_size(1), c.most);
+  }
+  // The largest count of the type reads fine.
+  const PolygonSoup s = parse(file("uchar", 255));
+  ASSERT_EQ(s.face_count(), 2);
+  EXPECT_EQ(s.face_size(1), 255);
+  // A count over the polygon limit stays TOO_LARGE (the limit is checked first).
+  e = error_of(file("uchar", 256), ReadOptions{.max_face_corners = 100});
+  EXPECT_EQ(e.code(), ErrorCode::TooLarge) << e.what();
+  // The lists of skipped properties and elements are checked too.
+  std::string uv;
+  for (int i = 0; i < 128; ++i) uv += " 0.5";
+  e = error_of(
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nproperty list char float uv\nelement face 1\n"
+      "property list uchar int vertex_indices\nend_header\n0 0 0 0\n1 0 0 128" +
+      uv + "\n0 1 0 0\n3 0 1 2\n");
+  EXPECT_EQ(e.code(), ErrorCode::BadNumber) << e.what();
+  EXPECT_EQ(e.where().line, 12);
+  EXPECT_NE(e.message().find("vertex 1 has a list count of 128 for property 'uv'"),
+            std::string::npos)
+      << e.what();
+}
+
 TEST(PlyReader, AsciiCorpusErrors) {
   Error e = error_of(spheremorph::read_file(corpus("ply/index_out_of_range.ply")));
   EXPECT_EQ(e.code(), ErrorCode::BadIndex);

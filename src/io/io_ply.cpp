@@ -66,6 +66,26 @@ std::int64_t unsigned_max(Scalar t) {
   }
 }
 
+/// The largest value of an integer type (the largest list count an ascii file may write for it).
+std::int64_t integer_max(Scalar t) {
+  switch (t) {
+    case Scalar::I8:
+      return 0x7f;
+    case Scalar::U8:
+      return 0xff;
+    case Scalar::I16:
+      return 0x7fff;
+    case Scalar::U16:
+      return 0xffff;
+    case Scalar::I32:
+      return 0x7fffffffLL;
+    case Scalar::U32:
+      return 0xffffffffLL;
+    default:
+      return std::numeric_limits<std::int64_t>::max();
+  }
+}
+
 /// Parses a PLY type name (both the classic and the sized spellings).
 bool scalar_from_name(std::string_view s, Scalar& t) {
   struct Named {
@@ -196,6 +216,7 @@ struct Property {
   std::string name;
   bool is_list = false;
   Scalar count_type = Scalar::U8;  ///< lists only
+  std::string count_name;          ///< lists only: the count type as the header spells it
   Scalar type = Scalar::F32;       ///< the value type, or the item type of a list
 };
 
@@ -371,7 +392,9 @@ Header parse_header(TextCursor& c, std::string_view bytes, const std::string& na
       std::string_view tok = c.token();
       if (tok == "list") {
         p.is_list = true;
-        p.count_type = header_type(c.token(), name, line);
+        const std::string_view count_tok = c.token();
+        p.count_type = header_type(count_tok, name, line);
+        p.count_name = std::string(count_tok);
         if (!is_integer(p.count_type)) {
           header_error(name, line, "the count type of a list must be an integer type");
         }
@@ -476,6 +499,19 @@ struct Ctx {
     fail(ErrorCode::TooLarge,
          what + " has " + std::to_string(n) + " indices, over the limit of " +
              std::to_string(limit) + hint,
+         where);
+  }
+
+  /// Checks that an ascii list count `n` (checked not negative) fits the list's count type, as a
+  /// binary file's would: a count the type cannot hold means the header or the record is wrong.
+  void check_count_fits(std::int64_t n, const Property& p, const Element& e, std::int64_t r,
+                        std::int64_t where) const {
+    const std::int64_t most = integer_max(p.count_type);
+    if (n <= most) return;
+    fail(ErrorCode::BadNumber,
+         record_name(e, r) + " has a list count of " + std::to_string(n) + " for property " +
+             quote_token(p.name) + ", more than its count type " + quote_token(p.count_name) +
+             " holds (at most " + std::to_string(most) + ")",
          where);
   }
 
@@ -609,6 +645,8 @@ void parse_ascii(TextCursor& c, std::string_view bytes, Ctx& ctx) {
                        " values, more than the bytes left in the file",
                    line);
         }
+        // After the limits (a count over them stays TOO_LARGE), before the items are read.
+        ctx.check_count_fits(n, p, e, r, line);
         for (std::int64_t j = 0; j < n; ++j) {
           tok = c.token();
           if (tok.empty()) {

@@ -5,11 +5,13 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -968,6 +970,32 @@ TEST(PlyReader, WrongEndiannessGivesBadIndexWithAHint) {
   EXPECT_NE(e.message().find("face 0 has index 16777216"), std::string::npos) << e.what();
   EXPECT_NE(e.message().find("other byte order it would be 1"), std::string::npos) << e.what();
   EXPECT_NE(e.message().find("'format' line (line 2)"), std::string::npos) << e.what();
+}
+
+// Catalogue item 7: little-endian coordinates in a file that says big-endian show as non-finite
+// values; the warning points at the 'format' line. uchar indices read the same either way.
+TEST(PlyReader, WrongEndiannessGivesNonFiniteCoordinatesWithAHint) {
+  std::string b =
+      "ply\ncomment written little-endian\nformat binary_big_endian 1.0\nelement vertex 4\n"
+      "property float x\nproperty float y\nproperty float z\nelement face 4\n"
+      "property list uchar uchar vertex_indices\nend_header\n";
+  for (const auto& p : kTetraP) {
+    for (const double c : p) put_raw(b, static_cast<float>(c), Enc::Le);
+  }
+  const std::size_t x1 = b.size() - 3 * 12;              // vertex 1's x
+  b.replace(x1, 4, std::string("\x7f\x80\x00\x00", 4));  // +inf read big-endian
+  for (const auto& f : kTetraF) {
+    b += '\3';
+    for (const std::int32_t v : f) b += static_cast<char>(v);
+  }
+  const PolygonSoup s = parse(b);
+  ASSERT_EQ(s.face_count(), 4);
+  EXPECT_EQ(faces_of(s), kTetraF);
+  EXPECT_EQ(s.positions[1][0], std::numeric_limits<double>::infinity());
+  EXPECT_TRUE(std::isfinite(s.positions[0][0]));
+  EXPECT_EQ(s.warnings,
+            (std::vector<std::string>{"1 vertices have NaN or infinite coordinates: is the byte "
+                                      "order on the 'format' line (line 3) right?"}));
 }
 
 TEST(PlyReader, BinaryListCountsNegativeOrOverTheCap) {

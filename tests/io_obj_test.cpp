@@ -139,6 +139,17 @@ TEST(ObjRead, VertexWithWeightOrColours) {
   ASSERT_EQ(s.vertex_count(), 3);
   EXPECT_EQ(s.positions[1], (std::array<double, 3>{1, 0, 0}));
   EXPECT_EQ(s.positions[2], (std::array<double, 3>{0, 1, 0}));
+  // Catalogue item 17: colours are ignored with one warning for the file; a weight w alone
+  // (line 1) is not a colour.
+  EXPECT_EQ(s.warnings, (std::vector<std::string>{"ignored the colours (values after x y z) of 2 "
+                                                  "'v' lines, the first at line 2"}));
+  const PolygonSoup w = parse("v 0 0 0 1\nv 1 0 0 1\nv 0 1 0 0.5\nf 1 2 3\n");
+  EXPECT_TRUE(w.warnings.empty()) << w.warnings.front();
+  // Colours on a continued line count once; the first such line is named.
+  const PolygonSoup c = parse("v 0 0 0\nv 1 0 0 \\\n 1 0 0\nv 0 1 0\nf 1 2 3\nl 1 2\n");
+  EXPECT_EQ(c.warnings, (std::vector<std::string>{"ignored 1 'l' line (polylines)",
+                                                  "ignored the colours (values after x y z) of 1 "
+                                                  "'v' line, the first at line 2"}));
 }
 
 TEST(ObjRead, NumberFormats) {

@@ -1,5 +1,5 @@
 // io_obj.cpp: the Wavefront OBJ reader (positions and polygon faces; other records are counted
-// and ignored with one warning per keyword).
+// and ignored with one warning per keyword, vertex colours with one warning).
 //
 // The reader is a single pass over the buffer with a TextCursor: no per-line allocation, every
 // number parsed with a range check, every index resolved against the vertex count at its line.
@@ -155,7 +155,9 @@ class ObjReader {
     soup_.indices.reserve(static_cast<std::size_t>(corners));
   }
 
-  // "v x y z [w | r g b ...]": the first three numbers; the rest of the line is ignored.
+  // "v x y z [w | r g b ...]": the first three numbers; the rest of the line is ignored. One value
+  // after x y z is the homogeneous weight w, ignored as it always was; two or more are colours
+  // (or other per-vertex values), counted for one warning.
   void read_vertex() {
     const std::int64_t line = cur_.line();
     std::array<double, 3> p;
@@ -178,8 +180,9 @@ class ObjReader {
     soup_.positions.push_back(p);
     soup_.vertex_source.push_back(line);
     // A continued 'v' line may still hold values on later lines: skip to its logical end.
-    while (!cur_.next_token(kRecordRules).empty()) {
-    }
+    std::int64_t extra = 0;
+    while (!cur_.next_token(kRecordRules).empty()) ++extra;
+    if (extra >= 2 && coloured_vertices_++ == 0) first_coloured_line_ = line;
   }
 
   // "f a a/b a//c a/b/c ...": the vertex index of each corner, 1-based or negative (relative).
@@ -294,6 +297,12 @@ class ObjReader {
                   where);
     }
     ignored_.report(soup_.warnings);
+    if (coloured_vertices_ > 0) {
+      soup_.warnings.push_back("ignored the colours (values after x y z) of " +
+                               std::to_string(coloured_vertices_) + " 'v' " +
+                               (coloured_vertices_ == 1 ? "line" : "lines") +
+                               ", the first at line " + std::to_string(first_coloured_line_));
+    }
   }
 
   std::string_view text_;
@@ -301,6 +310,8 @@ class ObjReader {
   const ReadOptions& options_;
   PolygonSoup soup_;
   IgnoredLines ignored_;
+  std::int64_t coloured_vertices_ = 0;  ///< 'v' lines with two or more values after x y z
+  std::int64_t first_coloured_line_ = 0;
 };
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "helpers.h"
@@ -93,15 +94,38 @@ TEST(OffRead, CrOnlyLineEnds) {
 }
 
 TEST(OffRead, VariantsWithExtraVertexValues) {
-  for (const char* header : {"COFF", "NOFF", "CNOFF", "STOFF", "STCOFF", "STNOFF", "STCNOFF"}) {
+  // Catalogue item 17: what the header says the values are, in one warning for the file.
+  const std::vector<std::pair<std::string, std::string>> variants = {
+      {"COFF", "colours"},
+      {"NOFF", "normals"},
+      {"CNOFF", "colours and normals"},
+      {"STOFF", "texture coordinates"},
+      {"STCOFF", "texture coordinates and colours"},
+      {"STNOFF", "texture coordinates and normals"},
+      {"STCNOFF", "texture coordinates, colours and normals"},
+      {"OFF", "extra values (after x y z)"},
+  };
+  for (const auto& [header, what] : variants) {
     SCOPED_TRACE(header);
     // Up to 12 values after xyz (ST 2 + C 4 + N 3 fit easily); they are all ignored.
-    const PolygonSoup s = parse(std::string(header) +
+    const PolygonSoup s = parse(header +
                                 "\n4 4 0\n1 1 1 0.1 0.2 0.3 1\n1 -1 -1 1 2 3 4 5 6 7 8 9\n"
                                 "-1 1 -1 0 0\n-1 -1 1 9 9 9\n"
                                 "3 0 1 2\n3 0 3 1\n3 0 2 3\n3 1 3 2\n");
     expect_tetrahedron(s);
+    EXPECT_EQ(s.warnings, (std::vector<std::string>{"ignored the " + what + " of 4 vertices (" +
+                                                    header + "), the first at line 3"}));
   }
+  // Only the vertices that have such values count; a comment is none.
+  const PolygonSoup one = parse(
+      "COFF\n4 4 0\n1 1 1 # red\n1 -1 -1\n-1 1 -1 255 0 0\n-1 -1 1\n"
+      "3 0 1 2\n3 0 3 1\n3 0 2 3\n3 1 3 2\n");
+  expect_tetrahedron(one);
+  EXPECT_EQ(
+      one.warnings,
+      (std::vector<std::string>{"ignored the colours of 1 vertex (COFF), the first at line 5"}));
+  // A header that announces values the lines do not have: nothing is ignored, no warning.
+  EXPECT_TRUE(parse("CNOFF\n" + kTetraBody).warnings.empty());
 }
 
 TEST(OffRead, FaceColoursAreIgnored) {
@@ -139,7 +163,10 @@ TEST(OffRead, CorpusFiles) {
   for (const char* file : {"off/tetra_colors.off", "off/tetra_normals.off", "off/tetra_cnoff.off",
                            "off/tetra_stoff.off"}) {
     SCOPED_TRACE(file);
-    expect_tetrahedron(read_soup(corpus(file)));
+    const PolygonSoup s = read_soup(corpus(file));
+    expect_tetrahedron(s);
+    ASSERT_EQ(s.warnings.size(), 1u);
+    EXPECT_NE(s.warnings[0].find("of 4 vertices"), std::string::npos) << s.warnings[0];
   }
 }
 

@@ -2,15 +2,16 @@
 //
 // Layout: a header keyword, the counts "nV nF [nE]" (on the header line or the next one), nV
 // vertex lines whose first three numbers are the position (colours, normals and texture
-// coordinates after them are ignored), then nF face lines "n i1 ... in [colour ...]" with 0-based
-// indices. '#' starts a comment anywhere; blank lines are skipped. Counts are checked against the
-// bytes that follow before anything is reserved.
+// coordinates after them are ignored, with one warning), then nF face lines "n i1 ... in [colour
+// ...]" with 0-based indices. '#' starts a comment anywhere; blank lines are skipped. Counts are
+// checked against the bytes that follow before anything is reserved.
 #include <algorithm>
 #include <array>
 #include <cstdint>
 #include <limits>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "io/readers.h"
 #include "io/text.h"
@@ -41,6 +42,7 @@ class OffReader {
     read_vertices();
     read_faces();
     check_trailing();
+    warn_extra_vertex_values();
     return std::move(soup_);
   }
 
@@ -78,6 +80,7 @@ class OffReader {
                                           quote_token(header) +
                                           " (expected OFF, COFF, NOFF, CNOFF, STOFF, ...)");
     }
+    header_ = std::string(header);
     std::string_view prefix = header.substr(0, header.size() - 3);
     if (prefix.find('4') != std::string_view::npos) {
       cur_.fail(ErrorCode::BadHeader,
@@ -87,9 +90,18 @@ class OffReader {
       cur_.fail(ErrorCode::BadHeader, "header " + quote_token(header) +
                                           ": n-dimensional OFF (nOFF) is not supported, only 3D");
     }
-    if (prefix.substr(0, 2) == "ST") prefix.remove_prefix(2);
-    if (prefix.substr(0, 1) == "C") prefix.remove_prefix(1);
-    if (prefix.substr(0, 1) == "N") prefix.remove_prefix(1);
+    if (prefix.substr(0, 2) == "ST") {
+      prefix.remove_prefix(2);
+      vertex_extras_.push_back("texture coordinates");
+    }
+    if (prefix.substr(0, 1) == "C") {
+      prefix.remove_prefix(1);
+      vertex_extras_.push_back("colours");
+    }
+    if (prefix.substr(0, 1) == "N") {
+      prefix.remove_prefix(1);
+      vertex_extras_.push_back("normals");
+    }
     if (!prefix.empty()) {
       cur_.fail(ErrorCode::BadHeader, "unknown OFF header " + quote_token(header) +
                                           " (expected OFF, COFF, NOFF, CNOFF, STOFF, ...)");
@@ -191,6 +203,9 @@ class OffReader {
       }
       soup_.positions.push_back(p);
       soup_.vertex_source.push_back(cur_.line());
+      if (!cur_.next_token(kRules).empty() && extra_vertices_++ == 0) {
+        first_extra_line_ = cur_.line();
+      }
       cur_.next_line();  // colours, normals, texture coordinates
     }
   }
@@ -272,6 +287,21 @@ class OffReader {
     }
   }
 
+  // One warning for the values after x y z that vertex lines hold, named by the header
+  // ("the colours" for COFF), or "the extra values" when the header announces none.
+  void warn_extra_vertex_values() {
+    if (extra_vertices_ == 0) return;
+    std::string what;
+    for (std::size_t i = 0; i < vertex_extras_.size(); ++i) {
+      if (i > 0) what += i + 1 == vertex_extras_.size() ? " and " : ", ";
+      what += vertex_extras_[i];
+    }
+    if (what.empty()) what = "extra values (after x y z)";
+    soup_.warnings.push_back("ignored the " + what + " of " + std::to_string(extra_vertices_) +
+                             (extra_vertices_ == 1 ? " vertex (" : " vertices (") + header_ +
+                             "), the first at line " + std::to_string(first_extra_line_));
+  }
+
   std::string_view text_;
   TextCursor cur_;
   const ReadOptions& options_;
@@ -279,6 +309,10 @@ class OffReader {
   std::int64_t nv_ = 0;
   std::int64_t nf_ = 0;
   std::int64_t last_data_line_ = 1;
+  std::string header_;                      ///< the header keyword, e.g. "COFF"
+  std::vector<const char*> vertex_extras_;  ///< what its prefix says vertex lines add
+  std::int64_t extra_vertices_ = 0;         ///< vertex lines with values after x y z
+  std::int64_t first_extra_line_ = 0;
 };
 
 }  // namespace

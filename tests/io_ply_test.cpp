@@ -210,7 +210,14 @@ TEST(PlyReader, RoundTripsEveryScalarTypeInEveryEncoding) {
             EXPECT_EQ(s.source_kind, enc == Enc::Ascii ? SourceKind::Line : SourceKind::ByteOffset);
             EXPECT_EQ(s.vertex_source, vsrc);
             EXPECT_EQ(s.face_source, fsrc);
-            EXPECT_TRUE(s.warnings.empty()) << s.warnings.front();
+            if (extras) {
+              // The vertex extras are skipped with one warning (catalogue item 17).
+              EXPECT_EQ(s.warnings, (std::vector<std::string>{
+                                        "ignored vertex properties 'quality', 'uv' (element "
+                                        "'vertex' at line 4; only x, y, z are read)"}));
+            } else {
+              EXPECT_TRUE(s.warnings.empty()) << s.warnings.front();
+            }
           }
         }
       }
@@ -305,7 +312,9 @@ TEST(PlyReader, SkipsOtherElementsWithListsAscii) {
   EXPECT_EQ(faces_of(s),
             (std::vector<std::vector<std::int32_t>>{{0, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}}));
   EXPECT_EQ(s.face_source, (std::vector<std::int64_t>{26, 27, 28, 29}));
-  EXPECT_TRUE(s.warnings.empty());
+  // Skipped elements and face properties are silent; skipped vertex properties are not.
+  EXPECT_EQ(s.warnings, (std::vector<std::string>{"ignored vertex properties 'red', 'uv' (element "
+                                                  "'vertex' at line 3; only x, y, z are read)"}));
 }
 
 TEST(PlyReader, SkipsOtherElementsWithListsBinary) {
@@ -346,6 +355,58 @@ TEST(PlyReader, SkipsOtherElementsWithListsBinary) {
     EXPECT_EQ(e.code(), ErrorCode::Truncated);
     EXPECT_EQ(e.where().byte, static_cast<std::int64_t>(b.size() - 4));
   }
+}
+
+// Catalogue item 17: vertex colours (and normals, texture coordinates, ...) are skipped with one
+// warning per file that names them, in ascii and binary alike.
+TEST(PlyReader, VertexPropertiesOtherThanXyzWarnOnce) {
+  const std::string head =
+      " 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty uchar alpha\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  const std::string expected =
+      "ignored vertex properties 'red', 'green', 'blue', 'alpha' (element 'vertex' at line 3; "
+      "only x, y, z are read)";
+  const PolygonSoup a = parse("ply\nformat ascii" + head +
+                              "0 0 0 255 0 0 255\n1 0 0 0 255 0 255\n"
+                              "0 1 0 0 0 255 255\n3 0 1 2\n");
+  EXPECT_EQ(a.positions[1], (std::array<double, 3>{1, 0, 0}));
+  EXPECT_EQ(a.warnings, (std::vector<std::string>{expected}));
+  std::string b = "ply\nformat binary_little_endian" + head;
+  for (int v = 0; v < 3; ++v) {
+    for (int k = 0; k < 3; ++k) put_raw(b, static_cast<float>(v == k + 1 ? 1 : 0), Enc::Le);
+    b += "\x10\x20\x30\xff";
+  }
+  b += '\3';
+  for (int i = 0; i < 3; ++i) put_raw(b, static_cast<std::int32_t>(i), Enc::Le);
+  const PolygonSoup s = parse(b);
+  EXPECT_EQ(s.positions[2], (std::array<double, 3>{0, 1, 0}));
+  EXPECT_EQ(s.warnings, (std::vector<std::string>{expected}));
+  // One property; and past 8 names the rest are counted.
+  std::string one =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+      "property float y\nproperty float z\nproperty float quality\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+      "0 0 0 1\n1 0 0 1\n0 1 0 1\n3 0 1 2\n";
+  EXPECT_EQ(parse(one).warnings,
+            (std::vector<std::string>{"ignored vertex property 'quality' (element 'vertex' at "
+                                      "line 3; only x, y, z are read)"}));
+  std::string many = "ply\nformat ascii 1.0\nelement vertex 3\n";
+  for (int k = 0; k < 10; ++k) many += "property float p" + std::to_string(k) + "\n";
+  many +=
+      "property float x\nproperty float y\nproperty float z\nelement face 1\n"
+      "property list uchar int vertex_indices\nend_header\n";
+  for (int v = 0; v < 3; ++v)
+    many += "0 0 0 0 0 0 0 0 0 0 " + std::string(v == 1   ? "1 0 0\n"
+                                                 : v == 2 ? "0 1 0\n"
+                                                          : "0 0 0\n");
+  many += "3 0 1 2\n";
+  const PolygonSoup m = parse(many);
+  EXPECT_EQ(m.positions[1], (std::array<double, 3>{1, 0, 0}));
+  EXPECT_EQ(m.warnings,
+            (std::vector<std::string>{"ignored vertex properties 'p0', 'p1', 'p2', 'p3', 'p4', "
+                                      "'p5', 'p6', 'p7' and 2 more (element 'vertex' at line 3; "
+                                      "only x, y, z are read)"}));
 }
 
 TEST(PlyReader, IntegerCoordinatesAndFloatIndices) {
@@ -1044,12 +1105,14 @@ TEST(PlyReader, SharedMeshesHaveTheCheckerCounts) {
     const char* file;
     std::int64_t vertices, faces, corners;
     SourceKind kind;
+    const char* ignored;  ///< the vertex properties other than x, y, z, or ""
   };
   const Case cases[] = {
-      {"bob.ply", 250, 500, 1500, SourceKind::ByteOffset},
-      {"horse.ply", 48485, 96966, 290898, SourceKind::ByteOffset},
-      {"bunny_messy.ply", 8171, 16301, 48903, SourceKind::Line},
-      {"suzanne_soup.ply", 1966, 500, 32 * 3 + 468 * 4, SourceKind::Line},
+      {"bob.ply", 250, 500, 1500, SourceKind::ByteOffset, ""},
+      {"horse.ply", 48485, 96966, 290898, SourceKind::ByteOffset, "'nx', 'ny', 'nz'"},
+      {"bunny_messy.ply", 8171, 16301, 48903, SourceKind::Line, "'confidence', 'intensity'"},
+      {"suzanne_soup.ply", 1966, 500, 32 * 3 + 468 * 4, SourceKind::Line,
+       "'nx', 'ny', 'nz', 's', 't'"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.file);
@@ -1060,7 +1123,14 @@ TEST(PlyReader, SharedMeshesHaveTheCheckerCounts) {
     EXPECT_EQ(s.source_kind, c.kind);
     EXPECT_EQ(static_cast<std::int64_t>(s.vertex_source.size()), c.vertices);
     EXPECT_EQ(static_cast<std::int64_t>(s.face_source.size()), c.faces);
-    EXPECT_TRUE(s.warnings.empty()) << s.warnings.front();
+    if (*c.ignored == '\0') {
+      EXPECT_TRUE(s.warnings.empty()) << s.warnings.front();
+    } else {
+      ASSERT_EQ(s.warnings.size(), 1u);
+      EXPECT_EQ(s.warnings[0].find(std::string("ignored vertex properties ") + c.ignored + " ("),
+                0u)
+          << s.warnings[0];
+    }
   }
   const PolygonSoup bunny = spheremorph::read_soup(shared_mesh("bunny_messy.ply"));
   EXPECT_EQ(bunny.positions[0][0], static_cast<double>(-0.036872));

@@ -3,7 +3,8 @@
 // The header is parsed into a list of elements first. Every count is then checked against the
 // bytes that follow the header (and against ReadOptions) before anything is allocated. Records are
 // read in file order: `vertex` gives positions, `face` gives polygons, `tristrips` gives triangle
-// strips, and every other element is skipped record by record (its lists included). Binary loads go
+// strips, and every other element is skipped record by record (its lists included). Vertex
+// properties other than x, y, z are skipped with one warning. Binary loads go
 // through memcpy (no unaligned access), with a byte swap when the file's byte order is not the
 // machine's, and with fast paths for the common layouts (fixed-size vertices, `list uchar int`).
 #include <algorithm>
@@ -895,6 +896,28 @@ class BinaryReader {
   Ctx& ctx_;
 };
 
+/// How many ignored vertex properties one warning names; the rest are counted.
+constexpr std::size_t kMaxNamedProperties = 8;
+
+/// The warning for the vertex properties other than x, y, z (colours, normals, texture
+/// coordinates, ...), which the reader skips, or "" when there are none.
+std::string ignored_vertex_properties(const Element& vertex) {
+  std::string names;
+  std::size_t ignored = 0;
+  for (int k = 0; k < static_cast<int>(vertex.props.size()); ++k) {
+    if (k == vertex.x || k == vertex.y || k == vertex.z) continue;
+    if (ignored++ < kMaxNamedProperties) {
+      names += (names.empty() ? "" : ", ") + quote_token(vertex.props[k].name);
+    }
+  }
+  if (ignored == 0) return "";
+  if (ignored > kMaxNamedProperties) {
+    names += " and " + std::to_string(ignored - kMaxNamedProperties) + " more";
+  }
+  return "ignored vertex " + std::string(ignored == 1 ? "property " : "properties ") + names +
+         " (element 'vertex' at line " + std::to_string(vertex.line) + "; only x, y, z are read)";
+}
+
 /// Assigns roles, checks the required properties, and checks every count before allocation.
 void check_header(Header& h, std::size_t size, const std::string& name,
                   const ReadOptions& options) {
@@ -1026,6 +1049,11 @@ PolygonSoup parse_ply(std::string_view bytes, const std::string& name, const Rea
     soup.warnings.push_back("ignored " + std::to_string(header.unknown_lines) +
                             " unknown header line(s), the first at line " +
                             std::to_string(header.first_unknown_line));
+  }
+  for (const Element& e : header.elements) {
+    if (e.role != Role::Vertex) continue;
+    std::string w = ignored_vertex_properties(e);
+    if (!w.empty()) soup.warnings.push_back(std::move(w));
   }
   if (soup.face_count() == 0) {
     throw Error(ErrorCode::Empty, "the file has no faces (every strip triangle is degenerate)",

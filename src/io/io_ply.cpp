@@ -53,20 +53,6 @@ std::size_t scalar_size(Scalar t) {
 /// True for the integer types.
 bool is_integer(Scalar t) { return t != Scalar::F32 && t != Scalar::F64; }
 
-/// The largest value of an unsigned type (used as the strip separator -1 written unsigned), or -1.
-std::int64_t unsigned_max(Scalar t) {
-  switch (t) {
-    case Scalar::U8:
-      return 0xff;
-    case Scalar::U16:
-      return 0xffff;
-    case Scalar::U32:
-      return 0xffffffffLL;
-    default:
-      return -1;
-  }
-}
-
 /// The largest value of an integer type (the largest list count an ascii file may write for it).
 std::int64_t integer_max(Scalar t) {
   switch (t) {
@@ -85,6 +71,12 @@ std::int64_t integer_max(Scalar t) {
     default:
       return std::numeric_limits<std::int64_t>::max();
   }
+}
+
+/// The largest value of an unsigned type (used as the strip separator -1 written unsigned), or -1.
+std::int64_t unsigned_max(Scalar t) {
+  const bool is_unsigned = t == Scalar::U8 || t == Scalar::U16 || t == Scalar::U32;
+  return is_unsigned ? integer_max(t) : -1;
 }
 
 /// Parses a PLY type name (both the classic and the sized spellings).

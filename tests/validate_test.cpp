@@ -217,7 +217,39 @@ TEST(Validate, NonManifoldEdge) {
   EXPECT_EQ(r.boundary_edges, 2);
   EXPECT_EQ(r.nonmanifold_vertices.count, 0);
   EXPECT_FALSE(r.genus.has_value());
-  EXPECT_NE(message(r, ErrorCode::NonManifoldEdge).find("(0,1) on 3 faces, in face 0"),
+  // Every face on the edge, not only the first (robustness.md (b) 21).
+  EXPECT_NE(message(r, ErrorCode::NonManifoldEdge).find("(0,1) on 3 faces: 0, 1, 4"),
+            std::string::npos)
+      << message(r, ErrorCode::NonManifoldEdge);
+}
+
+TEST(Validate, NonManifoldEdgeNamesEveryFaceWithItsLine) {
+  // Edge (0,1) of a tetrahedron with 9 fins (11 faces: the first 8 named, then the count) and
+  // edge (2,3) with one (3 faces); faces named by original id and line, edges apart by "; ".
+  auto s = tetrahedron();
+  for (int i = 0; i < 9; ++i) {
+    s.positions.push_back({2.0 + i, 2, 0});
+    const std::int32_t fin[3] = {0, 1, static_cast<std::int32_t>(4 + i)};
+    s.add_face(fin, 3);
+  }
+  s.positions.push_back({-2, -2, 3});
+  const std::int32_t fin[3] = {2, 3, 13};
+  s.add_face(fin, 3);
+  s.source_kind = spheremorph::SourceKind::Line;
+  s.vertex_source.resize(s.positions.size());
+  for (std::size_t v = 0; v < s.positions.size(); ++v) s.vertex_source[v] = 1 + v;
+  for (std::int64_t f = 0; f < s.face_count(); ++f) {
+    s.face_original.push_back(100 + f);
+    s.face_source.push_back(21 + f);
+  }
+  const auto r = validate(s);
+  EXPECT_EQ(r.nonmanifold_edges, 2);
+  EXPECT_EQ(r.nonmanifold_edge_sample, (std::vector<Edge>{{0, 1}, {2, 3}}));
+  EXPECT_NE(message(r, ErrorCode::NonManifoldEdge)
+                .find("2 edges have more than two faces: (0,1) on 11 faces: 100 (line 21), "
+                      "101 (line 22), 104 (line 25), 105 (line 26), 106 (line 27), 107 (line 28), "
+                      "108 (line 29), 109 (line 30), ... (11 in all); (2,3) on 3 faces: "
+                      "102 (line 23), 103 (line 24), 113 (line 34)"),
             std::string::npos)
       << message(r, ErrorCode::NonManifoldEdge);
 }
@@ -377,6 +409,95 @@ TEST(Validate, NearlyZeroAreaFaceIsNotZero) {
   EXPECT_TRUE(has_warning(r, "1 near-zero-area face"));
 }
 
+TEST(Validate, NeedlesAndCapsAreWarnings) {
+  // robustness.md G4: a corner angle below 1e-6 rad on a face of non-zero area. The sliver's
+  // apex 5e-9 off the segment on both axes (7.07e-9 across it) gives angles of 1e-7 at corners 0
+  // and 2: a cap, usable, named.
+  const double off = 5e-9;
+  const auto cap = validate(octahedron_with_sliver({0.05 + off, 0.05 + off, 0}));
+  EXPECT_TRUE(cap.usable()) << (cap.problems.empty() ? "" : cap.problems[0].message);
+  EXPECT_TRUE(has_warning(cap, "1 needle or cap face (an angle below 1e-6 rad): 9"));
+  EXPECT_FALSE(has_warning(cap, "near-zero-area"));  // its area, 5e-10, is not tiny
+  // 100 times further off (1e-5 rad): no warning; nor on a normal mesh.
+  const auto wide = validate(octahedron_with_sliver({0.05 + 100 * off, 0.05 + 100 * off, 0}));
+  EXPECT_FALSE(has_warning(wide, "needle")) << wide.warnings.size();
+  EXPECT_FALSE(has_warning(validate(octahedron()), "needle"));
+  EXPECT_FALSE(has_warning(validate(torus(100, 150)), "needle"));
+  // Needles: the octahedron stretched 1e7 times along z has apex angles of 1.4e-7 on all 8 faces.
+  auto tall = octahedron();
+  for (auto& p : tall.positions) p[2] *= 1e7;
+  const auto needles = validate(tall);
+  EXPECT_TRUE(needles.usable()) << (needles.problems.empty() ? "" : needles.problems[0].message);
+  EXPECT_TRUE(has_warning(needles, "8 needle or cap faces (an angle below 1e-6 rad): 0, 1, 2, 3"));
+  // At 1e5 times, 1.4e-5 rad: none.
+  for (auto& p : tall.positions) p[2] *= 1e-2;
+  EXPECT_FALSE(has_warning(validate(tall), "needle"));
+  // An exactly zero-area face is ZERO_AREA, not a needle as well.
+  const auto zero = validate(octahedron_with_sliver({0.05, 0.05, 0}));
+  EXPECT_EQ(codes(zero), std::vector<ErrorCode>{ErrorCode::ZeroArea});
+  EXPECT_FALSE(has_warning(zero, "needle"));
+}
+
+TEST(Validate, NearDuplicateVerticesAreWarnings) {
+  // robustness.md G6: distinct positions closer than 1e-12 diagonal (3.46e-12 here). Face 0 of
+  // the tetrahedron uses vertex 4, a copy of vertex 0 moved by `d`: a crack, and at 1e-14 a
+  // near-duplicate pair, both named.
+  auto with_copy = [](double d) {
+    auto t = tetrahedron();
+    auto P = t.positions;
+    P.push_back({P[0][0] + d, P[0][1], P[0][2]});
+    return soup_of(P, {{4, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}});
+  };
+  const auto near = validate(with_copy(1e-14));
+  EXPECT_TRUE(has_warning(near,
+                          "2 vertices lie within 1e-12 diagonal of another (not welded; --weld "
+                          "EPS merges them): 0, 4"));
+  EXPECT_EQ(codes(near), std::vector<ErrorCode>{ErrorCode::NotClosed});  // warnings only
+  EXPECT_FALSE(has_warning(validate(with_copy(1e-6)), "within 1e-12 diagonal"));
+  // Exact duplicates keep their own warning, and only that.
+  const auto exact = validate(with_copy(0));
+  EXPECT_TRUE(has_warning(exact, "1 vertex shares the position of an earlier vertex: 4"));
+  EXPECT_FALSE(has_warning(exact, "within 1e-12 diagonal"));
+  EXPECT_FALSE(has_warning(validate(tetrahedron()), "within 1e-12 diagonal"));
+}
+
+TEST(Validate, NearDuplicatesAreFoundAcrossGridCells) {
+  // 300 pairs at random places and in random directions, half at 0.5 and half at 2 times the
+  // distance (1e-12 diagonal, the diagonal fixed at sqrt(3) by a face on the unit cube's
+  // corners): the close pairs are found wherever they fall in the grid, the others never.
+  std::uint64_t state = 7;
+  auto uniform = [&state] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(state >> 11) * 0x1p-53;
+  };
+  const double near = 1e-12 * std::sqrt(3.0);
+  std::vector<std::array<double, 3>> P{{0, 0, 0}, {1, 1, 1}, {1, 0, 0}};
+  Faces faces{{0, 1, 2}};
+  Ids close;
+  for (int i = 0; i < 300; ++i) {
+    const std::array<double, 3> a{0.1 + 0.8 * uniform(), 0.1 + 0.8 * uniform(),
+                                  0.1 + 0.8 * uniform()};
+    std::array<double, 3> u{uniform() - 0.5, uniform() - 0.5, uniform() - 0.5};
+    const double len = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+    const double d = (i % 2 ? 2.0 : 0.5) * near;
+    const auto at = static_cast<std::int32_t>(P.size());
+    P.push_back(a);
+    P.push_back({a[0] + d * u[0] / len, a[1] + d * u[1] / len, a[2] + d * u[2] / len});
+    P.push_back({a[0] + 0.01, a[1], a[2] + 0.01});
+    faces.push_back({at, at + 1, at + 2});
+    if (i % 2 == 0) {
+      close.push_back(at);
+      close.push_back(at + 1);
+    }
+  }
+  const auto r = validate(soup_of(P, faces));
+  const std::string want = "300 vertices lie within 1e-12 diagonal of another";
+  EXPECT_TRUE(has_warning(r, want)) << (r.warnings.empty() ? "" : r.warnings.back());
+  std::string first;
+  for (std::size_t k = 0; k < 20; ++k) first += (k ? ", " : "") + std::to_string(close[k]);
+  EXPECT_TRUE(has_warning(r, "them): " + first + ", ... (300 in all)")) << first;
+}
+
 TEST(Validate, FewerThanFourVertices) {
   // Two triangles back to back on 3 vertices: closed and oriented, but flat and too small.
   const auto r = validate(soup_of({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 2}, {0, 2, 1}}));
@@ -384,6 +505,16 @@ TEST(Validate, FewerThanFourVertices) {
                                               ErrorCode::ZeroVolume}));
   EXPECT_NE(message(r, ErrorCode::TooFew).find("3 referenced vertices and 2 faces"),
             std::string::npos);
+}
+
+TEST(Validate, FewerThanFourFaces) {
+  // A tetrahedron missing a face: 4 vertices but 3 faces (robustness.md (b) 30, the faces alone).
+  auto t = tetrahedron();
+  const auto r = validate(soup_of(t.positions, {{0, 1, 2}, {0, 3, 1}, {0, 2, 3}}));
+  EXPECT_EQ(codes(r), (std::vector<ErrorCode>{ErrorCode::TooFew, ErrorCode::NotClosed}));
+  EXPECT_NE(message(r, ErrorCode::TooFew).find("4 referenced vertices and 3 faces"),
+            std::string::npos)
+      << message(r, ErrorCode::TooFew);
 }
 
 TEST(Validate, EmptySoupIsTooFewOnly) {

@@ -15,6 +15,7 @@
 #include "spheremorph/prepare/validate.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <functional>
@@ -158,6 +159,30 @@ Vec3 cross(const Vec3& a, const Vec3& b) {
 }
 double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
+/// The smallest corner angle that makes a face a needle or a cap (robustness.md G4).
+constexpr double kNeedleAngle = 1e-6;
+
+/// True when the angle between u and v (atan2 of |u x v| and u . v) is below kNeedleAngle.
+/// Each vector is first divided by its largest coordinate, which leaves the angle as it is but
+/// keeps the products below from underflowing for short edges; a zero vector has no angle
+/// (false). Most corners are rejected by the sign of the dot product or by comparing squares
+/// (sin^2 well above kNeedleAngle^2), before any atan2.
+bool needle_corner(Vec3 u, Vec3 v) {
+  const double su = std::max({std::fabs(u[0]), std::fabs(u[1]), std::fabs(u[2])});
+  const double sv = std::max({std::fabs(v[0]), std::fabs(v[1]), std::fabs(v[2])});
+  if (!(su > 0) || !(sv > 0)) return false;
+  for (int k = 0; k < 3; ++k) {
+    u[k] /= su;
+    v[k] /= sv;
+  }
+  const double c = dot(u, v);
+  if (c <= 0) return false;  // a right or obtuse angle
+  const Vec3 x = cross(u, v);
+  const double xx = dot(x, x);
+  if (xx > 4 * kNeedleAngle * kNeedleAngle * dot(u, u) * dot(v, v)) return false;
+  return std::atan2(std::sqrt(xx), c) < kNeedleAngle;
+}
+
 /// meshcheck's fan test: true when, for some corner s, every triangle (s, e, e + 1) over the
 /// edges e not at s faces the normal's way (each test in meshcheck's floating-point steps).
 /// The result is that of trying every s with every edge, but the tests run in another order:
@@ -270,10 +295,17 @@ void check_structure(const PolygonSoup& soup) {
   }
 }
 
+/// Faces listed per non-manifold edge in its message (the rest are counted).
+constexpr std::size_t kEdgeFaceLimit = 8;
+
 /// An edge named in a message: its vertices as first traversed, and that half-edge's face.
 struct EdgeRef {
   i64 corner, a, b, face;
   i64 faces;  // half-edges on the edge
+  // For a non-manifold edge, the faces of its first half-edges, in corner order (a fixed array:
+  // every non-manifold edge is offered to FirstK, and most are not kept).
+  std::array<i64, kEdgeFaceLimit> listed{};
+  std::size_t listed_count = 0;
 };
 
 /// What the messages need beyond the report: soup ids of the samples, and a few counts.
@@ -287,6 +319,9 @@ struct Details {
   std::vector<std::uint8_t> half_genus;                     // 2 - chi - loops odd, per patch
   i64 referenced = 0, near_zero = 0, nonplanar = 0;
   bool zero_volume = false;
+  // Warnings only (the report has no fields for them): original ids in `first`, soup ids here.
+  IdSample needles, near_duplicates;
+  std::vector<i64> needle, near_duplicate;
 };
 
 /// Adds an element to a report sample (by original id) and, unless null, its soup id to `ids`.
@@ -683,7 +718,11 @@ void classify_edges(Analysis<Id>& ctx) {
     } else if (count > 2) {
       ++p.nonmanifold_edges;
       ++r.nonmanifold_edges;
-      first_nonmanifold.offer(h->start(), ref(*h, count));
+      EdgeRef e = ref(*h, count);
+      for (const HalfEdge<Id>* k = h; k < end && e.listed_count < kEdgeFaceLimit; ++k) {
+        e.listed[e.listed_count++] = static_cast<i64>(k->face);
+      }
+      first_nonmanifold.offer(h->start(), e);
     } else if (h[0].up() == h[1].up()) {
       ++r.misoriented_edges;
       first_misoriented.offer(h->start(), ref(*h, count));
@@ -875,11 +914,99 @@ void face_geometry(Analysis<Id>& ctx) {
     } else if (!ctx.repeats[f] && fa < tiny) {  // including fa == 0 where rounding hides the area
       ++d.near_zero;
     }
+    // Needles and caps: a corner angle below kNeedleAngle, on a face whose area is not exactly
+    // zero (those are ZERO_AREA). A polygon is judged by its own corners (its triangulation, in
+    // the report after the fixes, by its triangles').
+    if (!degenerate && !ctx.repeats[f] && all_finite) {
+      bool needle = false;
+      for (i64 k = 0; k < n && !needle; ++k) {
+        const Vec3& p = P[c[k]];
+        needle = needle_corner(sub(P[c[k + 1 == n ? 0 : k + 1]], p),
+                               sub(P[c[k == 0 ? n - 1 : k - 1]], p));
+      }
+      if (needle) add_sample(ctx.soup, false, f, d.needles, &d.needle);
+    }
     if (n > 3) {
       const PolyShape shape = poly_shape(P, c, n);
       if (!shape.fan_ok) add_sample(ctx.soup, false, f, r.polygons_without_fan, &d.no_fan);
       if (!shape.planar) ++d.nonplanar;
     }
+  }
+}
+
+/// Referenced vertices at a distinct position closer than 1e-12 diagonal to another one
+/// (robustness.md G6; exact duplicates are find_duplicate_positions'), in the frame. Expected
+/// O(n): the vertices are hashed into a grid of cells 4 times that distance wide, so a vertex
+/// meets those of its own cell and, on each axis where it lies within a quarter cell (plus a
+/// margin for the rounding of its cell coordinate) of a side, those of the cell beyond: at most
+/// 8 cells, about 3.4 on average.
+template <class Id>
+void find_near_duplicate_positions(Analysis<Id>& ctx) {
+  const auto& G = *ctx.G;
+  const double near = 1e-12 * ctx.diag, cell = 4 * near;
+  if (!(near > 0) || !std::isfinite(cell)) return;  // one point, or an infinite box
+  constexpr Id kNone = Analysis<Id>::kNone;
+  auto cell_of = [&](Id v, double* q, std::array<i64, 3>& base) {  // grid coordinates, cell
+    for (int k = 0; k < 3; ++k) {
+      q[k] = (G[v][k] - ctx.lo[k]) / cell;
+      base[k] = static_cast<i64>(std::floor(q[k]));
+    }
+  };
+  auto cell_hash = [](const std::array<i64, 3>& x) {
+    u64 h = 0x13198a2e03707344ULL;
+    for (i64 k : x) h = mix64(h ^ static_cast<u64>(k));
+    return h;
+  };
+  i64 m = 0;
+  for (Id v = 0; v < ctx.nv; ++v) m += ctx.used[v] && finite(G[v]);
+  std::size_t slots = 16;
+  while (slots < 2 * static_cast<std::size_t>(m)) slots *= 2;
+  // Open addressing by cell hash; each slot heads a list (through `next`) of its cell's
+  // vertices. Distinct cells with equal hashes share a list, which costs distance tests only.
+  std::vector<u64> slot_hash(slots);
+  std::vector<Id> head(slots, kNone), next(ctx.nv, kNone);
+  auto slot_of = [&](u64 h) {
+    std::size_t i = static_cast<std::size_t>(h) & (slots - 1);
+    while (head[i] != kNone && slot_hash[i] != h) i = (i + 1) & (slots - 1);
+    return i;
+  };
+  for (Id v = 0; v < ctx.nv; ++v) {
+    if (!ctx.used[v] || !finite(G[v])) continue;
+    double q[3];
+    std::array<i64, 3> base;
+    cell_of(v, q, base);
+    const u64 h = cell_hash(base);
+    const std::size_t i = slot_of(h);
+    slot_hash[i] = h;
+    next[v] = head[i];
+    head[i] = v;
+  }
+  const double near2 = near * near;
+  for (Id v = 0; v < ctx.nv; ++v) {
+    if (!ctx.used[v] || !finite(G[v])) continue;
+    double q[3];
+    std::array<i64, 3> base;
+    cell_of(v, q, base);
+    i64 from[3], to[3];
+    for (int k = 0; k < 3; ++k) {
+      const double t = q[k] - static_cast<double>(base[k]);  // where in its cell, in [0, 1)
+      from[k] = t < 0.3 ? -1 : 0;
+      to[k] = t > 0.7 ? 1 : 0;
+    }
+    bool found = false;
+    for (i64 dx = from[0]; dx <= to[0] && !found; ++dx) {
+      for (i64 dy = from[1]; dy <= to[1] && !found; ++dy) {
+        for (i64 dz = from[2]; dz <= to[2] && !found; ++dz) {
+          const std::size_t i = slot_of(cell_hash({base[0] + dx, base[1] + dy, base[2] + dz}));
+          for (Id w = head[i]; w != kNone && !found; w = next[w]) {
+            if (w == v || G[w] == G[v]) continue;
+            const Vec3 e = sub(G[w], G[v]);
+            found = dot(e, e) < near2;
+          }
+        }
+      }
+    }
+    if (found) add_sample(ctx.soup, true, v, ctx.d.near_duplicates, &ctx.d.near_duplicate);
   }
 }
 
@@ -934,6 +1061,7 @@ void analyse(const PolygonSoup& soup, ValidationReport& r, Details& d) {
   patch_genera(ctx);
   bounding_box(ctx);
   face_geometry(ctx);
+  find_near_duplicate_positions(ctx);
   enclosed_volume(ctx);
 }
 
@@ -949,24 +1077,33 @@ std::string list_ids(const PolygonSoup& soup, bool vertex, const std::vector<i64
   return s;
 }
 
-/// "(1,2) in face 7 (line 9), ..." for edges, with original ids.
+/// "(1,2) in face 7 (line 9), ..." for edges, with original ids; with `all_faces` (non-manifold
+/// edges), "(1,2) on 3 faces: 7 (line 9), 8 (line 10), 12 (line 14); ..." instead, naming every
+/// face of each edge up to kEdgeFaceLimit.
 std::string list_edges(const PolygonSoup& soup, const std::vector<EdgeRef>& edges, i64 total,
-                       bool with_counts) {
+                       bool all_faces) {
+  const char* between = all_faces ? "; " : ", ";  // the face lists hold commas
   std::string s;
   for (std::size_t i = 0; i < edges.size(); ++i) {
     const EdgeRef& e = edges[i];
-    if (i) s += ", ";
+    if (i) s += between;
     s += '(';
     s += std::to_string(soup.original_vertex(e.a));
     s += ',';
     s += std::to_string(soup.original_vertex(e.b));
     s += ')';
-    if (with_counts) s += " on " + std::to_string(e.faces) + " faces,";
-    s += " in face ";
-    s += std::to_string(soup.original_face(e.face));
-    s += source_suffix(soup, false, e.face);
+    if (all_faces) {
+      const std::vector<i64> faces(e.listed.begin(), e.listed.begin() + e.listed_count);
+      s += " on " + std::to_string(e.faces) + " faces: " + list_ids(soup, false, faces, e.faces);
+    } else {
+      s += " in face ";
+      s += std::to_string(soup.original_face(e.face));
+      s += source_suffix(soup, false, e.face);
+    }
   }
-  if (total > static_cast<i64>(edges.size())) s += ", ... (" + std::to_string(total) + " in all)";
+  if (total > static_cast<i64>(edges.size())) {
+    s += between + std::string("... (") + std::to_string(total) + " in all)";
+  }
   return s;
 }
 
@@ -1136,10 +1273,21 @@ void describe(const PolygonSoup& soup, const Details& d, ValidationReport& r) {
     r.warnings.push_back(count_of(d.near_zero, "near-zero-area face", "near-zero-area faces") +
                          " (area below 1e-14 diagonal^2)");
   }
+  if (d.needles.count) {
+    r.warnings.push_back(
+        count_of(d.needles.count, "needle or cap face", "needle or cap faces") +
+        " (an angle below 1e-6 rad): " + list_ids(soup, false, d.needle, d.needles.count));
+  }
   if (r.duplicate_positions.count) {
     r.warnings.push_back(count_of(r.duplicate_positions.count, "vertex shares", "vertices share") +
                          " the position of an earlier vertex: " +
                          list_ids(soup, true, d.duplicate_positions, r.duplicate_positions.count));
+  }
+  if (d.near_duplicates.count) {
+    r.warnings.push_back(
+        count_of(d.near_duplicates.count, "vertex lies", "vertices lie") +
+        " within 1e-12 diagonal of another (not welded; --weld EPS merges them): " +
+        list_ids(soup, true, d.near_duplicate, d.near_duplicates.count));
   }
   if (r.unreferenced_vertices.count) {
     r.warnings.push_back(

@@ -123,6 +123,42 @@ TEST(ScaleFrame, ValidationGivesTheSameVerdictAtEveryScale) {
   }
 }
 
+TEST(ScaleFrame, LargeOffsetsGiveTheSameVerdict) {
+  // robustness.md G2, offsets (UTM-like coordinates): the mesh of size 1 moved far away on every
+  // axis, where a double's ulp is up to 1.2e-7 of its size (at 1e9).
+  const ValidationReport at_one = validate(scaled_soup(1));
+  ASSERT_TRUE(at_one.usable());
+  for (double offset : {5e5, 4e6, 1e9}) {
+    PolygonSoup s = scaled_soup(1);
+    for (auto& p : s.positions) {
+      for (double& x : p) x += offset;
+    }
+    const ValidationReport r = validate(s);
+    EXPECT_TRUE(r.usable()) << offset << ": " << (r.problems.empty() ? "" : r.problems[0].message);
+    EXPECT_EQ(r.orientation, Orientation::Outward) << offset;
+    EXPECT_EQ(r.genus, at_one.genus) << offset;
+  }
+}
+
+TEST(ScaleFrame, AllVerticesAtOnePointAreRefused) {
+  // robustness.md G2, a zero bounding box: a tetrahedron's faces on four copies of one point.
+  // As read every face has exactly zero area; the exact weld makes them one vertex, the faces
+  // then repeat it and are dropped, and nothing is left.
+  const PolygonSoup s =
+      parse_soup("v 1 1 1\nv 1 1 1\nv 1 1 1\nv 1 1 1\nf 1 2 3\nf 1 4 2\nf 1 3 4\nf 2 4 3\n",
+                 Format::Obj, "point.obj");
+  const PrepareResult p = prepare(s);
+  EXPECT_FALSE(p.usable());
+  EXPECT_FALSE(p.input_usable());
+  ASSERT_FALSE(p.before.problems.empty());
+  EXPECT_EQ(p.before.problems[0].code, ErrorCode::ZeroArea) << p.before.problems[0].message;
+  EXPECT_EQ(p.before.zero_area_faces.count, 4);
+  ASSERT_FALSE(p.after.problems.empty());
+  const Diagnostic& d = p.after.problems[0];
+  EXPECT_EQ(d.code, ErrorCode::TooFew) << d.message;
+  EXPECT_NE(d.message.find("0 referenced vertices and 0 faces"), std::string::npos) << d.message;
+}
+
 TEST(ScaleFrame, RepairsBuildTheSameMeshAtEveryScale) {
   // bunny_holes needs --fill-holes, whose triangulation compares areas and squared lengths; the
   // epsilon weld's distance is in the input's units.

@@ -64,6 +64,11 @@ TEST(ErrorCatalogue, NonManifoldEdge) {
   ASSERT_EQ(p.after.nonmanifold_edge_sample.size(), 1u);
   EXPECT_EQ(p.after.nonmanifold_edge_sample[0], (std::array<std::int64_t, 2>{0, 2}));
   EXPECT_FALSE(p.after.genus.has_value());
+  // The edge and every face on it, with their lines (catalogue item 21).
+  const Diagnostic* d = find(p.after.problems, ErrorCode::NonManifoldEdge);
+  EXPECT_NE(d->message.find("(0,2) on 3 faces: 0 (line 9), 4 (line 13), 8 (line 17)"),
+            std::string::npos)
+      << d->message;
 }
 
 TEST(ErrorCatalogue, PinchedVertex) {
@@ -186,4 +191,28 @@ TEST(ErrorCatalogue, FaceRepeatingAnIndex) {
   EXPECT_TRUE(dropped);
   EXPECT_EQ(find(p.after.problems, ErrorCode::FewIndices), nullptr);
   ASSERT_NE(find(p.after.problems, ErrorCode::NotClosed), nullptr) << codes(p.after.problems);
+}
+
+TEST(ErrorCatalogue, PinchedPolygonIsDroppedNotSplit) {
+  // Catalogue item 16 asks that --repair split a pinched polygon (one through a vertex twice);
+  // today the lossless fix for faces that repeat an index drops it, leaving two triangular holes
+  // that meet at that vertex (one boundary loop of 6 through it, and the vertex pinched). This
+  // pins what happens now.
+  PrepareResult p = prepare_file("pinched_polygon.obj");
+  EXPECT_EQ(p.before.faces, 7);
+  EXPECT_EQ(p.before.faces_repeating_index.first, (std::vector<std::int64_t>{0}));
+  const Diagnostic* few = find(p.before.problems, ErrorCode::FewIndices);
+  ASSERT_NE(few, nullptr) << codes(p.before.problems);
+  EXPECT_NE(few->message.find("0 (line 8)"), std::string::npos) << few->message;
+  std::vector<std::pair<std::string, std::int64_t>> notes;
+  for (const auto& f : p.fixes) notes.emplace_back(f.step, f.count);
+  EXPECT_EQ(notes, (std::vector<std::pair<std::string, std::int64_t>>{{"drop_repeating", 1}}));
+  EXPECT_EQ(p.after.faces, 6);
+  EXPECT_EQ(find(p.after.problems, ErrorCode::FewIndices), nullptr);
+  ASSERT_FALSE(p.after.problems.empty());
+  EXPECT_EQ(p.after.problems.front().code, ErrorCode::NotClosed) << codes(p.after.problems);
+  EXPECT_EQ(p.after.boundary_edges, 6);
+  EXPECT_EQ(p.after.boundary_loop_lengths, (std::vector<std::int64_t>{6}));
+  EXPECT_EQ(p.after.nonmanifold_vertices.first, (std::vector<std::int64_t>{4}));
+  EXPECT_FALSE(p.usable());
 }

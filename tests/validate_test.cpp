@@ -432,6 +432,15 @@ TEST(Validate, NeedlesAndCapsAreWarnings) {
   // At 1e5 times, 1.4e-5 rad: none.
   for (auto& p : tall.positions) p[2] *= 1e-2;
   EXPECT_FALSE(has_warning(validate(tall), "needle"));
+  // Edges of 1e-160 beside a face of size 1, whose squares underflow: angles of 1e-7 and 1e-3
+  // (only the first a needle).
+  for (const double y : {1e-167, 1e-163}) {
+    const auto tiny = validate(
+        soup_of({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1e-160, 0, 1}, {1e-160, y, 1}},
+                {{0, 1, 2}, {3, 4, 5}}));
+    EXPECT_EQ(has_warning(tiny, "1 needle or cap face (an angle below 1e-6 rad): 1"), y == 1e-167)
+        << y;
+  }
   // An exactly zero-area face is ZERO_AREA, not a needle as well.
   const auto zero = validate(octahedron_with_sliver({0.05, 0.05, 0}));
   EXPECT_EQ(codes(zero), std::vector<ErrorCode>{ErrorCode::ZeroArea});
@@ -459,6 +468,38 @@ TEST(Validate, NearDuplicateVerticesAreWarnings) {
   EXPECT_TRUE(has_warning(exact, "1 vertex shares the position of an earlier vertex: 4"));
   EXPECT_FALSE(has_warning(exact, "within 1e-12 diagonal"));
   EXPECT_FALSE(has_warning(validate(tetrahedron()), "within 1e-12 diagonal"));
+  // An exact copy of a near-duplicate is one too (and an exact duplicate).
+  auto twice = with_copy(1e-14);
+  twice.positions.push_back(twice.positions[4]);
+  const std::int32_t again[3] = {5, 3, 2};
+  twice.add_face(again, 3);
+  const auto both = validate(twice);
+  EXPECT_TRUE(has_warning(both, "3 vertices lie within 1e-12 diagonal of another"))
+      << codes(both).size();
+  EXPECT_TRUE(has_warning(both, "them): 0, 4, 5"));
+  EXPECT_TRUE(has_warning(both, "1 vertex shares the position of an earlier vertex: 5"));
+}
+
+TEST(Validate, ManyCopiesOfOnePointAreQuickToCheckForNearDuplicates) {
+  // A fan of 100000 triangles whose centre is a separate vertex in each, all at one position:
+  // the near-duplicate pass meets that position once, not each copy every other (1e10 tests).
+  const int n = 100000;
+  std::vector<std::array<double, 3>> P;
+  Faces faces;
+  for (int i = 0; i < n; ++i) {
+    P.push_back({std::cos(2 * M_PI * i / n), std::sin(2 * M_PI * i / n), 0});
+  }
+  for (int i = 0; i < n; ++i) {
+    faces.push_back({static_cast<std::int32_t>(P.size()), i, (i + 1) % n});
+    P.push_back({0, 0, 0.5});
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const auto r = validate(soup_of(P, faces));
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_LT(seconds, 10.0);  // about 0.3 s here
+  EXPECT_EQ(r.duplicate_positions.count, n - 1);
+  EXPECT_FALSE(has_warning(r, "within 1e-12 diagonal"));
 }
 
 TEST(Validate, NearDuplicatesAreFoundAcrossGridCells) {

@@ -163,17 +163,20 @@ double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[
 constexpr double kNeedleAngle = 1e-6;
 
 /// True when the angle between u and v (atan2 of |u x v| and u . v) is below kNeedleAngle.
-/// Each vector is first divided by its largest coordinate, which leaves the angle as it is but
-/// keeps the products below from underflowing for short edges; a zero vector has no angle
-/// (false). Most corners are rejected by the sign of the dot product or by comparing squares
-/// (sin^2 well above kNeedleAngle^2), before any atan2.
+/// Most corners are rejected by the sign of the dot product or by comparing squares (sin^2 well
+/// above kNeedleAngle^2), before any atan2. Where |u|^2 |v|^2 is far from the ends of the double
+/// range nothing below underflows or overflows; elsewhere each vector is first divided by its
+/// largest coordinate, which leaves the angle as it is. A zero vector has no angle (false).
 bool needle_corner(Vec3 u, Vec3 v) {
-  const double su = std::max({std::fabs(u[0]), std::fabs(u[1]), std::fabs(u[2])});
-  const double sv = std::max({std::fabs(v[0]), std::fabs(v[1]), std::fabs(v[2])});
-  if (!(su > 0) || !(sv > 0)) return false;
-  for (int k = 0; k < 3; ++k) {
-    u[k] /= su;
-    v[k] /= sv;
+  const double scale = dot(u, u) * dot(v, v);
+  if (!(scale >= 0x1p-900 && scale <= 0x1p900)) {
+    const double su = std::max({std::fabs(u[0]), std::fabs(u[1]), std::fabs(u[2])});
+    const double sv = std::max({std::fabs(v[0]), std::fabs(v[1]), std::fabs(v[2])});
+    if (!(su > 0) || !(sv > 0)) return false;
+    for (int k = 0; k < 3; ++k) {
+      u[k] /= su;
+      v[k] /= sv;
+    }
   }
   const double c = dot(u, v);
   if (c <= 0) return false;  // a right or obtuse angle
@@ -364,6 +367,9 @@ struct Analysis {
 
   std::vector<std::uint8_t> repeats;  // count_face_sizes: per face, 1 when an index repeats
   std::vector<std::uint8_t> used;     // check_vertices: per vertex, 1 when a face uses it
+  // find_duplicate_positions: per vertex, the first referenced vertex at its position (itself
+  // when there is none earlier); empty when no two referenced vertices share a position.
+  std::vector<Id> first_at;
   // bucket_half_edges: the half-edges of smaller vertex v are half_edges[bucket[v], bucket[v + 1])
   // (both freed by classify_edges).
   std::vector<Id> bucket;
@@ -511,9 +517,14 @@ void find_duplicate_positions(Analysis<Id>& ctx) {
   auto same = [&](i64 v, i64 w) { return P[v] == P[w]; };
   i64 count = 0;
   FirstK<i64> first;
-  find_repeats(static_cast<i64>(ctx.nv), include, hash, same, [&](i64 v, i64) {
+  find_repeats(static_cast<i64>(ctx.nv), include, hash, same, [&](i64 v, i64 w) {
     ++count;
     first.offer(v, v);
+    if (ctx.first_at.empty()) {
+      ctx.first_at.resize(ctx.nv);
+      std::iota(ctx.first_at.begin(), ctx.first_at.end(), Id{0});
+    }
+    ctx.first_at[v] = static_cast<Id>(w);
   });
   for (i64 v : first.sorted()) {
     add_sample(ctx.soup, true, v, ctx.r.duplicate_positions, &ctx.d.duplicate_positions);
@@ -936,10 +947,11 @@ void face_geometry(Analysis<Id>& ctx) {
 
 /// Referenced vertices at a distinct position closer than 1e-12 diagonal to another one
 /// (robustness.md G6; exact duplicates are find_duplicate_positions'), in the frame. Expected
-/// O(n): the vertices are hashed into a grid of cells 4 times that distance wide, so a vertex
-/// meets those of its own cell and, on each axis where it lies within a quarter cell (plus a
-/// margin for the rounding of its cell coordinate) of a side, those of the cell beyond: at most
-/// 8 cells, about 3.4 on average.
+/// O(n): one vertex per position (`first_at`, so that many copies of one point cost no more than
+/// one) is hashed into a grid of cells 4 times that distance wide, and meets those of its own
+/// cell and, on each axis where it lies within a quarter cell (plus a margin for the rounding of
+/// its cell coordinate) of a side, those of the cell beyond: at most 8 cells, about 3.4 on
+/// average. Every copy of a position so found is counted.
 template <class Id>
 void find_near_duplicate_positions(Analysis<Id>& ctx) {
   const auto& G = *ctx.G;
@@ -957,8 +969,12 @@ void find_near_duplicate_positions(Analysis<Id>& ctx) {
     for (i64 k : x) h = mix64(h ^ static_cast<u64>(k));
     return h;
   };
+  auto first = [&](Id v) {  // the vertex that stands for v's position
+    return ctx.first_at.empty() ? v : ctx.first_at[v];
+  };
+  auto included = [&](Id v) { return ctx.used[v] && finite(G[v]); };
   i64 m = 0;
-  for (Id v = 0; v < ctx.nv; ++v) m += ctx.used[v] && finite(G[v]);
+  for (Id v = 0; v < ctx.nv; ++v) m += included(v) && first(v) == v;
   std::size_t slots = 16;
   while (slots < 2 * static_cast<std::size_t>(m)) slots *= 2;
   // Open addressing by cell hash; each slot heads a list (through `next`) of its cell's
@@ -971,7 +987,7 @@ void find_near_duplicate_positions(Analysis<Id>& ctx) {
     return i;
   };
   for (Id v = 0; v < ctx.nv; ++v) {
-    if (!ctx.used[v] || !finite(G[v])) continue;
+    if (!included(v) || first(v) != v) continue;
     double q[3];
     std::array<i64, 3> base;
     cell_of(v, q, base);
@@ -982,8 +998,9 @@ void find_near_duplicate_positions(Analysis<Id>& ctx) {
     head[i] = v;
   }
   const double near2 = near * near;
+  std::vector<std::uint8_t> found_near(ctx.nv, 0);
   for (Id v = 0; v < ctx.nv; ++v) {
-    if (!ctx.used[v] || !finite(G[v])) continue;
+    if (!included(v) || first(v) != v) continue;
     double q[3];
     std::array<i64, 3> base;
     cell_of(v, q, base);
@@ -1006,7 +1023,12 @@ void find_near_duplicate_positions(Analysis<Id>& ctx) {
         }
       }
     }
-    if (found) add_sample(ctx.soup, true, v, ctx.d.near_duplicates, &ctx.d.near_duplicate);
+    found_near[v] = found;
+  }
+  for (Id v = 0; v < ctx.nv; ++v) {
+    if (included(v) && found_near[first(v)]) {
+      add_sample(ctx.soup, true, v, ctx.d.near_duplicates, &ctx.d.near_duplicate);
+    }
   }
 }
 

@@ -10,8 +10,10 @@
 //   - components are the classes of referenced vertices joined through faces.
 // Everything is flat arrays of 32-bit ids where the soup allows (64-bit otherwise): half-edges
 // bucketed by their smaller vertex (a counting sort), union-find with path halving, iterative
-// traversals, and a radix sort of hashed keys for duplicate faces and positions. No recursion,
-// no per-element containers, few passes over memory that is touched for the first time.
+// traversals, a radix sort of hashed keys for duplicate faces and positions, and a hashed grid
+// for positions closer than 1e-12 diagonal. No recursion, no per-element containers, few passes
+// over memory that is touched for the first time. The needle and near-duplicate passes
+// (robustness.md G4, G6) add warnings only, so the verdicts stay meshcheck's.
 #include "spheremorph/prepare/validate.h"
 
 #include <algorithm>

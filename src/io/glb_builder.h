@@ -39,8 +39,10 @@ std::vector<float> vertex_normals(const Mesh& mesh);
 /// node (normal < 0: no NORMAL). Returns the mesh index.
 int add_mesh_node(tinygltf::Model& model, int position, int normal, int indices);
 
-/// Serialises a model as GLB (buffer 0 becomes the BIN chunk).
+/// Serialises a model as GLB (buffer 0 becomes the BIN chunk; its bytes are moved out of the
+/// model, not copied, and only once into the file).
 /// \throw Error(InvalidArgument) when the result would exceed the 4 GiB a GLB can hold.
-std::string serialize_glb(const tinygltf::Model& model);
+/// \throw Error(Internal) when a buffer other than 0 has data or tinygltf cannot serialise it.
+std::string serialize_glb(tinygltf::Model&& model);
 
 }  // namespace spheremorph::detail

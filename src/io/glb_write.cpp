@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "io/glb_builder.h"
@@ -132,24 +133,71 @@ int add_mesh_node(tinygltf::Model& model, int position, int normal, int indices)
   return node.mesh;
 }
 
+namespace {
+
+void put_u32(std::string& out, std::uint32_t x) {
+  for (int k = 0; k < 4; ++k) out.push_back(static_cast<char>((x >> (8 * k)) & 0xff));
+}
+
+std::uint32_t get_u32(const std::string& in, std::size_t at) {
+  std::uint32_t x = 0;
+  for (int k = 3; k >= 0; --k) x = x << 8 | static_cast<unsigned char>(in[at + k]);
+  return x;
+}
+
+}  // namespace
+
 /// Serialises a model as GLB (buffer 0 becomes the BIN chunk).
+/// tinygltf writes the JSON of the model with buffer 0 emptied, and the container (a 12-byte
+/// header, the JSON chunk, the BIN chunk) is put together here around the buffer's own bytes:
+/// tinygltf would copy them into a chunk of its own and then into its stream, three copies of
+/// the file at once, which set the peak memory of a whole morph.
 /// \throw Error(InvalidArgument) when the result would exceed the 4 GiB a GLB can hold.
-std::string serialize_glb(const tinygltf::Model& model) {
-  std::size_t total = 0;
-  for (const auto& b : model.buffers) total += b.data.size();
-  if (total > (std::uint64_t{1} << 32) - (std::uint64_t{1} << 20)) {
-    throw Error(ErrorCode::InvalidArgument,
-                "cannot write GLB: " + std::to_string(total) + " bytes of data, over 4 GiB");
+std::string serialize_glb(tinygltf::Model&& model) {
+  std::vector<unsigned char> bin;
+  if (!model.buffers.empty()) bin = std::move(model.buffers[0].data);
+  for (std::size_t b = 1; b < model.buffers.size(); ++b) {
+    if (!model.buffers[b].data.empty())
+      throw Error(ErrorCode::Internal, "GLB: only buffer 0 can be stored in a GLB");
   }
+  if (bin.size() > (std::uint64_t{1} << 32) - (std::uint64_t{1} << 20)) {
+    throw Error(ErrorCode::InvalidArgument,
+                "cannot write GLB: " + std::to_string(bin.size()) + " bytes of data, over 4 GiB");
+  }
+  model.buffers[0].data.clear();
   tinygltf::TinyGLTF writer;
-  // The stream writes into a string reserved for the whole file, so it never regrows.
-  std::string storage;
-  storage.reserve(total + (std::size_t{1} << 16));
-  std::ostringstream out(std::move(storage));
-  if (!writer.WriteGltfSceneToStream(&model, out, false, true)) {
+  std::ostringstream json_glb;
+  if (!writer.WriteGltfSceneToStream(&model, json_glb, false, true)) {
     throw Error(ErrorCode::Internal, "tinygltf could not serialise the GLB");
   }
-  return std::move(out).str();
+  // Its JSON chunk (tinygltf pads it with spaces), with buffer 0's true length.
+  const std::string small = std::move(json_glb).str();
+  if (small.size() < 20 || get_u32(small, 16) != 0x4E4F534Au)
+    throw Error(ErrorCode::Internal, "tinygltf's GLB has no JSON chunk");
+  nlohmann::ordered_json json = nlohmann::ordered_json::parse(small.substr(20, get_u32(small, 12)));
+  if (!json.contains("buffers") || json["buffers"].empty())
+    throw Error(ErrorCode::Internal, "tinygltf's GLB has no buffer");
+  json["buffers"][0]["byteLength"] = bin.size();
+  std::string text = json.dump();
+  text.append((4 - text.size() % 4) % 4, ' ');
+  const std::size_t bin_padded = (bin.size() + 3) / 4 * 4;
+
+  std::string out;
+  out.reserve(12 + 8 + text.size() + 8 + bin_padded);
+  out.append("glTF");
+  put_u32(out, 2);
+  put_u32(out,
+          static_cast<std::uint32_t>(12 + 8 + text.size() + (bin.empty() ? 0 : 8 + bin_padded)));
+  put_u32(out, static_cast<std::uint32_t>(text.size()));
+  put_u32(out, 0x4E4F534Au);  // "JSON"
+  out.append(text);
+  if (!bin.empty()) {
+    put_u32(out, static_cast<std::uint32_t>(bin_padded));
+    put_u32(out, 0x004E4942u);  // "BIN\0"
+    out.append(reinterpret_cast<const char*>(bin.data()), bin.size());
+    out.append(bin_padded - bin.size(), '\0');
+  }
+  return out;
 }
 
 std::string encode_glb(const Mesh& mesh) {
@@ -166,7 +214,7 @@ std::string encode_glb(const Mesh& mesh) {
   // NORMAL needs no min/max; they are harmless and keep the block reusable as it is.
   const int indices = add_index_accessor(model, mesh.F);
   add_mesh_node(model, position, normal, indices);
-  return serialize_glb(model);
+  return serialize_glb(std::move(model));
 }
 
 }  // namespace spheremorph::detail

@@ -475,7 +475,7 @@ std::string encode_morph_glb(const MergedMesh& merged, const MorphGlbOptions& op
   animation.channels.push_back(channel);
   model.animations.push_back(std::move(animation));
 
-  return detail::serialize_glb(model);
+  return detail::serialize_glb(std::move(model));
 }
 
 void write_morph_glb(const std::string& path, const MergedMesh& merged,

@@ -28,7 +28,7 @@ demo: deps $(BUILD)/build.ninja
 	bash scripts/demo.sh $(BUILD)
 
 # BENCH_ARGS=--quick limits the sphere-map table to meshes of at most 15k vertices (a minute or
-# two instead of about 20 on 2 cores) and leaves out the 1M + 1M overlay pair.
+# two instead of about 20 on 2 cores) and leaves out the 1M + 1M overlay pair and morph.
 BENCH_ARGS ?=
 bench: build
 	$(BUILD)/bench/bench_io
@@ -37,6 +37,7 @@ bench: build
 	$(BUILD)/bench/bench_correspondence $(BENCH_ARGS)
 	$(BUILD)/bench/bench_interpolation $(BENCH_ARGS)
 	$(BUILD)/bench/bench_render
+	$(BUILD)/bench/bench_morph $(BENCH_ARGS)
 
 # The whole test suite under AddressSanitizer and UndefinedBehaviorSanitizer.
 # The whole-corpus sphere-map matrices (the laplace initial map's included), the ground-truth

@@ -1,9 +1,12 @@
 # One program per table family; each reads ../shared/meshes (SPHEREMORPH_SHARED_DIR) and may use
 # the library's private headers (src/).
-foreach(bench io sphere_map overlay equiareal correspondence interpolation render)
+foreach(bench io sphere_map overlay equiareal correspondence interpolation render morph)
   add_executable(bench_${bench} ${bench}.cpp)
   target_link_libraries(bench_${bench} PRIVATE spheremorph)
   target_include_directories(bench_${bench} PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_compile_definitions(bench_${bench} PRIVATE
     SPHEREMORPH_SHARED_DIR="${SPHEREMORPH_SHARED_DIR}")
 endforeach()
+# bench_morph times the command itself, a process a row.
+target_compile_definitions(bench_morph PRIVATE SPHEREMORPH_CLI="$<TARGET_FILE:spheremorph_cli>")
+add_dependencies(bench_morph spheremorph_cli)

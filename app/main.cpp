@@ -12,6 +12,7 @@
 #include "commands.h"
 #include "exit_codes.h"
 #include "numbers.h"
+#include "resources.h"
 #include "stages.h"
 #include "timeout.h"
 
@@ -563,7 +564,12 @@ docs/viewer.md has the details.
       log.error(e.what());
       return exit_code_for(e.code());
     } catch (const std::bad_alloc&) {
-      log.error("out of memory");
+      // No output has been begun that is left behind: every output is staged and renamed at
+      // the end, and the staged files are removed on the way out.
+      log.error("out of memory during stage " + stage_text(current_stage()) + ", at a peak of " +
+                fixed(peak_resident_bytes() / 1048576.0, 1) +
+                " MiB resident; nothing was written. Free memory, raise the process's limit "
+                "(ulimit -v), or use smaller inputs (docs/limits.md)");
       return kInternal;
     } catch (const std::exception& e) {
       log.error(std::string("internal error: ") + e.what());

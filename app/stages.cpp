@@ -88,4 +88,9 @@ Json stage_memory_json(const std::vector<std::string>& names) {
   return j;
 }
 
+std::string stage_text(const StageNow& now) {
+  if (now.stage.empty()) return "startup";
+  return "'" + now.stage + "'" + (now.note.empty() ? std::string() : " (" + now.note + ")");
+}
+
 }  // namespace spheremorph::cli

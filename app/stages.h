@@ -1,5 +1,5 @@
-// The stage a command is in: what the --timeout message names, and what the morph report's
-// memory figures are given per.
+// The stage a command is in: what the --timeout and out-of-memory messages name, and what the
+// morph report's memory figures are given per.
 #pragma once
 
 #include <string>
@@ -23,6 +23,10 @@ struct StageNow {
 };
 /// The stage running now. Thread-safe.
 StageNow current_stage();
+
+/// "'map A' (optimise)" (the stage quoted, its note in brackets), or "startup" before the first
+/// stage: how the --timeout and out-of-memory messages name where the run was.
+std::string stage_text(const StageNow& now);
 
 /// The memory figures of the stages `names`, in that order, each keyed by its name in lower case
 /// with '_' for spaces ("map A": "map_a"): {"peak_bytes": the process's peak resident memory at

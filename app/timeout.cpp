@@ -25,12 +25,6 @@ struct Watchdog {
 /// wait on it while the process exits.
 Watchdog* watchdog = nullptr;
 
-/// "map A (optimise)", or "startup" before the first stage.
-std::string stage_text(const StageNow& now) {
-  if (now.stage.empty()) return "startup";
-  return "'" + now.stage + "'" + (now.note.empty() ? std::string() : " (" + now.note + ")");
-}
-
 }  // namespace
 
 void start_timeout(double seconds, const std::string& command) {

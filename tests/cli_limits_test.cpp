@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -338,6 +339,69 @@ TEST(CliLimits, RangeErrorsShortenLongNumbers) {
   EXPECT_EQ(small.code, 4);
   EXPECT_NE(small.err.find("200"), std::string::npos) << small.err;
   EXPECT_EQ(small.err.find("digit number"), std::string::npos) << small.err;
+}
+
+// Whether the tool was built with AddressSanitizer, whose shadow memory needs far more address
+// space than any ulimit -v below leaves (the out-of-memory test cannot run there).
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAddressSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kAddressSanitizer = true;
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+
+TEST(CliLimits, OutOfMemoryExits5NamingTheStageAndWritesNothing) {
+  if (kAddressSanitizer) GTEST_SKIP() << "ulimit -v and AddressSanitizer's shadow memory";
+  // The tool starts and reads the horse within 20 MB of address space here and maps it within
+  // about 60 MB on one thread: 40 MB runs out while mapping.
+  const fs::path d = fresh_dir("out_of_memory");
+  const CliRun r =
+      run_shell("ulimit -v 40000; " + cli_path() + " map " + q(shared_mesh("horse.ply")) + " -o " +
+                q((d / "s.obj").string()) + " --report " + q((d / "r.json").string()) +
+                " --threads 1 2>&1 >/dev/null");
+  EXPECT_EQ(r.code, spheremorph::cli::kInternal) << r.out;
+  EXPECT_NE(r.out.find("out of memory during stage '"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("nothing was written"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::is_empty(d)) << "no output, no report, no temporary file";
+}
+
+TEST(CliLimits, ALongTubeIsCheckedAndRepairedOnASmallStack) {
+  // Every traversal is iterative (robustness.md R5): a capped tube of 20000 segments, whose
+  // faces form one path 120000 faces long, with a 256 KiB stack (a recursion that deep needs
+  // megabytes).
+  const int n = 20000;
+  std::string obj;
+  obj.reserve(static_cast<std::size_t>(n) * 100);
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      const double a = 2.0943951023931953 * k;
+      obj += "v " + std::to_string(std::cos(a)) + " " + std::to_string(std::sin(a)) + " " +
+             std::to_string(0.01 * i) + "\n";
+    }
+  }
+  auto v = [](int ring, int k) { return std::to_string(3 * ring + k + 1); };
+  for (int i = 0; i + 1 < n; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      const int k1 = (k + 1) % 3;
+      obj += "f " + v(i, k) + " " + v(i, k1) + " " + v(i + 1, k1) + "\n";
+      obj += "f " + v(i, k) + " " + v(i + 1, k1) + " " + v(i + 1, k) + "\n";
+    }
+  }
+  obj += "f " + v(0, 0) + " " + v(0, 2) + " " + v(0, 1) + "\n";
+  obj += "f " + v(n - 1, 0) + " " + v(n - 1, 1) + " " + v(n - 1, 2) + "\n";
+  const std::string tube = write_temp("long_tube.obj", obj);
+  const fs::path d = fresh_dir("small_stack");
+  const CliRun check = run_shell("ulimit -s 256; " + cli_path() + " check " + q(tube) + " 2>&1");
+  EXPECT_EQ(check.code, 0) << check.out;
+  EXPECT_NE(check.out.find("genus 0"), std::string::npos) << check.out;
+  const CliRun repair = run_shell("ulimit -s 256; " + cli_path() + " repair " + q(tube) + " -o " +
+                                  q((d / "r.obj").string()) + " --auto 2>&1");
+  EXPECT_EQ(repair.code, 0) << repair.out;
 }
 
 TEST(CliLimits, ErrorsDocListsEveryCodeWithWhatToDo) {

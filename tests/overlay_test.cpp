@@ -418,6 +418,39 @@ TEST(Overlay, FaceBudgetBelowThePredictionIsRefused) {
   EXPECT_LE(o.merged.face_count(), options.max_faces);
 }
 
+TEST(Overlay, FaceBudgetBelowTheExactCountIsRefusedAfterTheWalks) {
+  // A budget between the prediction and the true size passes the check before the walks and
+  // must be caught by the exact count after them (robustness.md R3). Two maps stretched along
+  // two different axes (long thin faces across each other's) cross more often than the
+  // prediction, made for even maps, expects.
+  const Mesh ico = icosphere(3);
+  auto stretched = [&ico](const Eigen::RowVector3d& axes) {
+    Eigen::MatrixX3d S = ico.V;
+    for (Eigen::Index v = 0; v < S.rows(); ++v) {
+      S.row(v) = ico.V.row(v).cwiseProduct(axes).normalized();
+    }
+    return S;
+  };
+  const SphereCase A = sphere_case(ico.F, stretched({8, 1, 1}));
+  const SphereCase B = sphere_case(ico.F, rotated(stretched({1, 8, 1}), generic_rotation()));
+  const Overlay free = run_overlay(A, B);
+  const std::int64_t predicted = free.stats.predicted.faces, actual = free.stats.actual.faces;
+  ASSERT_GT(actual, predicted) << "the pair must outgrow its prediction for this test";
+  OverlayOptions options;
+  options.max_faces = actual - 1;
+  try {
+    run_overlay(A, B, options);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::TooLarge) << e.what();
+    EXPECT_NE(std::string(e.what()).find("exactly " + std::to_string(actual) + " faces"),
+              std::string::npos)
+        << e.what();
+  }
+  options.max_faces = actual;
+  EXPECT_EQ(run_overlay(A, B, options).merged.face_count(), actual);
+}
+
 TEST(Overlay, MismatchedSizesAreInvalidArguments) {
   const SphereCase A = icosphere_case(1);
   const Eigen::MatrixX3d short_map = A.S.topRows(A.S.rows() - 1);

@@ -33,21 +33,27 @@ ScaleFrame scale_frame_for(double half_extent) {
   return {std::ilogb(half_extent)};
 }
 
-ScaleFrame scale_frame_of(const std::vector<std::array<double, 3>>& positions) {
+double half_extent(const std::vector<std::array<double, 3>>& positions) {
   Extent e;
   for (const auto& p : positions) {
     for (int k = 0; k < 3; ++k) e.add(p[k], k);
   }
-  return scale_frame_for(e.half());
+  return e.half();
 }
 
-ScaleFrame scale_frame_of(const Eigen::MatrixX3d& V) {
+double half_extent(const Eigen::MatrixX3d& V) {
   Extent e;
   for (Eigen::Index i = 0; i < V.rows(); ++i) {
     for (int k = 0; k < 3; ++k) e.add(V(i, k), k);
   }
-  return scale_frame_for(e.half());
+  return e.half();
 }
+
+ScaleFrame scale_frame_of(const std::vector<std::array<double, 3>>& positions) {
+  return scale_frame_for(half_extent(positions));
+}
+
+ScaleFrame scale_frame_of(const Eigen::MatrixX3d& V) { return scale_frame_for(half_extent(V)); }
 
 ScaleFrame common_frame(ScaleFrame a, ScaleFrame b) {
   // The larger exponent: a mesh of size 2^-300 morphed into one of size 1 is computed at size 1

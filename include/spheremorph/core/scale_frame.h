@@ -26,6 +26,11 @@ struct ScaleFrame {
   bool identity() const { return exponent == 0; }
 };
 
+/// The largest half-width of the bounding box of the finite coordinates on any axis, formed as
+/// hi/2 - lo/2 so that it cannot overflow (0 for no finite coordinate). Never throws.
+double half_extent(const std::vector<std::array<double, 3>>& positions);
+double half_extent(const Eigen::MatrixX3d& V);
+
 /// The frame of positions whose finite coordinates have the largest half-extent `half_extent`
 /// on any axis (0, or not finite: the identity). Never throws.
 ScaleFrame scale_frame_for(double half_extent);

@@ -25,7 +25,7 @@ Vec3 row(const Eigen::MatrixX3d& S, int v) { return S.row(v).transpose(); }
 bool face_terms(const Vec3& p, const Vec3& a, const Vec3& b, double T, const Cot& w, double& log,
                 double& mips) {
   const Vec3 n = (a - p).cross(b - p);
-  const double A = spherical_area(p.dot(n), spherical_denominator(p, a, b));
+  const double A = spherical_area_fast(p.dot(n), spherical_denominator(p, a, b));
   const double twice_c = n.norm();
   if (!(A > 0) || !(twice_c > 0)) return false;
   log = std::log(A / T);
@@ -35,24 +35,12 @@ bool face_terms(const Vec3& p, const Vec3& a, const Vec3& b, double T, const Cot
   return true;
 }
 
-/// The gradient in p of MIPS of face (p, a, b) (cotangents w at p, a, b).
-Vec3 mips_gradient(const Vec3& p, const Vec3& a, const Vec3& b, const Cot& w) {
-  const Vec3 n = (a - p).cross(b - p);
-  const double twice_c = n.norm();
-  if (!(twice_c > 0)) return Vec3::Zero();
-  const double q =
-      w[0] * (b - a).squaredNorm() + w[1] * (p - b).squaredNorm() + w[2] * (a - p).squaredNorm();
-  const Vec3 dq = 2 * w[1] * (p - b) + 2 * w[2] * (p - a);
-  const Vec3 dc = (a - b).cross(n / twice_c);  // ∇|n| = ∇(2 C)
-  return dq / twice_c - (q / (twice_c * twice_c)) * dc;
-}
-
 /// ∇_p A of face (p, a, b), from A = 2 atan2(N, D): ∇N = a × b = p × (b - a) + (a - p) × (b - p),
 /// ∇D = a + b. Also returns A.
 Vec3 area_gradient(const Vec3& p, const Vec3& a, const Vec3& b, double& A) {
   const Vec3 n = (a - p).cross(b - p);
   const double N = p.dot(n), D = spherical_denominator(p, a, b);
-  A = spherical_area(N, D);
+  A = spherical_area_fast(N, D);
   return 2 * (D * (p.cross(b - a) + n) - N * (a + b)) / (N * N + D * D);
 }
 
@@ -169,17 +157,26 @@ LocalModel local_model(const EquiarealProblem& pr, const Eigen::MatrixX3d& S, in
     const Cot& w = pr.slot_cot[slot];
     const double T = pr.target[static_cast<std::size_t>(pr.rings.faces[slot])];
     m.longest = std::max(m.longest, (a - p).norm());  // each neighbour is the first of one pair
-    double log, mips;
-    if (!face_terms(p, a, b, T, w, log, mips)) {
+    // face_terms and the gradients of ln A (as area_gradient) and of MIPS in one pass.
+    const Vec3 n = (a - p).cross(b - p);
+    const double N = p.dot(n), D = spherical_denominator(p, a, b);
+    const double A = spherical_area_fast(N, D);
+    const double twice_c = n.norm();
+    if (!(A > 0) || !(twice_c > 0)) {
       m.energy = kInfiniteEnergy;
       continue;
     }
+    const double log = std::log(A / T);
+    const double q =
+        w[0] * (b - a).squaredNorm() + w[1] * (p - b).squaredNorm() + w[2] * (a - p).squaredNorm();
+    const double mips = q / twice_c - 2;
     m.energy += log * log + lambda * mips;
-    double A;
-    const Vec3 J = area_gradient(p, a, b, A) / A;  // ∇ ln A
-    m.gradient += 2 * log * J + lambda * mips_gradient(p, a, b, w);
+    const Vec3 J = 2 * (D * (p.cross(b - a) + n) - N * (a + b)) / ((N * N + D * D) * A);  // ∇ ln A
+    const Vec3 dq = 2 * w[1] * (p - b) + 2 * w[2] * (p - a);
+    const Vec3 dc = (a - b).cross(n / twice_c);  // ∇|n| = ∇(2 C)
+    m.gradient += 2 * log * J + lambda * (dq / twice_c - (q / (twice_c * twice_c)) * dc);
     // MIPS = Q / (2 C): Q's Hessian in p is 2 (w_a + w_b) I, and w_a + w_b = cot α + cot β > 0.
-    dirichlet += 2 * (w[1] + w[2]) / (a - p).cross(b - p).norm();
+    dirichlet += 2 * (w[1] + w[2]) / twice_c;
     const Eigen::Vector2d j(J.dot(m.t1), J.dot(m.t2));
     m.H += 2 * j * j.transpose();
   }

@@ -29,4 +29,21 @@ inline double spherical_area(double det, double denominator) {
   return 2 * std::atan2(det, denominator);
 }
 
+/// spherical_area for the optimisers' energies, where nearly every face is small: for a positive
+/// denominator and |det| ≤ denominator / 16 (a triangle of about a fiftieth of the sphere or
+/// less), 2 atan(det / denominator) by its odd series to the 13th power (the first term left out is
+/// below 1e-18 of the result), otherwise spherical_area. Not the same bits as spherical_area: only
+/// for energies that are compared with themselves (a line search, a stopping rule), never for the
+/// certificate or a reported area.
+inline double spherical_area_fast(double det, double denominator) {
+  if (denominator > 0 && 16 * std::abs(det) <= denominator) {
+    const double r = det / denominator, r2 = r * r;
+    const double series =
+        1 - r2 * (1.0 / 3 -
+                  r2 * (1.0 / 5 - r2 * (1.0 / 7 - r2 * (1.0 / 9 - r2 * (1.0 / 11 - r2 / 13)))));
+    return 2 * r * series;
+  }
+  return spherical_area(det, denominator);
+}
+
 }  // namespace spheremorph::detail

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "core/points.h"
+#include "sphere/optimise_common.h"
 #include "sphere/radial.h"
 #include "sphere/sphere_rings.h"
 #include "spheremorph/core/errors.h"
@@ -275,8 +276,11 @@ InitResult progressive_init(const Mesh& centred, const ProgressiveInitOptions& o
     }
   }
 
-  // The base tetrahedron on a regular one: the orientation-preserving assignment of its corners
-  // closest to the four vertices' own directions.
+  // The base tetrahedron on a regular one, turned: for each orientation-preserving assignment of
+  // its corners, the rotation that brings them closest to the four vertices' own directions
+  // (Kabsch); the assignment closest after its rotation wins. Fixed corners would make the map
+  // depend on how the mesh is turned in its file: with them the maps of a mesh and of a turned
+  // copy differed by more than the turn.
   std::vector<int> base;
   for (int v = 0; v < n; ++v) {
     if (h.vertex_alive[static_cast<std::size_t>(v)]) base.push_back(v);
@@ -290,7 +294,9 @@ InitResult progressive_init(const Mesh& centred, const ProgressiveInitOptions& o
                                                Eigen::Vector3d(-s, s, -s),
                                                Eigen::Vector3d(-s, -s, s)};
   Eigen::MatrixX3d S = Eigen::MatrixX3d::Zero(n, 3);
-  std::array<int, 4> perm{0, 1, 2, 3}, best{};
+  Eigen::MatrixX3d base_targets(4, 3), placed(4, 3), best(4, 3);
+  for (int k = 0; k < 4; ++k) base_targets.row(k) = targets.row(base[static_cast<std::size_t>(k)]);
+  std::array<int, 4> perm{0, 1, 2, 3};
   double best_score = -1e300;
   do {
     for (int k = 0; k < 4; ++k)
@@ -301,16 +307,22 @@ InitResult progressive_init(const Mesh& centred, const ProgressiveInitOptions& o
                       detail::point_of(S, t[2])) <= 0) {
       continue;
     }
-    double score = 0;
-    for (int v : base) score += S.row(v).dot(targets.row(v));
+    for (int k = 0; k < 4; ++k) placed.row(k) = S.row(base[static_cast<std::size_t>(k)]);
+    placed = (placed * detail::best_rotation(placed, base_targets).transpose()).eval();
+    placed.rowwise().normalize();
+    const double score = (placed.array() * base_targets.array()).sum();
     if (score > best_score) {
       best_score = score;
-      best = perm;
+      best = placed;
     }
   } while (std::next_permutation(perm.begin(), perm.end()));
-  for (int k = 0; k < 4; ++k)
-    S.row(base[static_cast<std::size_t>(k)]) =
-        corners[static_cast<std::size_t>(best[static_cast<std::size_t>(k)])].transpose();
+  for (int k = 0; k < 4; ++k) S.row(base[static_cast<std::size_t>(k)]) = best.row(k);
+  {
+    const Face& t = h.faces[static_cast<std::size_t>(base_face)];
+    if (orient_sphere(detail::point_of(S, t[0]), detail::point_of(S, t[1]),
+                      detail::point_of(S, t[2])) <= 0)
+      throw Error(ErrorCode::MapFailed, "progressive: the turned base tetrahedron is folded");
+  }
 
   // Refine: undo the collapses, newest first.
   int faces_alive = 4;

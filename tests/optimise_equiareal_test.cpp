@@ -94,6 +94,28 @@ TEST(OptimiseEquiareal, SharedMeshesBeatThePaperObjective) {
   }
 }
 
+// A warm start (a finer level of the coarse-to-fine hierarchy) runs only the last stage of λ:
+// from an optimised map a short warm run keeps the areas it reached, where a cold run of the same
+// length starts again at λ = 0.3 and loosens them.
+TEST(OptimiseEquiareal, AWarmStartKeepsTheAreasACoarseStartLoosens) {
+  const Mesh m = centred_mesh(test::usable_mesh("spot_small.obj"));
+  Eigen::MatrixX3d optimised = progressive_init(m).S;
+  optimise_equiareal(m, optimised);
+  OptimiseOptions o;
+  o.max_iterations = 10;
+  Eigen::MatrixX3d cold = optimised, warm = optimised;
+  const EquiarealResult rc = optimise_equiareal(m, cold, o);
+  o.warm_start = true;
+  const EquiarealResult rw = optimise_equiareal(m, warm, o);
+  expect_certified(m, warm);
+  std::printf("from mean |log2| %.4f: cold %.4f (lambda %.2g), warm %.4f (lambda %.2g)\n",
+              rw.objective_initial, rc.objective_final, rc.lambda_final, rw.objective_final,
+              rw.lambda_final);
+  EXPECT_EQ(rw.lambda_final, 0.03);
+  EXPECT_LE(rw.objective_final, rw.objective_initial);
+  EXPECT_GT(rc.objective_final, rc.objective_initial);
+}
+
 TEST(OptimiseEquiareal, SameBitsForOneAndTwoThreads) {
   // 163842 vertices: colour classes of more than kParallelEquiarealClass, which run in parallel.
   const Mesh m = icosphere(7);

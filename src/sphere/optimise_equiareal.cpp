@@ -36,7 +36,10 @@
 // stays where the energy puts it, and the result says how far it remains.
 // Stages: the next λ once a sweep lowers the total by less than options.tolerance relative, or
 // once the stage has used its share of options.max_iterations (a quarter each for the first two);
-// the run stops at options.max_iterations sweeps or when the last stage converges.
+// the run stops at options.max_iterations sweeps or when the last stage converges. A warm start
+// (options.warm_start: a finer level of the coarse-to-fine hierarchy, whose coarser level went
+// through every stage) runs the last stage only: starting it again at λ = 0.3 spent the first
+// sweeps of each level undoing the areas the level below had reached.
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
@@ -141,7 +144,8 @@ EquiarealResult optimise_equiareal(const Mesh& centred, Eigen::MatrixX3d& S,
   result.energy_initial = t.value(kLambda[0]);
 
   const int report_every = std::max(1, options.max_iterations / 100);
-  std::size_t stage = 0;
+  // A warm start is near the optimum already: the first stages would only loosen its areas.
+  std::size_t stage = options.warm_start ? kLambda.size() - 1 : 0;
   for (int sweep = 0; sweep < options.max_iterations; ++sweep) {
     const double lambda = kLambda[stage];
     const double before = t.value(lambda);

@@ -3,6 +3,7 @@
 // one that runs the fallback order of SphereInit::Auto.
 #include "spheremorph/sphere/sphere_map.h"
 
+#include <algorithm>
 #include <chrono>
 #include <string>
 #include <utility>
@@ -20,13 +21,19 @@ using detail::seconds_since;
 
 // Coarse to fine for the equiareal objective from the progressive start: the hierarchy's levels
 // of kCoarsestLevel vertices or more, each kLevelFactor times the last, below #V. With N =
-// optimise.max_iterations, the coarsest level gets N iterations, each finer one N / 6 and the whole
-// mesh (attempt) N / 3. Measured (issue 10, one thread, N = 300): the horse 0.099 median |log2
-// area ratio| in 24 s against 0.475 in 40 s on the whole mesh alone, human_man 0.146 in 1.9 s
-// against 0.158 in 6 s, wingnut 0.047 against 0.324; a coarsest level of 1000 vertices left
-// human_man at 0.49 (its limbs are a few vertices wide there).
+// optimise.max_iterations, the coarsest level gets N iterations through every stage of λ; each
+// finer level N / 15 and the whole mesh (attempt) kWholeMeshWork / #V, between N / 6 and N / 3,
+// both as warm starts (the last stage of λ only). Measured (issue 10, one thread, N = 300): the
+// horse 0.099 median |log2 area ratio| in 24 s against 0.475 in 40 s on the whole mesh alone,
+// human_man 0.146 in 1.9 s against 0.158 in 6 s, wingnut 0.047 against 0.324; a coarsest level of
+// 1000 vertices left human_man at 0.49 (its limbs are a few vertices wide there). The warm starts
+// with these shorter runs then took the horse from 12.7 s to 5.2 s (median 0.099 -> 0.112, one
+// thread) and human_man from 1.4 s to 1.0 s (0.165, bench_equiareal); with 300,000 vertex steps
+// for the whole mesh human_man ended at 0.204, and penguin needs its 100 (0.24 after 30).
 constexpr int kCoarsestLevel = 250;
 constexpr int kLevelFactor = 2;
+constexpr int kLevelShare = 15;         ///< a finer level's iterations: N / kLevelShare
+constexpr double kWholeMeshWork = 6e5;  ///< vertex steps the whole mesh gets, within [N/6, N/3]
 
 /// Sets up `o` to optimise each level of the progressive hierarchy; `levels` counts those run.
 void equiareal_levels(const Mesh& centred, const SphereMapOptions& options,
@@ -41,8 +48,9 @@ void equiareal_levels(const Mesh& centred, const SphereMapOptions& options,
     OptimiseOptions level = options.optimise;
     level.targets.clear();  // they name vertices of the whole mesh: its run takes them
     level.progress = nullptr;
-    level.max_iterations = levels == 0 ? options.optimise.max_iterations  // the coarsest
-                                       : options.optimise.max_iterations / 6;
+    const int n = options.optimise.max_iterations;
+    level.max_iterations = levels == 0 ? n : std::max(1, n / kLevelShare);  // the coarsest: all
+    level.warm_start = levels > 0;
     report_progress(options.progress, "init", -1,
                     "equiareal on level " + std::to_string(levels + 1) + " of " +
                         std::to_string(count) + ": " + std::to_string(partial.V.rows()) +
@@ -128,7 +136,14 @@ void attempt(const Mesh& mesh, const Mesh& centred, SphereInit init,
     stats.converged = r.converged;
     stats.area_error_max = r.area_error_max;
   } else if (options.objective == SphereObjective::Equiareal) {
-    if (levels > 0) optimise.max_iterations /= 3;
+    if (levels > 0) {  // the coarse-to-fine hierarchy ran: the whole mesh is a warm start
+      const int n = optimise.max_iterations;
+      const double work = kWholeMeshWork / static_cast<double>(centred.V.rows());
+      optimise.max_iterations =
+          std::max(1, static_cast<int>(std::clamp(work, static_cast<double>(n / 6),
+                                                  static_cast<double>(n / 3))));
+      optimise.warm_start = true;
+    }
     const EquiarealResult r = optimise_equiareal(centred, map.S, optimise);
     stats.equiareal_levels = levels;
     stats.iterations = r.iterations;

@@ -48,6 +48,9 @@ struct OptimiseOptions {
   /// Start by rotating the map rigidly to maximise the objective (kept only if no face folds).
   bool align_rotation = true;
   ProgressFn progress;  ///< reported under the stage "optimise"
+  /// Equiareal objective only: S is already near the optimum of the energy (a finer level of
+  /// the coarse-to-fine hierarchy): run only the last stage of λ, not the whole schedule.
+  bool warm_start = false;
   /// Equiareal objective only, at most one per vertex: optimise_area refuses them
   /// (InvalidArgument), optimise_paper does not look at them.
   std::vector<SphereTarget> targets;

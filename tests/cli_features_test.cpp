@@ -3,8 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "helpers.h"
@@ -32,6 +35,33 @@ nlohmann::json read_json(const std::string& path) {
 
 const std::string kA = shared_mesh("spot_small.obj");
 const std::string kB = shared_mesh("fish.obj");
+
+/// The distance from x to the triangle (a, b, c): the nearest of its interior, edges and corners.
+double triangle_distance(const Eigen::Vector3d& x, const Eigen::Vector3d& a,
+                         const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  const Eigen::Vector3d n = (b - a).cross(c - a);
+  if (n.squaredNorm() > 0) {
+    const Eigen::Vector3d p = x - (x - a).dot(n) / n.squaredNorm() * n;  // onto the plane
+    const bool inside = (b - a).cross(p - a).dot(n) >= 0 && (c - b).cross(p - b).dot(n) >= 0 &&
+                        (a - c).cross(p - c).dot(n) >= 0;
+    if (inside) return (x - p).norm();
+  }
+  const auto segment = [&x](const Eigen::Vector3d& u, const Eigen::Vector3d& v) {
+    const double t =
+        std::clamp((x - u).dot(v - u) / std::max((v - u).squaredNorm(), 1e-300), 0.0, 1.0);
+    return (x - (u + t * (v - u))).norm();
+  };
+  return std::min({segment(a, b), segment(b, c), segment(c, a)});
+}
+
+/// The distance from x to the surface of `m` (brute force over its faces).
+double surface_distance(const Eigen::Vector3d& x, const Mesh& m) {
+  double best = std::numeric_limits<double>::infinity();
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f)
+    best = std::min(
+        best, triangle_distance(x, m.V.row(m.F(f, 0)), m.V.row(m.F(f, 1)), m.V.row(m.F(f, 2))));
+  return best;
+}
 
 }  // namespace
 
@@ -182,9 +212,10 @@ TEST(CliFeatures, AlignedExportsBMovedOntoAAndNeedsFeatures) {
   const PolygonSoup last = read_soup(frames + "/cli_features_aligned_1.obj");
   double worst = 0;
   const double diagonal = (a.V.colwise().maxCoeff() - a.V.colwise().minCoeff()).norm();
-  for (const auto& p : last.positions) {
-    const Eigen::RowVector3d x(p[0], p[1], p[2]);
-    worst = std::max(worst, std::sqrt((a.V.rowwise() - x).rowwise().squaredNorm().minCoeff()));
-  }
-  EXPECT_LT(worst / diagonal, 0.02);  // every point of the aligned t = 1 frame is on A
+  for (const auto& p : last.positions)
+    worst = std::max(worst, surface_distance(Eigen::Vector3d(p[0], p[1], p[2]), a));
+  std::printf("aligned t = 1: %.2e of the diagonal from A at the worst point\n", worst / diagonal);
+  // Every point of the aligned t = 1 frame is on A: B is A's copy, and the similarity of the top
+  // three regions is recovered to 1e-9 (the frames keep every digit of their doubles).
+  EXPECT_LT(worst / diagonal, 1e-9);
 }

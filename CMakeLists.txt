@@ -40,6 +40,7 @@ find_package(OpenMP REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GMP REQUIRED IMPORTED_TARGET gmp gmpxx)
 find_package(Qhull REQUIRED)  # Qhull::qhull_r, the reentrant C library (convex hulls, features/)
+find_package(nanoflann REQUIRED)  # nanoflann::nanoflann, header-only k-d trees (features/nearest)
 # render/: off-screen OpenGL ES 3 through EGL (Mesa's llvmpipe without a GPU), PNG and GIF files.
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl glesv2)
 find_package(PNG REQUIRED)
@@ -65,8 +66,8 @@ target_include_directories(spheremorph PUBLIC
 target_link_libraries(spheremorph
   # Reports are nlohmann::ordered_json values (report/json.h), so the JSON headers are public.
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE TinyGLTF::TinyGLTF PkgConfig::GMP Qhull::qhull_r OpenMP::OpenMP_CXX PkgConfig::EGL
-          PNG::PNG GIF::GIF)
+  PRIVATE TinyGLTF::TinyGLTF PkgConfig::GMP Qhull::qhull_r nanoflann::nanoflann OpenMP::OpenMP_CXX
+          PkgConfig::EGL PNG::PNG GIF::GIF)
 target_compile_options(spheremorph PRIVATE -Wall -Wextra)
 target_compile_definitions(spheremorph PRIVATE SPHEREMORPH_VERSION="${PROJECT_VERSION}")
 

@@ -13,6 +13,7 @@
 
 #include "core/stopwatch.h"
 #include "features/geometry.h"
+#include "features/nearest.h"
 #include "spheremorph/core/errors.h"
 
 namespace spheremorph {
@@ -63,11 +64,12 @@ Correspondence match_features(const Mesh& a, const Features& fa, const Mesh& b, 
   Correspondence out;
   const double root_a = std::sqrt(fa.area);
   const Eigen::MatrixX3d sample_a = samples(a), sample_b = samples(b);
+  const detail::NearestRows near_a(sample_a);
   const double area_ratio = fb.area / fa.area;
 
   auto score_of = [&](const Similarity& T, double residual) {
     const Eigen::MatrixX3d moved = T.apply(sample_b);
-    const double chamfer = 0.5 * (detail::mean_nearest_distance(moved, sample_a, moved.rows()) +
+    const double chamfer = 0.5 * (detail::mean_nearest_distance(moved, near_a, moved.rows()) +
                                   detail::mean_nearest_distance(sample_a, moved, sample_a.rows()));
     const double area_term = std::abs(std::log(T.scale * T.scale * area_ratio));
     return (residual + chamfer / root_a) * (1 + area_term);

@@ -10,6 +10,7 @@
 
 #include "core/stopwatch.h"
 #include "features/geometry.h"
+#include "features/nearest.h"
 #include "spheremorph/core/errors.h"
 #include "spheremorph/features/registration.h"
 
@@ -18,11 +19,11 @@ namespace {
 
 /// The mismatch of feature_map.h: for sampled b, |T(B(b)) − A(a)| with a the vertex of A nearest
 /// S_B(b) on the sphere, over √area(A), averaged.
-double mismatch(const Mesh& A, const Eigen::MatrixX3d& S_a, const Eigen::MatrixX3d& moved_b,
+double mismatch(const Mesh& A, const detail::NearestRows& S_a, const Eigen::MatrixX3d& moved_b,
                 const Eigen::MatrixX3d& S_b, const std::vector<Eigen::Index>& rows, double root_a) {
   double sum = 0;
   for (const Eigen::Index b : rows) {
-    const Eigen::Index a = detail::nearest_row(S_a, S_b.row(b));
+    const Eigen::Index a = S_a.nearest(S_b.row(b));
     sum += (moved_b.row(b) - A.V.row(a)).norm();
   }
   return sum / static_cast<double>(std::max<std::size_t>(rows.size(), 1)) / root_a;
@@ -76,17 +77,18 @@ std::vector<VertexPair> sparse_pairs(const Correspondence& c,
 /// Proximity pairs on B placed on A (at `moved_b`): each sampled vertex of B without a pair with
 /// its nearest vertex of A, kept when A's vertex has B's vertex back as its nearest within
 /// `agree` and their normals agree.
-std::vector<VertexPair> proximity_pairs(const Mesh& A, const Mesh& B,
-                                        const Eigen::MatrixX3d& moved_b,
+std::vector<VertexPair> proximity_pairs(const Mesh& A, const detail::NearestRows& near_a,
+                                        const Mesh& B, const Eigen::MatrixX3d& moved_b,
                                         const std::vector<Eigen::Index>& rows,
                                         const std::vector<bool>& used_b, double agree) {
   const Eigen::MatrixX3d normal_a = detail::area_weighted_normals(A);
   const Eigen::MatrixX3d normal_b = detail::area_weighted_normals(Mesh{moved_b, B.F});
+  const detail::NearestRows near_b(moved_b);
   std::vector<VertexPair> pairs;
   for (const Eigen::Index b : rows) {
     if (used_b[static_cast<std::size_t>(b)]) continue;
-    const Eigen::Index a = detail::nearest_row(A.V, moved_b.row(b));
-    const Eigen::Index back = detail::nearest_row(moved_b, A.V.row(a));
+    const Eigen::Index a = near_a.nearest(moved_b.row(b));
+    const Eigen::Index back = near_b.nearest(A.V.row(a));
     if ((moved_b.row(back) - moved_b.row(b)).norm() > agree) continue;
     if (normal_a.row(a).dot(normal_b.row(b)) < 0.5) continue;
     pairs.push_back({static_cast<std::int32_t>(a), static_cast<std::int32_t>(b), 1.0});
@@ -142,9 +144,10 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
   const double root_a = std::sqrt(out.a.area);
   const Eigen::MatrixX3d moved_b =
       options.refine ? bend_onto(A, B, T.apply(B.V), options.refine_samples) : T.apply(B.V);
+  const detail::NearestRows near_a(A.V), sphere_a(map_a.S);
   out.fit = 0.5 *
             (detail::mean_nearest_distance(A.V, moved_b, 1000) +
-             detail::mean_nearest_distance(moved_b, A.V, 1000)) /
+             detail::mean_nearest_distance(moved_b, near_a, 1000)) /
             root_a;
   // Proximity pairs are only as good as the fit: on shapes that do not lie on each other after
   // the bend, auto keeps the paper's sparse pairs alone.
@@ -157,11 +160,11 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
     // sparse pairs alone first would cost as much and help it little.
     out.remap.map = map_b;
   } else {
-    out.mismatch.push_back(mismatch(A, map_a.S, moved_b, map_b.S, rows, root_a));
+    out.mismatch.push_back(mismatch(A, sphere_a, moved_b, map_b.S, rows, root_a));
     out.remap.map = map_b;
     if (!out.pairs.empty()) out.remap = remap_to_pairs(B, map_b, map_a.S, out.pairs, remap);
   }
-  out.mismatch.push_back(mismatch(A, map_a.S, moved_b, out.remap.map.S, rows, root_a));
+  out.mismatch.push_back(mismatch(A, sphere_a, moved_b, out.remap.map.S, rows, root_a));
   out.seconds_remap = detail::seconds_since(t0);
   if (!out.refined) return out;
 
@@ -169,7 +172,7 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
   // Dense refinement: proximity pairs on the bent shapes, with the sparse pairs, remapped again
   // while the mismatch falls.
   const std::vector<VertexPair> dense =
-      proximity_pairs(A, B, moved_b, rows, used_b, options.refine_agree * root_a);
+      proximity_pairs(A, near_a, B, moved_b, rows, used_b, options.refine_agree * root_a);
   out.refine_pairs = static_cast<int>(dense.size());
   std::vector<VertexPair> all = out.pairs;
   all.insert(all.end(), dense.begin(), dense.end());
@@ -179,7 +182,7 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
     report_progress(options.progress, "refine", static_cast<double>(round) / rounds,
                     std::to_string(all.size()) + " pairs");
     RemapResult next = remap_to_pairs(B, out.remap.map, map_a.S, all, remap);
-    const double m = mismatch(A, map_a.S, moved_b, next.map.S, rows, root_a);
+    const double m = mismatch(A, sphere_a, moved_b, next.map.S, rows, root_a);
     out.mismatch.push_back(m);
     if (!(m < best)) break;
     const bool small_gain = m > 0.99 * best;

@@ -25,38 +25,12 @@ inline Eigen::MatrixX3d area_weighted_normals(const Mesh& m) {
   return N;
 }
 
-/// The row of P nearest to p (ties: the lower index).
-inline Eigen::Index nearest_row(const Eigen::MatrixX3d& P, const Eigen::RowVector3d& p) {
-  Eigen::Index best = 0;
-  (P.rowwise() - p).rowwise().squaredNorm().minCoeff(&best);
-  return best;
-}
-
 /// `count` of n rows, evenly spread by index.
 inline std::vector<Eigen::Index> sample_rows(Eigen::Index n, int count) {
   std::vector<Eigen::Index> rows;
   const Eigen::Index k = std::min<Eigen::Index>(n, count);
   for (Eigen::Index i = 0; i < k; ++i) rows.push_back(i * n / k);
   return rows;
-}
-
-/// The mean, over up to `max_rows` rows of P (evenly spread), of the distance to the nearest row
-/// of Q; with `trim` > 0 the largest `trim` fraction of those distances is left out.
-inline double mean_nearest_distance(const Eigen::MatrixX3d& P, const Eigen::MatrixX3d& Q,
-                                    Eigen::Index max_rows, double trim = 0) {
-  const std::vector<Eigen::Index> rows = sample_rows(P.rows(), static_cast<int>(max_rows));
-  std::vector<double> d;
-  d.reserve(rows.size());
-  for (const Eigen::Index i : rows) {
-    d.push_back(std::sqrt((Q.rowwise() - P.row(i)).rowwise().squaredNorm().minCoeff()));
-  }
-  if (trim > 0) {
-    std::sort(d.begin(), d.end());
-    d.resize(d.size() - static_cast<std::size_t>(static_cast<double>(d.size()) * trim));
-  }
-  double sum = 0;
-  for (const double x : d) sum += x;
-  return sum / static_cast<double>(std::max<std::size_t>(d.size(), 1));
 }
 
 /// The similarity (with scale) that takes the columns of src closest to those of dst

@@ -14,11 +14,10 @@
 
 #include "core/laplacian.h"
 #include "features/geometry.h"
+#include "features/nearest.h"
 
 namespace spheremorph {
 namespace {
-
-using detail::nearest_row;
 
 /// A subsample of a mesh with its normals.
 struct Cloud {
@@ -39,13 +38,12 @@ Cloud cloud(const Mesh& m, const Eigen::MatrixX3d& normals, int count) {
 
 /// Pairs (squared distance, a, b) of B's cloud moved by T with their nearest points of A's cloud
 /// whose normals agree, the farthest quarter dropped.
-std::vector<std::tuple<double, Eigen::Index, Eigen::Index>> trimmed_pairs(const Cloud& a,
-                                                                          const Cloud& b,
-                                                                          const Similarity& T) {
+std::vector<std::tuple<double, Eigen::Index, Eigen::Index>> trimmed_pairs(
+    const Cloud& a, const detail::NearestRows& near_a, const Cloud& b, const Similarity& T) {
   std::vector<std::tuple<double, Eigen::Index, Eigen::Index>> pairs;
   for (Eigen::Index i = 0; i < b.P.rows(); ++i) {
     const Eigen::RowVector3d p = T.apply(Eigen::Vector3d(b.P.row(i))).transpose();
-    const Eigen::Index j = nearest_row(a.P, p);
+    const Eigen::Index j = near_a.nearest(p);
     if (a.N.row(j).dot(b.N.row(i) * T.rotation.transpose()) < 0.5) continue;
     pairs.emplace_back((a.P.row(j) - p).squaredNorm(), j, i);
   }
@@ -54,9 +52,9 @@ std::vector<std::tuple<double, Eigen::Index, Eigen::Index>> trimmed_pairs(const 
   return pairs;
 }
 
-Similarity icp(const Cloud& a, const Cloud& b, Similarity T) {
+Similarity icp(const Cloud& a, const detail::NearestRows& near_a, const Cloud& b, Similarity T) {
   for (int round = 0; round < 10; ++round) {
-    const auto pairs = trimmed_pairs(a, b, T);
+    const auto pairs = trimmed_pairs(a, near_a, b, T);
     if (pairs.size() < 8) break;
     Eigen::Matrix3Xd src(3, static_cast<Eigen::Index>(pairs.size())), dst(3, src.cols());
     for (std::size_t k = 0; k < pairs.size(); ++k) {
@@ -74,9 +72,10 @@ Similarity icp(const Cloud& a, const Cloud& b, Similarity T) {
 }
 
 /// Trimmed symmetric mean distance between the clouds under T.
-double score(const Cloud& a, const Cloud& b, const Similarity& T) {
+double score(const Cloud& a, const detail::NearestRows& near_a, const Cloud& b,
+             const Similarity& T) {
   const Eigen::MatrixX3d moved = T.apply(b.P);
-  return 0.5 * (detail::mean_nearest_distance(moved, a.P, moved.rows(), 0.1) +
+  return 0.5 * (detail::mean_nearest_distance(moved, near_a, moved.rows(), 0.1) +
                 detail::mean_nearest_distance(a.P, moved, a.P.rows(), 0.1));
 }
 
@@ -85,6 +84,7 @@ double score(const Cloud& a, const Cloud& b, const Similarity& T) {
 Registration register_similarity(const Mesh& A, const Mesh& B, const Similarity& start) {
   const Cloud a = cloud(A, detail::area_weighted_normals(A), 2048);
   const Cloud b = cloud(B, detail::area_weighted_normals(B), 512);
+  const detail::NearestRows near_a(a.P);
   const detail::Moments ma = detail::moments(A), mb = detail::moments(B);
   std::vector<Similarity> starts = {start};
   // Every signed permutation matrix with determinant +1: B's axes onto A's in each assignment.
@@ -105,8 +105,8 @@ Registration register_similarity(const Mesh& A, const Mesh& B, const Similarity&
   Registration out;
   double best = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < starts.size(); ++k) {
-    const Similarity T = icp(a, b, starts[k]);
-    const double s = score(a, b, T) / std::sqrt(ma.area);
+    const Similarity T = icp(a, near_a, b, starts[k]);
+    const double s = score(a, near_a, b, T) / std::sqrt(ma.area);
     ++out.candidates;
     if (s < best) {
       best = s;
@@ -122,27 +122,31 @@ Eigen::MatrixX3d bend_onto(const Mesh& A, const Mesh& B, Eigen::MatrixX3d X, int
   const Eigen::MatrixX3d normal_a = detail::area_weighted_normals(A);
   const std::vector<Eigen::Index> rows = detail::sample_rows(B.V.rows(), samples);
   const detail::SparseMatrix L = detail::uniform_laplacian(B.F, B.V.rows());
+  const detail::NearestRows near_a(A.V);
   const double per_sample = static_cast<double>(B.V.rows()) / static_cast<double>(rows.size());
+  Eigen::SimplicialLDLT<detail::SparseMatrix> solver;
   for (const double stiffness : {30.0, 10.0, 3.0, 1.0}) {
+    // Every sampled vertex is in the data term of every round at this stiffness (the pulled ones
+    // towards A, the others held where they are), so the matrix is factorised once per
+    // stiffness and its ordering once in all: 4 factorisations where one per round cost 20.
+    detail::SparseMatrix M = (stiffness * per_sample) * L;
+    for (const Eigen::Index b : rows) M.coeffRef(b, b) += 1;
+    if (stiffness == 30.0) solver.analyzePattern(M);
+    solver.factorize(M);
+    if (solver.info() != Eigen::Success) return X;
     for (int round = 0; round < 5; ++round) {
       const Eigen::MatrixX3d normal_x = detail::area_weighted_normals(Mesh{X, B.F});
       std::vector<std::tuple<double, Eigen::Index, Eigen::Index>> pulls;
       for (const Eigen::Index b : rows) {
-        const Eigen::Index a = nearest_row(A.V, X.row(b));
+        const Eigen::Index a = near_a.nearest(X.row(b));
         if (normal_a.row(a).dot(normal_x.row(b)) < 0.5) continue;
         pulls.emplace_back((A.V.row(a) - X.row(b)).squaredNorm(), a, b);
       }
       if (pulls.size() < 8) return X;
       std::sort(pulls.begin(), pulls.end());
       pulls.resize(pulls.size() - pulls.size() / 4);
-      detail::SparseMatrix M = (stiffness * per_sample) * L;
       Eigen::MatrixX3d rhs = Eigen::MatrixX3d::Zero(B.V.rows(), 3);
-      for (const auto& [d2, a, b] : pulls) {
-        M.coeffRef(b, b) += 1;
-        rhs.row(b) = A.V.row(a) - X.row(b);
-      }
-      const Eigen::SimplicialLDLT<detail::SparseMatrix> solver(M);
-      if (solver.info() != Eigen::Success) return X;
+      for (const auto& [d2, a, b] : pulls) rhs.row(b) = A.V.row(a) - X.row(b);
       const Eigen::MatrixX3d D = solver.solve(rhs);
       if (!D.allFinite()) return X;
       X += D;

@@ -27,8 +27,10 @@ Registration register_similarity(const Mesh& A, const Mesh& B, const Similarity&
 /// B's vertices (given already moved onto A, at X) bent onto A by a Laplacian-regularised
 /// non-rigid ICP over `samples` vertices of B: each pulled to its nearest vertex of A (normals
 /// agreeing, the farthest quarter dropped), the displacements spread over B by minimising
-/// λ Σ_edges |D_i − D_j|² + Σ_pulled |D_b − d_b|², λ lowered from stiff to supple (30, 10, 3,
-/// 1, times #V / samples), five rounds each. Returns the bent positions (#V × 3).
+/// λ Σ_edges |D_i − D_j|² + Σ_sampled |D_b − d_b|² (d_b the pull towards A; 0 for a sample
+/// without one this round: the farthest quarter and those whose normals disagree), λ lowered from
+/// stiff to supple (30, 10, 3, 1, times #V / samples), five rounds each. Returns the bent positions
+/// (#V × 3).
 Eigen::MatrixX3d bend_onto(const Mesh& A, const Mesh& B, Eigen::MatrixX3d X, int samples);
 
 }  // namespace spheremorph

@@ -6,9 +6,13 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <numbers>
 #include <set>
+#include <vector>
 
+#include "features/nearest.h"
 #include "helpers.h"
 #include "spheremorph/features/geodesic.h"
 
@@ -122,6 +126,80 @@ TEST(HeatGeodesic, MatchesTheSpheresGreatCircleDistances) {
     EXPECT_LT(mean, 0.006 * std::numbers::pi);
     EXPECT_LT(worst, 0.015 * std::numbers::pi);
   }
+}
+
+/// A closed tube along x: `rings` rings of 8 vertices, radius 1, one unit apart, and a cap vertex
+/// at each end one unit beyond the last ring.
+Mesh long_tube(int rings) {
+  constexpr int k = 8;
+  Mesh m;
+  m.V.resize(static_cast<Eigen::Index>(rings) * k + 2, 3);
+  for (int i = 0; i < rings; ++i)
+    for (int j = 0; j < k; ++j) {
+      const double a = 2 * std::numbers::pi * j / k;
+      m.V.row(i * k + j) << i, std::cos(a), std::sin(a);
+    }
+  const int first = rings * k, last = first + 1;
+  m.V.row(first) << -1, 0, 0;
+  m.V.row(last) << rings, 0, 0;
+  std::vector<Eigen::Vector3i> f;
+  for (int i = 0; i + 1 < rings; ++i)
+    for (int j = 0; j < k; ++j) {
+      const int a = i * k + j, b = i * k + (j + 1) % k, c = a + k, d = b + k;
+      f.emplace_back(a, b, d);
+      f.emplace_back(a, d, c);
+    }
+  for (int j = 0; j < k; ++j) {
+    f.emplace_back(first, (j + 1) % k, j);
+    f.emplace_back(last, (rings - 1) * k + j, (rings - 1) * k + (j + 1) % k);
+  }
+  m.F.resize(static_cast<Eigen::Index>(f.size()), 3);
+  for (std::size_t i = 0; i < f.size(); ++i) m.F.row(static_cast<Eigen::Index>(i)) = f[i];
+  return m;
+}
+
+// The heat of the method's one step decays like exp(-d / √t); with √t the mean edge it underflows
+// about 700 edges from the source, and the distances beyond are lost. A tube 3000 edges long
+// (24k vertices) is far enough: every ring's distance from the cap must grow with the ring.
+TEST(HeatGeodesic, StaysRightThousandsOfEdgesFromTheSource) {
+  const int rings = 3000;
+  const Mesh m = long_tube(rings);
+  const Eigen::VectorXd d = HeatGeodesic(m).distances(rings * 8);  // the cap at x = -1
+  double worst = 0;
+  for (int i = 500; i < rings; i += 50) {
+    // On the polyhedral tube the exact distance lies between x + 1 (straight along the tube)
+    // and x + √2 (cap to ring 0, then along a ridge).
+    const double x = i, got = d[i * 8];
+    const double miss = got < x + 1                ? x + 1 - got
+                        : got > x + std::sqrt(2.0) ? got - x - std::sqrt(2.0)
+                                                   : 0;
+    worst = std::max(worst, miss / (x + 1));
+  }
+  std::printf("tube of %d rings: worst relative miss %.4f, at the far end %.1f (exact %d..%.1f)\n",
+              rings, worst, d[(rings - 1) * 8], rings, rings - 1 + std::sqrt(2.0));
+  EXPECT_LT(worst, 0.02);
+}
+
+// The k-d tree answers what a brute-force search answers: the nearest distance, and the
+// same row wherever the nearest is unique (here 2000 random points, 500 of them repeated).
+TEST(NearestRows, AgreesWithABruteForceSearch) {
+  std::srand(7);
+  Eigen::MatrixX3d P = Eigen::MatrixX3d::Random(2500, 3);
+  P.bottomRows(500) = P.topRows(500);
+  const detail::NearestRows index(P);
+  int same_row = 0;
+  for (int q = 0; q < 1000; ++q) {
+    const Eigen::RowVector3d p = 1.2 * Eigen::RowVector3d::Random();
+    Eigen::Index brute = 0;
+    const double best = (P.rowwise() - p).rowwise().squaredNorm().minCoeff(&brute);
+    double d2 = -1;
+    const Eigen::Index row = index.nearest(p, &d2);
+    ASSERT_NEAR(d2, best, 1e-14 * best);  // the same sum, perhaps in another order
+    ASSERT_NEAR((P.row(row) - p).squaredNorm(), best, 1e-14 * best);
+    if (row == brute || P.row(row) == P.row(brute)) ++same_row;
+  }
+  EXPECT_EQ(same_row, 1000);
+  EXPECT_EQ(index.nearest(P.row(1717)), 1717);  // a point of the set is its own nearest
 }
 
 TEST(HeatGeodesic, RefusesASourceThatIsNotAVertex) {

@@ -12,6 +12,11 @@
 #include "spheremorph/core/errors.h"
 
 namespace spheremorph {
+namespace {
+
+constexpr double kDecayShare = 200;  ///< √t ≥ the bounding box's diagonal / kDecayShare
+
+}  // namespace
 
 struct HeatGeodesic::Factors {
   Mesh mesh;
@@ -54,13 +59,19 @@ HeatGeodesic::HeatGeodesic(const Mesh& mesh, double time_factor)
     }
   }
   const double h = edge_sum / (3.0 * static_cast<double>(nf));
+  // The heat of one backward-Euler step decays like exp(-d / √t): beyond about 700 √t it
+  // underflows to zero, its gradient is lost and the distances there are wrong. With t = h² a
+  // mesh of a million vertices spans thousands of edges, so √t is kept at a kDecayShare-th of
+  // the bounding box's diagonal at least (meshes up to about 40k vertices keep t = h²).
+  const double diagonal = (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
+  const double root_t = std::max(std::sqrt(time_factor) * h, diagonal / kDecayShare);
   const detail::SparseMatrix L = detail::cotangent_laplacian(V, F);
   detail::SparseMatrix M(nv, nv);
   std::vector<Eigen::Triplet<double>> diag;
   diag.reserve(static_cast<std::size_t>(nv));
   for (Eigen::Index v = 0; v < nv; ++v) diag.emplace_back(v, v, mass[v]);
   M.setFromTriplets(diag.begin(), diag.end());
-  f.heat.compute(M + (time_factor * h * h) * L);
+  f.heat.compute(M + (root_t * root_t) * L);
   const double eps = 1e-10 * L.diagonal().sum() / mass.sum();
   f.poisson.compute(L + eps * M);
   if (f.heat.info() != Eigen::Success || f.poisson.info() != Eigen::Success) {

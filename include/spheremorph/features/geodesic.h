@@ -16,8 +16,11 @@ namespace spheremorph {
 class HeatGeodesic {
  public:
   /// Factors (M + t·L) and L + εM for `mesh`, with L the cotangent Laplacian, M the lumped mass
-  /// matrix, t = (mean edge length)² × `time_factor` (1 is the method's recommendation) and ε a
-  /// relative 1e-10 that makes the Poisson matrix definite.
+  /// matrix, t = (mean edge length)² × `time_factor` (1 is the method's recommendation) but at
+  /// least (diagonal / 200)², the bounding box's diagonal (the heat decays like exp(-d / √t) and
+  /// underflows beyond about 700 √t: without the floor a mesh of a million vertices lost its
+  /// distances far from the source), and ε a relative 1e-10 that makes the Poisson matrix
+  /// definite.
   /// \pre `mesh` is closed and connected, with faces of positive area.
   /// \throw Error(InvalidArgument) for an empty mesh or time_factor ≤ 0;
   ///   Error(Internal) when a factorisation fails.

@@ -12,9 +12,11 @@
 //     vertices (issue 11), measured on the armadillo's side.
 // The large meshes are written once as binary PLY under the system temp folder.
 // Measured 2026-12-23 on the project's 2-core machine: with --features auto the 1M + 1M row had
-// not finished after 25 minutes, in the feature stage's refinement (bend_onto factorises the
-// Laplacian of the million-vertex mesh again and again): issue 11's speed work. `--features off`
-// gives the row's map, overlay and memory figures.
+// not finished after 25 minutes, in the feature stage's refinement (bend_onto factorised the
+// Laplacian of the million-vertex mesh for every round). On 2026-12-24, with one factorisation
+// per stiffness and k-d trees, it reached the remap after 524 s and was stopped in it (3.7 s per
+// sweep; docs/limits.md): issue 11's speed work. `--features off` gives the row's map, overlay
+// and memory figures.
 //
 // usage: bench_morph [--quick] [--features auto|paper|off]
 //   --quick      without the 1M + 1M pair (minutes less)

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <nanoflann.hpp>
 #include <vector>
 
@@ -30,8 +31,6 @@ Eigen::Index NearestRows::nearest(const Eigen::RowVector3d& p, double* squared_d
   if (squared_distance != nullptr) *squared_distance = d2;
   return row;
 }
-
-const Eigen::MatrixX3d& NearestRows::points() const { return tree_->points; }
 
 double mean_nearest_distance(const Eigen::MatrixX3d& P, const NearestRows& Q, Eigen::Index max_rows,
                              double trim) {

@@ -22,7 +22,6 @@ class NearestRows {
   /// the same on every run), and its squared distance when `squared_distance` is not null.
   /// Thread-safe: queries do not change the index.
   Eigen::Index nearest(const Eigen::RowVector3d& p, double* squared_distance = nullptr) const;
-  const Eigen::MatrixX3d& points() const;
 
  private:
   struct Tree;

@@ -16,6 +16,7 @@ namespace {
 constexpr double kShift = 1e-4;
 constexpr int kBacktracks = 30;
 constexpr double kRestart = 1e-3;  ///< the step after a failed line search
+constexpr int kLongestWait = 16;   ///< iterations without a try, at most, after failed searches
 
 bool positive(const Eigen::MatrixX3d& S, const Eigen::MatrixX3i& F, Eigen::Index f) {
   return orient_sphere(point_of(S, F(f, 0)), point_of(S, F(f, 1)), point_of(S, F(f, 2))) > 0;
@@ -49,6 +50,10 @@ void prepare_global_step(const Mesh& centred, const EquiarealProblem& pr, Global
 bool take_global_step(const EquiarealProblem& pr, const Eigen::MatrixX3i& F, Eigen::MatrixX3d& S,
                       double lambda, GlobalStep& step, EquiarealTotals& totals) {
   if (!step.ok) return false;
+  if (step.skip > 0) {
+    --step.skip;
+    return false;
+  }
   const Eigen::Index n = S.rows();
   Eigen::MatrixX3d G(n, 3);
 #pragma omp parallel for schedule(static) if (n >= 4096)
@@ -85,10 +90,13 @@ bool take_global_step(const EquiarealProblem& pr, const Eigen::MatrixX3i& F, Eig
       S = candidate;
       totals = after;
       step.alpha *= 2;
+      step.wait = 1;
       return true;
     }
   }
   step.alpha = kRestart;
+  step.skip = step.wait;
+  step.wait = std::min(2 * step.wait, kLongestWait);
   return false;
 }
 

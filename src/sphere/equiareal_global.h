@@ -12,7 +12,12 @@
 // 6.0 s: the log gradient is swamped by the tiniest faces, whose 1/A_f makes every step tiny).
 // Step: the longest along it (from the last step doubled) that keeps every face positive under
 // the exact predicate (a face already folded may stay so) and lowers the total energy; halved up to
-// 30 times. Pinned targets do not move.
+// 30 times. Pinned targets do not move. After a failed search the step is not tried for 1, then
+// 2, 4, ... up to 16 iterations (every iteration again after a success): where the pressure is no
+// descent direction (a remap at λ = 0.3 from a map optimised at 0.03) a search failed after up to
+// 30 evaluations of the whole energy, each as dear as a sweep (horse onto horse with features:
+// 18 evaluations per iteration in the remap against 2 in the maps, 118 ms an iteration against
+// 43 ms).
 #pragma once
 
 #include <Eigen/Core>
@@ -27,6 +32,8 @@ struct GlobalStep {
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> preconditioner;  ///< factored
   bool ok = false;   ///< the factorisation succeeded
   double alpha = 1;  ///< the step length to try first
+  int skip = 0;      ///< iterations left without a try (after a failed search)
+  int wait = 1;      ///< the skip after the next failure
 };
 
 /// Factors the preconditioner of `centred` (its cotangents, as in `pr`).

@@ -32,8 +32,9 @@ struct FeatureMapOptions {
   double landmark_weight = 4;
   int refine_rounds = 3;  ///< at most this many refining remaps
   /// Vertices of B sampled (evenly by index) for the bend and the proximity pairs. 4000 against
-  /// 2000: the human pair 0.96% against 1.38% mean error, a moved copy of spot 3.5% against 5.4%
-  /// at the worst vertex, in the same time (the remaps' sweeps dominate, not the targets).
+  /// 2000: the human pair 0.96% against 1.38% mean error (1.01% since the whole-mesh step backs
+  /// off), a moved copy of spot 3.5% against 5.4% at the worst vertex, in the same time (the
+  /// remaps' sweeps dominate, not the targets).
   int refine_samples = 4000;
   /// A proximity pair is kept when A's vertex has B's vertex back as its nearest within this ×
   /// √area(A), and their normals agree (cosine ≥ 0.5).

@@ -28,7 +28,7 @@ using detail::seconds_since;
 // human_man 0.146 in 1.9 s against 0.158 in 6 s, wingnut 0.047 against 0.324; a coarsest level of
 // 1000 vertices left human_man at 0.49 (its limbs are a few vertices wide there). The warm starts
 // with these shorter runs then took the horse from 12.7 s to 5.2 s (median 0.099 -> 0.112, one
-// thread) and human_man from 1.4 s to 1.0 s (0.165, bench_equiareal); with 300,000 vertex steps
+// thread) and human_man from 1.66 s to 0.99 s (two threads; 0.165); with 300,000 vertex steps
 // for the whole mesh human_man ended at 0.204, and penguin needs its 100 (0.24 after 30).
 constexpr int kCoarsestLevel = 250;
 constexpr int kLevelFactor = 2;

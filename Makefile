@@ -32,6 +32,7 @@ demo: deps $(BUILD)/build.ninja
 BENCH_ARGS ?=
 bench: build
 	$(BUILD)/bench/bench_io
+	$(BUILD)/bench/bench_prepare
 	$(BUILD)/bench/bench_sphere_map $(BENCH_ARGS)
 	$(BUILD)/bench/bench_overlay $(BENCH_ARGS)
 	$(BUILD)/bench/bench_correspondence $(BENCH_ARGS)

@@ -1,6 +1,6 @@
 # One program per table family; each reads ../shared/meshes (SPHEREMORPH_SHARED_DIR) and may use
 # the library's private headers (src/).
-foreach(bench io sphere_map overlay equiareal correspondence interpolation render morph)
+foreach(bench io prepare sphere_map overlay equiareal correspondence interpolation render morph)
   add_executable(bench_${bench} ${bench}.cpp)
   target_link_libraries(bench_${bench} PRIVATE spheremorph)
   target_include_directories(bench_${bench} PRIVATE ${PROJECT_SOURCE_DIR}/src)
@@ -10,3 +10,5 @@ endforeach()
 # bench_morph times the command itself, a process a row.
 target_compile_definitions(bench_morph PRIVATE SPHEREMORPH_CLI="$<TARGET_FILE:spheremorph_cli>")
 add_dependencies(bench_morph spheremorph_cli)
+# bench_prepare generates the tests' hostile shapes (tests/shapes.h).
+target_include_directories(bench_prepare PRIVATE ${PROJECT_SOURCE_DIR}/tests)

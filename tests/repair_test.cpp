@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -13,6 +12,7 @@
 #include "helpers.h"
 #include "prepare/prepare.h"
 #include "prepare/soup_topology.h"
+#include "shapes.h"
 #include "spheremorph/io/io.h"
 
 namespace spheremorph {
@@ -596,50 +596,16 @@ TEST(Repair, WeldWithinTinyAndHugeDistances) {
   EXPECT_EQ(huge.face_count(), 0);
 }
 
-// A UV sphere of radius 1 with `around` vertices per ring and around / 2 - 1 rings.
-PolygonSoup uv_sphere(int around) {
-  const int rings = around / 2;
-  PolygonSoup s;
-  s.positions.push_back({0, 0, 1});
-  for (int i = 1; i < rings; ++i) {
-    for (int j = 0; j < around; ++j) {
-      const double t = M_PI * i / rings, p = 2 * M_PI * j / around;
-      s.positions.push_back({std::sin(t) * std::cos(p), std::sin(t) * std::sin(p), std::cos(t)});
-    }
-  }
-  s.positions.push_back({0, 0, -1});
-  const auto id = [&](int i, int j) { return 1 + (i - 1) * around + j % around; };
-  const int south = static_cast<int>(s.positions.size()) - 1;
-  for (int j = 0; j < around; ++j) {
-    const std::int32_t f[3] = {0, id(1, j), id(1, j + 1)};
-    s.add_face(f, 3);
-    const std::int32_t g[3] = {south, id(rings - 1, j + 1), id(rings - 1, j)};
-    s.add_face(g, 3);
-  }
-  for (int i = 1; i + 1 < rings; ++i) {
-    for (int j = 0; j < around; ++j) {
-      const std::int32_t f[3] = {id(i, j), id(i + 1, j), id(i + 1, j + 1)};
-      const std::int32_t g[3] = {id(i, j), id(i + 1, j + 1), id(i, j + 1)};
-      s.add_face(f, 3);
-      s.add_face(g, 3);
-    }
-  }
-  return s;
-}
-
-TEST(Repair, WeldWithinIsFastWhateverTheDistance) {
+TEST(Repair, WeldWithinWorksWhateverTheDistance) {
   // 45k vertices. The grid of 2 eps cells used to put every vertex in one cell for a tiny eps
-  // (p / 2 eps overflowed) or a huge one, and then tested every pair: minutes.
-  const PolygonSoup s = uv_sphere(300);
+  // (p / 2 eps overflowed) or a huge one, and then tested every pair: minutes. How long it takes
+  // against a plain pass is bench_prepare's; here, what it gives.
+  const PolygonSoup s = test::uv_sphere(300);
   ASSERT_EQ(s.vertex_count(), 300 * 149 + 2);
   for (double eps : {1e-310, 1e-12, 1e-3, 0.05, 10.0}) {
     SCOPED_TRACE(eps);
-    const auto start = std::chrono::steady_clock::now();
     std::vector<FixNote> fixes;
     const PolygonSoup out = detail::apply_fixes(s, {.weld_epsilon = eps}, fixes);
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    EXPECT_LT(seconds, 1.5);
     if (eps < 1e-9) EXPECT_EQ(out.vertex_count(), s.vertex_count());
     if (eps == 10.0) EXPECT_EQ(note(fixes, "weld_epsilon").count, s.vertex_count() - 1);
   }

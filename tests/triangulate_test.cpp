@@ -5,10 +5,10 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <vector>
 
+#include "shapes.h"
 #include "spheremorph/core/predicates.h"
 
 namespace spheremorph::detail {
@@ -204,31 +204,15 @@ void expect_triangulation(const Points& p, const Tris& out) {
   EXPECT_NEAR(total, want, 1e-9 * std::fabs(want));
 }
 
-TEST(Triangulate, TenThousandCornerStarAndCombAreFast) {
+TEST(Triangulate, TenThousandCornerStarAndComb) {
   // The readers' default cap. Ear clipping that tested every corner against each ear took 0.2 s
-  // for the star and 7 s for the comb.
+  // for the star and 7 s for the comb; bench_prepare times them against a linear pass.
   const int n = 10000;
-  Points star, comb;
-  for (int i = 0; i < n; ++i) {
-    const double a = 2 * M_PI * i / n, r = i % 2 ? 0.3 : 1.0;
-    star.push_back({r * std::cos(a), r * std::sin(a), 0});
-  }
-  const int teeth = (n - 2) / 4;
-  comb = {{0, 0, 0}, {2.0 * teeth, 0, 0}};
-  for (int j = teeth - 1; j >= 0; --j) {
-    comb.push_back({2.0 * j + 2, 1, 0});
-    comb.push_back({2.0 * j + 2, 10, 0});
-    comb.push_back({2.0 * j + 1, 10, 0});
-    comb.push_back({2.0 * j + 1, 1, 0});
-  }
+  const Points star = test::star(n), comb = test::comb(n);
   for (const Points* p : {&star, &comb}) {
     SCOPED_TRACE(p == &star ? "star" : "comb");
     Tris out;
-    const auto start = std::chrono::steady_clock::now();
     ASSERT_EQ(run(*p, out), PolygonFailure::None);
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    EXPECT_LT(seconds, 0.5);  // milliseconds here; about 0.1 s under ASan
     expect_triangulation(*p, out);
   }
 }

@@ -6,7 +6,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -17,6 +16,7 @@
 #include <vector>
 
 #include "helpers.h"
+#include "shapes.h"
 #include "spheremorph/core/errors.h"
 #include "spheremorph/io/io.h"
 
@@ -480,9 +480,10 @@ TEST(Validate, NearDuplicateVerticesAreWarnings) {
   EXPECT_TRUE(has_warning(both, "1 vertex shares the position of an earlier vertex: 5"));
 }
 
-TEST(Validate, ManyCopiesOfOnePointAreQuickToCheckForNearDuplicates) {
+TEST(Validate, ManyCopiesOfOnePointAreCheckedForNearDuplicates) {
   // A fan of 100000 triangles whose centre is a separate vertex in each, all at one position:
-  // the near-duplicate pass meets that position once, not each copy every other (1e10 tests).
+  // the near-duplicate pass meets that position once, not each copy every other (1e10 tests;
+  // bench_prepare times it against a plain sphere).
   const int n = 100000;
   std::vector<std::array<double, 3>> P;
   Faces faces;
@@ -493,11 +494,7 @@ TEST(Validate, ManyCopiesOfOnePointAreQuickToCheckForNearDuplicates) {
     faces.push_back({static_cast<std::int32_t>(P.size()), i, (i + 1) % n});
     P.push_back({0, 0, 0.5});
   }
-  const auto start = std::chrono::steady_clock::now();
   const auto r = validate(soup_of(P, faces));
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  EXPECT_LT(seconds, 10.0);  // about 0.3 s here
   EXPECT_EQ(r.duplicate_positions.count, n - 1);
   EXPECT_FALSE(has_warning(r, "within 1e-12 diagonal"));
 }
@@ -892,38 +889,18 @@ TEST(Validate, FanTestAgreesWithTryingEveryCorner) {
   EXPECT_GT(without, 30);
 }
 
-TEST(Validate, FanTestOfLongPolygonsIsFast) {
+TEST(Validate, FanTestOfLongPolygons) {
   // 10000 corners (the readers' default cap). A circle with a narrow slit: only the slit's
   // corners see every side, so trying the corners in order scans ~n/2 sides for each of ~n
-  // corners (0.4 s; 7 s at 50000); a star and a comb have no fan at all.
+  // corners (0.4 s; 7 s at 50000); a star and a comb have no fan at all. bench_prepare times
+  // them against a convex polygon.
   const int n = 10000;
-  Points slit, star, comb;
-  for (int i = 0; i < n - 2; ++i) {
-    const double a = 2 * M_PI * (i + 0.5) / (n - 2);
-    slit.push_back({std::cos(a), std::sin(a), 0});
-  }
-  slit.push_back({0.05, 0.0005, 0});
-  slit.push_back({0.05, -0.0005, 0});
-  for (int i = 0; i < n; ++i) {
-    const double a = 2 * M_PI * i / n, r = i % 2 ? 0.3 : 1.0;
-    star.push_back({r * std::cos(a), r * std::sin(a), 0});
-  }
-  const int teeth = (n - 2) / 4;
-  comb = {{0, 0, 0}, {2.0 * teeth, 0, 0}};
-  for (int j = teeth - 1; j >= 0; --j) {
-    comb.push_back({2.0 * j + 2, 1, 0});
-    comb.push_back({2.0 * j + 2, 10, 0});
-    comb.push_back({2.0 * j + 1, 10, 0});
-    comb.push_back({2.0 * j + 1, 1, 0});
-  }
+  const Points slit = spheremorph::test::slit_circle(n), star = spheremorph::test::star(n),
+               comb = spheremorph::test::comb(n);
   for (const auto& [points, fan] :
        {std::pair<const Points*, bool>{&slit, true}, {&star, false}, {&comb, false}}) {
     const PolygonSoup s = one_polygon(*points);
-    const auto start = std::chrono::steady_clock::now();
     const auto r = validate(s);
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    EXPECT_LT(seconds, 0.2) << points->size();  // milliseconds; 0.4 s before
     EXPECT_EQ(r.polygons_without_fan.count, fan ? 0 : 1) << points->size();
   }
 }

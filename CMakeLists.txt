@@ -71,7 +71,7 @@ target_link_libraries(spheremorph
 target_compile_options(spheremorph PRIVATE -Wall -Wextra)
 target_compile_definitions(spheremorph PRIVATE SPHEREMORPH_VERSION="${PROJECT_VERSION}")
 
-add_executable(spheremorph_cli app/main.cpp app/check.cpp app/repair.cpp app/convert.cpp app/describe.cpp app/input_output.cpp app/map.cpp app/features.cpp app/landmarks.cpp app/morph.cpp app/http_server.cpp app/view.cpp app/render.cpp app/resources.cpp app/stages.cpp app/timeout.cpp)
+add_executable(spheremorph_cli app/main.cpp app/check.cpp app/repair.cpp app/convert.cpp app/describe.cpp app/input_output.cpp app/map.cpp app/features.cpp app/landmarks.cpp app/morph.cpp app/http_server.cpp app/view.cpp app/render.cpp app/resources.cpp app/stages.cpp app/timeout.cpp app/wait_policy.cpp)
 target_include_directories(spheremorph_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/app)
 set_target_properties(spheremorph_cli PROPERTIES OUTPUT_NAME spheremorph)
 target_link_libraries(spheremorph_cli PRIVATE spheremorph CLI11::CLI11 nlohmann_json::nlohmann_json

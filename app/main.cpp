@@ -15,6 +15,7 @@
 #include "resources.h"
 #include "stages.h"
 #include "timeout.h"
+#include "wait_policy.h"
 
 using namespace spheremorph;
 using namespace spheremorph::cli;
@@ -149,6 +150,7 @@ void add_sphere_map_flags(CLI::App* cmd, std::string& init, std::string& objecti
 }  // namespace
 
 int main(int argc, char** argv) {
+  spheremorph::cli::sleep_while_waiting(argv);
   CLI::App app{
       "spheremorph: morph any closed genus-0 triangle mesh into any other (Athanasiadis, Fudos, "
       "Nikou, Stamati, SAC 2010).\nThis version reads, checks, repairs and converts meshes, maps "

@@ -19,7 +19,10 @@ foreach(src ${SPHEREMORPH_TEST_SOURCES})
     target_compile_definitions(${name} PRIVATE SPHEREMORPH_ASSIMP_DIR="/usr/share/assimp/models")
   endif()
   add_dependencies(${name} spheremorph_cli)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # OpenMP threads sleep while they wait, as the command's do (app/wait_policy.cpp): ctest -j
+  # runs tests side by side, and spinning threads would slow each other down several times over.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT 600 ENVIRONMENT OMP_WAIT_POLICY=passive)
 endforeach()
 
 # The layout itself: stage folders, no stage including a later one, no include cycle.

@@ -22,6 +22,7 @@ namespace {
 using spheremorph::test::CliRun;
 using spheremorph::test::q;
 using spheremorph::test::run_cli;
+using spheremorph::test::run_shell;
 
 }  // namespace
 
@@ -44,6 +45,24 @@ TEST(Cli, VersionAndHelp) {
     EXPECT_NE(hr.out.find(flag), std::string::npos) << flag;
   }
   EXPECT_EQ(run_cli("convert --help").code, 0);
+}
+
+TEST(Cli, OpenMpThreadsSleepWhileTheyWaitUnlessTheUserSaysOtherwise) {
+  // libgomp prints its settings at start-up with OMP_DISPLAY_ENV=verbose: a passive policy shows
+  // as GOMP_SPINCOUNT '0' (the default, unset, also reads 'PASSIVE' but spins 300000 times). The
+  // command runs itself again with OMP_WAIT_POLICY=passive when the variable is not set
+  // (app/wait_policy.cpp), so the last settings printed are those.
+  const std::string run = cli_path() + " --version 2>&1";
+  const CliRun unset = run_shell("env -u OMP_WAIT_POLICY OMP_DISPLAY_ENV=verbose " + run);
+  EXPECT_EQ(unset.code, 0);
+  const std::size_t last = unset.out.rfind("GOMP_SPINCOUNT = ");
+  ASSERT_NE(last, std::string::npos) << unset.out;
+  EXPECT_EQ(unset.out.compare(last, 20, "GOMP_SPINCOUNT = '0'"), 0) << unset.out;
+  EXPECT_NE(unset.out.find("spheremorph 0."), std::string::npos) << unset.out;
+  const CliRun active = run_shell("env OMP_WAIT_POLICY=active OMP_DISPLAY_ENV=verbose " + run);
+  EXPECT_EQ(active.code, 0);
+  EXPECT_NE(active.out.find("OMP_WAIT_POLICY = 'ACTIVE'"), std::string::npos) << active.out;
+  EXPECT_EQ(active.out.find("GOMP_SPINCOUNT = '0'"), std::string::npos) << active.out;
 }
 
 TEST(Cli, UsageErrorsExit4) {

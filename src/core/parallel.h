@@ -28,12 +28,15 @@ inline constexpr std::int64_t kParallelPaperClass = 16384;
 inline constexpr std::int64_t kParallelAreaClass = std::int64_t{1} << 15;
 
 /// Colour classes of the equiareal optimisation (optimise_equiareal.cpp) smaller than this run on
-/// one thread. A vertex step costs about 1 µs. Measured on this 2-core machine, quiet: the
-/// horse's map (coarse to fine, two threads) 4.86 s with 1 << 14 here (its classes of about 6k
-/// vertices ran on one thread), 3.91 s with 1 << 11, 3.68 s with 1 << 9, 5.05 s on one thread.
-/// On cores busy with other work a parallel region costs milliseconds (load 4: the horse, 30
-/// sweeps, with 1 << 13 here, 2.66 s on one thread and 3.23 s on two), so not lower.
-inline constexpr std::int64_t kParallelEquiarealClass = std::int64_t{1} << 11;
+/// one thread. A vertex step costs about 1 µs. Measured on this 2-core machine, quiet, two
+/// threads: the horse's map (coarse to fine) 4.86 s with 1 << 14 here (its classes of about 6k
+/// vertices ran on one thread), 4.07 s with 1 << 11, 3.94 s with 1 << 9, 5.05 s on one thread;
+/// the human pair's `morph --features auto` 6.5 s with 1 << 11 and 5.0 s with 1 << 9 (the
+/// remap's classes are about 1k vertices). This low a threshold pays only because the command's
+/// idle threads sleep rather than spin (OMP_WAIT_POLICY=passive, app/wait_policy.cpp): with
+/// spinning threads two such runs side by side took 33 s each here (1 << 11: 20 s), with
+/// sleeping ones 6.9 s, as fast as one thread each.
+inline constexpr std::int64_t kParallelEquiarealClass = std::int64_t{1} << 9;
 
 /// Meshes with fewer faces than this run the laplace smoothing (init_laplace.cpp) on one thread.
 /// Each pass is memory-bound and short (about 0.6 ms for the horse's 97k faces on one core), so a

@@ -30,6 +30,9 @@ demo: deps $(BUILD)/build.ninja
 # BENCH_ARGS=--quick limits the sphere-map table to meshes of at most 15k vertices (a minute or
 # two instead of about 20 on 2 cores) and leaves out the 1M + 1M overlay pair and morph.
 BENCH_ARGS ?=
+# The benchmarks call the library in their own process: they run with sleeping idle threads, as
+# the command does (app/wait_policy.cpp), unless OMP_WAIT_POLICY says otherwise.
+bench: export OMP_WAIT_POLICY ?= passive
 bench: build
 	$(BUILD)/bench/bench_io
 	$(BUILD)/bench/bench_prepare

@@ -78,6 +78,8 @@ struct MorphArgs {
   std::string features = feature_mode_name(MorphOptions{}.features);
   std::string landmarks;  ///< the --landmarks file, "" when none
   bool aligned = false;   ///< export B moved onto A by the feature stage's similarity
+  /// auto: at most this many refining remaps (FeatureMapOptions::refine_rounds); 0: not given
+  int refine_rounds = 0;
   std::string interpolation = interpolation_name(InterpolationMode::Arap);
   int keyframes = 8;   ///< arap: the .glb's shapes from A to B (K − 1 in-betweens and B)
   bool plain = false;  ///< no custom attributes (_SPHERE, _REGION_A/B) in the .glb

@@ -361,6 +361,13 @@ OUT.ply (binary) has the prepared mesh's vertices and faces with the vertex prop
                    "Pairs 'iA iB' of 0-based vertex ids, one per line ('#' comments) that must "
                    "meet, with or without --features")
       ->type_name("FILE");
+  morph_cmd
+      ->add_option("--refine-rounds", morph.refine_rounds,
+                   "auto: at most N remaps of the dense refinement, each about 150 equiareal "
+                   "sweeps of B (1: fastest, 3: closest; default " +
+                       std::to_string(FeatureMapOptions{}.refine_rounds) + ")")
+      ->check(CLI::Range(1, 20))
+      ->type_name("N");
   morph_cmd->add_flag("--aligned", morph.aligned,
                       "Export B moved onto A by the features' similarity (rotation, scale, "
                       "translation), so the morph shows the change of shape alone");
@@ -437,7 +444,10 @@ once the crossings are known.
          points paired; B's map remapped (equiareal objective with a soft target per pair, every
          face kept positive, certified) so that paired points meet on the sphere.
   auto   paper, then a dense refinement: vertices of B paired with their nearest vertices of A on
-         the aligned shapes (kept when both agree), and B remapped again while that helps.
+         the aligned shapes (kept when both agree), and B remapped again while that helps, at
+         most --refine-rounds times (on the 6,890-vertex human pair, on 2 cores: 1 round 1.8%
+         of sqrt(area) from the true partner in 1.0 s, 2 rounds 1.2% in 1.8 s, 3 rounds 1.0%
+         in 2.7 s).
   With paper or auto and no --objective, both maps use --objective equiareal.
 --landmarks FILE adds user pairs (stronger than automatic ones; alone with --features off). Ids
 are those of the files as written; an id out of range, repeated, or merged by a lossless fix is

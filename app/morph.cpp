@@ -226,6 +226,10 @@ bool usage_ok(const MorphArgs& args, const Log& log) {
     log.error("unknown --features " + args.features + " (use " + kFeatureModeNames.list() + ")");
     return false;
   }
+  if (args.refine_rounds != 0 && *parse_feature_mode(args.features) != FeatureMode::Auto) {
+    log.error("--refine-rounds needs --features auto (only auto refines)");
+    return false;
+  }
   if (args.aligned && *parse_feature_mode(args.features) == FeatureMode::Off) {
     log.error("--aligned needs --features paper or auto (the alignment comes from the features)");
     return false;
@@ -310,6 +314,7 @@ int run_morph(const MorphArgs& args, const ReadOptions& read, const Log& log) {
   if (!usage_ok(args, log)) return kUsage;
   MorphOptions options;
   options.features = *parse_feature_mode(args.features);
+  if (args.refine_rounds != 0) options.feature_map.refine_rounds = args.refine_rounds;
   if (!parse_map_options(args.init, args.objective, args.max_iterations, log, options.map)) {
     return kUsage;
   }

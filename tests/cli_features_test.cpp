@@ -189,6 +189,37 @@ TEST(CliFeatures, LandmarksThatNoFoldFreeMapMeetsAreWarnedAboutAndReported) {
   EXPECT_EQ(j["map_b"]["certified"], true);
 }
 
+TEST(CliFeatures, RefineRoundsNeedAutoAndBoundTheRefiningRemaps) {
+  const std::string glb = tmp("rounds.glb"), report = tmp("rounds.json");
+  fs::remove(glb);
+  for (const char* mode : {"off", "paper"}) {
+    const CliRun r = run_cli("morph " + q(kA) + " " + q(kB) + " -o " + q(glb) + " --features " +
+                                 mode + " --refine-rounds 2",
+                             true);
+    EXPECT_EQ(r.code, 4) << r.out;
+    EXPECT_NE(r.out.find("--refine-rounds needs --features auto"), std::string::npos) << r.out;
+    EXPECT_FALSE(fs::exists(glb));
+  }
+  EXPECT_EQ(run_cli("morph " + q(kA) + " " + q(kB) + " -o " + q(glb) +
+                    " --features auto --refine-rounds 0")
+                .code,
+            4);
+  // B is A turned and scaled, so auto refines; one round: the mismatch before and after it.
+  const Mesh a = usable_mesh("spot_small.obj");
+  Mesh b = a;
+  b.V =
+      (a.V * Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitX()).toRotationMatrix().transpose()) * 1.5;
+  const std::string path_b = tmp("rounds_b.obj");
+  write_mesh(path_b, b);
+  const CliRun r = run_cli("morph " + q(kA) + " " + q(path_b) + " -o " + q(glb) +
+                               " --features auto --refine-rounds 1 --report " + q(report),
+                           true);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json j = read_json(report);
+  ASSERT_EQ(j["feature_stage"]["refined"], true);
+  EXPECT_EQ(j["feature_stage"]["mismatch"].size(), 2u);
+}
+
 TEST(CliFeatures, AlignedExportsBMovedOntoAAndNeedsFeatures) {
   const std::string glb = tmp("aligned.glb");
   fs::remove(glb);

@@ -108,6 +108,29 @@ TEST(FeatureMap, RefusesLandmarksOutOfRangeOrRepeatedNamingThem) {
   EXPECT_NE(std::string(range.what()).find("not a vertex of B"), std::string::npos) << range.what();
 }
 
+TEST(FeatureMap, RefineRoundsBoundTheRefiningRemapsAndTheirWeightMustBePositive) {
+  const Mesh a = usable_mesh("spot_small.obj");
+  const Mesh b = moved_copy(a, Eigen::AngleAxisd(1.0, Eigen::Vector3d::UnitY()).toRotationMatrix(),
+                            2.0, Eigen::Vector3d(1, 0, -3));
+  const SphereMap map_a = map_to_sphere(a, equiareal()), map_b = map_to_sphere(b, equiareal());
+  FeatureMapOptions o;
+  for (const int rounds : {1, 3}) {
+    o.refine_rounds = rounds;
+    const FeatureMapResult r = feature_map(a, map_a, b, map_b, o);
+    ASSERT_TRUE(r.refined);  // a moved copy fits after the registration
+    // The mismatch before any remap, then one per refining remap.
+    EXPECT_GE(r.mismatch.size(), 2u) << rounds;
+    EXPECT_LE(r.mismatch.size(), static_cast<std::size_t>(rounds) + 1) << rounds;
+    EXPECT_TRUE(r.remap.map.certificate.certified);
+  }
+  for (const double w : {0.0, -1.0, std::nan(""), HUGE_VAL}) {
+    o.refine_weight = w;
+    const Error e = thrown_error([&] { feature_map(a, map_a, b, map_b, o); });
+    EXPECT_EQ(e.code(), ErrorCode::InvalidArgument) << w;
+    EXPECT_NE(std::string(e.what()).find("refine_weight"), std::string::npos) << e.what();
+  }
+}
+
 /// The ground-truth error of a morph of meshes whose first n vertices correspond: for each of
 /// them, where it lands at t = 1 against B's vertex, over √area(B): mean, median and p90.
 struct GroundTruthError {

@@ -102,10 +102,12 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
                              const SphereMap& map_b, const FeatureMapOptions& options) {
   check_landmarks(A, B, options.landmarks);
   if (!(options.landmark_weight > 0) || options.refine_rounds < 0 || options.refine_samples < 1 ||
-      !(options.refine_agree >= 0) || !(options.refine_fit >= 0)) {
+      !(options.refine_agree >= 0) || !(options.refine_fit >= 0) ||
+      !(std::isfinite(options.refine_weight) && options.refine_weight > 0)) {
     throw Error(ErrorCode::InvalidArgument,
                 "feature map options: landmark_weight > 0, refine_rounds >= 0, "
-                "refine_samples >= 1, refine_agree >= 0 and refine_fit >= 0");
+                "refine_samples >= 1, refine_agree >= 0, refine_fit >= 0 and refine_weight "
+                "finite and > 0");
   }
   FeatureMapResult out;
   auto t0 = detail::Clock::now();
@@ -178,10 +180,12 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
   all.insert(all.end(), dense.begin(), dense.end());
   double best = std::numeric_limits<double>::infinity();
   const int rounds = std::max(options.refine_rounds, 1);
+  RemapOptions refining = remap;
+  refining.weight = options.refine_weight;
   for (int round = 0; round < rounds; ++round) {
     report_progress(options.progress, "refine", static_cast<double>(round) / rounds,
                     std::to_string(all.size()) + " pairs");
-    RemapResult next = remap_to_pairs(B, out.remap.map, map_a.S, all, remap);
+    RemapResult next = remap_to_pairs(B, out.remap.map, map_a.S, all, refining);
     const double m = mismatch(A, sphere_a, moved_b, next.map.S, rows, root_a);
     out.mismatch.push_back(m);
     if (!(m < best)) break;

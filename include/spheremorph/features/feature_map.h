@@ -30,7 +30,15 @@ struct FeatureMapOptions {
   /// weight of an automatic pair; a landmark replaces an automatic pair on the same vertex of B.
   std::vector<VertexPair> landmarks;
   double landmark_weight = 4;
-  int refine_rounds = 3;  ///< at most this many refining remaps
+  /// At most this many refining remaps (`morph --refine-rounds`), each of remap.max_iterations
+  /// sweeps. Measured on the human pair (mean error; the feature stage on 2 cores): 1 round 1.8%
+  /// (1.0 s), 2 rounds 1.2% (1.8 s), 3 rounds 1.0% (2.7 s).
+  int refine_rounds = 2;
+  /// The pull of each pair in the refining remaps (RemapOptions::weight there; remap.weight
+  /// stays the sparse remap's). With thousands of proximity pairs a softer pull converges in
+  /// fewer sweeps: on the human pair, after 150 sweeps, 1.8% mean error with 2 against 2.4% with
+  /// 4 (16: 5.1%).
+  double refine_weight = 2;
   /// Vertices of B sampled (evenly by index) for the bend and the proximity pairs. 4000 against
   /// 2000: the human pair 0.96% against 1.38% mean error (1.01% since the whole-mesh step backs
   /// off), a moved copy of spot 3.5% against 5.4% at the worst vertex, in the same time (the

@@ -21,8 +21,8 @@ inline void print_banner(const char* name, const std::string& where) {
   const char* omp = std::getenv("OMP_NUM_THREADS");
   const char* wait = std::getenv("OMP_WAIT_POLICY");
   std::printf("%s: %u hardware threads, OMP_NUM_THREADS=%s, OMP_WAIT_POLICY=%s; %s\n", name,
-              std::thread::hardware_concurrency(), omp ? omp : "(unset)",
-              wait ? wait : "(unset)", where.c_str());
+              std::thread::hardware_concurrency(), omp ? omp : "(unset)", wait ? wait : "(unset)",
+              where.c_str());
 }
 
 }  // namespace spheremorph::bench

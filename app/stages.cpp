@@ -73,16 +73,17 @@ Json stage_memory_json(const std::vector<std::string>& names) {
   const std::int64_t peak_now = peak_resident_bytes();
   Json j = Json::object();
   for (const std::string& name : names) {
-    std::int64_t before = -1, after = -1;
+    // Its spans (from each entry to the next stage's): the peak at the end of the last, and how
+    // much the peak rose during them. Stages that take turns (the maps side by side) split the
+    // rise between them, so the growths of all stages add up to the rise of the whole run.
+    std::int64_t growth = 0, after = -1;
     for (std::size_t i = 0; i < log.stages.size(); ++i) {
       if (log.stages[i].name != name) continue;
-      if (before < 0) before = log.stages[i].peak_before;
       after = i + 1 < log.stages.size() ? log.stages[i + 1].peak_before : peak_now;
+      growth += std::max<std::int64_t>(0, after - log.stages[i].peak_before);
     }
-    j[json_key(name)] = after < 0
-                            ? Json(nullptr)
-                            : Json{{"peak_bytes", after},
-                                   {"growth_bytes", std::max<std::int64_t>(0, after - before)}};
+    j[json_key(name)] =
+        after < 0 ? Json(nullptr) : Json{{"peak_bytes", after}, {"growth_bytes", growth}};
   }
   j["total"] = json_count(peak_now);
   return j;

@@ -32,7 +32,9 @@ std::string stage_text(const StageNow& now);
 /// with '_' for spaces ("map A": "map_a"): {"peak_bytes": the process's peak resident memory at
 /// the end of the stage (now, for the stage running), "growth_bytes": how much the stage raised
 /// that peak}, or null for a stage that did not run; then "total": the peak so far, in bytes.
-/// A stage entered more than once counts from its first entry to its last end.
+/// A stage entered more than once (stages that take turns: the two maps side by side) has the
+/// peak at its last end and the rise of the peak during its turns, so that the growths of all
+/// stages add up to the rise over the run.
 Json stage_memory_json(const std::vector<std::string>& names);
 
 }  // namespace spheremorph::cli

@@ -275,6 +275,9 @@ TEST(CliLimits, MorphReportHasThePeakMemoryOfEachStage) {
   ASSERT_TRUE(m.is_object()) << m;
   EXPECT_TRUE(m["features"].is_null()) << m;  // --features off: no feature stage ran
   std::int64_t previous = 0, grown = 0, first_before = -1;
+  // The maps may run side by side, taking turns: their peaks are in either order.
+  const std::int64_t maps_peak = std::max(m["map_a"]["peak_bytes"].get<std::int64_t>(),
+                                          m["map_b"]["peak_bytes"].get<std::int64_t>());
   for (const char* stage : {"read", "validate", "map_a", "map_b", "overlay", "check", "export"}) {
     ASSERT_TRUE(m[stage].is_object()) << stage << " " << m;
     const std::int64_t peak = m[stage]["peak_bytes"], growth = m[stage]["growth_bytes"];
@@ -282,7 +285,7 @@ TEST(CliLimits, MorphReportHasThePeakMemoryOfEachStage) {
     EXPECT_GE(peak, previous) << stage;  // the peak only grows
     EXPECT_GE(growth, 0) << stage;
     if (first_before < 0) first_before = peak - growth;
-    previous = peak;
+    if (std::string(stage) != "map_a") previous = std::string(stage) == "map_b" ? maps_peak : peak;
     grown += growth;
   }
   // The growths add up to the rise of the peak over the stages, and the total is the last peak.

@@ -3,7 +3,10 @@
 #include "spheremorph/morph/morph.h"
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
+#include <algorithm>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -86,6 +89,39 @@ TEST(Morph, AFailedMapIsMarkedWithItsStage) {
   }
 }
 
+TEST(Morph, WhenBothMapsFailAsTheyRunSideBySideAsFailureIsReported) {
+  // Meshes of about one size: the two maps run at the same time on two threads (morph.cpp).
+  MorphOptions o;
+  o.map.init = SphereInit::Laplace;
+  const Mesh wingnut = spheremorph::test::usable_mesh("wingnut.obj");
+  for (const int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    try {
+      morph_meshes(wingnut, wingnut, o);
+      ADD_FAILURE() << "no error";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::MapFailed) << e.what();
+      EXPECT_EQ(e.stage(), Stage::MapA) << threads << ": " << e.what();
+    }
+  }
+  omp_set_num_threads(omp_get_num_procs());
+}
+
+TEST(Morph, MapsSideBySideGiveTheSameMorphAsOneAfterTheOther) {
+  MorphOptions o;
+  o.features = FeatureMode::Paper;
+  omp_set_num_threads(1);  // one after the other
+  const MorphResult one = morph_meshes(shape_a(), shape_b(), o);
+  omp_set_num_threads(2);  // side by side
+  const MorphResult two = morph_meshes(shape_a(), shape_b(), o);
+  omp_set_num_threads(omp_get_num_procs());
+  EXPECT_TRUE(one.map_a.S == two.map_a.S);
+  EXPECT_TRUE(one.map_b.S == two.map_b.S);
+  EXPECT_TRUE(one.overlay.merged.PA == two.overlay.merged.PA);
+  EXPECT_TRUE(one.overlay.merged.PB == two.overlay.merged.PB);
+  EXPECT_TRUE(one.overlay.merged.F == two.overlay.merged.F);
+}
+
 TEST(Morph, SmallPairRunsEveryStageInOrderAndKeepsTheInputFrames) {
   // A far from the origin and large, B small: the maps normalise copies, the merged mesh stays
   // in each input's own frame.
@@ -93,12 +129,21 @@ TEST(Morph, SmallPairRunsEveryStageInOrderAndKeepsTheInputFrames) {
   A.V = (A.V * 250.0).rowwise() + Eigen::RowVector3d(1000, -20, 5);
   const Mesh B = shape_b();
   std::vector<std::string> firsts;
+  std::mutex lock;  // the two maps may run side by side and report at the same time
   MorphOptions o;
   o.progress = [&](const std::string& stage, double, const std::string&) {
+    const std::lock_guard<std::mutex> hold(lock);
     if (firsts.empty() || firsts.back() != stage) firsts.push_back(stage);
   };
   const MorphResult r = morph_meshes(A, B, o);
-  EXPECT_EQ(firsts, (std::vector<std::string>{"map A", "map B", "overlay", "check"}));
+  // The maps (in turns when they run side by side), then the overlay and the check.
+  ASSERT_GE(firsts.size(), 4u);
+  const std::vector<std::string> maps(firsts.begin(), firsts.end() - 2);
+  EXPECT_EQ(maps.front(), "map A");
+  EXPECT_NE(std::find(maps.begin(), maps.end(), "map B"), maps.end());
+  for (const std::string& s : maps) EXPECT_TRUE(s == "map A" || s == "map B") << s;
+  EXPECT_EQ(std::vector<std::string>(firsts.end() - 2, firsts.end()),
+            (std::vector<std::string>{"overlay", "check"}));
   EXPECT_TRUE(r.map_a.certificate.certified);
   EXPECT_TRUE(r.map_b.certificate.certified);
   EXPECT_TRUE(r.invariants.ok) << r.invariants.failure;
@@ -141,8 +186,10 @@ TEST(Morph, SmallPairRunsEveryStageInOrderAndKeepsTheInputFrames) {
 // at least its certify stage).
 TEST(Morph, TheMapOptionsOwnProgressCallbackIsKept) {
   std::vector<std::string> map_stages;
+  std::mutex lock;  // the two maps may run side by side
   MorphOptions o;
   o.map.progress = [&](const std::string& stage, double, const std::string&) {
+    const std::lock_guard<std::mutex> hold(lock);
     map_stages.push_back(stage);
   };
   const MorphResult r = morph_meshes(shape_a(), shape_b(), o);

@@ -2,8 +2,11 @@
 // B, overlay, invariant checks (morph.h). Reading, preparing and writing stay with the caller.
 #include "spheremorph/morph/morph.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <chrono>
+#include <exception>
 #include <utility>
 
 #include "core/stopwatch.h"
@@ -62,6 +65,73 @@ void check_budget(const Mesh& A, const Mesh& B, std::int64_t max_faces) {
   }
 }
 
+/// Whether the two maps run at the same time, each on half the threads: when OpenMP may use two
+/// threads or more and the smaller mesh has at least half the larger's vertices. A map on two
+/// threads is only about 1.35 times as fast as on one (the human pair, 6,890 vertices each:
+/// 0.79 s against 1.06 s on 2 cores), so two maps side by side on one thread each finish sooner
+/// than one after the other on two; with meshes of very different sizes the larger would run on
+/// half the threads for most of the time.
+bool maps_together(const Mesh& A, const Mesh& B) {
+  const Eigen::Index small = std::min(A.V.rows(), B.V.rows());
+  const Eigen::Index large = std::max(A.V.rows(), B.V.rows());
+  return omp_get_max_threads() > 1 && 2 * small >= large;
+}
+
+/// Sphere maps of A and B into result (maps and seconds), side by side when maps_together. Each
+/// map gives the same bits on any number of threads, so running them together changes only the
+/// time. A failure of A's map is reported before one of B's, whichever happened first.
+void map_both(const Mesh& A, const Mesh& B, const MorphOptions& options, MorphResult& result) {
+  std::exception_ptr error[2];
+  auto map_one = [&](int k) {
+    const Clock::time_point t0 = Clock::now();
+    const Stage stage = k == 0 ? Stage::MapA : Stage::MapB;
+    try {
+      // map_to_sphere certifies every map it returns: the overlay's walk is only correct on
+      // bijective maps, and an uncertified one has already stopped the morph here.
+      SphereMap map = run_stage(stage, [&] {
+        return map_to_sphere(k == 0 ? A : B, map_options_for(options, k == 0 ? "map A" : "map B"));
+      });
+      (k == 0 ? result.map_a : result.map_b) = std::move(map);
+    } catch (...) {
+      error[k] = std::current_exception();
+    }
+    (k == 0 ? result.seconds.map_a : result.seconds.map_b) = seconds_since(t0);
+  };
+  if (!maps_together(A, B)) {
+    notify(options, Stage::MapA);
+    map_one(0);
+    if (error[0]) std::rethrow_exception(error[0]);
+    notify(options, Stage::MapB);
+    map_one(1);
+    if (error[1]) std::rethrow_exception(error[1]);
+    return;
+  }
+  notify(options, Stage::MapA);
+  notify(options, Stage::MapB);
+  const int threads = omp_get_max_threads();
+  const int inner = std::max(1, threads / 2);
+  // Each map's own parallel loops get half the threads; they nest inside the two sections.
+  const int levels = omp_get_max_active_levels();
+  if (inner > 1 && levels < 2) omp_set_max_active_levels(2);
+#pragma omp parallel sections num_threads(2)
+  {
+#pragma omp section
+    {
+      omp_set_num_threads(inner);
+      map_one(0);
+    }
+#pragma omp section
+    {
+      omp_set_num_threads(inner);
+      map_one(1);
+    }
+  }
+  if (inner > 1 && levels < 2) omp_set_max_active_levels(levels);
+  for (const std::exception_ptr& e : error) {
+    if (e) std::rethrow_exception(e);
+  }
+}
+
 }  // namespace
 
 MorphResult morph_meshes(const Mesh& A, const Mesh& B, const MorphOptions& options) {
@@ -69,19 +139,8 @@ MorphResult morph_meshes(const Mesh& A, const Mesh& B, const MorphOptions& optio
   run_stage(Stage::Overlay, [&] { check_budget(A, B, options.overlay.max_faces); });
 
   MorphResult result;
-  Clock::time_point t0 = Clock::now();
-  notify(options, Stage::MapA);
-  // map_to_sphere certifies every map it returns: the overlay's walk is only correct on
-  // bijective maps, and an uncertified one has already stopped the morph here.
-  result.map_a =
-      run_stage(Stage::MapA, [&] { return map_to_sphere(A, map_options_for(options, "map A")); });
-  result.seconds.map_a = seconds_since(t0);
-
-  t0 = Clock::now();
-  notify(options, Stage::MapB);
-  result.map_b =
-      run_stage(Stage::MapB, [&] { return map_to_sphere(B, map_options_for(options, "map B")); });
-  result.seconds.map_b = seconds_since(t0);
+  map_both(A, B, options, result);
+  Clock::time_point t0;
 
   // The feature stage remaps B so that paired points meet their partners on A's sphere.
   if (options.features != FeatureMode::Off || !options.feature_map.landmarks.empty()) {

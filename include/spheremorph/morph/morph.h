@@ -46,10 +46,12 @@ struct MorphOptions {
   FeatureMapOptions feature_map;
   OverlayOptions overlay;
   /// Reported under the stages "map A", "map B" (the map's own stage leads the note: "init: ..."),
-  /// "overlay" (the note names the overlay's stage) and "check".
+  /// "overlay" (the note names the overlay's stage) and "check". The two maps may run side by
+  /// side (morph_meshes), so this and map.progress may be called from two threads at once.
   ProgressFn progress;
 };
 
+/// Seconds of each stage; map_a and map_b overlap when the maps ran side by side.
 struct MorphSeconds {
   double map_a = 0, map_b = 0, features = 0, overlay = 0, check = 0;
 };
@@ -64,7 +66,9 @@ struct MorphResult {
   MorphSeconds seconds;
 };
 
-/// Maps A and B onto the sphere, runs the feature stage (unless features are off and there are no
+/// Maps A and B onto the sphere (at the same time, each on half of OpenMP's threads, when there
+/// are two threads or more and the smaller mesh has at least half the larger's vertices: the
+/// same maps, sooner), runs the feature stage (unless features are off and there are no
 /// landmarks: feature_map), overlays the maps and checks the merged mesh. Every Error says in
 /// stage() where it came from (MapA, MapB, Features, Overlay, Check).
 /// \pre A and B are usable meshes (closed, manifold, genus 0, outward, no zero-area face: what

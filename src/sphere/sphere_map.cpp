@@ -22,18 +22,22 @@ using detail::seconds_since;
 // Coarse to fine for the equiareal objective from the progressive start: the hierarchy's levels
 // of kCoarsestLevel vertices or more, each kLevelFactor times the last, below #V. With N =
 // optimise.max_iterations, the coarsest level gets N iterations through every stage of λ; each
-// finer level N / 15 and the whole mesh (attempt) kWholeMeshWork / #V, between N / 6 and N / 3,
+// finer level N / 15 and the whole mesh (attempt) kWholeMeshWork / #V, between N / 15 and N / 3,
 // both as warm starts (the last stage of λ only). Measured (issue 10, one thread, N = 300): the
 // horse 0.099 median |log2 area ratio| in 24 s against 0.475 in 40 s on the whole mesh alone,
 // human_man 0.146 in 1.9 s against 0.158 in 6 s, wingnut 0.047 against 0.324; a coarsest level of
 // 1000 vertices left human_man at 0.49 (its limbs are a few vertices wide there). The warm starts
 // with these shorter runs then took the horse from 12.7 s to 5.2 s (median 0.099 -> 0.112, one
 // thread) and human_man from 1.66 s to 0.99 s (two threads; 0.165); with 300,000 vertex steps
-// for the whole mesh human_man ended at 0.204, and penguin needs its 100 (0.24 after 30).
+// for the whole mesh human_man ended at 0.204, and penguin needs its 100 (0.24 after 30). The
+// floor N / 15 rather than N / 6 (2026-12-24) changes only meshes of more than 12,000 vertices,
+// whose whole-mesh energy falls most in its first ten sweeps: the horse 3.61 -> 2.33 s (median
+// 0.113 -> 0.125, angle error 34.0 -> 34.3 degrees, area's 34.8), armadillo 1.06 -> 0.96 s (0.104
+// -> 0.113), the 933k armadillo x3 116 -> 87 s (0.156) and the 966k fish x5 139 -> 107 s (0.144).
 constexpr int kCoarsestLevel = 250;
 constexpr int kLevelFactor = 2;
 constexpr int kLevelShare = 15;         ///< a finer level's iterations: N / kLevelShare
-constexpr double kWholeMeshWork = 6e5;  ///< vertex steps the whole mesh gets, within [N/6, N/3]
+constexpr double kWholeMeshWork = 6e5;  ///< vertex steps the whole mesh gets, within [N/15, N/3]
 
 /// Sets up `o` to optimise each level of the progressive hierarchy; `levels` counts those run.
 void equiareal_levels(const Mesh& centred, const SphereMapOptions& options,
@@ -140,7 +144,7 @@ void attempt(const Mesh& mesh, const Mesh& centred, SphereInit init,
       const int n = optimise.max_iterations;
       const double work = kWholeMeshWork / static_cast<double>(centred.V.rows());
       optimise.max_iterations =
-          std::max(1, static_cast<int>(std::clamp(work, static_cast<double>(n / 6),
+          std::max(1, static_cast<int>(std::clamp(work, static_cast<double>(n / 15),
                                                   static_cast<double>(n / 3))));
       optimise.warm_start = true;
     }

@@ -218,6 +218,8 @@ TEST(CliFeatures, RefineRoundsNeedAutoAndBoundTheRefiningRemaps) {
   const nlohmann::json j = read_json(report);
   ASSERT_EQ(j["feature_stage"]["refined"], true);
   EXPECT_EQ(j["feature_stage"]["mismatch"].size(), 2u);
+  EXPECT_EQ(j["feature_stage"]["refine_rounds"], 1);
+  EXPECT_EQ(j["feature_stage"]["refine_weight"], 2.0);
 }
 
 TEST(CliFeatures, AlignedExportsBMovedOntoAAndNeedsFeatures) {

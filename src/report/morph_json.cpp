@@ -94,6 +94,11 @@ Json morph_json(const MorphResult& result, const MorphOptions& options) {
   const bool feature_stage =
       options.features != FeatureMode::Off || !options.feature_map.landmarks.empty();
   j["feature_stage"] = feature_stage ? feature_map_json(result.features) : json(nullptr);
+  if (feature_stage && options.features == FeatureMode::Auto) {
+    // What the refinement was allowed (the mismatch says how many remaps it ran).
+    j["feature_stage"]["refine_rounds"] = options.feature_map.refine_rounds;
+    j["feature_stage"]["refine_weight"] = json_number(options.feature_map.refine_weight);
+  }
   j["overlay"] = overlay_json(result.overlay.stats, options.overlay);
   j["merged"] = merged_json(result.overlay.merged);
   j["invariants"] = invariants_json(result.invariants);

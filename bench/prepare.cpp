@@ -34,11 +34,14 @@ namespace {
 using namespace spheremorph;
 using bench::Clock;
 using bench::seconds_since;
+using test::apex_copies;
+using test::one_polygon;
 using test::Points;
 using test::uv_sphere;
 
 /// Within this many baselines a row passes: far above the noise of a linear pass, far below what
-/// a quadratic one takes at these sizes (the slowest earlier versions: 30x to 1000x).
+/// a quadratic one takes at these sizes (the earlier versions whose times are recorded: about
+/// 100x to 3,500x, docs/repair.md).
 constexpr double kRatioTarget = 10;
 
 /// The best of 3 runs of `work`, in seconds.
@@ -52,22 +55,6 @@ double best_of_3(const std::function<void()>& work) {
   return best;
 }
 
-/// `n` triangles fanned around a circle, each with its own copy of one apex: n copies of one
-/// position (the near-duplicate pass once tested every pair).
-PolygonSoup apex_copies(int n) {
-  PolygonSoup s;
-  for (int i = 0; i < n; ++i) {
-    const double a = 2 * std::numbers::pi * i / n;
-    s.positions.push_back({std::cos(a), std::sin(a), 0});
-  }
-  for (int i = 0; i < n; ++i) {
-    const std::int32_t f[3] = {static_cast<std::int32_t>(s.positions.size()), i, (i + 1) % n};
-    s.positions.push_back({0, 0, 0.5});
-    s.add_face(f, 3);
-  }
-  return s;
-}
-
 /// A convex polygon of n corners in the plane z = 0 (the baseline).
 Points convex(int n) {
   Points p;
@@ -76,16 +63,6 @@ Points convex(int n) {
     p.push_back({std::cos(a), std::sin(a), 0});
   }
   return p;
-}
-
-/// The soup of one polygon.
-PolygonSoup one_polygon(const Points& p) {
-  PolygonSoup s;
-  s.positions = p;
-  std::vector<std::int32_t> corners(p.size());
-  for (std::size_t i = 0; i < p.size(); ++i) corners[i] = static_cast<std::int32_t>(i);
-  s.add_face(corners.data(), static_cast<std::int64_t>(corners.size()));
-  return s;
 }
 
 void triangulate(const Points& p) {

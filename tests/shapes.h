@@ -1,5 +1,6 @@
-// shapes.h: generated inputs that the tests and bench_prepare share: a UV sphere's soup and the
-// long polygons (slit circle, star, comb) that once made validation and ear clipping quadratic.
+// shapes.h: generated inputs that the tests and bench_prepare share: a UV sphere's soup, many
+// copies of one position, and the long polygons (slit circle, star, comb) that once made
+// validation, repair and ear clipping quadratic.
 #pragma once
 
 #include <array>
@@ -45,6 +46,22 @@ inline PolygonSoup uv_sphere(int around) {
   return s;
 }
 
+/// `n` triangles fanned around the unit circle, each with its own copy of the apex (0, 0, 0.5):
+/// n copies of one position (the near-duplicate pass once tested every pair of them).
+inline PolygonSoup apex_copies(int n) {
+  PolygonSoup s;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * std::numbers::pi * i / n;
+    s.positions.push_back({std::cos(a), std::sin(a), 0});
+  }
+  for (int i = 0; i < n; ++i) {
+    const std::int32_t f[3] = {static_cast<std::int32_t>(s.positions.size()), i, (i + 1) % n};
+    s.positions.push_back({0, 0, 0.5});
+    s.add_face(f, 3);
+  }
+  return s;
+}
+
 /// Polygons of n corners in the plane z = 0, counter-clockwise. A circle whose last two corners
 /// form a narrow slit towards the centre (only the slit's corners see every side):
 inline Points slit_circle(int n) {
@@ -77,6 +94,16 @@ inline Points comb(int n) {
     p.push_back({2.0 * j + 1, 1, 0});
   }
   return p;
+}
+
+/// The soup of one polygon over all of `points`, in order.
+inline PolygonSoup one_polygon(const Points& points) {
+  PolygonSoup s;
+  s.positions = points;
+  std::vector<std::int32_t> corners(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) corners[i] = static_cast<std::int32_t>(i);
+  s.add_face(corners.data(), static_cast<std::int64_t>(corners.size()));
+  return s;
 }
 
 }  // namespace spheremorph::test

@@ -485,16 +485,7 @@ TEST(Validate, ManyCopiesOfOnePointAreCheckedForNearDuplicates) {
   // the near-duplicate pass meets that position once, not each copy every other (1e10 tests;
   // bench_prepare times it against a plain sphere).
   const int n = 100000;
-  std::vector<std::array<double, 3>> P;
-  Faces faces;
-  for (int i = 0; i < n; ++i) {
-    P.push_back({std::cos(2 * M_PI * i / n), std::sin(2 * M_PI * i / n), 0});
-  }
-  for (int i = 0; i < n; ++i) {
-    faces.push_back({static_cast<std::int32_t>(P.size()), i, (i + 1) % n});
-    P.push_back({0, 0, 0.5});
-  }
-  const auto r = validate(soup_of(P, faces));
+  const auto r = validate(spheremorph::test::apex_copies(n));
   EXPECT_EQ(r.duplicate_positions.count, n - 1);
   EXPECT_FALSE(has_warning(r, "within 1e-12 diagonal"));
 }
@@ -803,14 +794,8 @@ std::vector<std::optional<std::int64_t>> genera(const nlohmann::json& g) {
   return out;
 }
 
-using Points = std::vector<std::array<double, 3>>;
-
-/// A soup of one polygon over all of `points`, in order.
-PolygonSoup one_polygon(const Points& points) {
-  std::vector<std::int32_t> corners(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) corners[i] = static_cast<std::int32_t>(i);
-  return soup_of(points, {corners});
-}
+using spheremorph::test::one_polygon;
+using spheremorph::test::Points;
 
 /// meshcheck's fan test literally: every corner, every triangle of its fan, in order, against the
 /// unit Newell normal; true when one fan faces the normal's way throughout (or it is convex).

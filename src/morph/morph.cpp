@@ -140,11 +140,10 @@ MorphResult morph_meshes(const Mesh& A, const Mesh& B, const MorphOptions& optio
 
   MorphResult result;
   map_both(A, B, options, result);
-  Clock::time_point t0;
 
   // The feature stage remaps B so that paired points meet their partners on A's sphere.
   if (options.features != FeatureMode::Off || !options.feature_map.landmarks.empty()) {
-    t0 = Clock::now();
+    const Clock::time_point t0 = Clock::now();
     notify(options, Stage::Features);
     FeatureMapOptions fm = options.feature_map;
     fm.automatic = options.features != FeatureMode::Off;
@@ -158,7 +157,7 @@ MorphResult morph_meshes(const Mesh& A, const Mesh& B, const MorphOptions& optio
 
   // The maps were made on normalised copies; the overlay takes the input positions (the merged
   // mesh's PA, PB are in the input frames) and the unit vectors, which do not depend on the frame.
-  t0 = Clock::now();
+  Clock::time_point t0 = Clock::now();
   notify(options, Stage::Overlay);
   OverlayOptions overlay = options.overlay;
   if (options.progress || options.overlay.progress) {

@@ -10,5 +10,7 @@ endforeach()
 # bench_morph times the command itself, a process a row.
 target_compile_definitions(bench_morph PRIVATE SPHEREMORPH_CLI="$<TARGET_FILE:spheremorph_cli>")
 add_dependencies(bench_morph spheremorph_cli)
-# bench_prepare generates the tests' hostile shapes (tests/shapes.h).
+# bench_prepare generates the tests' hostile shapes (tests/shapes.h), bench_correspondence their
+# bent partners (tests/bent_partner.h).
 target_include_directories(bench_prepare PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_include_directories(bench_correspondence PRIVATE ${PROJECT_SOURCE_DIR}/tests)

@@ -8,7 +8,7 @@
 //    The error of vertex i of A: where it lands at t = 1 (the PB row of the merged vertex that is
 //    A's vertex i) against vertex i of B, over sqrt(area(B)); mean, median, 90th percentile (as
 //    ../shared/tools/gt_error.py). Target: auto mean <= 3%.
-// 2. Ground truth 2: shared meshes against partners made here (the idea of
+// 2. Ground truth 2: shared meshes against partners made here (tests/bent_partner.h; the idea of
 //    ../shared/tools/deform_pair.py): centred and scaled by the bounding diagonal, bent about the
 //    middle principal axis (as deform_pair.py) by an angle growing
 //    linearly along the major axis up to the row's bend angle, stretched by 15% along the minor
@@ -51,6 +51,7 @@
 #include <utility>
 #include <vector>
 
+#include "bent_partner.h"
 #include "common.h"
 #include "spheremorph/core/errors.h"
 #include "spheremorph/core/subdivide.h"
@@ -248,60 +249,9 @@ void log_morph(const std::string& a, const std::string& b, FeatureMode mode) {
 
 // ---- the ground-truth partners of table 2 ----
 
-/// Uniform in [0, 1) from the top 53 bits: the same on every standard library (the library's
-/// distributions are not specified bit for bit).
-double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
-
-/// A standard normal number (Box-Muller).
-double gaussian(std::mt19937_64& rng) {
-  const double u1 = 1 - uniform01(rng);  // in (0, 1]
-  const double u2 = uniform01(rng);
-  return std::sqrt(-2 * std::log(u1)) * std::cos(2 * std::numbers::pi * u2);
-}
-
-/// The partner of table 2 (header comment); its first #V vertices are the mesh's, moved.
+/// The partner of table 2 (tests/bent_partner.h); its first #V vertices are the mesh's, moved.
 Mesh deformed_partner(const Mesh& mesh, const Deformation& d) {
-  std::mt19937_64 rng(d.seed);
-  const Eigen::Index n = mesh.V.rows();
-  const Eigen::RowVector3d centre = mesh.V.colwise().mean();
-  const double diagonal = (mesh.V.colwise().maxCoeff() - mesh.V.colwise().minCoeff()).norm();
-  const Eigen::MatrixX3d X = (mesh.V.rowwise() - centre) / diagonal;
-
-  // Principal axes: eigenvalues in increasing order, so column 0 is the minor axis.
-  const Eigen::Matrix3d covariance = X.transpose() * X / static_cast<double>(n);
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> axes(covariance);
-  const Eigen::Vector3d major = axes.eigenvectors().col(2);
-  const Eigen::Vector3d middle = axes.eigenvectors().col(1);
-  const Eigen::Vector3d minor = axes.eigenvectors().col(0);
-
-  // The bend: each point turned about the middle axis by an angle linear in its major coordinate.
-  const Eigen::VectorXd along = X * major;
-  const double reach = along.cwiseAbs().maxCoeff();
-  const double bend = d.bend_deg / kDegrees;
-  Eigen::MatrixX3d Y(n, 3);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const Eigen::AngleAxisd turn(bend * along(i) / reach, middle);
-    Y.row(i) = (turn * X.row(i).transpose()).transpose();
-  }
-  // The stretch along the minor axis, then two soft bulges along it.
-  Y += 0.15 * (Y * minor) * minor.transpose();
-  for (int k = 0; k < 2; ++k) {
-    const Eigen::RowVector3d q = X.row(static_cast<Eigen::Index>(rng() % n));
-    const Eigen::VectorXd falloff =
-        (-(X.rowwise() - q).rowwise().squaredNorm() / 0.02).array().exp().matrix();
-    Y += 0.03 * falloff * minor.transpose();
-  }
-  // A random rotation (uniform: a normalised gaussian quaternion), scale 1.7 and a translation.
-  Eigen::Quaterniond quaternion;
-  quaternion.coeffs() << gaussian(rng), gaussian(rng), gaussian(rng), gaussian(rng);
-  const Eigen::Matrix3d rotation = quaternion.normalized().toRotationMatrix();
-  Eigen::RowVector3d shift;
-  shift << gaussian(rng), gaussian(rng), gaussian(rng);
-  Mesh partner;
-  partner.V =
-      ((Y * rotation.transpose()) * (diagonal * 1.7)).rowwise() + (centre + diagonal * shift);
-  partner.F = mesh.F;
-  return subdivide_midpoint(partner, 1);
+  return test::bent_partner(mesh, d.seed, d.bend_deg, true);
 }
 
 // ---- the tables ----
@@ -407,8 +357,8 @@ void table_similar(const Settings& settings) {
   std::printf(
       "\n== 3. Similar pairs without ground truth ==\npairs: the sparse pairs (features.pairs); "
       "angle: between paired points on the sphere after the remap (degrees);\ntravel miss: |where "
-      "a lands at t = 1 - B's b| / sqrt(area(B)), mean over the sparse pairs (a, b), with the "
-      "mode, and off\n");
+      "a lands at t = 1 - B's b| / sqrt(area(B)), mean over the paper's sparse pairs (a, b), with "
+      "the mode, and off\n");
   std::printf("%-30s %-6s %6s %9s %9s %9s %9s %9s\n", "pair", "mode", "pairs", "angle mn",
               "angle mx", "miss", "miss off", "morph s");
   int done = 0;
@@ -429,9 +379,13 @@ void table_similar(const Settings& settings) {
     if (off.failed)
       std::printf("%-30s %-6s FAILED after %.1f s: %s\n", label.c_str(), "off", off.seconds,
                   off.note.c_str());
+    // The travel miss of every mode is taken over the paper's sparse pairs: auto leaves them out
+    // when it poses B through the sphere maps.
+    std::vector<VertexPair> paper_pairs;
     for (const FeatureMode mode : {FeatureMode::Paper, FeatureMode::Auto}) {
       log_morph(p.a, p.b, mode);
       const Morph m = run_morph(A, B, mode);
+      if (mode == FeatureMode::Paper && !m.failed) paper_pairs = m.features.pairs;
       if (m.failed) {
         std::printf("%-30s %-6s FAILED after %.1f s: %s\n", label.c_str(), feature_mode_name(mode),
                     m.seconds, m.note.c_str());
@@ -448,10 +402,11 @@ void table_similar(const Settings& settings) {
       }
       if (sparse > 0) mean /= static_cast<double>(sparse);
       const double miss_off = off.failed ? std::numeric_limits<double>::quiet_NaN()
-                                         : travel_miss(off.landing, B, m.features.pairs);
-      std::printf("%-30s %-6s %6zu %9.2f %9.2f %8.2f%% %8.2f%% %9.2f\n", label.c_str(),
+                                         : travel_miss(off.landing, B, paper_pairs);
+      std::printf("%-30s %-6s %6zu %9.2f %9.2f %8.2f%% %8.2f%% %9.2f%s\n", label.c_str(),
                   feature_mode_name(mode), m.features.pairs.size(), kDegrees * mean, kDegrees * max,
-                  100 * travel_miss(m.landing, B, m.features.pairs), 100 * miss_off, m.seconds);
+                  100 * travel_miss(m.landing, B, paper_pairs), 100 * miss_off, m.seconds,
+                  m.features.posed ? "  (posed: no sparse pairs; miss over paper's)" : "");
       std::fflush(stdout);
     }
   }

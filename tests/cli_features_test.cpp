@@ -220,6 +220,11 @@ TEST(CliFeatures, RefineRoundsNeedAutoAndBoundTheRefiningRemaps) {
   EXPECT_EQ(j["feature_stage"]["mismatch"].size(), 2u);
   EXPECT_EQ(j["feature_stage"]["refine_rounds"], 1);
   EXPECT_EQ(j["feature_stage"]["refine_weight"], 2.0);
+  // A turned copy fits after the registration: the sphere pose is not tried.
+  EXPECT_EQ(j["feature_stage"]["posed"], false);
+  EXPECT_EQ(j["feature_stage"]["pose_fit"], 0.0);
+  EXPECT_EQ(j["feature_stage"]["pose_evaluations"], 0);
+  EXPECT_EQ(j["feature_stage"]["seconds"]["pose"], 0.0);
 }
 
 TEST(CliFeatures, AlignedExportsBMovedOntoAAndNeedsFeatures) {

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "bent_partner.h"
 #include "helpers.h"
 #include "spheremorph/features/remap.h"
 #include "spheremorph/morph/morph.h"
@@ -137,11 +138,14 @@ struct GroundTruthError {
   double mean = 0, median = 0, p90 = 0, max = 0;
 };
 
-GroundTruthError ground_truth_error(const Mesh& a, const Mesh& b, FeatureMode mode) {
+GroundTruthError ground_truth_error(const Mesh& a, const Mesh& b, FeatureMode mode,
+                                    FeatureMapResult* features = nullptr, bool pose = true) {
   MorphOptions o;
   o.features = mode;
   o.map = equiareal();
+  o.feature_map.pose = pose;
   const MorphResult m = morph_meshes(a, b, o);
+  if (features != nullptr) *features = m.features;
   EXPECT_TRUE(m.invariants.ok);
   EXPECT_TRUE(m.map_b.certificate.certified);
   double area = 0;
@@ -195,4 +199,25 @@ TEST(FeatureMorphGroundTruth, HumanManToHumanWomanWithAutoFeaturesIsWithinThreeP
   std::printf("human pair, auto: mean %.4f, median %.4f, p90 %.4f of sqrt(area)\n", e.mean,
               e.median, e.p90);
   EXPECT_LE(e.mean, 0.03);  // issue 11's target (features off: about 0.124)
+}
+
+TEST(FeatureMorphGroundTruth, ABentPartnerIsPosedThroughTheSphereMapsAndLandsNearItsTruth) {
+  // spot bent by 40 degrees at its ends, stretched, bulged and moved (ground truth 2 without the
+  // subdivision): no similarity lays it on spot, so auto poses it through the sphere maps.
+  const Mesh a = usable_mesh("spot.obj"), b = bent_partner(a, 12, 40, false);
+  FeatureMapResult posed, unposed;
+  const GroundTruthError on = ground_truth_error(a, b, FeatureMode::Auto, &posed);
+  const GroundTruthError without = ground_truth_error(a, b, FeatureMode::Auto, &unposed, false);
+  std::printf(
+      "bent spot, auto: mean %.4f, median %.4f, p90 %.4f (fit %.4f, posed %.4f); "
+      "without the pose %.4f\n",
+      on.mean, on.median, on.p90, posed.fit, posed.pose_fit, without.mean);
+  EXPECT_GT(posed.fit, 0.01);  // the similarity and its bend leave an end off
+  EXPECT_TRUE(posed.posed);
+  EXPECT_TRUE(posed.refined);
+  EXPECT_LE(posed.pose_fit, 0.01);
+  EXPECT_FALSE(unposed.posed);
+  EXPECT_FALSE(unposed.refined);
+  EXPECT_LT(on.mean, 0.07);
+  EXPECT_GT(without.mean, 2 * on.mean);
 }

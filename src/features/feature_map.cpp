@@ -13,6 +13,7 @@
 #include "features/nearest.h"
 #include "spheremorph/core/errors.h"
 #include "spheremorph/features/registration.h"
+#include "spheremorph/features/sphere_pose.h"
 
 namespace spheremorph {
 namespace {
@@ -144,16 +145,40 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
                                       : out.correspondence.b_to_a;
   const Similarity& T = out.refined_b_to_a;
   const double root_a = std::sqrt(out.a.area);
-  const Eigen::MatrixX3d moved_b =
+  Eigen::MatrixX3d moved_b =
       options.refine ? bend_onto(A, B, T.apply(B.V), options.refine_samples) : T.apply(B.V);
   const detail::NearestRows near_a(A.V), sphere_a(map_a.S);
-  out.fit = 0.5 *
-            (detail::mean_nearest_distance(A.V, moved_b, 1000) +
-             detail::mean_nearest_distance(moved_b, near_a, 1000)) /
-            root_a;
+  const auto fit_of = [&](const Eigen::MatrixX3d& X) {
+    return 0.5 *
+           (detail::mean_nearest_distance(A.V, X, 1000) +
+            detail::mean_nearest_distance(X, near_a, 1000)) /
+           root_a;
+  };
+  out.fit = fit_of(moved_b);
+  if (options.refine && out.fit > options.refine_fit && options.pose) {
+    // No similarity lays B on A (a part bent far): pose B through the sphere maps instead, and
+    // bend that pose onto A; kept when it fits A well enough for proximity pairs.
+    report_progress(options.progress, "pose", -1);
+    const auto t_pose = detail::Clock::now();
+    const SpherePose pose = search_sphere_pose(A, map_a.S, B, map_b.S, options.sphere_pose);
+    Eigen::MatrixX3d bent = bend_onto(A, B, pose.X, options.refine_samples);
+    out.pose_fit = fit_of(bent);
+    out.pose_evaluations = pose.evaluations;
+    out.seconds_pose = detail::seconds_since(t_pose);
+    if (out.pose_fit < out.fit && out.pose_fit <= options.refine_fit) {
+      moved_b = std::move(bent);
+      out.posed = true;
+      // The feature points were paired on the similarity that does not fit: leave them out
+      // (paired again on the pose, a third to a half of them were 10-20% of √area off), keep
+      // the landmarks.
+      std::fill(used_b.begin(), used_b.end(), false);
+      out.pairs =
+          sparse_pairs(Correspondence{}, options.landmarks, options.landmark_weight, used_b);
+    }
+  }
   // Proximity pairs are only as good as the fit: on shapes that do not lie on each other after
   // the bend, auto keeps the paper's sparse pairs alone.
-  out.refined = options.refine && out.fit <= options.refine_fit;
+  out.refined = options.refine && (out.posed || out.fit <= options.refine_fit);
   out.seconds_refine = detail::seconds_since(t0);
 
   t0 = detail::Clock::now();
@@ -173,11 +198,15 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
   t0 = detail::Clock::now();
   // Dense refinement: proximity pairs on the bent shapes, with the sparse pairs, remapped again
   // while the mismatch falls.
-  const std::vector<VertexPair> dense =
-      proximity_pairs(A, near_a, B, moved_b, rows, used_b, options.refine_agree * root_a);
-  out.refine_pairs = static_cast<int>(dense.size());
-  std::vector<VertexPair> all = out.pairs;
-  all.insert(all.end(), dense.begin(), dense.end());
+  std::vector<VertexPair> all;
+  const auto pair_up = [&]() {
+    const std::vector<VertexPair> dense =
+        proximity_pairs(A, near_a, B, moved_b, rows, used_b, options.refine_agree * root_a);
+    out.refine_pairs = static_cast<int>(dense.size());
+    all = out.pairs;
+    all.insert(all.end(), dense.begin(), dense.end());
+  };
+  pair_up();
   double best = std::numeric_limits<double>::infinity();
   const int rounds = std::max(options.refine_rounds, 1);
   RemapOptions refining = remap;
@@ -192,7 +221,18 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
     const bool small_gain = m > 0.99 * best;
     best = m;
     out.remap = std::move(next);
-    if (small_gain) break;
+    if (out.posed) {
+      // B posed again from the better correspondence, and paired again: the next mismatch is
+      // measured on the new pose, so every round runs.
+      if (round + 1 == rounds) break;
+      const SpherePose again = pose_on_spheres(A, map_a.S, B, out.remap.map.S,
+                                               Eigen::Matrix3d::Identity(), options.sphere_pose);
+      moved_b = bend_onto(A, B, again.X, options.refine_samples);
+      best = std::numeric_limits<double>::infinity();
+      pair_up();
+    } else if (small_gain) {
+      break;
+    }
   }
   out.seconds_refine += detail::seconds_since(t0);
   return out;

@@ -121,6 +121,9 @@ Json feature_map_json(const FeatureMapResult& r) {
   j["fit"] = number(r.fit);
   j["refined"] = r.refined;
   j["refine_pairs"] = r.refine_pairs;
+  j["posed"] = r.posed;
+  j["pose_fit"] = number(r.pose_fit);
+  j["pose_evaluations"] = r.pose_evaluations;
   Json mismatch = Json::array();
   for (const double m : r.mismatch) mismatch.push_back(number(m));
   j["mismatch"] = std::move(mismatch);
@@ -130,7 +133,8 @@ Json feature_map_json(const FeatureMapResult& r) {
   j["seconds"] = Json{{"features", number(r.seconds_features)},
                       {"match", number(r.seconds_match)},
                       {"remap", number(r.seconds_remap)},
-                      {"refine", number(r.seconds_refine)}};
+                      {"refine", number(r.seconds_refine)},
+                      {"pose", number(r.seconds_pose)}};
   return j;
 }
 

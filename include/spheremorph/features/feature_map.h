@@ -12,6 +12,7 @@
 #include "spheremorph/features/correspondence.h"
 #include "spheremorph/features/features.h"
 #include "spheremorph/features/remap.h"
+#include "spheremorph/features/sphere_pose.h"
 #include "spheremorph/sphere/sphere_map.h"
 
 namespace spheremorph {
@@ -47,11 +48,19 @@ struct FeatureMapOptions {
   /// A proximity pair is kept when A's vertex has B's vertex back as its nearest within this ×
   /// √area(A), and their normals agree (cosine ≥ 0.5).
   double refine_agree = 0.02;
-  /// The refinement runs only when B, registered and bent onto A, fits it: the symmetric mean
-  /// distance between their vertices is at most this × √area(A). Otherwise auto keeps the paper's
-  /// sparse pairs alone (proximity on shapes that do not lie on each other pairs wrong parts).
+  /// The refinement runs only when B, registered (or posed, below) and bent onto A, fits it: the
+  /// symmetric mean distance between their vertices is at most this × √area(A). Otherwise auto
+  /// keeps the paper's sparse pairs alone (proximity on shapes that do not lie on each other
+  /// pairs wrong parts). 1.5% would refine two more bent partners of ground truth 2 but also
+  /// two different shapes, wrongly (docs/features.md).
   double refine_fit = 0.01;
-  ProgressFn progress;  ///< stages "features A", "features B", "match", "remap", "refine"
+  /// When B registered and bent does not fit A (over refine_fit), pose B through the sphere maps
+  /// (sphere_pose.h) and bend that pose onto A; when that fits better, and within refine_fit,
+  /// the refinement pairs on it, leaves out the feature points' pairs (paired on the similarity
+  /// that did not fit; landmarks stay) and poses B again after every refining remap.
+  bool pose = true;
+  SpherePoseOptions sphere_pose;
+  ProgressFn progress;  ///< stages "features A", "features B", "match", "pose", "remap", "refine"
 };
 
 struct FeatureMapResult {
@@ -71,11 +80,18 @@ struct FeatureMapResult {
   /// √area(A) (needs the alignment; empty with landmarks alone).
   std::vector<double> mismatch;
   int refine_pairs = 0;  ///< proximity pairs of the refinement that served
-  /// How well B placed on A fits it (see refine_fit), over √area(A); and whether the refinement
-  /// ran (auto and a fit within refine_fit).
+  /// How well B registered and bent fits A (see refine_fit), over √area(A); and whether the
+  /// refinement ran (auto, and this fit or pose_fit within refine_fit).
   double fit = 0;
   bool refined = false;
-  double seconds_features = 0, seconds_match = 0, seconds_remap = 0, seconds_refine = 0;
+  /// Whether B was posed through the sphere maps (FeatureMapOptions::pose), and the fit of that
+  /// pose bent onto A (0 when it was not tried) and the rotations the search evaluated.
+  bool posed = false;
+  double pose_fit = 0;
+  int pose_evaluations = 0;
+  /// seconds_pose (the search and its bend; 0 when not tried) is part of seconds_refine.
+  double seconds_features = 0, seconds_match = 0, seconds_remap = 0, seconds_refine = 0,
+         seconds_pose = 0;
 };
 
 /// Runs the feature stage: B's map remapped so that the paired points of B meet their partners

@@ -1,0 +1,56 @@
+// sphere_pose.h: B posed onto A through the two sphere maps, for partners that no similarity
+// lays on A (a part bent by tens of degrees): the rotation of B's sphere onto A's that makes the
+// maps' correspondence the most nearly rigid piece by piece, and B bent by the local rotations
+// that correspondence implies (docs/features.md, section 6).
+//
+// The maps are intrinsic enough for this: on the bent, stretched and subdivided partners of
+// ground truth 2, the two equiareal maps under the best rotation put each vertex 6.6% (spot) and
+// 7.2% (bunny) of √area from its true partner, while every similarity of B onto A leaves an end
+// tens of degrees off.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "spheremorph/core/mesh.h"
+
+namespace spheremorph {
+
+struct SpherePoseOptions {
+  int samples = 2000;    ///< vertices of B sampled (evenly by index) for the fits
+  int patches = 200;     ///< patch centres among them (farthest points on B's sphere)
+  double radius = 30;    ///< a patch: the samples within this many degrees of its centre
+  double hold = 0.1;     ///< the pull of each sample to its partner, against the edges' 1
+  int candidates = 150;  ///< rotations tried (evenly over SO(3)) before the best are refined
+  int refined = 3;       ///< the best candidates refined by a pattern search down to 1.5°
+};
+
+struct SpherePose {
+  /// B's sphere rotated by this lies on A's sphere as the posed correspondence uses it.
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  Eigen::MatrixX3d X;  ///< B's vertices posed onto A (#V × 3)
+  /// The symmetric mean distance between the posed B and A (up to `samples` vertices of B and
+  /// 1000 of A), over √area(A): what the search minimises.
+  double fit = 0;
+  int evaluations = 0;  ///< rotations whose pose was computed
+};
+
+/// B posed onto A for one rotation R of its sphere: each sampled vertex b of B takes as partner
+/// the vertex of A nearest R·S_B(b) on the sphere; each patch of samples gets the rotation that
+/// best carries its vertices onto their partners (Kabsch); every vertex of B takes its nearest
+/// patch's rotation, and the posed B is the least-squares solution of
+/// Σ_edges |(X_i − X_j) − s·½(R_i + R_j)(B_i − B_j)|² + hold · Σ_samples |X_b − partner(b)|²,
+/// s = √(area A / area B): B's own edges, turned piece by piece, placed by the partners.
+/// \pre A and B are usable meshes, S_a and S_b their certified maps.
+SpherePose pose_on_spheres(const Mesh& A, const Eigen::MatrixX3d& S_a, const Mesh& B,
+                           const Eigen::MatrixX3d& S_b, const Eigen::Matrix3d& R,
+                           const SpherePoseOptions& options = {});
+
+/// The rotation of B's sphere whose pose fits A best: `candidates` rotations spread evenly over
+/// SO(3) (a super-Fibonacci spiral), then the `refined` best of them refined by a pattern search
+/// (turns of 12°, 6°, 3°, 1.5° about the three axes), all with one factorisation. Deterministic,
+/// the same for any number of threads.
+/// \pre as pose_on_spheres.
+SpherePose search_sphere_pose(const Mesh& A, const Eigen::MatrixX3d& S_a, const Mesh& B,
+                              const Eigen::MatrixX3d& S_b, const SpherePoseOptions& options = {});
+
+}  // namespace spheremorph

@@ -1,0 +1,256 @@
+// sphere_pose.cpp: B posed onto A through the sphere maps, and the rotation of B's sphere that
+// poses it best (sphere_pose.h).
+#include "spheremorph/features/sphere_pose.h"
+
+#include <Eigen/Geometry>
+#include <Eigen/SVD>
+#include <Eigen/SparseCholesky>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <vector>
+
+#include "core/laplacian.h"
+#include "features/geometry.h"
+#include "features/nearest.h"
+#include "spheremorph/core/errors.h"
+
+namespace spheremorph {
+namespace {
+
+double surface_area(const Mesh& m) { return detail::moments(m).area; }
+
+/// What every pose of B onto A shares, whatever the rotation: the samples, the patches, the
+/// factorised system and the search trees.
+class Poser {
+ public:
+  Poser(const Mesh& A, const Eigen::MatrixX3d& S_a, const Mesh& B, const Eigen::MatrixX3d& S_b,
+        const SpherePoseOptions& o)
+      : A_(A),
+        B_(B),
+        S_b_(S_b),
+        hold_(o.hold),
+        rows_(detail::sample_rows(B.V.rows(), o.samples)),
+        rows_a_(detail::sample_rows(A.V.rows(), 1000)),
+        edges_(detail::unique_edges(B.F)),
+        sphere_a_(S_a),
+        near_a_(A.V) {
+    scale_ = std::sqrt(surface_area(A) / surface_area(B));
+    root_a_ = std::sqrt(surface_area(A));
+    choose_patches(o);
+    detail::SparseMatrix M = detail::uniform_laplacian(B.F, B.V.rows());
+    for (const Eigen::Index b : rows_) M.coeffRef(b, b) += hold_;
+    solver_.compute(M);
+    if (solver_.info() != Eigen::Success) {
+      throw Error(ErrorCode::Internal, "sphere pose: the edge system could not be factorised");
+    }
+  }
+
+  /// The pose for rotation R; X filled only when `keep` is true.
+  double fit(const Eigen::Matrix3d& R, Eigen::MatrixX3d* keep = nullptr) const {
+    const Eigen::Index n = static_cast<Eigen::Index>(rows_.size());
+    Eigen::MatrixX3d partner(n, 3);
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const Eigen::RowVector3d p = S_b_.row(rows_[static_cast<std::size_t>(k)]) * R.transpose();
+      partner.row(k) = A_.V.row(sphere_a_.nearest(p));
+    }
+    std::vector<Eigen::Matrix3d> turn(patches_.size());
+    for (std::size_t p = 0; p < patches_.size(); ++p)
+      turn[p] = patch_rotation(patches_[p], partner);
+    Eigen::MatrixX3d rhs = Eigen::MatrixX3d::Zero(B_.V.rows(), 3);
+    for (const auto& [i, j] : edges_) {
+      const Eigen::Matrix3d Rij = turn[nearest_patch_[static_cast<std::size_t>(i)]] +
+                                  turn[nearest_patch_[static_cast<std::size_t>(j)]];
+      const Eigen::RowVector3d e = (0.5 * scale_) * (B_.V.row(i) - B_.V.row(j)) * Rij.transpose();
+      rhs.row(i) += e;
+      rhs.row(j) -= e;
+    }
+    for (Eigen::Index k = 0; k < n; ++k) {
+      rhs.row(rows_[static_cast<std::size_t>(k)]) += hold_ * partner.row(k);
+    }
+    const Eigen::MatrixX3d X = solver_.solve(rhs);
+    if (!X.allFinite()) return std::numeric_limits<double>::infinity();
+    Eigen::MatrixX3d sampled(n, 3);
+    for (Eigen::Index k = 0; k < n; ++k) sampled.row(k) = X.row(rows_[static_cast<std::size_t>(k)]);
+    const detail::NearestRows near_x(sampled);
+    double to_a = 0, to_x = 0;
+    for (Eigen::Index k = 0; k < n; ++k) {
+      double d2 = 0;
+      near_a_.nearest(sampled.row(k), &d2);
+      to_a += std::sqrt(d2);
+    }
+    for (const Eigen::Index a : rows_a_) {
+      double d2 = 0;
+      near_x.nearest(A_.V.row(a), &d2);
+      to_x += std::sqrt(d2);
+    }
+    if (keep != nullptr) *keep = X;
+    return 0.5 * (to_a / static_cast<double>(n) + to_x / static_cast<double>(rows_a_.size())) /
+           root_a_;
+  }
+
+ private:
+  /// Patch centres by farthest-point sampling of the samples on B's sphere, each patch the
+  /// samples within the radius, and each vertex's nearest centre.
+  void choose_patches(const SpherePoseOptions& o) {
+    const std::size_t n = rows_.size();
+    const int count = std::min<int>(o.patches, static_cast<int>(n));
+    std::vector<double> gap(n, std::numeric_limits<double>::infinity());
+    std::vector<std::size_t> centres = {0};
+    while (static_cast<int>(centres.size()) < count) {
+      const Eigen::RowVector3d c = S_b_.row(rows_[centres.back()]);
+      std::size_t far = 0;
+      for (std::size_t k = 0; k < n; ++k) {
+        gap[k] = std::min(gap[k], (S_b_.row(rows_[k]) - c).squaredNorm());
+        if (gap[k] > gap[far]) far = k;
+      }
+      centres.push_back(far);
+    }
+    const double cos_radius = std::cos(o.radius * std::numbers::pi / 180);
+    Eigen::MatrixX3d centre_points(static_cast<Eigen::Index>(centres.size()), 3);
+    for (std::size_t p = 0; p < centres.size(); ++p) {
+      const Eigen::RowVector3d c = S_b_.row(rows_[centres[p]]);
+      centre_points.row(static_cast<Eigen::Index>(p)) = c;
+      std::vector<Eigen::Index> members;
+      for (std::size_t k = 0; k < n; ++k) {
+        if (S_b_.row(rows_[k]).dot(c) >= cos_radius)
+          members.push_back(static_cast<Eigen::Index>(k));
+      }
+      patches_.push_back(std::move(members));
+    }
+    const detail::NearestRows near_centre(centre_points);
+    nearest_patch_.resize(static_cast<std::size_t>(B_.V.rows()));
+    for (Eigen::Index v = 0; v < B_.V.rows(); ++v) {
+      nearest_patch_[static_cast<std::size_t>(v)] =
+          static_cast<std::size_t>(near_centre.nearest(S_b_.row(v)));
+    }
+  }
+
+  /// The rotation that best carries the patch's vertices of B onto their partners (Kabsch).
+  Eigen::Matrix3d patch_rotation(const std::vector<Eigen::Index>& members,
+                                 const Eigen::MatrixX3d& partner) const {
+    if (members.size() < 3) return Eigen::Matrix3d::Identity();
+    Eigen::RowVector3d mb = Eigen::RowVector3d::Zero(), mc = Eigen::RowVector3d::Zero();
+    for (const Eigen::Index k : members) {
+      mb += B_.V.row(rows_[static_cast<std::size_t>(k)]);
+      mc += partner.row(k);
+    }
+    mb /= static_cast<double>(members.size());
+    mc /= static_cast<double>(members.size());
+    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+    for (const Eigen::Index k : members) {
+      H += (B_.V.row(rows_[static_cast<std::size_t>(k)]) - mb).transpose() * (partner.row(k) - mc);
+    }
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+    D(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1 : 1;
+    return svd.matrixV() * D * svd.matrixU().transpose();
+  }
+
+  const Mesh& A_;
+  const Mesh& B_;
+  const Eigen::MatrixX3d& S_b_;
+  double hold_, scale_ = 1, root_a_ = 1;
+  std::vector<Eigen::Index> rows_, rows_a_;
+  std::vector<std::array<int, 2>> edges_;
+  std::vector<std::vector<Eigen::Index>> patches_;
+  std::vector<std::size_t> nearest_patch_;
+  detail::NearestRows sphere_a_, near_a_;
+  Eigen::SimplicialLDLT<detail::SparseMatrix> solver_;
+};
+
+/// `n` rotations spread evenly over SO(3): the super-Fibonacci spiral (Alexa, CVPR 2022).
+std::vector<Eigen::Matrix3d> spread_rotations(int n) {
+  constexpr double phi = std::numbers::sqrt2, psi = 1.533751168755204288118041;
+  std::vector<Eigen::Matrix3d> out;
+  for (int i = 0; i < n; ++i) {
+    const double s = i + 0.5, t = s / n, d = 2 * std::numbers::pi * s;
+    const double r = std::sqrt(t), q = std::sqrt(1 - t);
+    const double a = d / phi, b = d / psi;
+    out.push_back(
+        Eigen::Quaterniond(q * std::cos(b), r * std::sin(a), r * std::cos(a), q * std::sin(b))
+            .normalized()
+            .toRotationMatrix());
+  }
+  return out;
+}
+
+/// Fits of every rotation, in parallel (each independent: the same bits for any thread count).
+std::vector<double> fits(const Poser& poser, const std::vector<Eigen::Matrix3d>& turns) {
+  std::vector<double> out(turns.size());
+  const std::int64_t n = static_cast<std::int64_t>(turns.size());
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::int64_t k = 0; k < n; ++k) {
+    out[static_cast<std::size_t>(k)] = poser.fit(turns[static_cast<std::size_t>(k)]);
+  }
+  return out;
+}
+
+}  // namespace
+
+SpherePose pose_on_spheres(const Mesh& A, const Eigen::MatrixX3d& S_a, const Mesh& B,
+                           const Eigen::MatrixX3d& S_b, const Eigen::Matrix3d& R,
+                           const SpherePoseOptions& options) {
+  const Poser poser(A, S_a, B, S_b, options);
+  SpherePose out;
+  out.rotation = R;
+  out.fit = poser.fit(R, &out.X);
+  out.evaluations = 1;
+  return out;
+}
+
+SpherePose search_sphere_pose(const Mesh& A, const Eigen::MatrixX3d& S_a, const Mesh& B,
+                              const Eigen::MatrixX3d& S_b, const SpherePoseOptions& options) {
+  if (options.samples < 8 || options.patches < 1 || !(options.radius > 0) || !(options.hold > 0) ||
+      options.candidates < 1 || options.refined < 1) {
+    throw Error(ErrorCode::InvalidArgument,
+                "sphere pose options: samples >= 8, patches >= 1, radius > 0, hold > 0, "
+                "candidates >= 1 and refined >= 1");
+  }
+  const Poser poser(A, S_a, B, S_b, options);
+  SpherePose out;
+  const std::vector<Eigen::Matrix3d> turns = spread_rotations(options.candidates);
+  const std::vector<double> f = fits(poser, turns);
+  out.evaluations = static_cast<int>(turns.size());
+  std::vector<std::size_t> order(turns.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t x, std::size_t y) { return f[x] < f[y]; });
+
+  double best = std::numeric_limits<double>::infinity();
+  const std::size_t refined =
+      std::min<std::size_t>(static_cast<std::size_t>(options.refined), order.size());
+  for (std::size_t c = 0; c < refined; ++c) {
+    Eigen::Matrix3d R = turns[order[c]];
+    double here = f[order[c]];
+    for (const double degrees : {12.0, 6.0, 3.0, 1.5}) {
+      const double step = degrees * std::numbers::pi / 180;
+      for (int moves = 0; moves < 6; ++moves) {
+        std::vector<Eigen::Matrix3d> next;
+        for (int axis = 0; axis < 3; ++axis) {
+          for (const double sign : {-1.0, 1.0}) {
+            next.push_back(Eigen::AngleAxisd(sign * step, Eigen::Vector3d::Unit(axis)) * R);
+          }
+        }
+        const std::vector<double> g = fits(poser, next);
+        out.evaluations += static_cast<int>(next.size());
+        const std::size_t k =
+            static_cast<std::size_t>(std::min_element(g.begin(), g.end()) - g.begin());
+        if (!(g[k] < here)) break;
+        here = g[k];
+        R = next[k];
+      }
+    }
+    if (here < best) {
+      best = here;
+      out.rotation = R;
+    }
+  }
+  out.fit = poser.fit(out.rotation, &out.X);
+  ++out.evaluations;
+  return out;
+}
+
+}  // namespace spheremorph

@@ -1,0 +1,101 @@
+// B posed onto A through the sphere maps (features/sphere_pose.h): the turn of B's sphere found
+// by the search, and a bent copy posed back onto the mesh it was bent from.
+#include "spheremorph/features/sphere_pose.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <numbers>
+
+#include "bent_partner.h"
+#include "helpers.h"
+#include "spheremorph/core/errors.h"
+#include "spheremorph/sphere/sphere_map.h"
+
+using namespace spheremorph;
+using namespace spheremorph::test;
+
+namespace {
+
+double degrees(double radians) { return radians * 180 / std::numbers::pi; }
+
+double area(const Mesh& m) {
+  double s = 0;
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
+    s += 0.5 * (m.V.row(m.F(f, 1)) - m.V.row(m.F(f, 0)))
+                   .cross(m.V.row(m.F(f, 2)) - m.V.row(m.F(f, 0)))
+                   .norm();
+  }
+  return s;
+}
+
+struct Case {
+  Mesh A, B;
+  Eigen::MatrixX3d S_a, S_b;
+  Eigen::Matrix3d Q;  ///< S_b = Q S_a, row by row
+};
+
+/// spot and a copy bent by 45° (the same connectivity), whose map is spot's map turned by Q: the
+/// pose's partners at the right rotation are exact.
+const Case& bent_spot() {
+  static const Case c = [] {
+    Case k;
+    k.A = usable_mesh("spot.obj");
+    k.B = bent_partner(k.A, 7, 45, false);
+    SphereMapOptions o;
+    o.objective = SphereObjective::Equiareal;
+    k.S_a = map_to_sphere(k.A, o).S;
+    k.Q = Eigen::AngleAxisd(2.2, Eigen::Vector3d(-0.4, 1, 0.7).normalized()).toRotationMatrix();
+    k.S_b = k.S_a * k.Q.transpose();
+    return k;
+  }();
+  return c;
+}
+
+}  // namespace
+
+TEST(SpherePose, FindsTheTurnOfBsSphereAndPosesABentCopyBackOntoTheMesh) {
+  const Case& c = bent_spot();
+  const SpherePose p = search_sphere_pose(c.A, c.S_a, c.B, c.S_b);
+  const double miss = degrees(Eigen::AngleAxisd(p.rotation * c.Q).angle());
+  double error = 0;
+  for (Eigen::Index v = 0; v < c.A.V.rows(); ++v) error += (p.X.row(v) - c.A.V.row(v)).norm();
+  error /= static_cast<double>(c.A.V.rows()) * std::sqrt(area(c.A));
+  std::printf(
+      "rotation %.2f deg from the true one; fit %.4f; posed vertex to its own %.4f of "
+      "sqrt(area); %d rotations evaluated\n",
+      miss, p.fit, error, p.evaluations);
+  EXPECT_LT(miss, 3.0);
+  EXPECT_LT(p.fit, 0.015);  // the pose turns B's edges but does not undo its 15% stretch
+  EXPECT_LT(error, 0.02);
+  ASSERT_EQ(p.X.rows(), c.B.V.rows());
+  EXPECT_TRUE(p.X.allFinite());
+}
+
+TEST(SpherePose, AWrongTurnPosesWorseThanTheFoundOne) {
+  const Case& c = bent_spot();
+  const Eigen::Matrix3d right = c.Q.transpose();
+  const SpherePose at = pose_on_spheres(c.A, c.S_a, c.B, c.S_b, right);
+  const SpherePose off = pose_on_spheres(c.A, c.S_a, c.B, c.S_b,
+                                         Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()) * right);
+  std::printf("fit at the true turn %.4f, 40 deg off %.4f\n", at.fit, off.fit);
+  EXPECT_LT(2 * at.fit, off.fit);
+}
+
+TEST(SpherePose, RefusesBadOptions) {
+  const Case& c = bent_spot();
+  for (int k = 0; k < 4; ++k) {
+    SpherePoseOptions o;
+    if (k == 0) o.samples = 2;
+    if (k == 1) o.radius = 0;
+    if (k == 2) o.hold = -1;
+    if (k == 3) o.candidates = 0;
+    try {
+      search_sphere_pose(c.A, c.S_a, c.B, c.S_b, o);
+      ADD_FAILURE() << "option set " << k << " accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::InvalidArgument);
+    }
+  }
+}

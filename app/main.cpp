@@ -363,9 +363,9 @@ OUT.ply (binary) has the prepared mesh's vertices and faces with the vertex prop
       ->type_name("FILE");
   morph_cmd
       ->add_option("--refine-rounds", morph.refine_rounds,
-                   "auto: at most N remaps of the dense refinement, each about 150 equiareal "
-                   "sweeps of B (1: fastest, 3: closest; default " +
-                       std::to_string(FeatureMapOptions{}.refine_rounds) + ")")
+                   "auto: at most N remaps of the dense refinement: the first maps B afresh, "
+                   "coarse to fine, with the pairs; each later one is 150 equiareal sweeps of B "
+                   "(default: 1, or 2 when B is posed through the sphere maps)")
       ->check(CLI::Range(1, 20))
       ->type_name("N");
   morph_cmd->add_flag("--aligned", morph.aligned,

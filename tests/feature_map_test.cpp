@@ -64,6 +64,44 @@ TEST(Remap, TurnsAndBendsBsMapSoThatPairedVerticesMeetTheirPartners) {
   EXPECT_LT(r.map.distortion.area_log2_median_abs, 0.2);
 }
 
+TEST(Remap, CoarseToFineMapsBAfreshAndReachesPairsFarFromItsMap) {
+  // B is spot with its paper-objective map turned by 80 degrees; 10% of its vertices are paired
+  // with themselves on spot's equiareal map, which is far from that map almost everywhere.
+  const Mesh a = usable_mesh("spot.obj");
+  const SphereMap map_a = map_to_sphere(a, equiareal());
+  SphereMap map_b = map_to_sphere(a);
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(1.4, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix();
+  map_b.S = (map_b.S * R.transpose()).eval();
+  map_b.S.rowwise().normalize();
+  std::vector<VertexPair> pairs;
+  for (std::int32_t v = 0; v < a.V.rows(); v += 10) pairs.push_back({v, v, 1.0});
+  RemapOptions o;
+  o.weight = 2;
+  const RemapResult sweeps = remap_to_pairs(a, map_b, map_a.S, pairs, o);
+  o.coarse_to_fine = true;
+  const RemapResult fresh = remap_to_pairs(a, map_b, map_a.S, pairs, o);
+  ASSERT_TRUE(fresh.coarse_to_fine);
+  EXPECT_FALSE(sweeps.coarse_to_fine);
+  ASSERT_TRUE(fresh.map.certificate.certified) << fresh.map.certificate.failure;
+  ASSERT_EQ(fresh.angle_final.size(), pairs.size());
+  const auto mean_degrees = [](const std::vector<double>& x) {
+    double s = 0;
+    for (const double v : x) s += v;
+    return degrees(s / static_cast<double>(x.size()));
+  };
+  std::printf(
+      "mean angle left: %.3f deg coarse to fine, %.3f deg from B's map (%.2f after "
+      "the rotation)\n",
+      mean_degrees(fresh.angle_final), mean_degrees(sweeps.angle_final),
+      mean_degrees(sweeps.angle_rotated));
+  EXPECT_LT(mean_degrees(fresh.angle_final), 1.0);
+  EXPECT_LT(mean_degrees(fresh.angle_final), mean_degrees(sweeps.angle_final));
+  EXPECT_LT(fresh.map.distortion.area_log2_median_abs, 0.2);
+  // The rotation still says what B's map alone would have been turned by.
+  EXPECT_LT((fresh.rotation * R - Eigen::Matrix3d::Identity()).norm(), 0.3);
+}
+
 TEST(Remap, RefusesPairsOutOfRangeRepeatedOrBadlyWeighted) {
   const Mesh a = icosphere(2);
   const SphereMap map = map_to_sphere(a, equiareal());
@@ -199,6 +237,8 @@ TEST(FeatureMorphGroundTruth, HumanManToHumanWomanWithAutoFeaturesIsWithinThreeP
   std::printf("human pair, auto: mean %.4f, median %.4f, p90 %.4f of sqrt(area)\n", e.mean,
               e.median, e.p90);
   EXPECT_LE(e.mean, 0.03);  // issue 11's target (features off: about 0.124)
+  // The coarse-to-fine remap of the refinement: 0.65% (remaps from B's map alone: 1.17%).
+  EXPECT_LE(e.mean, 0.01);
 }
 
 TEST(FeatureMorphGroundTruth, ABentPartnerIsPosedThroughTheSphereMapsAndLandsNearItsTruth) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cstring>
 #include <vector>
 
@@ -61,11 +62,16 @@ TEST(ProgressiveInit, LevelHookSeesEachLevelAndItsMapIsTakenBack) {
   o.levels = {10, 100, 400};
   o.towards_directions = false;
   std::vector<Eigen::Index> seen;
-  o.at_level = [&](const Mesh& partial, Eigen::MatrixX3d& S) {
+  o.at_level = [&](const Mesh& partial, const std::vector<int>& ids, Eigen::MatrixX3d& S) {
     seen.push_back(partial.V.rows());
     EXPECT_EQ(partial.V.rows() - 3 * partial.F.rows() / 2 + partial.F.rows(), 2);  // V - E + F
     EXPECT_EQ(S.rows(), partial.V.rows());
     EXPECT_EQ(count_folded_faces(partial.F, S), 0);
+    // Each vertex's id in the whole mesh, in increasing order.
+    ASSERT_EQ(static_cast<Eigen::Index>(ids.size()), partial.V.rows());
+    EXPECT_TRUE(std::is_sorted(ids.begin(), ids.end()));
+    for (std::size_t k = 0; k < ids.size(); ++k)
+      EXPECT_EQ(partial.V.row(static_cast<Eigen::Index>(k)), m.V.row(ids[k]));
     // A rotation of the whole level keeps it fold-free; the refinement carries it on.
     const Eigen::Matrix3d R = Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     S = (S * R.transpose()).eval();
@@ -78,7 +84,9 @@ TEST(ProgressiveInit, LevelHookSeesEachLevelAndItsMapIsTakenBack) {
   EXPECT_FALSE(turned.S == plain.S);
 
   o.levels = {100};
-  o.at_level = [](const Mesh&, Eigen::MatrixX3d& S) { S.col(0) *= -1; };  // a mirror folds all
+  o.at_level = [](const Mesh&, const std::vector<int>&, Eigen::MatrixX3d& S) {
+    S.col(0) *= -1;
+  };  // a mirror folds all
   EXPECT_EQ(test::thrown_error([&] { progressive_init(m, o); }).code(), ErrorCode::MapFailed);
 }
 

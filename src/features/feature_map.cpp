@@ -208,12 +208,16 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
   };
   pair_up();
   double best = std::numeric_limits<double>::infinity();
-  const int rounds = std::max(options.refine_rounds, 1);
+  const int rounds = options.refine_rounds > 0 ? options.refine_rounds : out.posed ? 2 : 1;
+  out.refine_rounds = rounds;
   RemapOptions refining = remap;
   refining.weight = options.refine_weight;
   for (int round = 0; round < rounds; ++round) {
     report_progress(options.progress, "refine", static_cast<double>(round) / rounds,
                     std::to_string(all.size()) + " pairs");
+    // The first refining remap maps B afresh, coarse to fine, with the pairs at every level: the
+    // large moves are made where they are cheap. The later ones start from its map.
+    refining.coarse_to_fine = round == 0;
     RemapResult next = remap_to_pairs(B, out.remap.map, map_a.S, all, refining);
     const double m = mismatch(A, sphere_a, moved_b, next.map.S, rows, root_a);
     out.mismatch.push_back(m);

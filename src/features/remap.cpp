@@ -3,15 +3,16 @@
 #include "spheremorph/features/remap.h"
 
 #include <Eigen/Geometry>
-#include <Eigen/SVD>
 #include <cmath>
 #include <string>
 #include <vector>
 
+#include "core/rotation_fit.h"
 #include "core/stopwatch.h"
 #include "spheremorph/core/errors.h"
 #include "spheremorph/sphere/certificate.h"
 #include "spheremorph/sphere/normalise.h"
+#include "spheremorph/sphere/sphere_map.h"
 #include "spheremorph/sphere/sphere_optimise.h"
 
 namespace spheremorph {
@@ -22,14 +23,35 @@ Eigen::Matrix3d kabsch(const std::vector<Eigen::Vector3d>& p, const std::vector<
                        const std::vector<double>& w) {
   Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
   for (std::size_t i = 0; i < p.size(); ++i) H += w[i] * q[i] * p[i].transpose();
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
-  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) D(2, 2) = -1;
-  return svd.matrixU() * D * svd.matrixV().transpose();
+  return detail::rotation_from_correlation(H);
 }
 
 double angle_between(const Eigen::Vector3d& x, const Eigen::Vector3d& y) {
   return std::atan2(x.cross(y).norm(), x.dot(y));
+}
+
+/// RemapOptions::coarse_to_fine: B mapped afresh with the targets; false (out untouched but for
+/// nothing) when the progressive start fails or the map is not certified, so the caller remaps
+/// from map_b instead.
+bool fresh_map(const Mesh& B, const std::vector<SphereTarget>& targets, const ProgressFn& progress,
+               RemapResult& out) {
+  SphereMapOptions o;
+  o.objective = SphereObjective::Equiareal;
+  o.init = SphereInit::Progressive;
+  o.optimise.targets = targets;
+  o.progress = nested_progress(progress, "remap");
+  SphereMap fresh;
+  try {
+    fresh = map_to_sphere(B, o);
+  } catch (const Error& e) {
+    if (e.code() != ErrorCode::MapFailed && e.code() != ErrorCode::NotCertified) throw;
+    return false;
+  }
+  if (!fresh.certificate.certified) return false;
+  out.map = std::move(fresh);
+  out.angle_final = out.map.stats.target_angle;
+  out.coarse_to_fine = true;
+  return true;
 }
 
 }  // namespace
@@ -84,17 +106,24 @@ RemapResult remap_to_pairs(const Mesh& B, const SphereMap& map_b, const Eigen::M
   }
 
   report_progress(options.progress, "remap", 0, std::to_string(pairs.size()) + " targets");
-  const Mesh centred = centred_mesh(B);
-  OptimiseOptions o;
-  o.max_iterations = options.max_iterations;
-  o.progress = options.progress;
+  std::vector<SphereTarget> targets;
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     SphereTarget t;
     t.vertex = pairs[k].b;
     t.position = to[k];
     t.weight = options.weight * pairs[k].weight;
-    o.targets.push_back(t);
+    targets.push_back(t);
   }
+  if (options.coarse_to_fine && fresh_map(B, targets, options.progress, out)) {
+    out.seconds = detail::seconds_since(t0);
+    report_progress(options.progress, "remap", 1);
+    return out;
+  }
+  const Mesh centred = centred_mesh(B);
+  OptimiseOptions o;
+  o.max_iterations = options.max_iterations;
+  o.progress = options.progress;
+  o.targets = std::move(targets);
   const EquiarealResult r = optimise_equiareal(centred, S, o);
   out.angle_final = r.target_angle;
 

@@ -3,7 +3,6 @@
 #include "spheremorph/features/sphere_pose.h"
 
 #include <Eigen/Geometry>
-#include <Eigen/SVD>
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <array>
@@ -13,6 +12,7 @@
 #include <vector>
 
 #include "core/laplacian.h"
+#include "core/rotation_fit.h"
 #include "features/geometry.h"
 #include "features/nearest.h"
 #include "spheremorph/core/errors.h"
@@ -141,12 +141,9 @@ class Poser {
     mc /= static_cast<double>(members.size());
     Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
     for (const Eigen::Index k : members) {
-      H += (B_.V.row(rows_[static_cast<std::size_t>(k)]) - mb).transpose() * (partner.row(k) - mc);
+      H += (partner.row(k) - mc).transpose() * (B_.V.row(rows_[static_cast<std::size_t>(k)]) - mb);
     }
-    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
-    D(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1 : 1;
-    return svd.matrixV() * D * svd.matrixU().transpose();
+    return detail::rotation_from_correlation(H);
   }
 
   const Mesh& A_;

@@ -129,7 +129,8 @@ Json feature_map_json(const FeatureMapResult& r) {
   j["mismatch"] = std::move(mismatch);
   j["remap"] = Json{{"rotation", matrix3(r.remap.rotation)},
                     {"iterations", r.remap.map.stats.iterations},
-                    {"angle_max_deg", number(degrees(worst))}};
+                    {"angle_max_deg", number(degrees(worst))},
+                    {"coarse_to_fine", r.remap.coarse_to_fine}};
   j["seconds"] = Json{{"features", number(r.seconds_features)},
                       {"match", number(r.seconds_match)},
                       {"remap", number(r.seconds_remap)},

@@ -95,8 +95,9 @@ Json morph_json(const MorphResult& result, const MorphOptions& options) {
       options.features != FeatureMode::Off || !options.feature_map.landmarks.empty();
   j["feature_stage"] = feature_stage ? feature_map_json(result.features) : json(nullptr);
   if (feature_stage && options.features == FeatureMode::Auto) {
-    // What the refinement was allowed (the mismatch says how many remaps it ran).
-    j["feature_stage"]["refine_rounds"] = options.feature_map.refine_rounds;
+    // What the refinement was allowed (the mismatch says how many remaps it ran): the limit that
+    // applied (the option, or what its 0 chose; 0 when there was no refinement).
+    j["feature_stage"]["refine_rounds"] = result.features.refine_rounds;
     j["feature_stage"]["refine_weight"] = json_number(options.feature_map.refine_weight);
   }
   j["overlay"] = overlay_json(result.overlay.stats, options.overlay);

@@ -391,7 +391,7 @@ InitResult progressive_init(const Mesh& centred, const ProgressiveInitOptions& o
         options.levels[next_level] == restored) {
       ++next_level;
       const Mesh partial = partial_mesh(h, centred, S, partial_ids, partial_S);
-      options.at_level(partial, partial_S);
+      options.at_level(partial, partial_ids, partial_S);
       if (partial_S.rows() != partial.V.rows() || count_folded_faces(partial.F, partial_S) > 0)
         throw Error(ErrorCode::MapFailed, "progressive: the map at level " +
                                               std::to_string(restored) +

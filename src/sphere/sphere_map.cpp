@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/points.h"
+#include "core/rotation_fit.h"
 #include "core/stopwatch.h"
 #include "spheremorph/core/errors.h"
 #include "spheremorph/core/predicates.h"
@@ -39,6 +40,36 @@ constexpr int kLevelFactor = 2;
 constexpr int kLevelShare = 15;         ///< a finer level's iterations: N / kLevelShare
 constexpr double kWholeMeshWork = 6e5;  ///< vertex steps the whole mesh gets, within [N/15, N/3]
 
+/// The targets on a level's vertices (`ids`: each one's id in the whole mesh), renumbered.
+std::vector<SphereTarget> level_targets(const std::vector<SphereTarget>& targets,
+                                        const std::vector<int>& ids, Eigen::Index n_whole) {
+  if (targets.empty()) return {};
+  std::vector<int> index(static_cast<std::size_t>(n_whole), -1);
+  for (std::size_t k = 0; k < ids.size(); ++k)
+    index[static_cast<std::size_t>(ids[k])] = static_cast<int>(k);
+  std::vector<SphereTarget> out;
+  for (const SphereTarget& t : targets) {
+    if (t.vertex < 0 || t.vertex >= n_whole) continue;  // optimise_equiareal refuses it later
+    const int k = index[static_cast<std::size_t>(t.vertex)];
+    if (k < 0) continue;
+    SphereTarget r = t;
+    r.vertex = k;
+    out.push_back(r);
+  }
+  return out;
+}
+
+/// S turned by the rotation that brings the targets' vertices closest to their positions
+/// (Kabsch, by weight; hard targets weigh as 1e3), when there are three or more.
+void turn_onto_targets(const std::vector<SphereTarget>& targets, Eigen::MatrixX3d& S) {
+  if (targets.size() < 3) return;
+  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+  for (const SphereTarget& t : targets)
+    H += (t.hard ? 1e3 : t.weight) * t.position * S.row(t.vertex);
+  S = (S * detail::rotation_from_correlation(H).transpose()).eval();
+  S.rowwise().normalize();
+}
+
 /// Sets up `o` to optimise each level of the progressive hierarchy; `levels` counts those run.
 void equiareal_levels(const Mesh& centred, const SphereMapOptions& options,
                       ProgressiveInitOptions& o, int& levels) {
@@ -47,10 +78,12 @@ void equiareal_levels(const Mesh& centred, const SphereMapOptions& options,
        level /= kLevelFactor)
     o.levels.insert(o.levels.begin(), static_cast<int>(level));
   o.towards_directions = false;
-  o.at_level = [&options, &levels, count = o.levels.size()](const Mesh& partial,
-                                                            Eigen::MatrixX3d& S) {
+  o.at_level = [&options, &levels, count = o.levels.size(), n_whole = centred.V.rows()](
+                   const Mesh& partial, const std::vector<int>& ids, Eigen::MatrixX3d& S) {
     OptimiseOptions level = options.optimise;
-    level.targets.clear();  // they name vertices of the whole mesh: its run takes them
+    level.targets = level_targets(options.optimise.targets, ids, n_whole);
+    // The coarsest level is placed however the hierarchy left it: turn it onto the targets first.
+    if (levels == 0) turn_onto_targets(level.targets, S);
     level.progress = nullptr;
     const int n = options.optimise.max_iterations;
     level.max_iterations = levels == 0 ? n : std::max(1, n / kLevelShare);  // the coarsest: all
@@ -147,6 +180,8 @@ void attempt(const Mesh& mesh, const Mesh& centred, SphereInit init,
           std::max(1, static_cast<int>(std::clamp(work, static_cast<double>(n / 15),
                                                   static_cast<double>(n / 3))));
       optimise.warm_start = true;
+    } else {
+      turn_onto_targets(optimise.targets, map.S);  // no level took them first
     }
     const EquiarealResult r = optimise_equiareal(centred, map.S, optimise);
     stats.equiareal_levels = levels;

@@ -31,10 +31,12 @@ struct FeatureMapOptions {
   /// weight of an automatic pair; a landmark replaces an automatic pair on the same vertex of B.
   std::vector<VertexPair> landmarks;
   double landmark_weight = 4;
-  /// At most this many refining remaps (`morph --refine-rounds`), each of remap.max_iterations
-  /// sweeps. Measured on the human pair (mean error; the feature stage on 2 cores): 1 round 1.8%
-  /// (1.0 s), 2 rounds 1.2% (1.8 s), 3 rounds 1.0% (2.7 s).
-  int refine_rounds = 2;
+  /// At most this many refining remaps (`morph --refine-rounds`): the first maps B afresh, coarse
+  /// to fine, with the pairs (RemapOptions::coarse_to_fine), each later one is remap.max_iterations
+  /// sweeps from the last map. 0 (the default): 1 when B registered fits A (on the human pair
+  /// 0.65% mean error in 0.9 s; a second remap gives 0.62% for 0.9 s more), 2 when B is posed
+  /// through the sphere maps (each round poses it again: spot's bent partner 5.3% -> 4.8%).
+  int refine_rounds = 0;
   /// The pull of each pair in the refining remaps (RemapOptions::weight there; remap.weight
   /// stays the sparse remap's). With thousands of proximity pairs a softer pull converges in
   /// fewer sweeps: on the human pair, after 150 sweeps, 1.8% mean error with 2 against 2.4% with
@@ -79,7 +81,8 @@ struct FeatureMapResult {
   /// auto: registered and bent) and the vertex of A nearest to S_B(b) on the sphere, over
   /// √area(A) (needs the alignment; empty with landmarks alone).
   std::vector<double> mismatch;
-  int refine_pairs = 0;  ///< proximity pairs of the refinement that served
+  int refine_pairs = 0;   ///< proximity pairs of the refinement that served
+  int refine_rounds = 0;  ///< the limit on the refining remaps that applied (0: no refinement)
   /// How well B registered and bent fits A (see refine_fit), over √area(A); and whether the
   /// refinement ran (auto, and this fit or pose_fit within refine_fit).
   double fit = 0;

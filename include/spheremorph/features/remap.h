@@ -24,12 +24,23 @@ struct RemapOptions {
   /// Each target's pull, times the pair's own weight (SphereTarget: 1 prices a miss of one mean
   /// edge like one face whose area is e times its share).
   double weight = 4;
+  /// Map B afresh instead of re-optimising map_b: the progressive start, coarse to fine, with the
+  /// targets on every level's vertices (the coarsest level turned onto them first), then the whole
+  /// mesh, as map_to_sphere makes an equiareal map (its own iteration counts; max_iterations is
+  /// not used). A remap from map_b moves a region one ring per sweep; here the large moves are
+  /// made on the coarse levels, where they are cheap. On the human pair's dense refinement:
+  /// 0.65% mean error in 1.0 s against 1.81% in 0.93 s for one remap of 150 sweeps from map_b
+  /// (docs/features.md). Falls back to the remap from map_b if the progressive start fails.
+  bool coarse_to_fine = false;
   ProgressFn progress;  ///< reported under the stage "remap"
 };
 
 struct RemapResult {
   SphereMap map;  ///< B's new map, certified (the same frame as the map it started from)
-  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< applied to B's map first
+  /// Applied to B's map first (coarse_to_fine: the rotation that map_b would have been given; the
+  /// new map is made in the pairs' frame).
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  bool coarse_to_fine = false;  ///< the map was made afresh, coarse to fine
   /// Per pair given to remap_to_pairs, in its order, the angle (radians) between S_B(b) and
   /// S_A(a): after the rotation, before the remap, and at the end.
   std::vector<double> angle_rotated, angle_final;

@@ -83,10 +83,12 @@ struct ProgressiveInitOptions {
   /// Coarse to fine: when the refinement has restored `levels[k]` vertices (ascending; counts
   /// of at least 4 and below #V), `at_level` gets the mesh refined so far (the alive vertices at
   /// their positions in `centred`, renumbered in increasing order of their ids, and the alive
-  /// faces in increasing order of theirs) and its map, which it may change if every face stays
-  /// positive under the exact predicate (checked: Error(MapFailed) otherwise).
+  /// faces in increasing order of theirs), the id in `centred` of each of its vertices, and its
+  /// map, which it may change if every face stays positive under the exact predicate (checked:
+  /// Error(MapFailed) otherwise).
   std::vector<int> levels;
-  std::function<void(const Mesh& partial, Eigen::MatrixX3d& S)> at_level;
+  std::function<void(const Mesh& partial, const std::vector<int>& ids, Eigen::MatrixX3d& S)>
+      at_level;
   /// Each restored vertex and its neighbours move towards the middle of their rings and then
   /// towards their own directions (the paper objective's targets); false: only the first, for a
   /// map that `at_level` optimises for another objective.

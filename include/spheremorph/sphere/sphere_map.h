@@ -71,7 +71,10 @@ struct SphereMapOptions {
   std::vector<SphereInit> fallback_order{kSphereInitFallbackOrder.begin(),
                                          kSphereInitFallbackOrder.end()};
   SphereObjective objective = SphereObjective::Paper;
-  OptimiseOptions optimise;  ///< max_iterations, tolerance, unit_targets
+  /// max_iterations, tolerance, unit_targets; targets (equiareal only) are taken on every level of
+  /// the coarse-to-fine hierarchy, its coarsest level (or the start, without levels) first turned
+  /// onto them (Kabsch, with three targets or more).
+  OptimiseOptions optimise;
   int laplace_max_iterations = 20000;
   /// Reported under the stages "init", "optimise" and "certify".
   ProgressFn progress;

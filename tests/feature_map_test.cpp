@@ -177,11 +177,12 @@ struct GroundTruthError {
 };
 
 GroundTruthError ground_truth_error(const Mesh& a, const Mesh& b, FeatureMode mode,
-                                    FeatureMapResult* features = nullptr, bool pose = true) {
+                                    FeatureMapResult* features = nullptr,
+                                    std::int64_t pose_max_vertices = 250000) {
   MorphOptions o;
   o.features = mode;
   o.map = equiareal();
-  o.feature_map.pose = pose;
+  o.feature_map.pose_max_vertices = pose_max_vertices;
   const MorphResult m = morph_meshes(a, b, o);
   if (features != nullptr) *features = m.features;
   EXPECT_TRUE(m.invariants.ok);
@@ -247,7 +248,9 @@ TEST(FeatureMorphGroundTruth, ABentPartnerIsPosedThroughTheSphereMapsAndLandsNea
   const Mesh a = usable_mesh("spot.obj"), b = bent_partner(a, 12, 40, false);
   FeatureMapResult posed, unposed;
   const GroundTruthError on = ground_truth_error(a, b, FeatureMode::Auto, &posed);
-  const GroundTruthError without = ground_truth_error(a, b, FeatureMode::Auto, &unposed, false);
+  // Without the pose: B over the size up to which it is posed.
+  const GroundTruthError without =
+      ground_truth_error(a, b, FeatureMode::Auto, &unposed, b.V.rows() - 1);
   std::printf(
       "bent spot, auto: mean %.4f, median %.4f, p90 %.4f (fit %.4f, posed %.4f); "
       "without the pose %.4f\n",
@@ -258,6 +261,7 @@ TEST(FeatureMorphGroundTruth, ABentPartnerIsPosedThroughTheSphereMapsAndLandsNea
   EXPECT_LE(posed.pose_fit, 0.01);
   EXPECT_FALSE(unposed.posed);
   EXPECT_FALSE(unposed.refined);
+  EXPECT_EQ(unposed.pose_evaluations, 0);  // not tried
   EXPECT_LT(on.mean, 0.07);
   EXPECT_GT(without.mean, 2 * on.mean);
 }

@@ -155,7 +155,8 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
            root_a;
   };
   out.fit = fit_of(moved_b);
-  if (options.refine && out.fit > options.refine_fit && options.pose) {
+  if (options.refine && out.fit > options.refine_fit && options.pose &&
+      B.V.rows() <= options.pose_max_vertices) {
     // No similarity lays B on A (a part bent far): pose B through the sphere maps instead, and
     // bend that pose onto A; kept when it fits A well enough for proximity pairs.
     report_progress(options.progress, "pose", -1);

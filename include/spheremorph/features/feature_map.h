@@ -61,6 +61,9 @@ struct FeatureMapOptions {
   /// the refinement pairs on it, leaves out the feature points' pairs (paired on the similarity
   /// that did not fit; landmarks stay) and poses B again after every refining remap.
   bool pose = true;
+  /// B is not posed when it has more vertices than this: every pose of the search solves over
+  /// all of B's vertices, and on a 966k-vertex B the search and its bend took 300 s (2 cores).
+  std::int64_t pose_max_vertices = 250000;
   SpherePoseOptions sphere_pose;
   ProgressFn progress;  ///< stages "features A", "features B", "match", "pose", "remap", "refine"
 };

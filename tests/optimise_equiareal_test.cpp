@@ -284,6 +284,28 @@ TEST(OptimiseEquiareal, RejectsBadTargets) {
   EXPECT_EQ(test::thrown_error([&] { optimise_area(m, S, o); }).code(), ErrorCode::InvalidArgument);
 }
 
+// map_to_sphere turns its start onto three or more targets before it optimises: a bad target
+// among them is still refused by name, never read out of range (icosphere(2) is too small for
+// coarse-to-fine levels, so the whole mesh takes them; spot_small has levels, which filter them).
+TEST(OptimiseEquiareal, MapToSphereRefusesABadTargetAmongSeveral) {
+  for (const Mesh& m : {icosphere(2), test::usable_mesh("spot_small.obj")}) {
+    SphereMapOptions o;
+    o.objective = SphereObjective::Equiareal;
+    o.init = SphereInit::Progressive;
+    for (int k = 0; k < 3; ++k) {
+      SphereTarget t;
+      t.vertex = 10 * k;
+      t.position = Eigen::Vector3d(k == 0, k == 1, k == 2);
+      o.optimise.targets.push_back(t);
+    }
+    for (const int bad : {static_cast<int>(m.V.rows()), -1}) {
+      o.optimise.targets[1].vertex = bad;
+      EXPECT_EQ(test::thrown_error([&] { map_to_sphere(m, o); }).code(), ErrorCode::InvalidArgument)
+          << m.V.rows() << " vertices, target vertex " << bad;
+    }
+  }
+}
+
 // map_to_sphere passes targets to the equiareal objective and refuses them with the others, which
 // would drop them silently.
 TEST(OptimiseEquiareal, MapToSphereTakesTargetsOnlyWithTheEquiarealObjective) {

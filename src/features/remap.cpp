@@ -30,9 +30,9 @@ double angle_between(const Eigen::Vector3d& x, const Eigen::Vector3d& y) {
   return std::atan2(x.cross(y).norm(), x.dot(y));
 }
 
-/// RemapOptions::coarse_to_fine: B mapped afresh with the targets; false (out untouched but for
-/// nothing) when the progressive start fails or the map is not certified, so the caller remaps
-/// from map_b instead.
+/// RemapOptions::coarse_to_fine: B mapped afresh with the targets into `out`; false, with `out`
+/// untouched, when the progressive start fails or the map is not certified, so that the caller
+/// remaps from map_b instead.
 bool fresh_map(const Mesh& B, const std::vector<SphereTarget>& targets, const ProgressFn& progress,
                RemapResult& out) {
   SphereMapOptions o;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <string>
 #include <utility>
 #include <vector>
@@ -60,12 +61,18 @@ std::vector<SphereTarget> level_targets(const std::vector<SphereTarget>& targets
 }
 
 /// S turned by the rotation that brings the targets' vertices closest to their positions
-/// (Kabsch, by weight; hard targets weigh as 1e3), when there are three or more.
+/// (Kabsch, by weight; hard targets weigh as 1e3), when there are three or more. A target that
+/// optimise_equiareal will refuse (a vertex out of range, a position or weight that is not
+/// finite) is left out here.
 void turn_onto_targets(const std::vector<SphereTarget>& targets, Eigen::MatrixX3d& S) {
   if (targets.size() < 3) return;
   Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
-  for (const SphereTarget& t : targets)
-    H += (t.hard ? 1e3 : t.weight) * t.position * S.row(t.vertex);
+  for (const SphereTarget& t : targets) {
+    const double w = t.hard ? 1e3 : t.weight;
+    if (t.vertex < 0 || t.vertex >= S.rows() || !t.position.allFinite() || !std::isfinite(w))
+      continue;
+    H += w * t.position * S.row(t.vertex);
+  }
   S = (S * detail::rotation_from_correlation(H).transpose()).eval();
   S.rowwise().normalize();
 }

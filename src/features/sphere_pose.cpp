@@ -48,7 +48,7 @@ class Poser {
     }
   }
 
-  /// The pose for rotation R; X filled only when `keep` is true.
+  /// The fit of the pose for rotation R, and the pose itself into `*keep` when it is not null.
   double fit(const Eigen::Matrix3d& R, Eigen::MatrixX3d* keep = nullptr) const {
     const Eigen::Index n = static_cast<Eigen::Index>(rows_.size());
     Eigen::MatrixX3d partner(n, 3);

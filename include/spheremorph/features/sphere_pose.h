@@ -40,7 +40,9 @@ struct SpherePose {
 /// patch's rotation, and the posed B is the least-squares solution of
 /// Σ_edges |(X_i − X_j) − s·½(R_i + R_j)(B_i − B_j)|² + hold · Σ_samples |X_b − partner(b)|²,
 /// s = √(area A / area B): B's own edges, turned piece by piece, placed by the partners.
-/// \pre A and B are usable meshes, S_a and S_b their certified maps.
+/// \pre A and B are usable meshes, S_a and S_b their certified maps, and `options` within the
+///      ranges search_sphere_pose checks (not checked here).
+/// \throw Error(Internal) when the edge system cannot be factorised.
 SpherePose pose_on_spheres(const Mesh& A, const Eigen::MatrixX3d& S_a, const Mesh& B,
                            const Eigen::MatrixX3d& S_b, const Eigen::Matrix3d& R,
                            const SpherePoseOptions& options = {});
@@ -49,7 +51,10 @@ SpherePose pose_on_spheres(const Mesh& A, const Eigen::MatrixX3d& S_a, const Mes
 /// SO(3) (a super-Fibonacci spiral), then the `refined` best of them refined by a pattern search
 /// (turns of 12°, 6°, 3°, 1.5° about the three axes), all with one factorisation. Deterministic,
 /// the same for any number of threads.
-/// \pre as pose_on_spheres.
+/// \pre A and B as for pose_on_spheres.
+/// \throw Error(InvalidArgument) for options out of range (samples >= 8, patches >= 1,
+///        radius > 0, hold > 0, candidates >= 1, refined >= 1); Error(Internal) as
+///        pose_on_spheres.
 SpherePose search_sphere_pose(const Mesh& A, const Eigen::MatrixX3d& S_a, const Mesh& B,
                               const Eigen::MatrixX3d& S_b, const SpherePoseOptions& options = {});
 

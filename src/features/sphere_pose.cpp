@@ -22,6 +22,9 @@ namespace {
 
 double surface_area(const Mesh& m) { return detail::moments(m).area; }
 
+/// A's vertices (evenly by index) whose distance to the posed samples the fit averages.
+constexpr Eigen::Index kFitRowsOfA = 1000;
+
 /// What every pose of B onto A shares, whatever the rotation: the samples, the patches, the
 /// factorised system and the search trees.
 class Poser {
@@ -33,7 +36,6 @@ class Poser {
         S_b_(S_b),
         hold_(o.hold),
         rows_(detail::sample_rows(B.V.rows(), o.samples)),
-        rows_a_(detail::sample_rows(A.V.rows(), 1000)),
         edges_(detail::unique_edges(B.F)),
         sphere_a_(S_a),
         near_a_(A.V) {
@@ -74,20 +76,10 @@ class Poser {
     if (!X.allFinite()) return std::numeric_limits<double>::infinity();
     Eigen::MatrixX3d sampled(n, 3);
     for (Eigen::Index k = 0; k < n; ++k) sampled.row(k) = X.row(rows_[static_cast<std::size_t>(k)]);
-    const detail::NearestRows near_x(sampled);
-    double to_a = 0, to_x = 0;
-    for (Eigen::Index k = 0; k < n; ++k) {
-      double d2 = 0;
-      near_a_.nearest(sampled.row(k), &d2);
-      to_a += std::sqrt(d2);
-    }
-    for (const Eigen::Index a : rows_a_) {
-      double d2 = 0;
-      near_x.nearest(A_.V.row(a), &d2);
-      to_x += std::sqrt(d2);
-    }
     if (keep != nullptr) *keep = X;
-    return 0.5 * (to_a / static_cast<double>(n) + to_x / static_cast<double>(rows_a_.size())) /
+    return 0.5 *
+           (detail::mean_nearest_distance(sampled, near_a_, n) +
+            detail::mean_nearest_distance(A_.V, sampled, kFitRowsOfA)) /
            root_a_;
   }
 
@@ -150,7 +142,7 @@ class Poser {
   const Mesh& B_;
   const Eigen::MatrixX3d& S_b_;
   double hold_, scale_ = 1, root_a_ = 1;
-  std::vector<Eigen::Index> rows_, rows_a_;
+  std::vector<Eigen::Index> rows_;
   std::vector<std::array<int, 2>> edges_;
   std::vector<std::vector<Eigen::Index>> patches_;
   std::vector<std::size_t> nearest_patch_;

@@ -208,7 +208,10 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
     all.insert(all.end(), dense.begin(), dense.end());
   };
   pair_up();
-  double best = std::numeric_limits<double>::infinity();
+  // A remap is kept only where it helps: B's own map is the first yardstick (B a copy of A lies
+  // on A already, and its map is A's: a remap would only move it off).
+  double best = out.mismatch.back();
+  out.remap = keep_map(map_b, map_a.S, all);
   const int rounds = options.refine_rounds > 0 ? options.refine_rounds : out.posed ? 2 : 1;
   out.refine_rounds = rounds;
   RemapOptions refining = remap;

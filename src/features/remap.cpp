@@ -144,4 +144,16 @@ RemapResult remap_to_pairs(const Mesh& B, const SphereMap& map_b, const Eigen::M
   return out;
 }
 
+RemapResult keep_map(const SphereMap& map_b, const Eigen::MatrixX3d& S_a,
+                     const std::vector<VertexPair>& pairs) {
+  RemapResult out;
+  out.map = map_b;
+  for (const VertexPair& p : pairs) {
+    out.angle_rotated.push_back(
+        angle_between(map_b.S.row(p.b).transpose(), S_a.row(p.a).transpose().normalized()));
+  }
+  out.angle_final = out.angle_rotated;
+  return out;
+}
+
 }  // namespace spheremorph

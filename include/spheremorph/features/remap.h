@@ -59,4 +59,10 @@ struct RemapResult {
 RemapResult remap_to_pairs(const Mesh& B, const SphereMap& map_b, const Eigen::MatrixX3d& S_a,
                            const std::vector<VertexPair>& pairs, const RemapOptions& options = {});
 
+/// B's map kept as it is (no rotation, no remap), with each pair's angle on it, as remap_to_pairs
+/// reports them (angle_rotated = angle_final): for a refinement whose remap would not help.
+/// \pre every pair names a vertex of S_a and of map_b.
+RemapResult keep_map(const SphereMap& map_b, const Eigen::MatrixX3d& S_a,
+                     const std::vector<VertexPair>& pairs);
+
 }  // namespace spheremorph

@@ -278,16 +278,19 @@ The optimisation starts from the initial map even when rounding or the method le
 faces, never makes them worse and usually unfolds them; folds that remain fail the map (exit 6).
 Objectives (--objective), optimised with no face ever folded:
   paper    eq. 5: maximise the mean of S(v) . M(v), M(v) the unit direction of v from the
-           centre, so each vertex stays close to its own direction.
+           centre, so each vertex stays close to its own direction. The fastest (about a fifth
+           of equiareal's time), but it crowds long parts: human_man's median face covers 1/750
+           or 750 times its share of the sphere.
   area     eqs. 2-3, the variant the paper rejected: equal face areas 4 pi / #F (a penalty),
            maximise the mean cosine of the edge arcs.
-  equiareal  ours (issue 10): each face's share of the sphere towards its share of the surface,
+  equiareal  (default) ours: each face's share of the sphere towards its share of the surface,
            minimising sum over faces of ln(A/T)^2 + lambda (MIPS - 2), MIPS the angle distortion
            of the face's chord triangle, lambda lowered 0.3, 0.1, 0.03; each iteration one
            whole-mesh step (the faces' pressure smoothed by a Laplacian) and one sweep of
-           per-vertex Newton steps, each kept only if it lowers the energy. Seconds where the
-           others take a fraction of one; large meshes want more iterations (the 48k horse:
-           1000; see docs/sphere_map.md).
+           per-vertex Newton steps, each kept only if it lowers the energy. From the progressive
+           start it runs coarse to fine, on every level of the hierarchy (the 48k horse: 2.3 s
+           on 2 cores, median |log2 area ratio| 0.125, no face under 1% of its share; see
+           docs/sphere_map.md).
 
 OUT (.obj or .ply) holds the same faces as IN after the lossless fixes, in the same order, and
 one vertex per vertex of IN (same order) at its unit vector on the sphere. It is written only
@@ -443,12 +446,15 @@ once the crossings are known.
          graphs; B aligned onto A from the three highest-degree regions; regions and feature
          points paired; B's map remapped (equiareal objective with a soft target per pair, every
          face kept positive, certified) so that paired points meet on the sphere.
-  auto   paper, then a dense refinement: vertices of B paired with their nearest vertices of A on
-         the aligned shapes (kept when both agree), and B remapped again while that helps, at
-         most --refine-rounds times (on the 6,890-vertex human pair, on 2 cores: 1 round 1.8%
-         of sqrt(area) from the true partner in 1.0 s, 2 rounds 1.2% in 1.8 s, 3 rounds 1.0%
-         in 2.7 s).
-  With paper or auto and no --objective, both maps use --objective equiareal.
+  auto   (default) paper, then B registered and bent onto A (or, when no similarity lays it
+         there, posed through the sphere maps and bent), vertices of B paired with their nearest
+         vertices of A on the bent shapes (kept when both agree), and B mapped again with the
+         pairs, coarse to fine, while that helps (at most --refine-rounds remaps). When B does
+         not lie on A after all that, auto keeps paper's sparse pairs. On the 6,890-vertex
+         human pair (2 cores): 0.65% of sqrt(area) from the true partner, the feature stage
+         0.95 s, the whole morph 2.1 s.
+  The maps use --objective (equiareal by default) with any --features; the remap of B is
+  always equiareal.
 --landmarks FILE adds user pairs (stronger than automatic ones; alone with --features off). Ids
 are those of the files as written; an id out of range, repeated, or merged by a lossless fix is
 refused (exit 4) naming the line. The report's feature_stage gives every pair's remaining angle.
@@ -564,10 +570,6 @@ docs/viewer.md has the details.
         if (app.get_option("--max-faces")->count() > 0) {
           if (morph_cmd->get_option("--max-faces")->count() == 0) morph.max_faces = read.max_faces;
           read.max_faces = ReadOptions{}.max_faces;
-        }
-        // With features, the maps default to the equiareal objective (the remap's own).
-        if (morph.features != "off" && morph_cmd->get_option("--objective")->count() == 0) {
-          morph.objective = sphere_objective_name(SphereObjective::Equiareal);
         }
         return run_morph(morph, read, log);
       }

@@ -3,7 +3,9 @@
 // of the overlay and of its invariant check, against a baseline timed in the same run, and the
 // issue's targets.
 //
-// Maps: the paper-sized pairs are mapped with map_to_sphere (default options; not timed). The
+// Maps: the paper-sized pairs are mapped with map_to_sphere (default options, the equiareal
+// objective; not timed), and again with the paper objective, whose overlay is counted for its
+// slivers only (issue 10: the default maps' merged meshes have fewer). The
 // large pairs are midpoint subdivisions of shared meshes (subdivide_midpoint) with their maps
 // subdivided alongside: the base mesh's certified map, each level's edge midpoints normalised
 // onto the sphere (the children of a spherical triangle tile it), certified again before use.
@@ -78,6 +80,7 @@ struct Mapped {
   std::string label;
   Mesh mesh;
   Eigen::MatrixX3d S;
+  Eigen::MatrixX3d S_paper;  ///< the paper objective's map, for the sliver comparison
 };
 
 /// One level of midpoint subdivision of a sphere map: the map's own mesh subdivided the same
@@ -89,24 +92,32 @@ Eigen::MatrixX3d subdivide_map(const Mesh& base, const Eigen::MatrixX3d& S, int 
   return fine.V;
 }
 
-/// Reads, maps (not timed) and subdivides one side of a pair; throws Error on failure.
+/// Reads, maps (not timed; the default objective and the paper's) and subdivides one side of a
+/// pair; throws Error on failure.
 Mapped load(const std::string& dir, const Side& side) {
   Mapped m;
   m.label = side.file;
   if (const auto dot = m.label.rfind('.'); dot != std::string::npos) m.label.resize(dot);
   if (side.levels > 0) m.label += " x" + std::to_string(side.levels);
   const Mesh base = prepare_usable_mesh(read_soup(dir + "/" + side.file));
-  const SphereMap map = map_to_sphere(base);
+  SphereMapOptions paper;
+  paper.objective = SphereObjective::Paper;
+  const SphereMap map = map_to_sphere(base), map_paper = map_to_sphere(base, paper);
   if (side.levels == 0) {
     m.mesh = base;
     m.S = map.S;
+    m.S_paper = map_paper.S;
     return m;
   }
   m.mesh = subdivide_midpoint(base, side.levels);
   m.S = subdivide_map(base, map.S, side.levels);
-  const SphereCertificate cert = certify_sphere_map(m.mesh.F, m.S);
-  if (!cert.certified) {
-    throw Error(ErrorCode::NotCertified, "the subdivided map of " + m.label + ": " + cert.failure);
+  m.S_paper = subdivide_map(base, map_paper.S, side.levels);
+  for (const Eigen::MatrixX3d* S : {&m.S, &m.S_paper}) {
+    const SphereCertificate cert = certify_sphere_map(m.mesh.F, *S);
+    if (!cert.certified) {
+      throw Error(ErrorCode::NotCertified,
+                  "the subdivided map of " + m.label + ": " + cert.failure);
+    }
   }
   return m;
 }
@@ -154,7 +165,14 @@ struct Row {
   std::int64_t vertices = 0, faces = 0, bytes = 0;
   double seconds = 0, check_seconds = 0, baseline = 0;
   MergedInvariants invariants;
+  double sliver_share = 0, sliver_share_paper = -1;  ///< -1: the paper maps' overlay failed
 };
+
+double sliver_share(const OverlayStats& s) {
+  return s.actual.faces > 0
+             ? static_cast<double>(s.sliver_faces) / static_cast<double>(s.actual.faces)
+             : 0.0;
+}
 
 Row run_pair(const Mapped& A, const Mapped& B, Size size) {
   Row row;
@@ -196,13 +214,20 @@ Row run_pair(const Mapped& A, const Mapped& B, Size size) {
     row.baseline = std::min(row.baseline, seconds_since(t0));
   }
   if (checksum == 0.125) std::printf(" ");  // keeps the baseline's writes observable
+  row.sliver_share = sliver_share(row.stats);
+  try {
+    row.sliver_share_paper =
+        sliver_share(overlay_sphere_maps(A.mesh, A.S_paper, B.mesh, B.S_paper).stats);
+  } catch (const Error&) {
+    row.sliver_share_paper = -1;
+  }
   return row;
 }
 
 void print_header() {
-  std::printf("%-30s %8s %8s %9s %9s %6s %9s %9s %8s %7s %8s %6s %8s %5s %7s\n", "pair", "nA", "nB",
-              "K", "6.6sqrt", "K/pred", "merged V", "merged F", "overlay", "check", "baseline",
-              "ratio", "MB", "inv", "sliver%");
+  std::printf("%-30s %8s %8s %9s %9s %6s %9s %9s %8s %7s %8s %6s %8s %5s %7s %7s\n", "pair", "nA",
+              "nB", "K", "6.6sqrt", "K/pred", "merged V", "merged F", "overlay", "check",
+              "baseline", "ratio", "MB", "inv", "sliver%", "paper%");
 }
 
 void print_row(const Row& r) {
@@ -213,16 +238,15 @@ void print_row(const Row& r) {
   }
   const double predicted = static_cast<double>(r.stats.predicted.crossings);
   std::printf(
-      "%-30s %8lld %8lld %9lld %9lld %6.2f %9lld %9lld %8.4f %7.3f %8.4f %6.1f %8.1f %5s %7.3f\n",
+      "%-30s %8lld %8lld %9lld %9lld %6.2f %9lld %9lld %8.4f %7.3f %8.4f %6.1f %8.1f %5s %7.3f "
+      "%7.3f\n",
       r.pair.c_str(), static_cast<long long>(r.na), static_cast<long long>(r.nb),
       static_cast<long long>(r.stats.actual.crossings),
       static_cast<long long>(r.stats.predicted.crossings),
       predicted > 0 ? static_cast<double>(r.stats.actual.crossings) / predicted : 0.0,
       static_cast<long long>(r.vertices), static_cast<long long>(r.faces), r.seconds,
       r.check_seconds, r.baseline, r.seconds / r.baseline, static_cast<double>(r.bytes) / (1 << 20),
-      r.invariants.ok ? "ok" : "FAIL",
-      r.faces > 0 ? 100.0 * static_cast<double>(r.stats.sliver_faces) / static_cast<double>(r.faces)
-                  : 0.0);
+      r.invariants.ok ? "ok" : "FAIL", 100.0 * r.sliver_share, 100.0 * r.sliver_share_paper);
   if (!r.invariants.ok) std::printf("    invariants: %s\n", r.invariants.failure.c_str());
   std::printf(
       "    walk A %.4f s, walk B %.4f s, cells %.4f s, attributes %.4f s; %lld cells (max %d "
@@ -263,6 +287,25 @@ void print_targets(const std::vector<Row>& rows, bool quick) {
     std::printf("  %-52s %-7s (%d of %d pairs; slowest %.4f s)%s\n", t.what, verdict, passed, ran,
                 worst, failing.c_str());
   }
+  int ran = 0, fewer = 0;
+  std::string more;
+  for (const Row& r : rows) {
+    if (!r.ran) continue;
+    ++ran;
+    if (r.sliver_share_paper >= 0 && r.sliver_share < r.sliver_share_paper) {
+      ++fewer;
+    } else {
+      more += " [" + r.pair + "]";
+    }
+  }
+  std::printf(
+      "Target of issue 10: the default maps' merged meshes have fewer slivers than the "
+      "paper objective's:\n  %-52s %-7s (%d of %d pairs)%s\n",
+      "sliver% < paper%",
+      ran == 0       ? "NOT RUN"
+      : fewer == ran ? "PASS"
+                     : "FAIL",
+      fewer, ran, more.c_str());
 }
 
 int usage() {
@@ -291,8 +334,9 @@ int main(int argc, char** argv) {
       "check_merged_mesh seconds;\nK: crossings, 6.6sqrt: the prediction 6.6 sqrt(nA nB); "
       "baseline: allocating and writing a merged mesh of the same size;\nratio: overlay / "
       "baseline; MB: the merged mesh's arrays; sliver%: merged faces whose smallest angle on "
-      "the sphere is under 1 degree.\nLarge pairs: subdivided meshes with their subdivided "
-      "maps.\n\n",
+      "the sphere is under 1 degree;\npaper%: the same with both maps made by the paper "
+      "objective (untimed; -100: its overlay failed).\nLarge pairs: subdivided meshes with "
+      "their subdivided maps.\n\n",
       static_cast<long long>(kBestOf3Below));
   print_header();
   std::fflush(stdout);

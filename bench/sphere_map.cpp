@@ -115,6 +115,9 @@ Row run_map(const std::string& label, const Mesh& mesh, SphereInit init, double 
   row.ran = true;
   SphereMapOptions options;
   options.init = init;
+  // The paper's tables and issue 3's targets are the paper objective's (the default since issue
+  // 10, equiareal, has its own table: bench_equiareal).
+  options.objective = SphereObjective::Paper;
   const int runs = row.vertices < kBestOf3Below ? 3 : 1;
   row.seconds = 1e300;
   for (int r = 0; r < runs; ++r) {
@@ -365,8 +368,9 @@ int main(int argc, char** argv) {
   }
   bench::print_banner("bench_sphere_map", "meshes from " + meshes);
   std::printf(
-      "seconds: map_to_sphere (normalise + init + optimise + certify), best of 3 below %lld "
-      "vertices;\nratio: seconds / baseline, baseline = one SimplicialLDLT factorisation + solve "
+      "seconds: map_to_sphere with the paper objective (normalise + init + optimise + certify), "
+      "best of 3 below %lld vertices;\nratio: seconds / baseline, baseline = one SimplicialLDLT "
+      "factorisation + solve "
       "of "
       "the cotangent Laplacian (shifted by 1e-8 x mean diagonal) of the same mesh.\n\n",
       static_cast<long long>(kBestOf3Below));

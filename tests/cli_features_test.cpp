@@ -124,10 +124,9 @@ TEST(CliFeatures, LandmarksAloneAreMetAndEveryPairReportsItsAngle) {
   const std::string lm =
       write_text("good.txt", "# spot_small to fish\n0 0\n\n100 200  # a comment\n400 600\n");
   const std::string glb = tmp("landmarks.glb"), report = tmp("landmarks.json");
-  const CliRun r =
-      run_cli("morph " + q(kA) + " " + q(kB) + " -o " + q(glb) +
-                  " --objective equiareal --landmarks " + q(lm) + " --report " + q(report),
-              true);
+  const CliRun r = run_cli("morph " + q(kA) + " " + q(kB) + " -o " + q(glb) +
+                               " --features off --landmarks " + q(lm) + " --report " + q(report),
+                           true);
   ASSERT_EQ(r.code, 0) << r.out;
   const nlohmann::json j = read_json(report);
   ASSERT_EQ(j["feature_stage"]["pairs"].size(), 3u);
@@ -230,7 +229,9 @@ TEST(CliFeatures, RefineRoundsNeedAutoAndBoundTheRefiningRemaps) {
 TEST(CliFeatures, AlignedExportsBMovedOntoAAndNeedsFeatures) {
   const std::string glb = tmp("aligned.glb");
   fs::remove(glb);
-  EXPECT_EQ(run_cli("morph " + q(kA) + " " + q(kB) + " -o " + q(glb) + " --aligned").code, 4);
+  EXPECT_EQ(
+      run_cli("morph " + q(kA) + " " + q(kB) + " -o " + q(glb) + " --features off --aligned").code,
+      4);
   EXPECT_FALSE(fs::exists(glb));
   // B is spot_small itself turned and scaled: aligned, t = 1 lies on A again.
   const Mesh a = usable_mesh("spot_small.obj");

@@ -40,7 +40,9 @@ const std::string kLargeB = shared_mesh("penguin.obj");
 /// (14587 vertices) takes thousands of smoothing iterations, each few hundred a progress call with
 /// its percent (about 2 s of init on the project's machine, then the optimisation).
 std::vector<std::string> slow_map(const fs::path& out) {
-  return {"map", shared_mesh("armadillo.obj"), "-o", out.string(), "--init", "laplace"};
+  return {
+      "map",  shared_mesh("armadillo.obj"), "-o", out.string(), "--init", "laplace", "--objective",
+      "paper"};
 }
 
 std::string joined(const std::vector<std::string>& args) {
@@ -273,12 +275,12 @@ TEST(CliLimits, MorphReportHasThePeakMemoryOfEachStage) {
   ASSERT_EQ(r.code, 0) << r.err;
   const json m = json::parse(read_file((d / "r.json").string()))["memory"];
   ASSERT_TRUE(m.is_object()) << m;
-  EXPECT_TRUE(m["features"].is_null()) << m;  // --features off: no feature stage ran
   std::int64_t previous = 0, grown = 0, first_before = -1;
   // The maps may run side by side, taking turns: their peaks are in either order.
   const std::int64_t maps_peak = std::max(m["map_a"]["peak_bytes"].get<std::int64_t>(),
                                           m["map_b"]["peak_bytes"].get<std::int64_t>());
-  for (const char* stage : {"read", "validate", "map_a", "map_b", "overlay", "check", "export"}) {
+  for (const char* stage :
+       {"read", "validate", "map_a", "map_b", "features", "overlay", "check", "export"}) {
     ASSERT_TRUE(m[stage].is_object()) << stage << " " << m;
     const std::int64_t peak = m[stage]["peak_bytes"], growth = m[stage]["growth_bytes"];
     EXPECT_GT(peak, 1 << 20) << stage;   // a process that read two meshes holds more than 1 MiB

@@ -120,13 +120,15 @@ TEST(CliMap, DefaultMapOfSpotSmallIsCertifiedAndReported) {
   EXPECT_EQ(j["init"], default_init());
   EXPECT_EQ(j["init_used"], default_init_used());
   EXPECT_EQ(j["init_failures"], json::array());
-  EXPECT_EQ(j["objective"], "paper");
+  EXPECT_EQ(j["objective"], "equiareal");
   EXPECT_TRUE(j["failure"].is_null());
-  EXPECT_TRUE(j["area_error_max"].is_null());
   EXPECT_NEAR(j["area_sum_over_4pi"].get<double>(), 1.0, 1e-9);
   EXPECT_GT(j["min_face_area_ratio"].get<double>(), 0);
   EXPECT_LE(j["max_norm_error"].get<double>(), 1e-12);
-  EXPECT_GE(j["objective_final"].get<double>(), j["objective_initial"].get<double>());
+  // The default objective's promise (issue 10): close to area-preserving, no face crushed.
+  EXPECT_LE(j["distortion"]["area_log2_median_abs"].get<double>(), 0.2);
+  EXPECT_EQ(j["distortion"]["faces_under_1pct"].get<double>(), 0.0);
+  EXPECT_GT(j["global_steps"].get<int>(), 0);
   for (const char* k :
        {"read", "prepare", "normalise", "init", "optimise", "certify", "write", "total"}) {
     ASSERT_TRUE(j["seconds"].contains(k)) << k;

@@ -92,7 +92,7 @@ TEST(CliMorph, SmallPairWritesTheGlbTheFramesAndTheReport) {
   EXPECT_EQ(j["file_a"], kA);
   EXPECT_EQ(j["file_b"], kB);
   EXPECT_EQ(j["output"], out);
-  EXPECT_EQ(j["features"], "off");
+  EXPECT_EQ(j["features"], "auto");
   EXPECT_TRUE(j["failure"].is_null());
   EXPECT_TRUE(j["failed_stage"].is_null());
   EXPECT_EQ(j["vertices_a"], 829);

@@ -182,7 +182,12 @@ TEST(ArapInterpolation, AMergedMeshOfTheOverlayGivesFiniteBoundedFrames) {
 
 TEST(ArapInterpolation, OnTheOverlaysMergedMeshItSolvesOnTheInputsAndKeepsSliversApart) {
   const Mesh a = test::usable_mesh("spot_small.obj"), b = test::usable_mesh("bunny_small.obj");
-  const MorphResult r = morph_meshes(a, b, MorphOptions{});
+  // The paper objective's maps without features: the merged mesh full of slivers that this
+  // test is about (the default maps leave far fewer).
+  MorphOptions options;
+  options.features = FeatureMode::Off;
+  options.map.objective = SphereObjective::Paper;
+  const MorphResult r = morph_meshes(a, b, options);
   const MergedMesh& merged = r.overlay.merged;
   ASSERT_EQ(merged.FA.rows(), a.F.rows());
   ASSERT_EQ(merged.FB.rows(), b.F.rows());

@@ -33,7 +33,7 @@ TEST(Morph, FeatureModeNamesRoundTrip) {
   }
   EXPECT_STREQ(feature_mode_name(FeatureMode::Off), "off");
   EXPECT_FALSE(parse_feature_mode("sometimes").has_value());
-  EXPECT_EQ(MorphOptions{}.features, FeatureMode::Off);
+  EXPECT_EQ(MorphOptions{}.features, FeatureMode::Auto);
 }
 
 TEST(Morph, FeaturesRemapBAndTheReportSaysHow) {
@@ -136,12 +136,17 @@ TEST(Morph, SmallPairRunsEveryStageInOrderAndKeepsTheInputFrames) {
     if (firsts.empty() || firsts.back() != stage) firsts.push_back(stage);
   };
   const MorphResult r = morph_meshes(A, B, o);
-  // The maps (in turns when they run side by side), then the overlay and the check.
-  ASSERT_GE(firsts.size(), 4u);
-  const std::vector<std::string> maps(firsts.begin(), firsts.end() - 2);
+  // The maps (in turns when they run side by side), then the feature stage (auto, the default),
+  // then the overlay and the check.
+  ASSERT_GE(firsts.size(), 5u);
+  const auto is_map = [](const std::string& s) { return s == "map A" || s == "map B"; };
+  const auto maps_end = std::find_if_not(firsts.begin(), firsts.end(), is_map);
+  const std::vector<std::string> maps(firsts.begin(), maps_end);
+  ASSERT_FALSE(maps.empty());
   EXPECT_EQ(maps.front(), "map A");
   EXPECT_NE(std::find(maps.begin(), maps.end(), "map B"), maps.end());
-  for (const std::string& s : maps) EXPECT_TRUE(s == "map A" || s == "map B") << s;
+  EXPECT_EQ(std::string(*maps_end), "features");
+  for (auto s = maps_end; s != firsts.end() - 2; ++s) EXPECT_FALSE(is_map(*s)) << *s;
   EXPECT_EQ(std::vector<std::string>(firsts.end() - 2, firsts.end()),
             (std::vector<std::string>{"overlay", "check"}));
   EXPECT_TRUE(r.map_a.certificate.certified);
@@ -150,7 +155,8 @@ TEST(Morph, SmallPairRunsEveryStageInOrderAndKeepsTheInputFrames) {
   const MergedMesh& m = r.overlay.merged;
   EXPECT_EQ(m.face_count(), 2 * m.vertex_count() - 4);
   EXPECT_GT(r.overlay.stats.actual.crossings, 0);
-  for (const double s : {r.seconds.map_a, r.seconds.map_b, r.seconds.overlay, r.seconds.check}) {
+  for (const double s :
+       {r.seconds.map_a, r.seconds.map_b, r.seconds.features, r.seconds.overlay, r.seconds.check}) {
     EXPECT_GE(s, 0);
   }
   // The bounding boxes of PA and PB are those of A and B: both surfaces, input frames.
@@ -166,7 +172,7 @@ TEST(Morph, SmallPairRunsEveryStageInOrderAndKeepsTheInputFrames) {
                         "invariants", "seconds"}) {
     EXPECT_TRUE(j.contains(k)) << k;
   }
-  EXPECT_EQ(j["features"], "off");
+  EXPECT_EQ(j["features"], "auto");
   EXPECT_EQ(j["map_a"]["certified"], true);
   EXPECT_EQ(j["map_b"]["vertices"], B.V.rows());
   EXPECT_EQ(j["overlay"]["actual"]["crossings"], r.overlay.stats.actual.crossings);

@@ -67,6 +67,7 @@ TEST(SphereMapJson, HasEveryDocumentedKeyWithTheMapsValues) {
   const SphereMap m = hand_made_map();
   SphereMapOptions o;
   o.init = SphereInit::Tutte;
+  o.objective = SphereObjective::Paper;
   const json j = json::parse(json_text(sphere_map_json(m, o)));
   for (const char* k : {"vertices",
                         "faces",

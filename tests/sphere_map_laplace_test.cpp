@@ -8,6 +8,7 @@ namespace {
 TEST(SphereMapLaplace, EveryUsableSharedMesh) {
   SphereMapOptions o;
   o.init = SphereInit::Laplace;
+  o.objective = SphereObjective::Paper;  // the initialiser's matrix, with the paper's optimisation
   // Capped so that the horse (48k vertices, thousands of smoothing iterations) fails quickly;
   // every other success below needs fewer (plane, the most: 6269 with the default cap).
   o.laplace_max_iterations = 7000;

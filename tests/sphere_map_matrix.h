@@ -1,6 +1,7 @@
 // The sphere-map stage on every usable shared mesh, for one initialiser: each map is certified,
 // or fails with the error the caller expects for that mesh (paper initialisers only, plus the
-// known rounding failure of tutte on the SMPL bodies).
+// known rounding failure of tutte on the SMPL bodies). The paper objective's maps improve on
+// their start; the equiareal objective's meet issue 10's distortion target.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -31,7 +32,16 @@ inline void expect_maps(const SphereMapOptions& options,
       EXPECT_NEAR(map.certificate.area_sum_over_4pi, 1.0, 1e-9);
       EXPECT_LE(map.certificate.max_norm_error, 1e-12);
       EXPECT_EQ(map.stats.constraints, mesh.V.rows() + 3 * mesh.F.rows());
-      EXPECT_GE(map.stats.objective_final, map.stats.objective_initial);
+      if (options.objective == SphereObjective::Paper) {
+        EXPECT_GE(map.stats.objective_final, map.stats.objective_initial);
+      }
+      if (options.objective == SphereObjective::Equiareal) {
+        // Close to area-preserving (median |log2 area ratio| at most 0.2; the largest, penguin's
+        // and human_man's, about 0.17) with no face under 1% of its share.
+        EXPECT_LE(map.distortion.area_log2_median_abs, 0.2);
+        EXPECT_EQ(map.distortion.faces_under_1pct, 0.0);
+        EXPECT_GE(map.distortion.area_ratio_min, 0.01);
+      }
       EXPECT_EQ(map.S.rows(), mesh.V.rows());
       if (options.init != SphereInit::Auto) EXPECT_EQ(map.stats.init_used, options.init);
       if (served != SphereInit::Auto) {

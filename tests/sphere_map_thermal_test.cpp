@@ -12,6 +12,7 @@ namespace {
 TEST(SphereMapThermal, CertifiesEveryUsableSharedMesh) {
   SphereMapOptions o;
   o.init = SphereInit::Thermal;
+  o.objective = SphereObjective::Paper;  // the initialiser's matrix, with the paper's optimisation
   test::expect_maps(o, {});
 }
 
@@ -21,6 +22,7 @@ TEST(SphereMap, StarShapedMeshIsItsRadialProjectionWithNoIteration) {
     SCOPED_TRACE(sphere_init_name(init));
     SphereMapOptions o;
     o.init = init;
+    o.objective = SphereObjective::Paper;  // its optimum; the equiareal objective evens the areas
     const SphereMap map = map_to_sphere(star, o);
     EXPECT_EQ(map.stats.init_iterations, 0);
     EXPECT_EQ(map.stats.iterations, 0);

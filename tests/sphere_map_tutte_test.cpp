@@ -7,6 +7,7 @@ namespace {
 TEST(SphereMapTutte, EveryUsableSharedMesh) {
   SphereMapOptions o;
   o.init = SphereInit::Tutte;
+  o.objective = SphereObjective::Paper;  // the initialiser's matrix, with the paper's optimisation
   // Known failure (an open problem of this initialiser, see docs/sphere_map.md): the harmonic
   // embedding crowds the SMPL bodies' fingers and toes below double precision; 687 faces fold
   // by rounding and the optimisation cannot spread them apart.

@@ -39,7 +39,7 @@ inline std::optional<FeatureMode> parse_feature_mode(std::string_view name) {
 }
 
 struct MorphOptions {
-  FeatureMode features = FeatureMode::Off;
+  FeatureMode features = FeatureMode::Auto;
   SphereMapOptions map;  ///< used for both meshes (its progress callback is wrapped per mesh)
   /// The feature stage's parameters (and the user landmarks); `automatic` and `refine` are set
   /// from `features`.

@@ -70,7 +70,7 @@ struct SphereMapOptions {
   /// The attempts of Auto, in order (ignored otherwise); non-empty, without Auto.
   std::vector<SphereInit> fallback_order{kSphereInitFallbackOrder.begin(),
                                          kSphereInitFallbackOrder.end()};
-  SphereObjective objective = SphereObjective::Paper;
+  SphereObjective objective = SphereObjective::Equiareal;
   /// max_iterations, tolerance, unit_targets; targets (equiareal only) are taken on every level of
   /// the coarse-to-fine hierarchy, its coarsest level (or the start, without levels) first turned
   /// onto them (Kabsch, with three targets or more).

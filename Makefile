@@ -47,10 +47,11 @@ bench: build
 # The whole-corpus sphere-map matrices (the laplace initial map's included), the ground-truth
 # feature morphs, the moved-copy morph and the progress-printing morphs run in `make test` only,
 # and so do the tests of the same bits for any thread count, the coarse-to-fine equiareal run,
-# the remap and landmark sweeps, every ordered pair of morphs, the in-between self-intersections
-# and the overlay drawing (a minute or more each under the sanitizers; the same code runs under
-# them on smaller cases). Every other test runs, each stage on its smaller cases.
-SANITIZE_SKIP = ^(SphereMapLaplace|SphereMapTutte|SphereMapThermal)\.|^LaplaceInit\.SharedMeshes$$|EveryUsableSharedMesh|MillionVertex|SubdividedTwice|FeatureMorphGroundTruth|^FeatureMorph\.AMovedAndRescaledCopy|^CliLimits\.ProgressIs|SameB(its|ytes)(For|With)|CoarseToFine|^FeatureMap\.LandmarksAloneRemapB|^Remap\.TurnsAndBends|^MorphPairs\.EveryOrderedPair|^SelfIntersections\.InBetweenShapesOfAMorph|^CliRender\.DrawsTheOverlay
+# the remap and landmark sweeps, every ordered pair of morphs, the in-between self-intersections,
+# the overlay drawing, the byte-identical reruns and the once-subdivided armadillo's default map
+# (a minute or more each under the sanitizers; the same code runs under them on smaller cases).
+# Every other test runs, each stage on its smaller cases.
+SANITIZE_SKIP = ^(SphereMapLaplace|SphereMapTutte|SphereMapThermal)\.|^LaplaceInit\.SharedMeshes$$|EveryUsableSharedMesh|MillionVertex|SubdividedTwice|FeatureMorphGroundTruth|^FeatureMorph\.AMovedAndRescaledCopy|^CliLimits\.ProgressIs|SameB(its|ytes)(For|With)|CoarseToFine|^FeatureMap\.LandmarksAloneRemapB|^Remap\.TurnsAndBends|^MorphPairs\.EveryOrderedPair|^SelfIntersections\.InBetweenShapesOfAMorph|^CliRender\.DrawsTheOverlay|ThreadsDoNotChange|SameInputs?GiveByteIdentical|SubdividedOnce
 sanitize: deps
 	cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPHEREMORPH_SANITIZE=ON -DSPHEREMORPH_BUILD_BENCH=OFF
 	cmake --build $(ASAN_BUILD) -j $(JOBS)

@@ -178,7 +178,8 @@ TEST(CliLimits, MorphTimeoutNamesTheStageAndWritesNothing) {
   EXPECT_NE(r.err.find("TIMEOUT"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("--timeout 0.05 s"), std::string::npos) << r.err;
   // The stage named is one of the morph's stages, between quotes.
-  const std::regex stage("during stage '(read|validate|map A|map B|overlay|check|export)'");
+  const std::regex stage(
+      "during stage '(read|validate|map A|map B|features|overlay|check|export)'");
   EXPECT_TRUE(std::regex_search(r.err, stage)) << r.err;
   EXPECT_NE(r.err.find("nothing written"), std::string::npos) << r.err;
   // No output, no report, no frames, no temporary file.

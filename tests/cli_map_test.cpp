@@ -203,7 +203,8 @@ TEST(CliMap, EveryInitIsAccepted) {
     const std::string out = tmp(std::string("spot_small_") + init + ".obj");
     const std::string report = tmp(std::string("spot_small_") + init + ".json");
     const CliRun r =
-        run_cli("map " + q(in) + " -o " + q(out) + " --init " + init + " --report " + q(report));
+        run_cli("map " + q(in) + " -o " + q(out) + " --init " + init + " --report " + q(report) +
+                " --objective paper");  // the quickest objective: this test is about --init
     ASSERT_EQ(r.code, 0);
     expect_sphere_map_of(in, out);
     const json j = read_json(report);
@@ -367,7 +368,11 @@ TEST(CliMap, QuietPrintsNothingOnSuccess) {
 TEST(CliMap, InwardHorseMapsAfterTheAutomaticFlip) {
   const std::string in = shared_mesh("horse.ply");
   const std::string out = tmp("horse_sphere.ply"), report = tmp("horse_report.json");
-  ASSERT_EQ(run_cli("map " + q(in) + " -o " + q(out) + " --report " + q(report)).code, 0);
+  // The quickest objective: this test is about the flip.
+  ASSERT_EQ(
+      run_cli("map " + q(in) + " -o " + q(out) + " --report " + q(report) + " --objective paper")
+          .code,
+      0);
   expect_sphere_map_of(in, out);
   const json j = read_json(report);
   EXPECT_EQ(j["vertices"], 48485);

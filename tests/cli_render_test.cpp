@@ -19,12 +19,14 @@ std::string tmp(const std::string& name) { return (temp_dir() / ("cli_render_" +
 
 const Eigen::Vector3f kWhite(1, 1, 1);
 
-/// A morph of two small shared meshes, made once.
+/// A morph of two small shared meshes, made once per process, by the quickest pipeline (the paper
+/// objective's maps, no feature stage): these tests are about the drawing.
 const std::string& morph_glb() {
   static const std::string path = [] {
     const std::string out = tmp("morph.glb");
     const CliRun r = run_cli("-q morph " + q(shared_mesh("spot_small.obj")) + " " +
-                                 q(shared_mesh("bunny_small.obj")) + " -o " + q(out),
+                                 q(shared_mesh("bunny_small.obj")) + " -o " + q(out) +
+                                 " --features off --objective paper",
                              true);
     EXPECT_EQ(r.code, 0) << r.out;
     return out;

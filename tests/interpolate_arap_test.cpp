@@ -159,8 +159,11 @@ TEST(ArapInterpolation, TheSameBitsForOneAndTwoThreads) {
 }
 
 TEST(ArapInterpolation, AMergedMeshOfTheOverlayGivesFiniteBoundedFrames) {
-  // spot_small into bunny_small: the merged mesh has slivers and vertices that coincide.
+  // spot_small into bunny_small with the paper objective's maps and no features: the merged mesh
+  // has slivers and vertices that coincide.
   MorphOptions options;
+  options.features = FeatureMode::Off;
+  options.map.objective = SphereObjective::Paper;
   const MorphResult r = morph_meshes(test::usable_mesh("spot_small.obj"),
                                      test::usable_mesh("bunny_small.obj"), options);
   const MergedMesh& merged = r.overlay.merged;

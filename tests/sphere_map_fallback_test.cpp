@@ -19,9 +19,12 @@ using json = nlohmann::json;
 /// itself, quickly, with no option tuned to make it fail.
 const char* const kLaplaceFails = "wingnut.obj";
 
+/// Auto with this fallback order and the quickest objective (the paper's): these tests are
+/// about the order, not the optimisation.
 SphereMapOptions auto_with(std::vector<SphereInit> order) {
   SphereMapOptions o;
   o.fallback_order = std::move(order);
+  o.objective = SphereObjective::Paper;
   return o;
 }
 
@@ -49,6 +52,7 @@ TEST(SphereMapFallback, AFailedInitialiserHandsOverToTheNext) {
   // The attempt that served starts afresh: the same map as progressive alone, bit for bit.
   SphereMapOptions alone;
   alone.init = SphereInit::Progressive;
+  alone.objective = SphereObjective::Paper;
   const SphereMap direct = map_to_sphere(mesh, alone);
   EXPECT_EQ(map.S, direct.S);
   EXPECT_EQ(map.stats.init_detail, direct.stats.init_detail);
@@ -76,6 +80,7 @@ TEST(SphereMapFallback, AnExplicitInitRunsAloneAndItsErrorIsTheMaps) {
   const Mesh mesh = test::usable_mesh(kLaplaceFails);
   SphereMapOptions o;
   o.init = SphereInit::Laplace;
+  o.objective = SphereObjective::Paper;
   const Error e = test::thrown_error([&] { map_to_sphere(mesh, o); });
   EXPECT_EQ(e.code(), ErrorCode::MapFailed);
   EXPECT_EQ(e.message().rfind("laplace: ", 0), 0u) << e.message();  // not wrapped in a list

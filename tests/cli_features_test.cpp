@@ -222,6 +222,7 @@ TEST(CliFeatures, RefineRoundsNeedAutoAndBoundTheRefiningRemaps) {
   // A turned copy fits after the registration: the sphere pose is not tried.
   EXPECT_EQ(j["feature_stage"]["posed"], false);
   EXPECT_EQ(j["feature_stage"]["pose_fit"], 0.0);
+  EXPECT_EQ(j["feature_stage"]["pose_ambiguity"], 0.0);
   EXPECT_EQ(j["feature_stage"]["pose_evaluations"], 0);
   EXPECT_EQ(j["feature_stage"]["seconds"]["pose"], 0.0);
 }

@@ -259,6 +259,7 @@ TEST(FeatureMorphGroundTruth, ABentPartnerIsPosedThroughTheSphereMapsAndLandsNea
   EXPECT_TRUE(posed.posed);
   EXPECT_TRUE(posed.refined);
   EXPECT_LE(posed.pose_fit, 0.01);
+  EXPECT_LE(posed.pose_ambiguity, 0.85);  // one clearly best turn
   EXPECT_FALSE(unposed.posed);
   EXPECT_FALSE(unposed.refined);
   EXPECT_EQ(unposed.pose_evaluations, 0);  // not tried

@@ -71,6 +71,22 @@ TEST(SpherePose, FindsTheTurnOfBsSphereAndPosesABentCopyBackOntoTheMesh) {
   EXPECT_LT(error, 0.02);
   ASSERT_EQ(p.X.rows(), c.B.V.rows());
   EXPECT_TRUE(p.X.allFinite());
+  // One clearly best turn: every other turn of the candidates fits worse by a margin.
+  std::printf("ambiguity %.3f (runner-up fit %.4f)\n", p.ambiguity, p.runner_up_fit);
+  EXPECT_LT(p.ambiguity, 0.85);
+  EXPECT_GT(p.runner_up_fit, p.fit);
+}
+
+// A different shape fits several turns about as well: spot_small posed onto bunny_small fits
+// A to 1.3% once bent, like a bent copy, but its best turn is not clearly the best (measured
+// 0.95; the bent copies of ground truth 2 0.64-0.80, docs/features.md).
+TEST(SpherePose, ADifferentShapeFitsSeveralTurnsAboutAsWell) {
+  const Mesh A = usable_mesh("bunny_small.obj"), B = usable_mesh("spot_small.obj");
+  const SpherePose p = search_sphere_pose(A, map_to_sphere(A).S, B, map_to_sphere(B).S);
+  std::printf("fit %.4f, ambiguity %.3f (runner-up fit %.4f)\n", p.fit, p.ambiguity,
+              p.runner_up_fit);
+  EXPECT_GT(p.ambiguity, 0.85);
+  EXPECT_LE(p.ambiguity, 1.0);
 }
 
 TEST(SpherePose, AWrongTurnPosesWorseThanTheFoundOne) {

@@ -104,11 +104,12 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
   check_landmarks(A, B, options.landmarks);
   if (!(options.landmark_weight > 0) || options.refine_rounds < 0 || options.refine_samples < 1 ||
       !(options.refine_agree >= 0) || !(options.refine_fit >= 0) ||
-      !(std::isfinite(options.refine_weight) && options.refine_weight > 0)) {
+      !(std::isfinite(options.refine_weight) && options.refine_weight > 0) ||
+      !(options.pose_fit_max >= 0) || !(options.pose_ambiguity_max >= 0)) {
     throw Error(ErrorCode::InvalidArgument,
                 "feature map options: landmark_weight > 0, refine_rounds >= 0, "
-                "refine_samples >= 1, refine_agree >= 0, refine_fit >= 0 and refine_weight "
-                "finite and > 0");
+                "refine_samples >= 1, refine_agree >= 0, refine_fit >= 0, refine_weight "
+                "finite and > 0, pose_fit_max >= 0 and pose_ambiguity_max >= 0");
   }
   FeatureMapResult out;
   auto t0 = detail::Clock::now();
@@ -164,9 +165,13 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
     const SpherePose pose = search_sphere_pose(A, map_a.S, B, map_b.S, options.sphere_pose);
     Eigen::MatrixX3d bent = bend_onto(A, B, pose.X, options.refine_samples);
     out.pose_fit = fit_of(bent);
+    out.pose_ambiguity = pose.ambiguity;
     out.pose_evaluations = pose.evaluations;
     out.seconds_pose = detail::seconds_since(t_pose);
-    if (out.pose_fit < out.fit && out.pose_fit <= options.refine_fit) {
+    // A different shape fits several turns about as well, and its bent pose can fit A closely
+    // all the same: only an unambiguous turn is a pose.
+    if (out.pose_fit < out.fit && out.pose_fit <= options.pose_fit_max &&
+        pose.ambiguity <= options.pose_ambiguity_max) {
       moved_b = std::move(bent);
       out.posed = true;
       // The feature points were paired on the similarity that does not fit: leave them out
@@ -178,7 +183,7 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
     }
   }
   // Proximity pairs are only as good as the fit: on shapes that do not lie on each other after
-  // the bend, auto keeps the paper's sparse pairs alone.
+  // the bend (or the pose), auto keeps the paper's sparse pairs alone.
   out.refined = options.refine && (out.posed || out.fit <= options.refine_fit);
   out.seconds_refine = detail::seconds_since(t0);
 

@@ -239,6 +239,17 @@ SpherePose search_sphere_pose(const Mesh& A, const Eigen::MatrixX3d& S_a, const 
   }
   out.fit = poser.fit(out.rotation, &out.X);
   ++out.evaluations;
+  // The runner-up: the best candidate that is another turn altogether.
+  out.runner_up_fit = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < turns.size(); ++k) {
+    const double degrees =
+        Eigen::AngleAxisd(turns[k] * out.rotation.transpose()).angle() * 180 / std::numbers::pi;
+    if (degrees > 60) out.runner_up_fit = std::min(out.runner_up_fit, f[k]);
+  }
+  out.ambiguity = std::isfinite(out.runner_up_fit) && out.runner_up_fit > 0
+                      ? std::min(1.0, out.fit / out.runner_up_fit)
+                      : 1.0;
+  if (!std::isfinite(out.runner_up_fit)) out.runner_up_fit = 0;
   return out;
 }
 

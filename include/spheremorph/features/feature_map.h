@@ -53,14 +53,18 @@ struct FeatureMapOptions {
   /// The refinement runs only when B, registered (or posed, below) and bent onto A, fits it: the
   /// symmetric mean distance between their vertices is at most this × √area(A). Otherwise auto
   /// keeps the paper's sparse pairs alone (proximity on shapes that do not lie on each other
-  /// pairs wrong parts). 1.5% would refine two more bent partners of ground truth 2 but also
-  /// two different shapes, wrongly (docs/features.md).
+  /// pairs wrong parts).
   double refine_fit = 0.01;
   /// When B registered and bent does not fit A (over refine_fit), pose B through the sphere maps
-  /// (sphere_pose.h) and bend that pose onto A; when that fits better, and within refine_fit,
-  /// the refinement pairs on it, leaves out the feature points' pairs (paired on the similarity
-  /// that did not fit; landmarks stay) and poses B again after every refining remap.
+  /// (sphere_pose.h) and bend that pose onto A; when that fits better, within pose_fit_max, and
+  /// the search's turn is unambiguous (SpherePose::ambiguity at most pose_ambiguity_max), the
+  /// refinement pairs on it, leaves out the feature points' pairs (paired on the similarity
+  /// that did not fit; landmarks stay) and poses B again after every refining remap. A fit alone
+  /// does not tell a bent copy from a different shape (max_planck → goathead, posed upside down,
+  /// fits to 1.05%); the ambiguity does (docs/features.md).
   bool pose = true;
+  double pose_fit_max = 0.015;
+  double pose_ambiguity_max = 0.85;
   /// B is not posed when it has more vertices than this: every pose of the search solves over
   /// all of B's vertices, and on a 966k-vertex B the search and its bend took 300 s (2 cores).
   std::int64_t pose_max_vertices = 250000;
@@ -87,13 +91,14 @@ struct FeatureMapResult {
   int refine_pairs = 0;   ///< proximity pairs of the refinement that served
   int refine_rounds = 0;  ///< the limit on the refining remaps that applied (0: no refinement)
   /// How well B registered and bent fits A (see refine_fit), over √area(A); and whether the
-  /// refinement ran (auto, and this fit or pose_fit within refine_fit).
+  /// refinement ran (auto, and this fit within refine_fit or the pose kept).
   double fit = 0;
   bool refined = false;
   /// Whether B was posed through the sphere maps (FeatureMapOptions::pose), and the fit of that
   /// pose bent onto A (0 when it was not tried) and the rotations the search evaluated.
   bool posed = false;
   double pose_fit = 0;
+  double pose_ambiguity = 0;  ///< SpherePose::ambiguity of the search (0 when not tried)
   int pose_evaluations = 0;
   /// seconds_pose (the search and its bend; 0 when not tried) is part of seconds_refine.
   double seconds_features = 0, seconds_match = 0, seconds_remap = 0, seconds_refine = 0,

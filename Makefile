@@ -51,7 +51,7 @@ bench: build
 # the overlay drawing, the byte-identical reruns and the once-subdivided armadillo's default map
 # (a minute or more each under the sanitizers; the same code runs under them on smaller cases).
 # Every other test runs, each stage on its smaller cases.
-SANITIZE_SKIP = ^(SphereMapLaplace|SphereMapTutte|SphereMapThermal)\.|^LaplaceInit\.SharedMeshes$$|EveryUsableSharedMesh|MillionVertex|SubdividedTwice|FeatureMorphGroundTruth|^FeatureMorph\.AMovedAndRescaledCopy|^CliLimits\.ProgressIs|SameB(its|ytes)(For|With)|CoarseToFine|^FeatureMap\.LandmarksAloneRemapB|^Remap\.TurnsAndBends|^MorphPairs\.EveryOrderedPair|^SelfIntersections\.InBetweenShapesOfAMorph|^CliRender\.DrawsTheOverlay|ThreadsDoNotChange|SameInputs?GiveByteIdentical|SubdividedOnce
+SANITIZE_SKIP = ^(SphereMapLaplace|SphereMapTutte|SphereMapThermal)\.|^LaplaceInit\.SharedMeshes$$|EveryUsableSharedMesh|MillionVertex|SubdividedTwice|FeatureMorphGroundTruth|^FeatureMorph\.AMovedAndRescaledCopy|^CliLimits\.ProgressIs|SameB(its|ytes)(For|With)|CoarseToFine|^FeatureMap\.LandmarksAloneRemapB|^Remap\.TurnsAndBends|^MorphPairs\.EveryOrderedPair|^SelfIntersections\.InBetweenShapesOfAMorph|^CliRender\.DrawsTheOverlay|ThreadsDoNotChange|SameInputs?Gives?ByteIdentical|SubdividedOnce
 sanitize: deps
 	cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPHEREMORPH_SANITIZE=ON -DSPHEREMORPH_BUILD_BENCH=OFF
 	cmake --build $(ASAN_BUILD) -j $(JOBS)

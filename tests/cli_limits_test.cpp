@@ -185,9 +185,10 @@ TEST(CliLimits, MorphTimeoutNamesTheStageAndWritesNothing) {
   // No output, no report, no frames, no temporary file.
   EXPECT_TRUE(fs::is_empty(d)) << r.err;  // temporaries start with '.': none either
 
-  // The same morph without --timeout succeeds (and takes longer than the timeout was).
-  const Outcome ok =
-      run(morph_args(kLargeA, kLargeB, d / "out.glb") + " --report " + q((d / "r.json").string()));
+  // The same morph without --timeout succeeds (and takes longer than the timeout was; the
+  // quickest pipeline is enough to show it).
+  const Outcome ok = run(morph_args(kLargeA, kLargeB, d / "out.glb") + " --report " +
+                         q((d / "r.json").string()) + " --features off --objective paper");
   ASSERT_EQ(ok.code, 0) << ok.err;
   EXPECT_TRUE(fs::exists(d / "out.glb"));
   const json j = json::parse(read_file((d / "r.json").string()));

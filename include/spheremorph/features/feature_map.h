@@ -63,8 +63,8 @@ struct FeatureMapOptions {
   /// does not tell a bent copy from a different shape (max_planck → goathead, posed upside down,
   /// fits to 1.05%); the ambiguity does (docs/features.md).
   bool pose = true;
-  double pose_fit_max = 0.015;
-  double pose_ambiguity_max = 0.85;
+  double pose_fit_max = 0.015;       ///< the posed and bent B's fit, at most (× √area(A))
+  double pose_ambiguity_max = 0.85;  ///< bent copies 0.40–0.80, different shapes 0.90–0.98
   /// B is not posed when it has more vertices than this: every pose of the search solves over
   /// all of B's vertices, and on a 966k-vertex B the search and its bend took 300 s (2 cores).
   std::int64_t pose_max_vertices = 250000;

@@ -32,9 +32,10 @@ struct SpherePose {
   /// 1000 of A), over √area(A): what the search minimises.
   double fit = 0;
   /// search_sphere_pose only: the best fit among the candidate rotations (unrefined) more than
-  /// 60° from `rotation`, and fit / that. A bent copy of A has one clearly best turn (0.64–0.80
-  /// on ground truth 2's partners); a different shape fits several turns about as well (0.92–0.98
-  /// on max_planck → goathead, spot → cat, spot → penguin). 1 when there is no such candidate.
+  /// 60° from `rotation`, and fit / that (at most 1). A bent copy of A has one clearly best turn
+  /// (0.64–0.80 on ground truth 2's partners); a different shape fits several turns about as well
+  /// (0.90–0.98 on eight pairs of the shared meshes, docs/features.md). 1 when there is no such
+  /// candidate.
   double runner_up_fit = 0, ambiguity = 1;
   int evaluations = 0;  ///< rotations whose pose was computed
 };

@@ -188,7 +188,7 @@ TEST(CliLimits, MorphTimeoutNamesTheStageAndWritesNothing) {
   // The same morph without --timeout succeeds (and takes longer than the timeout was; the
   // quickest pipeline is enough to show it).
   const Outcome ok = run(morph_args(kLargeA, kLargeB, d / "out.glb") + " --report " +
-                         q((d / "r.json").string()) + " --features off --objective paper");
+                         q((d / "r.json").string()) + kQuickMorph);
   ASSERT_EQ(ok.code, 0) << ok.err;
   EXPECT_TRUE(fs::exists(d / "out.glb"));
   const json j = json::parse(read_file((d / "r.json").string()));

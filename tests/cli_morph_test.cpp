@@ -36,11 +36,6 @@ std::string morph_args(const std::string& a, const std::string& b, const std::st
   return "morph " + q(a) + " " + q(b) + " -o " + q(out);
 }
 
-/// The quickest pipeline (the paper objective's maps, no feature stage), for the tests of the
-/// command's outputs and messages: the default pipeline has tests of its own, and under the
-/// sanitizers it takes ten times as long.
-const char* const kQuick = " --features off --objective paper";
-
 const char* const kReportKeys[] = {
     "file_a",     "file_b",        "output",       "frames",  "features", "max_faces",
     "vertices_a", "faces_a",       "vertices_b",   "faces_b", "seconds",  "map_a",
@@ -192,7 +187,7 @@ TEST(CliMorph, ArapCarriesKeyframesAndReportsTheMiddleFrame) {
   const CliRun r = run_cli("morph " + q(shared_mesh("spot_small.obj")) + " " +
                                q(shared_mesh("bunny_small.obj")) + " -o " + q(out) +
                                " --interpolation arap --keyframes 4 --frames 3 --frames-dir " +
-                               q(dir) + " --report " + q(report) + kQuick,
+                               q(dir) + " --report " + q(report) + test::kQuickMorph,
                            true);
   ASSERT_EQ(r.code, 0) << r.out;
   const MorphGlbContents glb = read_morph_glb(out);
@@ -361,15 +356,15 @@ TEST(CliMorph, SameInputsGiveByteIdenticalOutputs) {
 
 TEST(CliMorph, QuietPrintsNothingAndTheSummaryNamesTheFigures) {
   const std::string out = tmp("quiet.glb");
-  const CliRun quiet = run_cli("--quiet " + morph_args(kA, kB, out) + kQuick, true);
+  const CliRun quiet = run_cli("--quiet " + morph_args(kA, kB, out) + test::kQuickMorph, true);
   EXPECT_EQ(quiet.code, 0);
   EXPECT_EQ(quiet.out, "");
-  const CliRun loud = run_cli(morph_args(kA, kB, out) + kQuick, true);
+  const CliRun loud = run_cli(morph_args(kA, kB, out) + test::kQuickMorph, true);
   EXPECT_EQ(loud.code, 0);
   for (const char* word : {"wrote", "merged", "vertices", "faces", "crossings", "invariants ok"}) {
     EXPECT_NE(loud.out.find(word), std::string::npos) << word << "\n" << loud.out;
   }
-  const CliRun verbose = run_cli("-v " + morph_args(kA, kB, out) + kQuick, true);
+  const CliRun verbose = run_cli("-v " + morph_args(kA, kB, out) + test::kQuickMorph, true);
   EXPECT_EQ(verbose.code, 0);
   for (const char* word :
        {"map A", "map B", "init progressive", "certified", "overlay", "predicted", "invariants"}) {
@@ -442,7 +437,7 @@ TEST(CliMorph, FramesOverTheSizeBudgetAreRefusedBeforeAnythingIsWritten) {
     const std::string out = tmp(name + ".glb"), dir = tmp(name + "_frames");
     const CliRun r = run_cli("morph " + q(shared_mesh(a)) + " " + q(shared_mesh(b)) + " -o " +
                                  q(out) + " --frames 10000 --frames-dir " + q(dir) + " --report " +
-                                 q(tmp(name + ".json")) + kQuick,
+                                 q(tmp(name + ".json")) + test::kQuickMorph,
                              true);
     EXPECT_EQ(r.code, 4) << r.out;
     EXPECT_NE(r.out.find("over the budget of 17179869184 bytes"), std::string::npos) << r.out;

@@ -25,8 +25,7 @@ const std::string& morph_glb() {
   static const std::string path = [] {
     const std::string out = tmp("morph.glb");
     const CliRun r = run_cli("-q morph " + q(shared_mesh("spot_small.obj")) + " " +
-                                 q(shared_mesh("bunny_small.obj")) + " -o " + q(out) +
-                                 " --features off --objective paper",
+                                 q(shared_mesh("bunny_small.obj")) + " -o " + q(out) + kQuickMorph,
                              true);
     EXPECT_EQ(r.code, 0) << r.out;
     return out;

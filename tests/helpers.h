@@ -164,6 +164,11 @@ inline CliRun run_shell(const std::string& cmd) {
   return r;
 }
 
+/// `morph` flags for the quickest pipeline (the paper objective's maps, no feature stage), for the
+/// tests of the command's outputs, messages and limits: the default pipeline has tests of its
+/// own, and under the sanitizers it takes ten times as long.
+inline constexpr const char* kQuickMorph = " --features off --objective paper";
+
 /// Runs the tool with arguments (already shell-quoted where needed); stderr is dropped unless
 /// merged into the captured output.
 inline CliRun run_cli(const std::string& args, bool merge_stderr = false) {

@@ -242,8 +242,7 @@ TEST(CliScale, MorphRunsInTheFrameAndWritesTheInputsUnits) {
     const fs::path glb = d / "m.glb";
     // The default pipeline at the small scale; at the large one the quickest (the same frame).
     const Outcome r = run("morph " + q(a) + " " + q(b) + " -o " + q(glb.string()) + " --report " +
-                          q((d / "r.json").string()) + " --quiet" +
-                          (s > 1 ? " --features off --objective paper" : ""));
+                          q((d / "r.json").string()) + " --quiet" + (s > 1 ? kQuickMorph : ""));
     ASSERT_EQ(r.code, 0) << s << ": " << r.err;
     const json j = json::parse(std::ifstream(d / "r.json"));
     EXPECT_NE(j["scale_exponent"].get<int>(), 0) << s;

@@ -13,6 +13,7 @@
 #include "exit_codes.h"
 #include "numbers.h"
 #include "resources.h"
+#include "spheremorph/core/heap_pad.h"
 #include "stages.h"
 #include "timeout.h"
 #include "wait_policy.h"
@@ -151,6 +152,7 @@ void add_sphere_map_flags(CLI::App* cmd, std::string& init, std::string& objecti
 
 int main(int argc, char** argv) {
   spheremorph::cli::sleep_while_waiting(argv);
+  spheremorph::pad_heap();
   CLI::App app{
       "spheremorph: morph any closed genus-0 triangle mesh into any other (Athanasiadis, Fudos, "
       "Nikou, Stamati, SAC 2010).\nThis version reads, checks, repairs and converts meshes, maps "
@@ -451,8 +453,8 @@ once the crossings are known.
          vertices of A on the bent shapes (kept when both agree), and B mapped again with the
          pairs, coarse to fine, while that helps (at most --refine-rounds remaps). When B does
          not lie on A after all that, auto keeps paper's sparse pairs. On the 6,890-vertex
-         human pair (2 cores): 0.65% of sqrt(area) from the true partner, the feature stage
-         0.95 s, the whole morph 2.1 s.
+         human pair (2 cores): 0.87% of sqrt(area) from the true partner, the feature stage
+         0.75 s, the whole morph 1.6 s.
   The maps use --objective (equiareal by default) with any --features; the remap of B is
   always equiareal.
 --landmarks FILE adds user pairs (stronger than automatic ones; alone with --features off). Ids

@@ -40,6 +40,14 @@ inline double choi_seconds(std::string_view file) {
   return -1;
 }
 
+/// Choi's seconds on the model labelled `model` (as bench_sphere_map labels it, e.g. "cat x2");
+/// -1 when there is no anchor for it.
+inline double choi_seconds_of_model(std::string_view model) {
+  for (const ChoiAnchor& a : kChoiAnchors)
+    if (model == a.model) return a.seconds;
+  return -1;
+}
+
 /// The best of `runs` timings of the baseline on `mesh`, in seconds; -1 when it fails.
 inline double baseline_seconds(const Mesh& mesh, int runs) {
   detail::SparseMatrix L = detail::cotangent_laplacian(mesh.V, mesh.F);

@@ -6,11 +6,14 @@
 // certified, median |log2 area ratio| <= 0.2, no face under 1% of its share, a mean angle error
 // no worse than the area objective's, at most Choi's time and at most 4 baselines.
 //
+// The shared meshes, then cat subdivided twice (127k vertices, Choi's 134k anchor; --quick and
+// --max-vertices below it leave it out).
+//
 // Usage: bench_equiareal [--quick] [--max-vertices N] [--model FILE]... [--iterations N]
 //                        [--meshes DIR]
 //   --quick           only meshes of at most 15,000 vertices
 //   --max-vertices N  only meshes of at most N vertices
-//   --model FILE      only this shared mesh (e.g. horse.ply); repeatable
+//   --model FILE      only this shared mesh (e.g. horse.ply, or "cat x2"); repeatable
 //   --iterations N    the equiareal objective's iteration cap (default: its default, 300)
 //   --meshes DIR      the folder of the shared meshes (default: the configured shared folder)
 // One run per map (the maps take seconds, not milliseconds). It is a benchmark, not a test: it
@@ -25,6 +28,7 @@
 #include "baseline.h"
 #include "common.h"
 #include "spheremorph/core/errors.h"
+#include "spheremorph/core/subdivide.h"
 #include "spheremorph/io/io.h"
 #include "spheremorph/prepare/repair.h"
 #include "spheremorph/sphere/sphere_map.h"
@@ -43,12 +47,33 @@ constexpr std::int64_t kQuickMaxVertices = 15000;
 constexpr double kMedianTarget = 0.2;
 constexpr double kBaselinesTarget = 4;
 
-// The usable meshes of ../shared/meshes, in order of size.
-const char* const kMeshes[] = {
-    "spot_small.obj", "fish.obj",      "bunny_small.obj", "goathead.obj", "spot.obj",
-    "spot_quads.obj", "wingnut.obj",   "bunny.obj",       "penguin.obj",  "max_planck.obj",
-    "fandisk.obj",    "human_man.obj", "human_woman.obj", "cat.obj",      "hand.obj",
-    "plane.obj",      "armadillo.obj", "horse.ply",
+// The usable meshes of ../shared/meshes, in order of size, then cat subdivided twice (127k
+// vertices: the stand-in for the 134k head bust of Choi's anchors, as in bench_sphere_map).
+struct Model {
+  const char* label;  ///< as the table names it (and --model selects it)
+  const char* file;
+  int levels;  ///< subdivide_midpoint levels
+};
+const Model kMeshes[] = {
+    {"spot_small.obj", "spot_small.obj", 0},
+    {"fish.obj", "fish.obj", 0},
+    {"bunny_small.obj", "bunny_small.obj", 0},
+    {"goathead.obj", "goathead.obj", 0},
+    {"spot.obj", "spot.obj", 0},
+    {"spot_quads.obj", "spot_quads.obj", 0},
+    {"wingnut.obj", "wingnut.obj", 0},
+    {"bunny.obj", "bunny.obj", 0},
+    {"penguin.obj", "penguin.obj", 0},
+    {"max_planck.obj", "max_planck.obj", 0},
+    {"fandisk.obj", "fandisk.obj", 0},
+    {"human_man.obj", "human_man.obj", 0},
+    {"human_woman.obj", "human_woman.obj", 0},
+    {"cat.obj", "cat.obj", 0},
+    {"hand.obj", "hand.obj", 0},
+    {"plane.obj", "plane.obj", 0},
+    {"armadillo.obj", "armadillo.obj", 0},
+    {"horse.ply", "horse.ply", 0},
+    {"cat x2", "cat.obj", 2},
 };
 
 struct Run {
@@ -150,16 +175,21 @@ int main(int argc, char** argv) {
               "objective", "seconds", "baselns", "#iter", "cert", "med|lg2|", "p99|lg2|", "<1%",
               "<10%", "min ratio", "angle");
   std::vector<Verdict> verdicts;
-  for (const char* file : kMeshes) {
+  for (const Model& model : kMeshes) {
+    const char* file = model.label;
     if (!only.empty() && std::find(only.begin(), only.end(), file) == only.end()) continue;
     Mesh mesh;
     try {
-      mesh = prepare_usable_mesh(read_soup(meshes + "/" + file));
+      mesh = prepare_usable_mesh(read_soup(meshes + "/" + model.file));
     } catch (const Error& e) {
       std::printf("%-16s cannot be loaded: %s\n", file, e.what());
       continue;
     }
-    if (max_vertices > 0 && mesh.V.rows() > max_vertices) continue;
+    const std::int64_t vertices =
+        model.levels == 0 ? mesh.V.rows()
+                          : bench::subdivided_vertices(mesh.V.rows(), mesh.F.rows(), model.levels);
+    if (max_vertices > 0 && vertices > max_vertices) continue;
+    if (model.levels > 0) mesh = subdivide_midpoint(mesh, model.levels);
     const double baseline = bench::baseline_seconds(mesh, 3);
     Verdict v;
     v.file = file;
@@ -179,7 +209,8 @@ int main(int argc, char** argv) {
                 e.d.faces_under_1pct == 0;
     v.angle = !e.failed && !v.area.failed &&
               e.d.chord_angle_error_mean_deg <= v.area.d.chord_angle_error_mean_deg;
-    const double choi = bench::choi_seconds(file);
+    const double choi = model.levels == 0 ? bench::choi_seconds(model.file)
+                                          : bench::choi_seconds_of_model(model.label);
     v.has_choi = choi > 0;
     v.choi = !e.failed && choi > 0 && e.seconds <= choi;
     v.baselines = !e.failed && baseline > 0 && e.seconds <= kBaselinesTarget * baseline;

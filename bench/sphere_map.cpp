@@ -76,14 +76,6 @@ const Model kModels[] = {
 };
 
 /// The vertex count after `levels` midpoint subdivisions of a closed mesh (E = 3F/2).
-std::int64_t subdivided_vertices(std::int64_t v, std::int64_t f, int levels) {
-  for (int l = 0; l < levels; ++l) {
-    v += 3 * f / 2;
-    f *= 4;
-  }
-  return v;
-}
-
 struct Row {
   std::string model, method;
   std::int64_t vertices = 0, faces = 0, constraints = 0;
@@ -388,7 +380,7 @@ int main(int argc, char** argv) {
     Mesh mesh;
     try {
       const Mesh base = prepare_usable_mesh(read_soup(meshes + "/" + m.file));
-      const std::int64_t v = subdivided_vertices(base.V.rows(), base.F.rows(), m.levels);
+      const std::int64_t v = bench::subdivided_vertices(base.V.rows(), base.F.rows(), m.levels);
       if (max_vertices > 0 && v > max_vertices) {
         std::printf("%-13s skipped: %lld vertices > %lld\n", m.label, static_cast<long long>(v),
                     static_cast<long long>(max_vertices));

@@ -66,7 +66,10 @@ TEST(Remap, TurnsAndBendsBsMapSoThatPairedVerticesMeetTheirPartners) {
 
 TEST(Remap, CoarseToFineMapsBAfreshAndReachesPairsFarFromItsMap) {
   // B is spot with its paper-objective map turned by 80 degrees; 10% of its vertices are paired
-  // with themselves on spot's equiareal map, which is far from that map almost everywhere.
+  // with themselves on spot's equiareal map, which is far from that map almost everywhere. Until
+  // the whole-mesh step held back only the corners of the faces it would fold (2026-12-24), the
+  // sweeps from B's map were left further from these pairs than the fresh map; now both reach
+  // them (0.094 and 0.112 degrees on average), so the test asserts that each does.
   const Mesh a = usable_mesh("spot.obj");
   const SphereMap map_a = map_to_sphere(a, equiareal());
   SphereMap map_b = map_to_sphere(a);
@@ -96,7 +99,7 @@ TEST(Remap, CoarseToFineMapsBAfreshAndReachesPairsFarFromItsMap) {
       mean_degrees(fresh.angle_final), mean_degrees(sweeps.angle_final),
       mean_degrees(sweeps.angle_rotated));
   EXPECT_LT(mean_degrees(fresh.angle_final), 1.0);
-  EXPECT_LT(mean_degrees(fresh.angle_final), mean_degrees(sweeps.angle_final));
+  EXPECT_LT(mean_degrees(sweeps.angle_final), 1.0);
   EXPECT_LT(fresh.map.distortion.area_log2_median_abs, 0.2);
   // The rotation still says what B's map alone would have been turned by.
   EXPECT_LT((fresh.rotation * R - Eigen::Matrix3d::Identity()).norm(), 0.3);

@@ -111,7 +111,7 @@ TEST(OptimiseEquiareal, AWarmStartKeepsTheAreasACoarseStartLoosens) {
   std::printf("from mean |log2| %.4f: cold %.4f (lambda %.2g), warm %.4f (lambda %.2g)\n",
               rw.objective_initial, rc.objective_final, rc.lambda_final, rw.objective_final,
               rw.lambda_final);
-  EXPECT_EQ(rw.lambda_final, 0.03);
+  EXPECT_EQ(rw.lambda_final, 0.04);  // the last stage's
   EXPECT_LE(rw.objective_final, rw.objective_initial);
   EXPECT_GT(rc.objective_final, rc.objective_initial);
 }

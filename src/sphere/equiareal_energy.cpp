@@ -4,9 +4,11 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 
+#include "core/blocked.h"
 #include "sphere/optimise_common.h"
 #include "sphere/spherical.h"
 #include "spheremorph/core/errors.h"
@@ -17,6 +19,9 @@ namespace {
 using Vec3 = Eigen::Vector3d;
 
 constexpr double kAreaFloor = 1e-6;
+/// The faces per block of evaluate_faces and equiareal_totals (core/blocked.h: it decides how the
+/// totals are rounded, so keep it).
+constexpr std::int64_t kFaceBlock = 4096;
 
 Vec3 row(const Eigen::MatrixX3d& S, int v) { return S.row(v).transpose(); }
 
@@ -125,9 +130,11 @@ double target_weight(const EquiarealProblem& pr, int t) {
 }
 
 double local_energy(const EquiarealProblem& pr, const Eigen::MatrixX3d& S, int v, const Vec3& p,
-                    double lambda) {
+                    double lambda, std::vector<std::array<double, 2>>* slot_terms) {
+  const std::int64_t first = pr.rings.offset[v];
+  if (slot_terms) slot_terms->resize(static_cast<std::size_t>(pr.rings.offset[v + 1] - first));
   double e = 0;
-  for (auto s = pr.rings.offset[v]; s < pr.rings.offset[v + 1]; ++s) {
+  for (auto s = first; s < pr.rings.offset[v + 1]; ++s) {
     const auto slot = static_cast<std::size_t>(s);
     const auto& [a, b] = pr.rings.pairs[slot];
     double log, mips;
@@ -136,6 +143,7 @@ double local_energy(const EquiarealProblem& pr, const Eigen::MatrixX3d& S, int v
                     log, mips))
       return kInfiniteEnergy;
     e += log * log + lambda * mips;
+    if (slot_terms) (*slot_terms)[static_cast<std::size_t>(s - first)] = {log, mips};
   }
   if (const int t = pr.target_of[static_cast<std::size_t>(v)]; t >= 0)
     e += target_weight(pr, t) * pr.inverse_scale *
@@ -143,8 +151,8 @@ double local_energy(const EquiarealProblem& pr, const Eigen::MatrixX3d& S, int v
   return e;
 }
 
-LocalModel local_model(const EquiarealProblem& pr, const Eigen::MatrixX3d& S, int v,
-                       double lambda) {
+LocalModel local_model(const EquiarealProblem& pr, const FaceTerms& terms,
+                       const Eigen::MatrixX3d& S, int v, double lambda) {
   LocalModel m;
   m.p = row(S, v);
   const Vec3& p = m.p;
@@ -155,7 +163,7 @@ LocalModel local_model(const EquiarealProblem& pr, const Eigen::MatrixX3d& S, in
     const auto& [ia, ib] = pr.rings.pairs[slot];
     const Vec3 a = row(S, ia), b = row(S, ib);
     const Cot& w = pr.slot_cot[slot];
-    const double T = pr.target[static_cast<std::size_t>(pr.rings.faces[slot])];
+    const auto f = static_cast<std::size_t>(pr.rings.faces[slot]);
     m.longest = std::max(m.longest, (a - p).norm());  // each neighbour is the first of one pair
     // face_terms and the gradients of ln A (as area_gradient) and of MIPS in one pass.
     const Vec3 n = (a - p).cross(b - p);
@@ -166,7 +174,9 @@ LocalModel local_model(const EquiarealProblem& pr, const Eigen::MatrixX3d& S, in
       m.energy = kInfiniteEnergy;
       continue;
     }
-    const double log = std::log(A / T);
+    // The face's log as kept (evaluated from another corner, or rounded differently, it may not
+    // be there: then afresh).
+    const double log = terms.positive(f) ? terms.log[f] : std::log(A / pr.target[f]);
     const double q =
         w[0] * (b - a).squaredNorm() + w[1] * (p - b).squaredNorm() + w[2] * (a - p).squaredNorm();
     const double mips = q / twice_c - 2;
@@ -191,37 +201,70 @@ LocalModel local_model(const EquiarealProblem& pr, const Eigen::MatrixX3d& S, in
   return m;
 }
 
-EquiarealTotals equiareal_totals(const EquiarealProblem& pr, const Eigen::MatrixX3i& F,
-                                 const Eigen::MatrixX3d& S) {
-  EquiarealTotals t;
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    const auto i = static_cast<std::size_t>(f);
-    double log, mips;
-    if (!face_terms(row(S, F(f, 0)), row(S, F(f, 1)), row(S, F(f, 2)), pr.target[i], pr.face_cot[i],
-                    log, mips)) {
-      ++t.failed;
-      continue;
+EquiarealTotals evaluate_faces(const EquiarealProblem& pr, const Eigen::MatrixX3i& F,
+                               const Eigen::MatrixX3d& S, FaceTerms& terms) {
+  const std::int64_t n = F.rows();
+  terms.log.resize(static_cast<std::size_t>(n));
+  terms.mips.resize(static_cast<std::size_t>(n));
+  const std::int64_t blocks = block_count(n, kFaceBlock);
+#pragma omp parallel for schedule(static) if (blocks > 1)
+  for (std::int64_t b = 0; b < blocks; ++b) {
+    const BlockRange r = block_range(b, n, kFaceBlock);
+    for (std::int64_t f = r.begin; f < r.end; ++f) {
+      const auto i = static_cast<std::size_t>(f);
+      double log, mips;
+      if (!face_terms(row(S, F(f, 0)), row(S, F(f, 1)), row(S, F(f, 2)), pr.target[i],
+                      pr.face_cot[i], log, mips))
+        log = mips = std::numeric_limits<double>::quiet_NaN();
+      terms.log[i] = log;
+      terms.mips[i] = mips;
     }
-    t.logs += log * log;
-    t.mips += mips;
-    t.log2_abs += std::abs(log) / std::numbers::ln2;
   }
+  return equiareal_totals(pr, terms, S);
+}
+
+EquiarealTotals equiareal_totals(const EquiarealProblem& pr, const FaceTerms& terms,
+                                 const Eigen::MatrixX3d& S) {
+  const auto n = static_cast<std::int64_t>(terms.log.size());
+  EquiarealTotals t = blocked_reduce<EquiarealTotals>(
+      n, kFaceBlock,
+      [&](EquiarealTotals& part, std::int64_t begin, std::int64_t end) {
+        for (auto f = static_cast<std::size_t>(begin); f < static_cast<std::size_t>(end); ++f) {
+          if (!terms.positive(f)) {
+            ++part.failed;
+            continue;
+          }
+          const double log = terms.log[f];
+          part.logs += log * log;
+          part.mips += terms.mips[f];
+          part.log2_abs += std::abs(log) / std::numbers::ln2;
+        }
+      },
+      [](EquiarealTotals& total, const EquiarealTotals& part) {
+        total.logs += part.logs;
+        total.mips += part.mips;
+        total.log2_abs += part.log2_abs;
+        total.failed += part.failed;
+      });
   for (std::size_t k = 0; k < pr.targets.size(); ++k)
     t.targets += target_weight(pr, static_cast<int>(k)) * pr.inverse_scale *
                  (row(S, pr.targets[k].vertex) - pr.targets[k].position).squaredNorm();
   return t;
 }
 
-Vec3 pressure(const EquiarealProblem& pr, const Eigen::MatrixX3d& S, int v) {
+Vec3 pressure(const EquiarealProblem& pr, const FaceTerms& terms, const Eigen::MatrixX3d& S,
+              int v) {
   const Vec3 p = row(S, v);
   Vec3 g = Vec3::Zero();
   for (auto s = pr.rings.offset[v]; s < pr.rings.offset[v + 1]; ++s) {
     const auto slot = static_cast<std::size_t>(s);
     const auto& [ia, ib] = pr.rings.pairs[slot];
+    const auto f = static_cast<std::size_t>(pr.rings.faces[slot]);
+    if (!terms.positive(f)) continue;
     double A;
     const Vec3 dA = area_gradient(p, row(S, ia), row(S, ib), A);
     if (!(A > 0)) continue;
-    g += std::log(A / pr.target[static_cast<std::size_t>(pr.rings.faces[slot])]) * dA;
+    g += terms.log[f] * dA;
   }
   if (const int t = pr.target_of[static_cast<std::size_t>(v)]; t >= 0) {
     // The pull in the same units as the pressure (|∇A| is about ℓ): 2 w ℓ (p - q).

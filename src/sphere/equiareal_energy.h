@@ -17,6 +17,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -54,23 +55,8 @@ void check_targets(const std::vector<SphereTarget>& targets, std::int64_t vertex
 /// The weight of target t now: its own (soft), kHardWeight (hard, not yet pinned), 0 (pinned).
 double target_weight(const EquiarealProblem& pr, int t);
 
-/// Σ_{f ∋ v} E_f + E_t (t the target of v, if any) with v at p; infinite when a face is not
-/// positive in floating point.
-double local_energy(const EquiarealProblem& pr, const Eigen::MatrixX3d& S, int v,
-                    const Eigen::Vector3d& p, double lambda);
-
-/// The local energy of v and its quadratic model on the tangent plane (t1, t2) at p.
-struct LocalModel {
-  Eigen::Vector3d p, t1, t2;
-  Eigen::Vector3d gradient = Eigen::Vector3d::Zero();  ///< in R³ (not projected)
-  Eigen::Matrix2d H = Eigen::Matrix2d::Zero();         ///< Gauss-Newton, positive semidefinite
-  double energy = 0;                                   ///< as local_energy at S(v)
-  double longest = 0;                                  ///< the longest chord from v to a neighbour
-};
-LocalModel local_model(const EquiarealProblem& pr, const Eigen::MatrixX3d& S, int v, double lambda);
-
-/// The sums over the whole map, in face order (serial: the stage and stopping decisions must not
-/// depend on the thread count).
+/// The sums over the whole map (over fixed blocks of faces, in block order: the stage and
+/// stopping decisions must not depend on the thread count).
 struct EquiarealTotals {
   double logs = 0;          ///< Σ_f ln(A_f / T_f)²
   double mips = 0;          ///< Σ_f (MIPS_f - 2)
@@ -81,12 +67,51 @@ struct EquiarealTotals {
     return failed > 0 ? kInfiniteEnergy : logs + lambda * mips + targets;
   }
 };
-EquiarealTotals equiareal_totals(const EquiarealProblem& pr, const Eigen::MatrixX3i& F,
+
+/// The two terms of each face on the map as it stands, ln(A_f / T_f) and MIPS_f - 2 (both NaN
+/// where the face is not positive in floating point). The optimiser keeps them up to date as S
+/// changes (a vertex step writes its faces' new terms, a whole-mesh step all of them), so that
+/// the local models, the pressure and the totals read them instead of evaluating every face
+/// again: the logarithm was a fifth of the horse's map (perf, 2026-12-24), evaluated about 22
+/// times per vertex and iteration.
+struct FaceTerms {
+  std::vector<double> log, mips;
+  bool positive(std::size_t f) const { return !std::isnan(log[f]); }
+};
+
+/// The face terms of S (in parallel over fixed blocks of faces; the same bits for any number of
+/// threads) and their totals.
+EquiarealTotals evaluate_faces(const EquiarealProblem& pr, const Eigen::MatrixX3i& F,
+                               const Eigen::MatrixX3d& S, FaceTerms& terms);
+
+/// The totals of `terms` (which must be those of S) and of the targets on S.
+EquiarealTotals equiareal_totals(const EquiarealProblem& pr, const FaceTerms& terms,
                                  const Eigen::MatrixX3d& S);
+
+/// Σ_{f ∋ v} E_f + E_t (t the target of v, if any) with v at p; infinite when a face is not
+/// positive in floating point. With `slot_terms`, receives the terms of v's faces, ring slot by
+/// ring slot (log, MIPS - 2), for FaceTerms once the position is kept.
+double local_energy(const EquiarealProblem& pr, const Eigen::MatrixX3d& S, int v,
+                    const Eigen::Vector3d& p, double lambda,
+                    std::vector<std::array<double, 2>>* slot_terms = nullptr);
+
+/// The local energy of v and its quadratic model on the tangent plane (t1, t2) at p.
+struct LocalModel {
+  Eigen::Vector3d p, t1, t2;
+  Eigen::Vector3d gradient = Eigen::Vector3d::Zero();  ///< in R³ (not projected)
+  Eigen::Matrix2d H = Eigen::Matrix2d::Zero();         ///< Gauss-Newton, positive semidefinite
+  double energy = 0;                                   ///< as local_energy at S(v)
+  double longest = 0;                                  ///< the longest chord from v to a neighbour
+};
+/// The logs of v's faces are read from `terms` (those of S).
+LocalModel local_model(const EquiarealProblem& pr, const FaceTerms& terms,
+                       const Eigen::MatrixX3d& S, int v, double lambda);
 
 /// The direction of the whole-mesh step at v: Σ_{f ∋ v} ln(A_f / T_f) ∇A_f (the pressure that
 /// grows the faces below their share and shrinks those above, each face by its area rather than
 /// its log, so that the tiniest faces do not swamp it) plus the pull of v's target, in R³.
-Eigen::Vector3d pressure(const EquiarealProblem& pr, const Eigen::MatrixX3d& S, int v);
+/// The logs are read from `terms` (those of S); a face not positive pushes nothing.
+Eigen::Vector3d pressure(const EquiarealProblem& pr, const FaceTerms& terms,
+                         const Eigen::MatrixX3d& S, int v);
 
 }  // namespace spheremorph::detail

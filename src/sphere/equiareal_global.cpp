@@ -2,6 +2,7 @@
 #include "sphere/equiareal_global.h"
 
 #include <algorithm>
+#include <utility>
 #include <vector>
 
 #include "core/points.h"
@@ -17,9 +18,70 @@ constexpr double kShift = 1e-4;
 constexpr int kBacktracks = 30;
 constexpr double kRestart = 1e-3;  ///< the step after a failed line search
 constexpr int kLongestWait = 16;   ///< iterations without a try, at most, after failed searches
+constexpr int kLocalRounds = 64;   ///< rounds of unfold_locally before the whole step is halved
+constexpr double kSmallestScale = 1.0 / 1024;  ///< a vertex's step below this: held at S
 
 bool positive(const Eigen::MatrixX3d& S, const Eigen::MatrixX3i& F, Eigen::Index f) {
   return orient_sphere(point_of(S, F(f, 0)), point_of(S, F(f, 1)), point_of(S, F(f, 2))) > 0;
+}
+
+/// Moves every vertex of `candidate` to S + α σ_v D (normalised), σ_v = scale[v].
+void place(const Eigen::MatrixX3d& S, const Eigen::MatrixX3d& D, double alpha,
+           const std::vector<double>& scale, Eigen::MatrixX3d& candidate, int v) {
+  const double s = scale[static_cast<std::size_t>(v)];
+  if (s == 0) {
+    candidate.row(v) = S.row(v);
+  } else {
+    candidate.row(v) = (S.row(v) + (alpha * s) * D.row(v)).normalized();
+  }
+}
+
+/// Shortens the steps of the corners of the faces that fold on `candidate` (positive on S, not on
+/// the candidate): halved each round, held at S below 1/1024 of the step, their faces looked at
+/// again, until none folds or after kLocalRounds rounds. True when none folds.
+bool unfold_locally(const EquiarealProblem& pr, const Eigen::MatrixX3i& F,
+                    const Eigen::MatrixX3d& S, const Eigen::MatrixX3d& D, double alpha,
+                    GlobalStep& step) {
+  std::vector<int>& folded = step.folded;
+  folded.clear();
+  for (std::size_t f = 0; f < step.is_folded.size(); ++f)
+    if (step.is_folded[f]) folded.push_back(static_cast<int>(f));
+  std::vector<int>& corners = step.corners;
+  std::vector<int>& faces = step.faces;
+  for (int round = 0; !folded.empty(); ++round) {
+    if (round == kLocalRounds) return false;
+    corners.clear();
+    for (int f : folded) {
+      for (int c = 0; c < 3; ++c) {
+        const int u = F(f, c);
+        if (!step.vertex_mark[static_cast<std::size_t>(u)]) {
+          step.vertex_mark[static_cast<std::size_t>(u)] = 1;
+          corners.push_back(u);
+        }
+      }
+    }
+    faces.clear();
+    for (int u : corners) {
+      step.vertex_mark[static_cast<std::size_t>(u)] = 0;
+      double& s = step.scale[static_cast<std::size_t>(u)];
+      s = s < kSmallestScale ? 0 : 0.5 * s;
+      place(S, D, alpha, step.scale, step.candidate, u);
+      for (auto k = pr.rings.offset[u]; k < pr.rings.offset[u + 1]; ++k) {
+        const int f = pr.rings.faces[static_cast<std::size_t>(k)];
+        if (!step.face_mark[static_cast<std::size_t>(f)]) {
+          step.face_mark[static_cast<std::size_t>(f)] = 1;
+          faces.push_back(f);
+        }
+      }
+    }
+    folded.clear();
+    for (int f : faces) {
+      step.face_mark[static_cast<std::size_t>(f)] = 0;
+      if (step.was_positive[static_cast<std::size_t>(f)] && !positive(step.candidate, F, f))
+        folded.push_back(f);
+    }
+  }
+  return true;
 }
 
 }  // namespace
@@ -48,46 +110,78 @@ void prepare_global_step(const Mesh& centred, const EquiarealProblem& pr, Global
 }
 
 bool take_global_step(const EquiarealProblem& pr, const Eigen::MatrixX3i& F, Eigen::MatrixX3d& S,
-                      double lambda, GlobalStep& step, EquiarealTotals& totals) {
+                      double lambda, GlobalStep& step, FaceTerms& terms, EquiarealTotals& totals) {
   if (!step.ok) return false;
   if (step.skip > 0) {
     --step.skip;
     return false;
   }
   const Eigen::Index n = S.rows();
-  Eigen::MatrixX3d G(n, 3);
+  const auto nf = static_cast<std::size_t>(F.rows());
+  Eigen::MatrixX3d& G = step.pressure;
+  G.resize(n, 3);
 #pragma omp parallel for schedule(static) if (n >= 4096)
   for (Eigen::Index v = 0; v < n; ++v) {
     const Eigen::Vector3d p = S.row(v).transpose();
-    Eigen::Vector3d g = pressure(pr, S, static_cast<int>(v));
+    Eigen::Vector3d g = pressure(pr, terms, S, static_cast<int>(v));
     g -= g.dot(p) * p;
     if (!g.allFinite()) g.setZero();
     G.row(v) = g.transpose();
   }
-  Eigen::MatrixX3d D = -step.preconditioner.solve(G);
+  step.solved.resize(n, 3);
+  // The three coordinates' solves are independent: one per thread (the same bits either way).
+#pragma omp parallel for schedule(static) if (n >= 4096)
+  for (int k = 0; k < 3; ++k) step.solved.col(k) = step.preconditioner.solve(G.col(k));
+  Eigen::MatrixX3d& D = step.direction;
+  D.resize(n, 3);
+#pragma omp parallel for schedule(static) if (n >= 8192)
   for (Eigen::Index v = 0; v < n; ++v) {
     const Eigen::Vector3d p = S.row(v).transpose();
-    Eigen::Vector3d d = D.row(v).transpose();
+    Eigen::Vector3d d = -step.solved.row(v).transpose();
     d -= d.dot(p) * p;
     D.row(v) = d.transpose();
   }
-  for (std::size_t t = 0; t < pr.targets.size(); ++t)
-    if (pr.pinned[t]) D.row(pr.targets[t].vertex).setZero();
+
+  // Which faces are positive on S (exact): once all are, all stay so (no step folds one).
+  if (!step.all_positive) {
+    step.was_positive.resize(nf);
+    std::int64_t negative = 0;
+#pragma omp parallel for schedule(static) reduction(+ : negative) if (F.rows() >= 8192)
+    for (Eigen::Index f = 0; f < F.rows(); ++f) {
+      const bool p = positive(S, F, f);
+      step.was_positive[static_cast<std::size_t>(f)] = p ? 1 : 0;
+      if (!p) ++negative;
+    }
+    step.all_positive = negative == 0;
+  }
+  step.is_folded.resize(nf);
+  // All zero between uses (unfold_locally clears what it marks).
+  if (step.face_mark.size() != nf) step.face_mark.assign(nf, 0);
+  if (step.vertex_mark.size() != static_cast<std::size_t>(n))
+    step.vertex_mark.assign(static_cast<std::size_t>(n), 0);
 
   const double before = totals.value(lambda);
-  Eigen::MatrixX3d candidate(n, 3);
+  Eigen::MatrixX3d& candidate = step.candidate;
+  candidate.resize(n, 3);
   for (int k = 0; k < kBacktracks; ++k, step.alpha *= 0.5) {
-    candidate = (S + step.alpha * D).rowwise().normalized();
+    step.scale.assign(static_cast<std::size_t>(n), 1.0);
     for (std::size_t t = 0; t < pr.targets.size(); ++t)
-      if (pr.pinned[t]) candidate.row(pr.targets[t].vertex) = S.row(pr.targets[t].vertex);
+      if (pr.pinned[t]) step.scale[static_cast<std::size_t>(pr.targets[t].vertex)] = 0;
+#pragma omp parallel for schedule(static) if (n >= 8192)
+    for (Eigen::Index v = 0; v < n; ++v)
+      place(S, D, step.alpha, step.scale, candidate, static_cast<int>(v));
     std::int64_t folded = 0;
 #pragma omp parallel for schedule(static) reduction(+ : folded) if (F.rows() >= 8192)
-    for (Eigen::Index f = 0; f < F.rows(); ++f)
-      if (!positive(candidate, F, f) && positive(S, F, f)) ++folded;
-    if (folded > 0) continue;
-    const EquiarealTotals after = equiareal_totals(pr, F, candidate);
+    for (Eigen::Index f = 0; f < F.rows(); ++f) {
+      const auto i = static_cast<std::size_t>(f);
+      step.is_folded[i] = step.was_positive[i] && !positive(candidate, F, f) ? 1 : 0;
+      folded += step.is_folded[i];
+    }
+    if (folded > 0 && !unfold_locally(pr, F, S, D, step.alpha, step)) continue;
+    const EquiarealTotals after = evaluate_faces(pr, F, candidate, step.candidate_terms);
     if (after.value(lambda) < before) {
-      S = candidate;
+      S.swap(candidate);
+      std::swap(terms, step.candidate_terms);
       totals = after;
       step.alpha *= 2;
       step.wait = 1;

@@ -4,8 +4,12 @@
 // Energy: see sphere/equiareal_energy.h. Per face ln(A_f / T_f)² + λ (MIPS_f - 2), T_f the face's
 // share of the surface times 4π; per target a pull w |S(v) - q|² / ℓ². The log term alone drifts
 // into heavy shear (issue 10's prototype: 52° of angle error on the body), so λ is lowered in
-// stages 0.3 → 0.1 → 0.03: the first stages spread the area with the angles held, the last
-// sharpens the areas.
+// stages 0.3 → 0.1 → 0.04: the first stages spread the area with the angles held, the last
+// sharpens the areas (0.03 until the whole-mesh step learned to hold back only the corners of the
+// faces it would fold: its maps then came out less distorted in area and a little more in angle,
+// and 0.04 gives some of that back to the angles; sphere_map.cpp).
+// The faces' terms are kept (equiareal_energy.h, FaceTerms) and read by the local models, the
+// pressure and the totals, so that each face's logarithm is evaluated where it changes only.
 //
 // Each iteration is one whole-mesh step (sphere/equiareal_global.h: the pressure of the faces
 // smoothed by a Laplacian, for regions crowded as a whole) followed by one sweep of vertex steps
@@ -65,7 +69,7 @@ using detail::EquiarealProblem;
 using detail::EquiarealTotals;
 using Vec3 = Eigen::Vector3d;
 
-constexpr std::array<double, 3> kLambda = {0.3, 0.1, 0.03};  // the MIPS weight, stage by stage
+constexpr std::array<double, 3> kLambda = {0.3, 0.1, 0.04};  // the MIPS weight, stage by stage
 /// The share of options.max_iterations after which a stage ends at the latest (the last: all).
 constexpr std::array<double, 3> kStageEnd = {0.25, 0.5, 1.0};
 constexpr int kBacktracks = 6;  // step halvings before v stays where it is this sweep
@@ -77,11 +81,11 @@ bool pinned(const EquiarealProblem& pr, int v) {
   return t >= 0 && pr.pinned[static_cast<std::size_t>(t)];
 }
 
-/// One damped step for vertex v; true when v moved.
-bool relax_vertex(const EquiarealProblem& pr, Eigen::MatrixX3d& S, int v, double lambda,
-                  double floor) {
+/// One damped step for vertex v; true when v moved (its faces' terms then written to `terms`).
+bool relax_vertex(const EquiarealProblem& pr, detail::FaceTerms& terms, Eigen::MatrixX3d& S, int v,
+                  double lambda, double floor) {
   if (pinned(pr, v)) return false;
-  const detail::LocalModel m = detail::local_model(pr, S, v, lambda);
+  const detail::LocalModel m = detail::local_model(pr, terms, S, v, lambda);
   const Vec3& p = m.p;
   const Eigen::Vector2d g(m.gradient.dot(m.t1), m.gradient.dot(m.t2));
   if (!(g.squaredNorm() > 0) || !g.allFinite()) return false;
@@ -92,7 +96,18 @@ bool relax_vertex(const EquiarealProblem& pr, Eigen::MatrixX3d& S, int v, double
   for (int k = 0; k < kBacktracks; ++k, alpha *= 0.5) {
     const Vec3 q = (p + alpha * (d(0) * m.t1 + d(1) * m.t2)).normalized();
     if (detail::move_towards(v, q, S, pr.rings, floor) <= 0) continue;
-    if (detail::local_energy(pr, S, v, row(S, v), lambda) < m.energy) return true;
+    thread_local std::vector<std::array<double, 2>> reached;  // the terms of v's faces there
+    if (detail::local_energy(pr, S, v, row(S, v), lambda, &reached) < m.energy) {
+      // v's faces are no other vertex's of its colour class: no other thread writes them.
+      const std::int64_t first = pr.rings.offset[v];
+      for (std::size_t j = 0; j < reached.size(); ++j) {
+        const auto f =
+            static_cast<std::size_t>(pr.rings.faces[static_cast<std::size_t>(first) + j]);
+        terms.log[f] = reached[j][0];
+        terms.mips[f] = reached[j][1];
+      }
+      return true;
+    }
     S.row(v) = p.transpose();  // the position reached is no better: back, and a shorter step
   }
   return false;
@@ -139,7 +154,8 @@ EquiarealResult optimise_equiareal(const Mesh& centred, Eigen::MatrixX3d& S,
   EquiarealResult result;
   result.constraints = sweeps.constraints;
   pin_hard_targets(pr, S);
-  EquiarealTotals t = detail::equiareal_totals(pr, centred.F, S);
+  detail::FaceTerms terms;  // those of S, kept up to date
+  EquiarealTotals t = detail::evaluate_faces(pr, centred.F, S, terms);
   result.objective_initial = t.log2_abs / faces;
   result.energy_initial = t.value(kLambda[0]);
 
@@ -153,12 +169,15 @@ EquiarealResult optimise_equiareal(const Mesh& centred, Eigen::MatrixX3d& S,
       detail::prepare_global_step(centred, pr, global);
       prepared = true;
     }
-    if (detail::take_global_step(pr, centred.F, S, lambda, global, t)) ++result.global_steps;
-    const std::int64_t moved =
-        detail::sweep_colour_classes(sweeps.colouring, detail::kParallelEquiarealClass,
-                                     [&](int v) { return relax_vertex(pr, S, v, lambda, floor); });
+    if (detail::take_global_step(pr, centred.F, S, lambda, global, terms, t)) ++result.global_steps;
+    const std::int64_t moved = detail::sweep_colour_classes(
+        sweeps.colouring, detail::kParallelEquiarealClass,
+        [&](int v) { return relax_vertex(pr, terms, S, v, lambda, floor); });
+    // A target pinned now moved its vertex: its faces' terms are evaluated again (all of them:
+    // it happens once per target).
     const bool pinned_now = pin_hard_targets(pr, S) > 0;
-    t = detail::equiareal_totals(pr, centred.F, S);
+    t = pinned_now ? detail::evaluate_faces(pr, centred.F, S, terms)
+                   : detail::equiareal_totals(pr, terms, S);
     if (moved > 0) ++result.iterations;
     result.moved_vertices += moved;
     const double after = t.value(lambda);
@@ -187,7 +206,7 @@ EquiarealResult optimise_equiareal(const Mesh& centred, Eigen::MatrixX3d& S,
     Eigen::MatrixX3d rotated = detail::unit_rows(S * R.transpose());
     if (count_folded_faces(centred.F, rotated) == 0) {
       S = std::move(rotated);
-      t = detail::equiareal_totals(pr, centred.F, S);
+      t = detail::evaluate_faces(pr, centred.F, S, terms);
     }
   }
   result.objective_final = t.log2_abs / faces;

@@ -24,7 +24,7 @@ using detail::seconds_since;
 // Coarse to fine for the equiareal objective from the progressive start: the hierarchy's levels
 // of kCoarsestLevel vertices or more, each kLevelFactor times the last, below #V. With N =
 // optimise.max_iterations, the coarsest level gets N iterations through every stage of λ; each
-// finer level N / 15 and the whole mesh (attempt) kWholeMeshWork / #V, between N / 15 and N / 3,
+// finer level N / 30 and the whole mesh (attempt) kWholeMeshWork / #V, between N / 30 and N / 3,
 // both as warm starts (the last stage of λ only). Measured (issue 10, one thread, N = 300): the
 // horse 0.099 median |log2 area ratio| in 24 s against 0.475 in 40 s on the whole mesh alone,
 // human_man 0.146 in 1.9 s against 0.158 in 6 s, wingnut 0.047 against 0.324; a coarsest level of
@@ -36,10 +36,16 @@ using detail::seconds_since;
 // whose whole-mesh energy falls most in its first ten sweeps: the horse 3.61 -> 2.33 s (median
 // 0.113 -> 0.125, angle error 34.0 -> 34.3 degrees, area's 34.8), armadillo 1.06 -> 0.96 s (0.104
 // -> 0.113), the 933k armadillo x3 116 -> 87 s (0.156) and the 966k fish x5 139 -> 107 s (0.144).
+// Once the whole-mesh step held back only the corners of the faces it would fold
+// (equiareal_global.h), every level reached lower areas in the same iterations, which paid for
+// N / 30 on the finer levels and the floor, 4.8e5 vertex steps rather than 6e5 and a last λ of
+// 0.04 rather than 0.03 (its angles: with 0.03 the horse's angle error was 34.9 degrees, area's
+// 34.8): the horse's map 2.33 -> 1.2-1.3 s (median 0.125 -> 0.117, angle 34.3 -> 34.7), all 18
+// usable meshes at medians 0.02-0.15 (bench_equiareal, docs/sphere_map.md).
 constexpr int kCoarsestLevel = 250;
 constexpr int kLevelFactor = 2;
-constexpr int kLevelShare = 15;         ///< a finer level's iterations: N / kLevelShare
-constexpr double kWholeMeshWork = 6e5;  ///< vertex steps the whole mesh gets, within [N/15, N/3]
+constexpr int kLevelShare = 30;           ///< a finer level's iterations: N / kLevelShare
+constexpr double kWholeMeshWork = 4.8e5;  ///< vertex steps the whole mesh gets, in [N/30, N/3]
 
 /// The targets on a level's vertices (`ids`: each one's id in the whole mesh), renumbered.
 std::vector<SphereTarget> level_targets(const std::vector<SphereTarget>& targets,
@@ -184,7 +190,7 @@ void attempt(const Mesh& mesh, const Mesh& centred, SphereInit init,
       const int n = optimise.max_iterations;
       const double work = kWholeMeshWork / static_cast<double>(centred.V.rows());
       optimise.max_iterations =
-          std::max(1, static_cast<int>(std::clamp(work, static_cast<double>(n / 15),
+          std::max(1, static_cast<int>(std::clamp(work, static_cast<double>(n / kLevelShare),
                                                   static_cast<double>(n / 3))));
       optimise.warm_start = true;
     } else {

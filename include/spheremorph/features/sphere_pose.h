@@ -21,7 +21,12 @@ struct SpherePoseOptions {
   double radius = 30;    ///< a patch: the samples within this many degrees of its centre
   double hold = 0.1;     ///< the pull of each sample to its partner, against the edges' 1
   int candidates = 150;  ///< rotations tried (evenly over SO(3)) before the best are refined
-  int refined = 3;       ///< the best candidates refined by a pattern search down to 1.5°
+  /// The best candidates refined by a pattern search down to 1.5°. 6 rather than 3 (2026-12-24):
+  /// on ground truth 2's max_planck the right turn is refined from the 4th-6th best candidate
+  /// (fit 0.88% -> 0.53%, ambiguity 0.94 -> 0.71, so it is posed: 29.7% -> 3.3%), at about 1.6
+  /// times the poses (about 530 against 340); the other partners and the different shapes of
+  /// docs/features.md keep their turns and their ambiguities (0.90-0.95).
+  int refined = 6;
 };
 
 struct SpherePose {

@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "bent_partner.h"
@@ -71,10 +72,12 @@ TEST(SpherePose, FindsTheTurnOfBsSphereAndPosesABentCopyBackOntoTheMesh) {
   EXPECT_LT(error, 0.02);
   ASSERT_EQ(p.X.rows(), c.B.V.rows());
   EXPECT_TRUE(p.X.allFinite());
-  // One clearly best turn: every other turn of the candidates fits worse by a margin.
-  std::printf("ambiguity %.3f (runner-up fit %.4f)\n", p.ambiguity, p.runner_up_fit);
+  // One clearly best turn: every other turn of the candidates scores worse by a margin.
+  std::printf("ambiguity %.3f (runner-up score %.4f, score %.4f, stretch %.3f)\n", p.ambiguity,
+              p.runner_up_score, p.score, p.stretch);
   EXPECT_LT(p.ambiguity, 0.85);
-  EXPECT_GT(p.runner_up_fit, p.fit);
+  EXPECT_GT(p.runner_up_score, p.score);
+  EXPECT_DOUBLE_EQ(p.score, p.fit + SpherePoseOptions{}.stretch_weight * p.stretch);
 }
 
 // A different shape fits several turns about as well: spot_small posed onto bunny_small fits
@@ -83,8 +86,8 @@ TEST(SpherePose, FindsTheTurnOfBsSphereAndPosesABentCopyBackOntoTheMesh) {
 TEST(SpherePose, ADifferentShapeFitsSeveralTurnsAboutAsWell) {
   const Mesh A = usable_mesh("bunny_small.obj"), B = usable_mesh("spot_small.obj");
   const SpherePose p = search_sphere_pose(A, map_to_sphere(A).S, B, map_to_sphere(B).S);
-  std::printf("fit %.4f, ambiguity %.3f (runner-up fit %.4f)\n", p.fit, p.ambiguity,
-              p.runner_up_fit);
+  std::printf("fit %.4f, ambiguity %.3f (runner-up score %.4f)\n", p.fit, p.ambiguity,
+              p.runner_up_score);
   EXPECT_GT(p.ambiguity, 0.85);
   EXPECT_LE(p.ambiguity, 1.0);
 }
@@ -95,18 +98,23 @@ TEST(SpherePose, AWrongTurnPosesWorseThanTheFoundOne) {
   const SpherePose at = pose_on_spheres(c.A, c.S_a, c.B, c.S_b, right);
   const SpherePose off = pose_on_spheres(c.A, c.S_a, c.B, c.S_b,
                                          Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()) * right);
-  std::printf("fit at the true turn %.4f, 40 deg off %.4f\n", at.fit, off.fit);
+  std::printf("fit at the true turn %.4f, 40 deg off %.4f; stretch %.3f, %.3f\n", at.fit, off.fit,
+              at.stretch, off.stretch);
   EXPECT_LT(2 * at.fit, off.fit);
+  // Turning B's sphere the wrong way also asks its edges to stretch more to lie on A.
+  EXPECT_LT(at.stretch, off.stretch);
 }
 
 TEST(SpherePose, RefusesBadOptions) {
   const Case& c = bent_spot();
-  for (int k = 0; k < 4; ++k) {
+  for (int k = 0; k < 6; ++k) {
     SpherePoseOptions o;
     if (k == 0) o.samples = 2;
     if (k == 1) o.radius = 0;
     if (k == 2) o.hold = -1;
     if (k == 3) o.candidates = 0;
+    if (k == 4) o.stretch_weight = -0.1;
+    if (k == 5) o.stretch_weight = std::numeric_limits<double>::infinity();
     try {
       search_sphere_pose(c.A, c.S_a, c.B, c.S_b, o);
       ADD_FAILURE() << "option set " << k << " accepted";

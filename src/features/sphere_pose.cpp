@@ -25,6 +25,15 @@ double surface_area(const Mesh& m) { return detail::moments(m).area; }
 /// A's vertices (evenly by index) whose distance to the posed samples the fit averages.
 constexpr Eigen::Index kFitRowsOfA = 1000;
 
+/// How well one pose lies on A (SpherePose::fit), how far its edges are from B's own turned
+/// edges (SpherePose::stretch), and what the search minimises (fit + stretch_weight · stretch).
+/// A pose that could not be solved scores infinity.
+struct PoseFit {
+  double fit = std::numeric_limits<double>::infinity();
+  double stretch = std::numeric_limits<double>::infinity();
+  double score = std::numeric_limits<double>::infinity();
+};
+
 /// What every pose of B onto A shares, whatever the rotation: the samples, the patches, the
 /// factorised system and the search trees.
 class Poser {
@@ -35,6 +44,7 @@ class Poser {
         B_(B),
         S_b_(S_b),
         hold_(o.hold),
+        stretch_weight_(o.stretch_weight),
         rows_(detail::sample_rows(B.V.rows(), o.samples)),
         edges_(detail::unique_edges(B.F)),
         sphere_a_(S_a),
@@ -50,8 +60,9 @@ class Poser {
     }
   }
 
-  /// The fit of the pose for rotation R, and the pose itself into `*keep` when it is not null.
-  double fit(const Eigen::Matrix3d& R, Eigen::MatrixX3d* keep = nullptr) const {
+  /// The fit and stretch of the pose for rotation R, and the pose itself into `*keep` when it is
+  /// not null.
+  PoseFit fit(const Eigen::Matrix3d& R, Eigen::MatrixX3d* keep = nullptr) const {
     const Eigen::Index n = static_cast<Eigen::Index>(rows_.size());
     Eigen::MatrixX3d partner(n, 3);
     for (Eigen::Index k = 0; k < n; ++k) {
@@ -62,25 +73,37 @@ class Poser {
     for (std::size_t p = 0; p < patches_.size(); ++p)
       turn[p] = patch_rotation(patches_[p], partner);
     Eigen::MatrixX3d rhs = Eigen::MatrixX3d::Zero(B_.V.rows(), 3);
-    for (const auto& [i, j] : edges_) {
+    std::vector<Eigen::RowVector3d> turned(edges_.size());  // each edge of B, turned and scaled
+    for (std::size_t q = 0; q < edges_.size(); ++q) {
+      const auto& [i, j] = edges_[q];
       const Eigen::Matrix3d Rij = turn[nearest_patch_[static_cast<std::size_t>(i)]] +
                                   turn[nearest_patch_[static_cast<std::size_t>(j)]];
-      const Eigen::RowVector3d e = (0.5 * scale_) * (B_.V.row(i) - B_.V.row(j)) * Rij.transpose();
-      rhs.row(i) += e;
-      rhs.row(j) -= e;
+      turned[q] = (0.5 * scale_) * (B_.V.row(i) - B_.V.row(j)) * Rij.transpose();
+      rhs.row(i) += turned[q];
+      rhs.row(j) -= turned[q];
     }
     for (Eigen::Index k = 0; k < n; ++k) {
       rhs.row(rows_[static_cast<std::size_t>(k)]) += hold_ * partner.row(k);
     }
     const Eigen::MatrixX3d X = solver_.solve(rhs);
-    if (!X.allFinite()) return std::numeric_limits<double>::infinity();
+    if (!X.allFinite()) return {};
     Eigen::MatrixX3d sampled(n, 3);
     for (Eigen::Index k = 0; k < n; ++k) sampled.row(k) = X.row(rows_[static_cast<std::size_t>(k)]);
     if (keep != nullptr) *keep = X;
-    return 0.5 *
-           (detail::mean_nearest_distance(sampled, near_a_, n) +
-            detail::mean_nearest_distance(A_.V, sampled, kFitRowsOfA)) /
-           root_a_;
+    double misfit = 0, length = 0;
+    for (std::size_t q = 0; q < edges_.size(); ++q) {
+      const auto& [i, j] = edges_[q];
+      misfit += ((X.row(i) - X.row(j)) - turned[q]).squaredNorm();
+      length += turned[q].squaredNorm();
+    }
+    PoseFit out;
+    out.fit = 0.5 *
+              (detail::mean_nearest_distance(sampled, near_a_, n) +
+               detail::mean_nearest_distance(A_.V, sampled, kFitRowsOfA)) /
+              root_a_;
+    out.stretch = length > 0 ? std::sqrt(misfit / length) : 0;
+    out.score = out.fit + stretch_weight_ * out.stretch;
+    return out;
   }
 
  private:
@@ -141,7 +164,7 @@ class Poser {
   const Mesh& A_;
   const Mesh& B_;
   const Eigen::MatrixX3d& S_b_;
-  double hold_, scale_ = 1, root_a_ = 1;
+  double hold_, stretch_weight_, scale_ = 1, root_a_ = 1;
   std::vector<Eigen::Index> rows_;
   std::vector<std::array<int, 2>> edges_;
   std::vector<std::vector<Eigen::Index>> patches_;
@@ -166,15 +189,23 @@ std::vector<Eigen::Matrix3d> spread_rotations(int n) {
   return out;
 }
 
-/// Fits of every rotation, in parallel (each independent: the same bits for any thread count).
-std::vector<double> fits(const Poser& poser, const std::vector<Eigen::Matrix3d>& turns) {
+/// The scores of every rotation, in parallel (each independent: the same bits for any thread
+/// count).
+std::vector<double> scores(const Poser& poser, const std::vector<Eigen::Matrix3d>& turns) {
   std::vector<double> out(turns.size());
   const std::int64_t n = static_cast<std::int64_t>(turns.size());
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::int64_t k = 0; k < n; ++k) {
-    out[static_cast<std::size_t>(k)] = poser.fit(turns[static_cast<std::size_t>(k)]);
+    out[static_cast<std::size_t>(k)] = poser.fit(turns[static_cast<std::size_t>(k)]).score;
   }
   return out;
+}
+
+/// `out`'s fit, stretch and score from one evaluation.
+void set_fit(SpherePose& out, const PoseFit& f) {
+  out.fit = f.fit;
+  out.stretch = f.stretch;
+  out.score = f.score;
 }
 
 }  // namespace
@@ -185,7 +216,7 @@ SpherePose pose_on_spheres(const Mesh& A, const Eigen::MatrixX3d& S_a, const Mes
   const Poser poser(A, S_a, B, S_b, options);
   SpherePose out;
   out.rotation = R;
-  out.fit = poser.fit(R, &out.X);
+  set_fit(out, poser.fit(R, &out.X));
   out.evaluations = 1;
   return out;
 }
@@ -193,15 +224,16 @@ SpherePose pose_on_spheres(const Mesh& A, const Eigen::MatrixX3d& S_a, const Mes
 SpherePose search_sphere_pose(const Mesh& A, const Eigen::MatrixX3d& S_a, const Mesh& B,
                               const Eigen::MatrixX3d& S_b, const SpherePoseOptions& options) {
   if (options.samples < 8 || options.patches < 1 || !(options.radius > 0) || !(options.hold > 0) ||
-      options.candidates < 1 || options.refined < 1) {
+      options.candidates < 1 || options.refined < 1 || !(options.stretch_weight >= 0) ||
+      !std::isfinite(options.stretch_weight)) {
     throw Error(ErrorCode::InvalidArgument,
                 "sphere pose options: samples >= 8, patches >= 1, radius > 0, hold > 0, "
-                "candidates >= 1 and refined >= 1");
+                "candidates >= 1, refined >= 1 and a finite stretch_weight >= 0");
   }
   const Poser poser(A, S_a, B, S_b, options);
   SpherePose out;
   const std::vector<Eigen::Matrix3d> turns = spread_rotations(options.candidates);
-  const std::vector<double> f = fits(poser, turns);
+  const std::vector<double> f = scores(poser, turns);
   out.evaluations = static_cast<int>(turns.size());
   std::vector<std::size_t> order(turns.size());
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
@@ -223,7 +255,7 @@ SpherePose search_sphere_pose(const Mesh& A, const Eigen::MatrixX3d& S_a, const 
             next.push_back(Eigen::AngleAxisd(sign * step, Eigen::Vector3d::Unit(axis)) * R);
           }
         }
-        const std::vector<double> g = fits(poser, next);
+        const std::vector<double> g = scores(poser, next);
         out.evaluations += static_cast<int>(next.size());
         const std::size_t k =
             static_cast<std::size_t>(std::min_element(g.begin(), g.end()) - g.begin());
@@ -237,19 +269,19 @@ SpherePose search_sphere_pose(const Mesh& A, const Eigen::MatrixX3d& S_a, const 
       out.rotation = R;
     }
   }
-  out.fit = poser.fit(out.rotation, &out.X);
+  set_fit(out, poser.fit(out.rotation, &out.X));
   ++out.evaluations;
   // The runner-up: the best candidate that is another turn altogether.
-  out.runner_up_fit = std::numeric_limits<double>::infinity();
+  out.runner_up_score = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < turns.size(); ++k) {
     const double degrees =
         Eigen::AngleAxisd(turns[k] * out.rotation.transpose()).angle() * 180 / std::numbers::pi;
-    if (degrees > 60) out.runner_up_fit = std::min(out.runner_up_fit, f[k]);
+    if (degrees > 60) out.runner_up_score = std::min(out.runner_up_score, f[k]);
   }
-  out.ambiguity = std::isfinite(out.runner_up_fit) && out.runner_up_fit > 0
-                      ? std::min(1.0, out.fit / out.runner_up_fit)
+  out.ambiguity = std::isfinite(out.runner_up_score) && out.runner_up_score > 0
+                      ? std::min(1.0, out.score / out.runner_up_score)
                       : 1.0;
-  if (!std::isfinite(out.runner_up_fit)) out.runner_up_fit = 0;
+  if (!std::isfinite(out.runner_up_score)) out.runner_up_score = 0;
   return out;
 }
 

@@ -27,6 +27,16 @@ struct SpherePoseOptions {
   /// times the poses (about 530 against 340); the other partners and the different shapes of
   /// docs/features.md keep their turns and their ambiguities (0.90-0.95).
   int refined = 6;
+  /// The weight of the pose's stretch in the score the search minimises (fit + this × stretch).
+  /// A pose can be pulled onto A from almost any turn, since the samples hold it to their
+  /// partners: on ground truth 2's hand a wrong turn (the fingers on the wrong fingers, 34% of
+  /// √area from the true partners) fitted A as well as the right one (1.21% against 1.15%), but
+  /// its edges were 47% off B's own turned edges against about 28% for the right turn. Measured
+  /// (2026-12-24, mean error of ground truth 2; weight 0 / 0.02 / 0.03 / 0.05): hand 34.4 / 6.4 /
+  /// 6.4 / 6.0%, max_planck 3.3 / 3.4 / 4.2 / 4.4%, penguin 7.2 / 7.8 / 7.8 / 7.8%, spot 2.4 /
+  /// 2.4 / 2.4 / 2.4%, bunny_small 10.5 / 10.6 / 10.6 / 10.6%; the eight different-shape pairs of
+  /// docs/features.md stay ambiguous (0.91-0.96 at 0.02). 0: the fit alone, as before.
+  double stretch_weight = 0.02;
 };
 
 struct SpherePose {
@@ -34,18 +44,25 @@ struct SpherePose {
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
   Eigen::MatrixX3d X;  ///< B's vertices posed onto A (#V × 3)
   /// The symmetric mean distance between the posed B and A (up to `samples` vertices of B and
-  /// 1000 of A), over √area(A): what the search minimises.
+  /// 1000 of A), over √area(A).
   double fit = 0;
-  /// search_sphere_pose only: the best fit among the candidate rotations (unrefined) more than
-  /// 60° from `rotation`, and fit / that (at most 1). A bent copy of A has one clearly best turn
-  /// (0.64–0.80 on ground truth 2's partners); a different shape fits several turns about as well
-  /// (0.90–0.98 on eight pairs of the shared meshes, docs/features.md). 1 when there is no such
-  /// candidate.
-  double runner_up_fit = 0, ambiguity = 1;
+  /// How far the posed edges are from B's own edges turned by their patches' rotations and
+  /// scaled: sqrt(Σ |(X_i − X_j) − e_ij|² / Σ |e_ij|²) over B's edges (0: B only turned piece by
+  /// piece, nothing stretched).
+  double stretch = 0;
+  /// What the search minimises: fit + SpherePoseOptions::stretch_weight × stretch.
+  double score = 0;
+  /// search_sphere_pose only: the best score among the candidate rotations (unrefined) more than
+  /// 60° from `rotation`, and score / that (at most 1). A bent copy of A has one clearly best turn
+  /// (0.57–0.81 on ground truth 2's partners); a different shape scores several turns about as
+  /// well (0.91–0.96 on eight pairs of the shared meshes, docs/features.md). 1 when there is no
+  /// such candidate.
+  double runner_up_score = 0, ambiguity = 1;
   int evaluations = 0;  ///< rotations whose pose was computed
 };
 
-/// B posed onto A for one rotation R of its sphere: each sampled vertex b of B takes as partner
+/// B posed onto A for one rotation R of its sphere (with its fit, stretch and score): each sampled
+/// vertex b of B takes as partner
 /// the vertex of A nearest R·S_B(b) on the sphere; each patch of samples gets the rotation that
 /// best carries its vertices onto their partners (Kabsch); every vertex of B takes its nearest
 /// patch's rotation, and the posed B is the least-squares solution of
@@ -58,13 +75,15 @@ SpherePose pose_on_spheres(const Mesh& A, const Eigen::MatrixX3d& S_a, const Mes
                            const Eigen::MatrixX3d& S_b, const Eigen::Matrix3d& R,
                            const SpherePoseOptions& options = {});
 
-/// The rotation of B's sphere whose pose fits A best: `candidates` rotations spread evenly over
+/// The rotation of B's sphere whose pose scores best (fits A, and stretches B least):
+/// `candidates` rotations spread evenly over
 /// SO(3) (a super-Fibonacci spiral), then the `refined` best of them refined by a pattern search
 /// (turns of 12°, 6°, 3°, 1.5° about the three axes), all with one factorisation. Deterministic,
 /// the same for any number of threads.
 /// \pre A and B as for pose_on_spheres.
 /// \throw Error(InvalidArgument) for options out of range (samples >= 8, patches >= 1,
-///        radius > 0, hold > 0, candidates >= 1, refined >= 1); Error(Internal) as
+///        radius > 0, hold > 0, candidates >= 1, refined >= 1, a finite stretch_weight >= 0);
+///        Error(Internal) as
 ///        pose_on_spheres.
 SpherePose search_sphere_pose(const Mesh& A, const Eigen::MatrixX3d& S_a, const Mesh& B,
                               const Eigen::MatrixX3d& S_b, const SpherePoseOptions& options = {});

@@ -1,6 +1,6 @@
 // common.h: what every benchmark program shares: its clock, the process setting the command
 // makes too (the heap pad), the banner line that says on how many threads it ran (the figures
-// mean little without it), and the vertex count of a subdivided mesh.
+// mean little without it), and the models: a shared mesh, maybe subdivided, and its vertex count.
 #pragma once
 
 #include <cstdint>
@@ -30,6 +30,13 @@ inline void print_banner(const char* name, const std::string& where) {
       name, std::thread::hardware_concurrency(), omp ? omp : "(unset)", wait ? wait : "(unset)",
       kHeapPadBytes >> 20, where.c_str());
 }
+
+/// A benchmark's mesh: a shared mesh as it is or subdivided.
+struct Model {
+  const char* label;  ///< as the table names it (and --model selects it)
+  const char* file;   ///< the shared mesh
+  int levels;         ///< subdivide_midpoint levels (0: as it is)
+};
 
 /// The vertex count of a closed mesh of v vertices and f faces after `levels` 1-to-4 midpoint
 /// subdivisions (each adds a vertex per edge, 3f/2 of them, and quadruples the faces).

@@ -49,11 +49,7 @@ constexpr double kBaselinesTarget = 4;
 
 // The usable meshes of ../shared/meshes, in order of size, then cat subdivided twice (127k
 // vertices: the stand-in for the 134k head bust of Choi's anchors, as in bench_sphere_map).
-struct Model {
-  const char* label;  ///< as the table names it (and --model selects it)
-  const char* file;
-  int levels;  ///< subdivide_midpoint levels
-};
+using bench::Model;
 const Model kMeshes[] = {
     {"spot_small.obj", "spot_small.obj", 0},
     {"fish.obj", "fish.obj", 0},

@@ -56,11 +56,7 @@ constexpr std::int64_t kQuickMaxVertices = 15000;
 constexpr std::int64_t kBestOf3Below = 20000;
 constexpr std::int64_t kPaperInitsUpTo = 150000;  // above: only the default init
 
-struct Model {
-  const char* label;
-  const char* file;
-  int levels;  ///< subdivide_midpoint levels
-};
+using bench::Model;
 
 // In order of size.
 const Model kModels[] = {
@@ -75,7 +71,6 @@ const Model kModels[] = {
     {"armadillo x3", "armadillo.obj", 3},
 };
 
-/// The vertex count after `levels` midpoint subdivisions of a closed mesh (E = 3F/2).
 struct Row {
   std::string model, method;
   std::int64_t vertices = 0, faces = 0, constraints = 0;

@@ -36,6 +36,13 @@ void place(const Eigen::MatrixX3d& S, const Eigen::MatrixX3d& D, double alpha,
   }
 }
 
+/// Appends `id` to `list` unless `mark` says it is there already, and marks it.
+void add_once(std::vector<char>& mark, std::vector<int>& list, int id) {
+  if (mark[static_cast<std::size_t>(id)]) return;
+  mark[static_cast<std::size_t>(id)] = 1;
+  list.push_back(id);
+}
+
 /// Shortens the steps of the corners of the faces that fold on `candidate` (positive on S, not on
 /// the candidate): halved each round, held at S below 1/1024 of the step, their faces looked at
 /// again, until none folds or after kLocalRounds rounds. True when none folds.
@@ -51,28 +58,16 @@ bool unfold_locally(const EquiarealProblem& pr, const Eigen::MatrixX3i& F,
   for (int round = 0; !folded.empty(); ++round) {
     if (round == kLocalRounds) return false;
     corners.clear();
-    for (int f : folded) {
-      for (int c = 0; c < 3; ++c) {
-        const int u = F(f, c);
-        if (!step.vertex_mark[static_cast<std::size_t>(u)]) {
-          step.vertex_mark[static_cast<std::size_t>(u)] = 1;
-          corners.push_back(u);
-        }
-      }
-    }
+    for (int f : folded)
+      for (int c = 0; c < 3; ++c) add_once(step.vertex_mark, corners, F(f, c));
     faces.clear();
     for (int u : corners) {
       step.vertex_mark[static_cast<std::size_t>(u)] = 0;
       double& s = step.scale[static_cast<std::size_t>(u)];
       s = s < kSmallestScale ? 0 : 0.5 * s;
       place(S, D, alpha, step.scale, step.candidate, u);
-      for (auto k = pr.rings.offset[u]; k < pr.rings.offset[u + 1]; ++k) {
-        const int f = pr.rings.faces[static_cast<std::size_t>(k)];
-        if (!step.face_mark[static_cast<std::size_t>(f)]) {
-          step.face_mark[static_cast<std::size_t>(f)] = 1;
-          faces.push_back(f);
-        }
-      }
+      for (auto k = pr.rings.offset[u]; k < pr.rings.offset[u + 1]; ++k)
+        add_once(step.face_mark, faces, pr.rings.faces[static_cast<std::size_t>(k)]);
     }
     folded.clear();
     for (int f : faces) {

@@ -39,9 +39,9 @@ using detail::seconds_since;
 // Once the whole-mesh step held back only the corners of the faces it would fold
 // (equiareal_global.h), every level reached lower areas in the same iterations, which paid for
 // N / 30 on the finer levels and the floor, 4.8e5 vertex steps rather than 6e5 and a last λ of
-// 0.04 rather than 0.03 (its angles: with 0.03 the horse's angle error was 34.9 degrees, area's
-// 34.8): the horse's map 2.33 -> 1.2-1.3 s (median 0.125 -> 0.117, angle 34.3 -> 34.7), all 18
-// usable meshes at medians 0.02-0.15 (bench_equiareal, docs/sphere_map.md).
+// 0.04 rather than 0.03 (its angles: with 0.03 the horse's angle error was 35.0 degrees, area's
+// 34.8): the horse's map 2.33 -> 1.32 s (median 0.125 -> 0.113, angle 34.3 unchanged), all 18
+// usable meshes at medians 0.02-0.17 (bench_equiareal, docs/sphere_map.md).
 constexpr int kCoarsestLevel = 250;
 constexpr int kLevelFactor = 2;
 constexpr int kLevelShare = 30;           ///< a finer level's iterations: N / kLevelShare

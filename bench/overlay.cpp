@@ -226,7 +226,7 @@ Row run_pair(const Mapped& A, const Mapped& B, Size size) {
 
 void print_header() {
   std::printf("%-30s %8s %8s %9s %9s %6s %9s %9s %8s %7s %8s %6s %8s %5s %7s %7s\n", "pair", "nA",
-              "nB", "K", "6.6sqrt", "K/pred", "merged V", "merged F", "overlay", "check",
+              "nB", "K", "expected", "K/exp", "merged V", "merged F", "overlay", "check",
               "baseline", "ratio", "MB", "inv", "sliver%", "paper%");
 }
 

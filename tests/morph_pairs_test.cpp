@@ -96,7 +96,8 @@ TEST(MorphPairs, EveryOrderedPairMergesChecksAndValidates) {
       EXPECT_EQ(m.face_count(), 2 * m.vertex_count() - 4);
       EXPECT_EQ(s.actual.vertices, m.vertex_count());
       EXPECT_EQ(s.actual.faces, m.face_count());
-      EXPECT_EQ(s.predicted.crossings, predict_overlay_size(nA, nB).crossings);
+      EXPECT_EQ(s.predicted.crossings,
+                predict_overlay_size(a.mesh.F, a.S, b.mesh.F, b.S).crossings);
       if (&a == &b) {
         // The same map twice: every vertex coincides, nothing crosses, the merged mesh is A.
         EXPECT_EQ(s.coincident_vertices, nA);

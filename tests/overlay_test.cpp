@@ -65,7 +65,7 @@ void expect_valid_overlay(const Overlay& o, const SphereCase& A, const SphereCas
   EXPECT_EQ(s.actual.vertices, V);
   EXPECT_EQ(s.actual.faces, F);
   EXPECT_EQ(s.actual.crossings, K);
-  const OverlaySize predicted = predict_overlay_size(na, nb);
+  const OverlaySize predicted = predict_overlay_size(A.mesh.F, A.S, B.mesh.F, B.S);
   EXPECT_EQ(s.predicted.crossings, predicted.crossings);
   EXPECT_EQ(s.predicted.faces, predicted.faces);
   EXPECT_EQ(V, na + nb - s.coincident_vertices + K);
@@ -387,16 +387,48 @@ TEST(Overlay, RandomMeshesBothOrders) {
 }
 
 TEST(Overlay, CrossingCountNearThePrediction) {
-  // Near-uniform maps: K within a factor of 2 of 6.6 sqrt(nA nB) (the prediction is a size
-  // estimate for allocation and budgets, not a bound).
-  const SphereCase A = icosphere_case(3);
+  // Poincaré's formula is the mean over rotations of B: one generic rotation of two even maps
+  // lands within a few percent of it (measured 0.96-1.04 on icosphere pairs); within 10%.
+  // The counts' estimate, 6.6 sqrt(nA nB), is that of such even maps: within a factor of 2.
+  for (const int level : {2, 3}) {
+    const SphereCase A = icosphere_case(level);
+    const SphereCase B = icosphere_case(3, generic_rotation());
+    const Overlay o = run_overlay(A, B);
+    expect_valid_overlay(o, A, B);
+    const auto actual = static_cast<double>(o.stats.actual.crossings);
+    const double ratio = actual / static_cast<double>(o.stats.predicted.crossings);
+    EXPECT_GT(ratio, 0.9) << "level " << level;
+    EXPECT_LT(ratio, 1.1) << "level " << level;
+    const double counts =
+        actual / static_cast<double>(predict_overlay_size(A.S.rows(), B.S.rows()).crossings);
+    EXPECT_GT(counts, 0.5) << "level " << level;
+    EXPECT_LT(counts, 2.0) << "level " << level;
+  }
+}
+
+TEST(Overlay, PredictionFollowsTheMapsNotTheCounts) {
+  // The same meshes, one map projected again from the point (0, 0, -0.7) inside the sphere (its
+  // faces crowd towards the north pole and spread in the south, its edges shorter in all): the
+  // pair crosses less, by more than 8%; the maps' prediction follows (within 10%), the counts'
+  // cannot.
+  const Mesh ico = icosphere(3);
+  Eigen::MatrixX3d crowded = ico.V;
+  for (Eigen::Index v = 0; v < crowded.rows(); ++v) {
+    crowded.row(v) = (ico.V.row(v) + Eigen::RowVector3d(0, 0, 0.7)).normalized();
+  }
+  const SphereCase A = sphere_case(ico.F, crowded);
   const SphereCase B = icosphere_case(3, generic_rotation());
+  const Overlay even = run_overlay(icosphere_case(3), B);
   const Overlay o = run_overlay(A, B);
   expect_valid_overlay(o, A, B);
+  ASSERT_LT(o.stats.actual.crossings, even.stats.actual.crossings * 92 / 100)
+      << "the crowded map must cross less for this test";
   const double ratio = static_cast<double>(o.stats.actual.crossings) /
                        static_cast<double>(o.stats.predicted.crossings);
-  EXPECT_GT(ratio, 0.5);
-  EXPECT_LT(ratio, 2.0);
+  EXPECT_GT(ratio, 0.9) << o.stats.predicted.crossings;
+  EXPECT_LT(ratio, 1.1) << o.stats.predicted.crossings;
+  EXPECT_LT(o.stats.predicted.crossings, even.stats.predicted.crossings * 92 / 100)
+      << even.stats.predicted.crossings;
 }
 
 TEST(Overlay, FaceBudgetBelowThePredictionIsRefused) {
@@ -434,8 +466,9 @@ TEST(Overlay, FaceBudgetBelowTheExactCountIsRefusedAfterTheWalks) {
   const SphereCase A = sphere_case(ico.F, stretched({8, 1, 1}));
   const SphereCase B = sphere_case(ico.F, rotated(stretched({1, 8, 1}), generic_rotation()));
   const Overlay free = run_overlay(A, B);
-  const std::int64_t predicted = free.stats.predicted.faces, actual = free.stats.actual.faces;
-  ASSERT_GT(actual, predicted) << "the pair must outgrow its prediction for this test";
+  const std::int64_t predicted = predict_overlay_size(A.S.rows(), B.S.rows()).faces;
+  const std::int64_t actual = free.stats.actual.faces;
+  ASSERT_GT(actual, predicted) << "the pair must outgrow the counts' prediction for this test";
   OverlayOptions options;
   options.max_faces = actual - 1;
   try {

@@ -630,6 +630,34 @@ OverlaySize predict_overlay_size(std::int64_t vertices_a, std::int64_t vertices_
   return s;
 }
 
+namespace {
+
+/// The total arc length of the edges of a closed mesh's sphere map: half the sum over the faces'
+/// sides (each edge is a side of two faces).
+double total_arc_length(const Eigen::MatrixX3i& F, const Eigen::MatrixX3d& S) {
+  double sum = 0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d a = S.row(F(f, k)), b = S.row(F(f, (k + 1) % 3));
+      sum += std::atan2(a.cross(b).norm(), a.dot(b));
+    }
+  }
+  return 0.5 * sum;
+}
+
+}  // namespace
+
+OverlaySize predict_overlay_size(const Eigen::MatrixX3i& FA, const Eigen::MatrixX3d& SA,
+                                 const Eigen::MatrixX3i& FB, const Eigen::MatrixX3d& SB) {
+  OverlaySize s;
+  const double crossings = total_arc_length(FA, SA) * total_arc_length(FB, SB) /
+                           (2 * std::numbers::pi * std::numbers::pi);
+  s.crossings = static_cast<std::int64_t>(std::llround(crossings));
+  s.vertices = SA.rows() + SB.rows() + s.crossings;
+  s.faces = 2 * s.vertices - 4;
+  return s;
+}
+
 Overlay overlay_sphere_maps(const Mesh& A, const Eigen::MatrixX3d& SA, const Mesh& B,
                             const Eigen::MatrixX3d& SB, const OverlayOptions& options) {
   check_inputs(A, SA, "A");
@@ -638,8 +666,10 @@ Overlay overlay_sphere_maps(const Mesh& A, const Eigen::MatrixX3d& SA, const Mes
   OverlayStats& st = result.stats;
   const std::int32_t nA = static_cast<std::int32_t>(A.V.rows());
   const std::int32_t nB = static_cast<std::int32_t>(B.V.rows());
-  st.predicted = predict_overlay_size(nA, nB);
-  check_face_budget(st.predicted.faces, options.max_faces, "about");
+  // The budget's first check takes the counts' lenient estimate: the maps' own expectation may
+  // lie above the exact size, and a merged mesh that fits must not be refused on a guess.
+  check_face_budget(predict_overlay_size(nA, nB).faces, options.max_faces, "about");
+  st.predicted = predict_overlay_size(A.F, SA, B.F, SB);
 
   // --- 1. The walks.
   const MeshAdjacency adjA = detail::mesh_adjacency(A.F, nA);

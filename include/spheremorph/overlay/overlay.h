@@ -34,10 +34,20 @@ struct OverlaySize {
   std::int64_t crossings = 0, vertices = 0, faces = 0;
 };
 
-/// The expected merged size of two near-uniform sphere maps of nA and nB vertices:
-/// crossings K = 6.6·sqrt(nA·nB), vertices nA + nB + K, faces 2·vertices − 4. Distorted maps
-/// give more crossings. \pre nA, nB >= 0. Never throws.
+/// The merged size of two near-uniform sphere maps of nA and nB vertices, from the counts alone
+/// (before the maps are made): crossings K = 6.6·sqrt(nA·nB), vertices nA + nB + K, faces
+/// 2·vertices − 4. A lenient first estimate for the budget: the default equiareal maps of the
+/// shared meshes cross 1.5–3.5 times as often. \pre nA, nB >= 0. Never throws.
 OverlaySize predict_overlay_size(std::int64_t vertices_a, std::int64_t vertices_b);
+
+/// The merged size expected of these two maps: K = L_A·L_B / (2π²) for L_A, L_B the total arc
+/// lengths of their edges (Poincaré's formula of integral geometry: the mean number of crossings
+/// of two curves on the unit sphere, one turned by a uniformly random rotation), vertices
+/// nA + nB + K, faces 2·vertices − 4. On the shared meshes' default maps within 3–18% of the
+/// count (bunny_small and its bent partner, spot and penguin, horse and armadillo, the human
+/// pair). \pre every face's corners are rows of its S. Never throws.
+OverlaySize predict_overlay_size(const Eigen::MatrixX3i& FA, const Eigen::MatrixX3d& SA,
+                                 const Eigen::MatrixX3i& FB, const Eigen::MatrixX3d& SB);
 
 struct OverlayOptions {
   /// Refuse (Error TooLarge) when the merged mesh would have more faces than this; 0 = no limit.
@@ -50,7 +60,7 @@ struct OverlayOptions {
 };
 
 struct OverlayStats {
-  OverlaySize predicted;
+  OverlaySize predicted;  ///< predict_overlay_size of the two maps (their arc lengths)
   OverlaySize actual;
   std::int64_t coincident_vertices = 0;  ///< vertices of B at a vertex of A
   std::int64_t b_on_a_edges = 0;         ///< vertices of B inside an edge of A

@@ -40,7 +40,7 @@ find_package(OpenMP REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GMP REQUIRED IMPORTED_TARGET gmp gmpxx)
 find_package(Qhull REQUIRED)  # Qhull::qhull_r, the reentrant C library (convex hulls, features/)
-find_package(nanoflann REQUIRED)  # nanoflann::nanoflann, header-only k-d trees (features/nearest)
+find_package(nanoflann REQUIRED)  # nanoflann::nanoflann, header-only k-d trees (core/nearest)
 # render/: off-screen OpenGL ES 3 through EGL (Mesa's llvmpipe without a GPU), PNG and GIF files.
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl glesv2)
 find_package(PNG REQUIRED)

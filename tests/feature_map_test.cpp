@@ -105,6 +105,38 @@ TEST(Remap, CoarseToFineMapsBAfreshAndReachesPairsFarFromItsMap) {
   EXPECT_LT((fresh.rotation * R - Eigen::Matrix3d::Identity()).norm(), 0.3);
 }
 
+TEST(Remap, CoarseToFineCarriesSparsePairsOntoTheCoarseLevels) {
+  // Eight pairs only, as the paper's feature points are few: A is spot, B its bent partner
+  // (vertex i of one is vertex i of the other), each pair a vertex and its partner. None of the
+  // eight is a vertex of the coarsest levels; each level carries them to its vertex nearest them
+  // (sphere_map.cpp), so the fresh map pulls them from the coarsest level on.
+  const Mesh a = usable_mesh("spot.obj");
+  const Mesh b = bent_partner(a, 21, 40, false);
+  const SphereMap map_a = map_to_sphere(a, equiareal());
+  const SphereMap map_b = map_to_sphere(b, equiareal());
+  std::vector<VertexPair> pairs;
+  for (std::int32_t k = 0; k < 8; ++k) pairs.push_back({k * 361 + 7, k * 361 + 7, 1.0});
+  RemapOptions o;
+  o.coarse_to_fine = true;
+  const RemapResult fresh = remap_to_pairs(b, map_b, map_a.S, pairs, o);
+  ASSERT_TRUE(fresh.coarse_to_fine);
+  ASSERT_TRUE(fresh.map.certificate.certified) << fresh.map.certificate.failure;
+  double worst = 0, mean = 0, rotated = 0;
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    worst = std::max(worst, degrees(fresh.angle_final[k]));
+    mean += degrees(fresh.angle_final[k]) / static_cast<double>(pairs.size());
+    rotated = std::max(rotated, degrees(fresh.angle_rotated[k]));
+  }
+  std::printf(
+      "sparse pairs, coarse to fine: %.2f deg left on average, %.2f at most (%.2f after "
+      "the rotation)\n",
+      mean, worst, rotated);
+  // Measured 2026-12-24: 1.06 on average, 4.32 at most; without the carrying 4.15 and 8.70.
+  EXPECT_LT(mean, 2.0);
+  EXPECT_LT(worst, 6.0);
+  EXPECT_LT(fresh.map.distortion.area_log2_median_abs, 0.2);
+}
+
 TEST(Remap, RefusesPairsOutOfRangeRepeatedOrBadlyWeighted) {
   const Mesh a = icosphere(2);
   const SphereMap map = map_to_sphere(a, equiareal());
@@ -133,7 +165,28 @@ TEST(FeatureMap, LandmarksAloneRemapBAndEveryPairReportsItsAngle) {
   for (std::size_t k = 0; k < r.pairs.size(); ++k) {
     EXPECT_LT(degrees(r.remap.angle_final[k]), 1.0) << "landmark " << k;
   }
-  EXPECT_TRUE(r.mismatch.empty());  // no alignment without features
+  EXPECT_TRUE(r.mismatch.empty());       // no alignment without features
+  EXPECT_FALSE(r.remap.coarse_to_fine);  // B is small: the sweeps from its map
+}
+
+TEST(FeatureMap, TheSparseRemapOfALargeBMapsItAfresh) {
+  // fresh_remap_vertices stands in for a B of a million vertices: over it, the sparse remap
+  // (here the landmarks alone; the paper's pairs take the same path) maps B afresh.
+  const Mesh a = usable_mesh("spot.obj");
+  const Mesh b = bent_partner(a, 22, 30, false);
+  const SphereMap map_a = map_to_sphere(a, equiareal()), map_b = map_to_sphere(b, equiareal());
+  FeatureMapOptions o;
+  o.automatic = false;
+  for (int k = 0; k < 6; ++k) o.landmarks.push_back({k * 480 + 11, k * 480 + 11, 1.0});
+  o.fresh_remap_vertices = b.V.rows() - 1;
+  const FeatureMapResult r = feature_map(a, map_a, b, map_b, o);
+  EXPECT_TRUE(r.remap.coarse_to_fine);
+  EXPECT_TRUE(r.remap.map.certificate.certified);
+  ASSERT_EQ(r.remap.angle_final.size(), r.pairs.size());
+  for (std::size_t k = 0; k < r.pairs.size(); ++k) {
+    EXPECT_LT(degrees(r.remap.angle_final[k]), 0.5 * degrees(r.remap.angle_rotated[k]) + 1.0)
+        << "landmark " << k;
+  }
 }
 
 TEST(FeatureMap, RefusesLandmarksOutOfRangeOrRepeatedNamingThem) {

@@ -12,7 +12,7 @@
 #include <set>
 #include <vector>
 
-#include "features/nearest.h"
+#include "core/nearest.h"
 #include "helpers.h"
 #include "spheremorph/features/geodesic.h"
 

@@ -11,9 +11,9 @@
 #include <string>
 #include <tuple>
 
+#include "core/nearest.h"
 #include "core/stopwatch.h"
 #include "features/geometry.h"
-#include "features/nearest.h"
 #include "spheremorph/core/errors.h"
 
 namespace spheremorph {

@@ -8,9 +8,9 @@
 #include <string>
 #include <tuple>
 
+#include "core/nearest.h"
 #include "core/stopwatch.h"
 #include "features/geometry.h"
-#include "features/nearest.h"
 #include "spheremorph/core/errors.h"
 #include "spheremorph/features/registration.h"
 #include "spheremorph/features/sphere_pose.h"
@@ -132,6 +132,8 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
 
   RemapOptions remap = options.remap;
   remap.progress = options.progress;
+  // The sparse remap (of the paper's pairs, or of the landmarks alone): afresh on a large B.
+  remap.coarse_to_fine = options.remap.coarse_to_fine || B.V.rows() > options.fresh_remap_vertices;
   if (!options.automatic) {
     t0 = detail::Clock::now();
     out.remap = remap_to_pairs(B, map_b, map_a.S, out.pairs, remap);
@@ -147,7 +149,8 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
   const Similarity& T = out.refined_b_to_a;
   const double root_a = std::sqrt(out.a.area);
   Eigen::MatrixX3d moved_b =
-      options.refine ? bend_onto(A, B, T.apply(B.V), options.refine_samples) : T.apply(B.V);
+      options.refine ? bend_onto(A, B, T.apply(B.V), options.refine_samples, options.progress)
+                     : T.apply(B.V);
   const detail::NearestRows near_a(A.V), sphere_a(map_a.S);
   const auto fit_of = [&](const Eigen::MatrixX3d& X) {
     return 0.5 *
@@ -163,7 +166,7 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
     report_progress(options.progress, "pose", -1);
     const auto t_pose = detail::Clock::now();
     const SpherePose pose = search_sphere_pose(A, map_a.S, B, map_b.S, options.sphere_pose);
-    Eigen::MatrixX3d bent = bend_onto(A, B, pose.X, options.refine_samples);
+    Eigen::MatrixX3d bent = bend_onto(A, B, pose.X, options.refine_samples, options.progress);
     out.pose_fit = fit_of(bent);
     out.pose_ambiguity = pose.ambiguity;
     out.pose_evaluations = pose.evaluations;
@@ -240,7 +243,7 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
       if (round + 1 == rounds) break;
       const SpherePose again = pose_on_spheres(A, map_a.S, B, out.remap.map.S,
                                                Eigen::Matrix3d::Identity(), options.sphere_pose);
-      moved_b = bend_onto(A, B, again.X, options.refine_samples);
+      moved_b = bend_onto(A, B, again.X, options.refine_samples, options.progress);
       best = std::numeric_limits<double>::infinity();
       pair_up();
     } else if (small_gain) {

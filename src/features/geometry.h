@@ -8,6 +8,7 @@
 #include <cmath>
 #include <vector>
 
+#include "core/nearest.h"
 #include "spheremorph/core/mesh.h"
 #include "spheremorph/features/correspondence.h"
 
@@ -23,14 +24,6 @@ inline Eigen::MatrixX3d area_weighted_normals(const Mesh& m) {
   }
   N.rowwise().normalize();
   return N;
-}
-
-/// `count` of n rows, evenly spread by index.
-inline std::vector<Eigen::Index> sample_rows(Eigen::Index n, int count) {
-  std::vector<Eigen::Index> rows;
-  const Eigen::Index k = std::min<Eigen::Index>(n, count);
-  for (Eigen::Index i = 0; i < k; ++i) rows.push_back(i * n / k);
-  return rows;
 }
 
 /// The similarity (with scale) that takes the columns of src closest to those of dst

@@ -9,12 +9,13 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <tuple>
 #include <vector>
 
 #include "core/laplacian.h"
+#include "core/nearest.h"
 #include "features/geometry.h"
-#include "features/nearest.h"
 
 namespace spheremorph {
 namespace {
@@ -118,23 +119,30 @@ Registration register_similarity(const Mesh& A, const Mesh& B, const Similarity&
   return out;
 }
 
-Eigen::MatrixX3d bend_onto(const Mesh& A, const Mesh& B, Eigen::MatrixX3d X, int samples) {
+Eigen::MatrixX3d bend_onto(const Mesh& A, const Mesh& B, Eigen::MatrixX3d X, int samples,
+                           const ProgressFn& progress) {
   const Eigen::MatrixX3d normal_a = detail::area_weighted_normals(A);
   const std::vector<Eigen::Index> rows = detail::sample_rows(B.V.rows(), samples);
   const detail::SparseMatrix L = detail::uniform_laplacian(B.F, B.V.rows());
   const detail::NearestRows near_a(A.V);
   const double per_sample = static_cast<double>(B.V.rows()) / static_cast<double>(rows.size());
   Eigen::SimplicialLDLT<detail::SparseMatrix> solver;
-  for (const double stiffness : {30.0, 10.0, 3.0, 1.0}) {
+  constexpr double kStiffness[] = {30.0, 10.0, 3.0, 1.0};
+  constexpr int kRounds = 5;
+  int step = 0;  // rounds done, for the progress
+  for (const double stiffness : kStiffness) {
     // Every sampled vertex is in the data term of every round at this stiffness (the pulled ones
     // towards A, the others held where they are), so the matrix is factorised once per
     // stiffness and its ordering once in all: 4 factorisations where one per round cost 20.
     detail::SparseMatrix M = (stiffness * per_sample) * L;
     for (const Eigen::Index b : rows) M.coeffRef(b, b) += 1;
-    if (stiffness == 30.0) solver.analyzePattern(M);
+    report_progress(progress, "bend", step / (4.0 * kRounds),
+                    "factorising at stiffness " + std::to_string(static_cast<int>(stiffness)));
+    if (stiffness == kStiffness[0]) solver.analyzePattern(M);
     solver.factorize(M);
     if (solver.info() != Eigen::Success) return X;
-    for (int round = 0; round < 5; ++round) {
+    for (int round = 0; round < kRounds; ++round, ++step) {
+      report_progress(progress, "bend", step / (4.0 * kRounds), "");
       const Eigen::MatrixX3d normal_x = detail::area_weighted_normals(Mesh{X, B.F});
       std::vector<std::tuple<double, Eigen::Index, Eigen::Index>> pulls;
       for (const Eigen::Index b : rows) {

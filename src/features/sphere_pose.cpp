@@ -12,9 +12,9 @@
 #include <vector>
 
 #include "core/laplacian.h"
+#include "core/nearest.h"
 #include "core/rotation_fit.h"
 #include "features/geometry.h"
-#include "features/nearest.h"
 #include "spheremorph/core/errors.h"
 
 namespace spheremorph {

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/nearest.h"
 #include "core/points.h"
 #include "core/rotation_fit.h"
 #include "core/stopwatch.h"
@@ -46,21 +47,52 @@ constexpr int kCoarsestLevel = 250;
 constexpr int kLevelFactor = 2;
 constexpr int kLevelShare = 30;           ///< a finer level's iterations: N / kLevelShare
 constexpr double kWholeMeshWork = 4.8e5;  ///< vertex steps the whole mesh gets, in [N/30, N/3]
+constexpr std::size_t kCarryShare = 8;    ///< level_targets carries targets this sparse
 
-/// The targets on a level's vertices (`ids`: each one's id in the whole mesh), renumbered.
+/// The targets of a level of the hierarchy (`ids`: each of its vertices' id in the whole mesh,
+/// `whole` the whole mesh's positions), renumbered. A target on one of the level's vertices stays
+/// on it. A soft target whose vertex is not on the level is carried to the level's vertex nearest
+/// its vertex, unless that one has a target already (its own, or one carried there earlier in the
+/// targets' order), when the targets are sparse: at most one per kCarryShare vertices of the
+/// level. Without that, sparse targets (the paper's few feature pairs) were on none of the coarse
+/// levels' vertices, and a fresh map with them left them 25-60 degrees from their positions. Dense
+/// targets (the dense refinement's thousands of pairs) have their own on every level; carried as
+/// well they piled up pulls there (the human pair's refinement 0.87% -> 0.95%). Hard targets stay
+/// on their own vertices only.
 std::vector<SphereTarget> level_targets(const std::vector<SphereTarget>& targets,
-                                        const std::vector<int>& ids, Eigen::Index n_whole) {
+                                        const std::vector<int>& ids,
+                                        const Eigen::MatrixX3d& whole) {
   if (targets.empty()) return {};
+  const Eigen::Index n_whole = whole.rows();
   std::vector<int> index(static_cast<std::size_t>(n_whole), -1);
   for (std::size_t k = 0; k < ids.size(); ++k)
     index[static_cast<std::size_t>(ids[k])] = static_cast<int>(k);
+  std::vector<char> taken(ids.size(), 0);
   std::vector<SphereTarget> out;
+  std::vector<const SphereTarget*> absent;
   for (const SphereTarget& t : targets) {
     if (t.vertex < 0 || t.vertex >= n_whole) continue;  // optimise_equiareal refuses it later
     const int k = index[static_cast<std::size_t>(t.vertex)];
-    if (k < 0) continue;
+    if (k < 0) {
+      if (!t.hard) absent.push_back(&t);
+      continue;
+    }
     SphereTarget r = t;
     r.vertex = k;
+    taken[static_cast<std::size_t>(k)] = 1;
+    out.push_back(r);
+  }
+  if (absent.empty() || targets.size() * kCarryShare > ids.size()) return out;
+  Eigen::MatrixX3d P(static_cast<Eigen::Index>(ids.size()), 3);
+  for (std::size_t k = 0; k < ids.size(); ++k)
+    P.row(static_cast<Eigen::Index>(k)) = whole.row(ids[k]);
+  const detail::NearestRows near(P);
+  for (const SphereTarget* t : absent) {
+    const auto k = static_cast<std::size_t>(near.nearest(whole.row(t->vertex)));
+    if (taken[k]) continue;
+    taken[k] = 1;
+    SphereTarget r = *t;
+    r.vertex = static_cast<int>(k);
     out.push_back(r);
   }
   return out;
@@ -91,10 +123,10 @@ void equiareal_levels(const Mesh& centred, const SphereMapOptions& options,
        level /= kLevelFactor)
     o.levels.insert(o.levels.begin(), static_cast<int>(level));
   o.towards_directions = false;
-  o.at_level = [&options, &levels, count = o.levels.size(), n_whole = centred.V.rows()](
+  o.at_level = [&options, &levels, &centred, count = o.levels.size()](
                    const Mesh& partial, const std::vector<int>& ids, Eigen::MatrixX3d& S) {
     OptimiseOptions level = options.optimise;
-    level.targets = level_targets(options.optimise.targets, ids, n_whole);
+    level.targets = level_targets(options.optimise.targets, ids, centred.V);
     // The coarsest level is placed however the hierarchy left it: turn it onto the targets first.
     if (levels == 0) turn_onto_targets(level.targets, S);
     level.progress = nullptr;

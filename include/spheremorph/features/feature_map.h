@@ -68,8 +68,17 @@ struct FeatureMapOptions {
   /// B is not posed when it has more vertices than this: every pose of the search solves over
   /// all of B's vertices, and on a 966k-vertex B the search and its bend took 300 s (2 cores).
   std::int64_t pose_max_vertices = 250000;
+  /// The paper's sparse remap (RemapOptions::coarse_to_fine) maps B afresh, coarse to fine, with
+  /// the pairs when B has more vertices than this; below, it re-optimises B's map for
+  /// remap.max_iterations sweeps. A sweep moves a region about one ring: on the 966k-vertex fish
+  /// × 5 (A armadillo × 3, 4 pairs) 150 sweeps took 181 s and left the pairs 11.8° apart on
+  /// average (17.9° at most), the fresh map 77 s and 7.6° (10.4°). At 48k vertices neither
+  /// wins: armadillo → horse 21.6° in 5.5 s against 17.6° in 1.3 s, cat → spot subdivided twice
+  /// 0.65° against 9.4° (2026-12-24, docs/features.md).
+  std::int64_t fresh_remap_vertices = 250000;
   SpherePoseOptions sphere_pose;
-  ProgressFn progress;  ///< stages "features A", "features B", "match", "pose", "remap", "refine"
+  ProgressFn progress;  ///< stages "features A", "features B", "match", "bend", "pose", "remap",
+                        ///< "refine"
 };
 
 struct FeatureMapResult {

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include "spheremorph/core/mesh.h"
+#include "spheremorph/core/progress.h"
 #include "spheremorph/features/correspondence.h"
 
 namespace spheremorph {
@@ -30,7 +31,9 @@ Registration register_similarity(const Mesh& A, const Mesh& B, const Similarity&
 /// λ Σ_edges |D_i − D_j|² + Σ_sampled |D_b − d_b|² (d_b the pull towards A; 0 for a sample
 /// without one this round: the farthest quarter and those whose normals disagree), λ lowered from
 /// stiff to supple (30, 10, 3, 1, times #V / samples), five rounds each. Returns the bent positions
-/// (#V × 3).
-Eigen::MatrixX3d bend_onto(const Mesh& A, const Mesh& B, Eigen::MatrixX3d X, int samples);
+/// (#V × 3). Reports each of its four factorisations and twenty rounds under the stage "bend"
+/// (on a million vertices of B it takes minutes).
+Eigen::MatrixX3d bend_onto(const Mesh& A, const Mesh& B, Eigen::MatrixX3d X, int samples,
+                           const ProgressFn& progress = {});
 
 }  // namespace spheremorph

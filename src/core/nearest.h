@@ -1,13 +1,24 @@
 // nearest.h: the nearest row of a point set, by a k-d tree (nanoflann) built once and queried
 // many times; for the feature stage's pairings, registrations and fits, which compare thousands
 // of points against a whole mesh (a brute-force search cost samples × #V per query round: at a
-// million vertices, hours).
+// million vertices, hours), and for the sphere map's coarse levels, which carry each target to
+// the level's vertex nearest it.
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <memory>
+#include <vector>
 
 namespace spheremorph::detail {
+
+/// `count` of n rows, evenly spread by index.
+inline std::vector<Eigen::Index> sample_rows(Eigen::Index n, int count) {
+  std::vector<Eigen::Index> rows;
+  const Eigen::Index k = std::min<Eigen::Index>(n, count);
+  for (Eigen::Index i = 0; i < k; ++i) rows.push_back(i * n / k);
+  return rows;
+}
 
 class NearestRows {
  public:

@@ -1,13 +1,11 @@
 // nearest.cpp: NearestRows over nanoflann's k-d tree (nearest.h).
-#include "features/nearest.h"
+#include "core/nearest.h"
 
 #include <algorithm>
 #include <cmath>
 #include <functional>
 #include <nanoflann.hpp>
 #include <vector>
-
-#include "features/geometry.h"
 
 namespace spheremorph::detail {
 

@@ -37,7 +37,7 @@ struct OverlaySize {
 /// The merged size of two near-uniform sphere maps of nA and nB vertices, from the counts alone
 /// (before the maps are made): crossings K = 6.6·sqrt(nA·nB), vertices nA + nB + K, faces
 /// 2·vertices − 4. A lenient first estimate for the budget: the default equiareal maps of the
-/// shared meshes cross 1.5–3.5 times as often. \pre nA, nB >= 0. Never throws.
+/// shared meshes cross 1.6–3.5 times as often. \pre nA, nB >= 0. Never throws.
 OverlaySize predict_overlay_size(std::int64_t vertices_a, std::int64_t vertices_b);
 
 /// The merged size expected of these two maps: K = L_A·L_B / (2π²) for L_A, L_B the total arc

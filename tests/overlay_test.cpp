@@ -388,7 +388,8 @@ TEST(Overlay, RandomMeshesBothOrders) {
 
 TEST(Overlay, CrossingCountNearThePrediction) {
   // Poincaré's formula is the mean over rotations of B: one generic rotation of two even maps
-  // lands within a few percent of it (measured 0.96-1.04 on icosphere pairs); within 10%.
+  // lands within a few percent of it (1.009 and 1.007 for levels 2 and 3, 2026-12-24);
+  // within 10%.
   // The counts' estimate, 6.6 sqrt(nA nB), is that of such even maps: within a factor of 2.
   for (const int level : {2, 3}) {
     const SphereCase A = icosphere_case(level);
@@ -397,6 +398,7 @@ TEST(Overlay, CrossingCountNearThePrediction) {
     expect_valid_overlay(o, A, B);
     const auto actual = static_cast<double>(o.stats.actual.crossings);
     const double ratio = actual / static_cast<double>(o.stats.predicted.crossings);
+    std::printf("level %d: K / expected %.4f\n", level, ratio);
     EXPECT_GT(ratio, 0.9) << "level " << level;
     EXPECT_LT(ratio, 1.1) << "level " << level;
     const double counts =

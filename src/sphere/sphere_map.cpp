@@ -50,17 +50,17 @@ constexpr double kWholeMeshWork = 4.8e5;  ///< vertex steps the whole mesh gets,
 constexpr std::size_t kCarryShare = 8;    ///< level_targets carries targets this sparse
 
 /// The targets of a level of the hierarchy (`ids`: each of its vertices' id in the whole mesh,
-/// `whole` the whole mesh's positions), renumbered. A target on one of the level's vertices stays
-/// on it. A soft target whose vertex is not on the level is carried to the level's vertex nearest
-/// its vertex, unless that one has a target already (its own, or one carried there earlier in the
-/// targets' order), when the targets are sparse: at most one per kCarryShare vertices of the
-/// level. Without that, sparse targets (the paper's few feature pairs) were on none of the coarse
-/// levels' vertices, and a fresh map with them left them 25-60 degrees from their positions. Dense
-/// targets (the dense refinement's thousands of pairs) have their own on every level; carried as
-/// well they piled up pulls there (the human pair's refinement 0.87% -> 0.95%). Hard targets stay
-/// on their own vertices only.
+/// `at` their positions, `whole` the whole mesh's positions), renumbered. A target on one of the
+/// level's vertices stays on it. A soft target whose vertex is not on the level is carried to the
+/// level's vertex nearest its vertex, unless that one has a target already (its own, or one carried
+/// there earlier in the targets' order), when the targets are sparse: at most one per kCarryShare
+/// vertices of the level. Without that, sparse targets (the paper's few feature pairs) were on none
+/// of the coarse levels' vertices, and a fresh map with them left them 25-60 degrees from their
+/// positions. Dense targets (the dense refinement's thousands of pairs) have their own on every
+/// level; carried as well they piled up pulls there (the human pair's refinement 0.87% -> 0.95%).
+/// Hard targets stay on their own vertices only.
 std::vector<SphereTarget> level_targets(const std::vector<SphereTarget>& targets,
-                                        const std::vector<int>& ids,
+                                        const std::vector<int>& ids, const Eigen::MatrixX3d& at,
                                         const Eigen::MatrixX3d& whole) {
   if (targets.empty()) return {};
   const Eigen::Index n_whole = whole.rows();
@@ -83,10 +83,7 @@ std::vector<SphereTarget> level_targets(const std::vector<SphereTarget>& targets
     out.push_back(r);
   }
   if (absent.empty() || targets.size() * kCarryShare > ids.size()) return out;
-  Eigen::MatrixX3d P(static_cast<Eigen::Index>(ids.size()), 3);
-  for (std::size_t k = 0; k < ids.size(); ++k)
-    P.row(static_cast<Eigen::Index>(k)) = whole.row(ids[k]);
-  const detail::NearestRows near(P);
+  const detail::NearestRows near(at);
   for (const SphereTarget* t : absent) {
     const auto k = static_cast<std::size_t>(near.nearest(whole.row(t->vertex)));
     if (taken[k]) continue;
@@ -126,7 +123,7 @@ void equiareal_levels(const Mesh& centred, const SphereMapOptions& options,
   o.at_level = [&options, &levels, &centred, count = o.levels.size()](
                    const Mesh& partial, const std::vector<int>& ids, Eigen::MatrixX3d& S) {
     OptimiseOptions level = options.optimise;
-    level.targets = level_targets(options.optimise.targets, ids, centred.V);
+    level.targets = level_targets(options.optimise.targets, ids, partial.V, centred.V);
     // The coarsest level is placed however the hierarchy left it: turn it onto the targets first.
     if (levels == 0) turn_onto_targets(level.targets, S);
     level.progress = nullptr;

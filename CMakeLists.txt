@@ -41,6 +41,13 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(GMP REQUIRED IMPORTED_TARGET gmp gmpxx)
 find_package(Qhull REQUIRED)  # Qhull::qhull_r, the reentrant C library (convex hulls, features/)
 find_package(nanoflann REQUIRED)  # nanoflann::nanoflann, header-only k-d trees (core/nearest)
+# METIS (Apache-2.0, Debian libmetis-dev; no CMake or pkg-config file): the nested-dissection
+# ordering of the large sparse factorisations (core/sparse_ldlt).
+find_path(METIS_INCLUDE_DIR metis.h REQUIRED)
+find_library(METIS_LIBRARY metis REQUIRED)
+add_library(spheremorph_metis INTERFACE IMPORTED)
+target_include_directories(spheremorph_metis SYSTEM INTERFACE ${METIS_INCLUDE_DIR})
+target_link_libraries(spheremorph_metis INTERFACE ${METIS_LIBRARY})
 # render/: off-screen OpenGL ES 3 through EGL (Mesa's llvmpipe without a GPU), PNG and GIF files.
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl glesv2)
 find_package(PNG REQUIRED)
@@ -66,7 +73,8 @@ target_include_directories(spheremorph PUBLIC
 target_link_libraries(spheremorph
   # Reports are nlohmann::ordered_json values (report/json.h), so the JSON headers are public.
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE TinyGLTF::TinyGLTF PkgConfig::GMP Qhull::qhull_r nanoflann::nanoflann OpenMP::OpenMP_CXX
+  PRIVATE TinyGLTF::TinyGLTF PkgConfig::GMP Qhull::qhull_r nanoflann::nanoflann spheremorph_metis
+          OpenMP::OpenMP_CXX
           PkgConfig::EGL PNG::PNG GIF::GIF)
 target_compile_options(spheremorph PRIVATE -Wall -Wextra)
 target_compile_definitions(spheremorph PRIVATE SPHEREMORPH_VERSION="${PROJECT_VERSION}")

@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   g++ cmake ninja-build make pkg-config git
   libeigen3-dev libgmp-dev libtinygltf-dev nlohmann-json3-dev libstb-dev libcli11-dev
-  libqhull-dev libnanoflann-dev libgtest-dev libgmock-dev clang libclang-rt-14-dev
+  libqhull-dev libnanoflann-dev libmetis-dev libgtest-dev libgmock-dev clang libclang-rt-14-dev
   libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri libpng-dev libgif-dev
   clang-format python3 python3-numpy python3-scipy
   assimp-testmodels chromium

@@ -152,7 +152,8 @@ TEST(CliLimits, ThreadsDoNotChangeTheMorph) {
 
 TEST(CliLimits, ThreadsDoNotChangeALargerMorph) {
   // 80498 merged vertices: the overlay's per-crossing and per-face loops and the arap frames run
-  // in parallel at this size (src/core/parallel.h), unlike the small pair's.
+  // in parallel at this size (src/core/parallel.h), unlike the small pair's; the two meshes'
+  // features are detected, and the arap interpolation's two sides set up, side by side.
   const fs::path d = fresh_dir("threads_large");
   const std::string a = shared_mesh("armadillo.obj"), b = shared_mesh("cat.obj");
   ASSERT_EQ(run(morph_args(a, b, d / "one.glb") + " --threads 1").code, 0);

@@ -3,6 +3,7 @@
 #include "spheremorph/features/features.h"
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "core/nearest.h"
+#include "core/parallel.h"
 #include "helpers.h"
 #include "spheremorph/features/geodesic.h"
 
@@ -178,6 +180,22 @@ TEST(HeatGeodesic, StaysRightThousandsOfEdgesFromTheSource) {
   std::printf("tube of %d rings: worst relative miss %.4f, at the far end %.1f (exact %d..%.1f)\n",
               rings, worst, d[(rings - 1) * 8], rings, rings - 1 + std::sqrt(2.0));
   EXPECT_LT(worst, 0.02);
+}
+
+// The horse (48k vertices) has its two factorisations made side by side (core/parallel.h): the
+// distances are the same bits on one thread.
+TEST(HeatGeodesic, AreTheSameOnOneThreadAndOnTwo) {
+  const Mesh horse = usable_mesh("horse.ply");
+  ASSERT_GE(horse.V.rows(), detail::kParallelHeatVertices);
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const Eigen::VectorXd one = HeatGeodesic(horse).distances(1234);
+  omp_set_num_threads(2);
+  const Eigen::VectorXd two = HeatGeodesic(horse).distances(1234);
+  omp_set_num_threads(threads);
+  ASSERT_EQ(one.size(), horse.V.rows());
+  EXPECT_GT(one.maxCoeff(), 0);
+  EXPECT_EQ((one - two).cwiseAbs().maxCoeff(), 0.0);
 }
 
 // The k-d tree answers what a brute-force search answers: the nearest distance, and the

@@ -55,4 +55,18 @@ inline constexpr std::int64_t kParallelOverlay = 32768;
 /// transformations of a frame (interpolate_arap.cpp, a few 3 × 3 products each) on one thread.
 inline constexpr std::int64_t kParallelArapFrame = 50'000;
 
+/// The feature stage detects the features of A and B side by side when the smaller mesh has at
+/// least this many vertices (features/feature_map.cpp): a detection is 0.1 s there, 0.65 s on
+/// the 48k horse, 20 s on the 933k armadillo × 3.
+inline constexpr std::int64_t kParallelFeatureVertices = 5'000;
+
+/// The heat method factorises its two matrices side by side from this many vertices on
+/// (features/geodesic.cpp): about 0.05 s each on the 48k horse, 8 s on the 933k armadillo × 3.
+inline constexpr std::int64_t kParallelHeatVertices = 40'000;
+
+/// The arap interpolation carried from the inputs (morph/interpolate_arap.cpp) sets up A's and
+/// B's sides (local frames, a factorisation each) side by side when the smaller input has this
+/// many vertices: a side's set-up is about 0.1 s at 8k vertices, 30 s at 933k.
+inline constexpr std::int64_t kParallelArapSide = 5'000;
+
 }  // namespace spheremorph::detail

@@ -2,6 +2,8 @@
 #include "spheremorph/features/feature_map.h"
 
 #include <Eigen/Geometry>
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -9,6 +11,8 @@
 #include <tuple>
 
 #include "core/nearest.h"
+#include "core/parallel.h"
+#include "core/side_by_side.h"
 #include "core/stopwatch.h"
 #include "features/geometry.h"
 #include "spheremorph/core/errors.h"
@@ -97,6 +101,24 @@ std::vector<VertexPair> proximity_pairs(const Mesh& A, const detail::NearestRows
   return pairs;
 }
 
+/// The features of A and B into out.a, out.b: side by side when both meshes are large (each
+/// detection gives the same result on any number of threads, so only the time changes). A failure
+/// of A's detection is reported before one of B's.
+void detect_both(const Mesh& A, const Mesh& B, const FeatureMapOptions& options,
+                 FeatureMapResult& out) {
+  detail::side_by_side(
+      std::min(A.V.rows(), B.V.rows()) >= detail::kParallelFeatureVertices &&
+          omp_get_max_threads() > 1,
+      [&] {
+        out.a = detect_features(A, options.features,
+                                nested_progress(options.progress, "features A"));
+      },
+      [&] {
+        out.b = detect_features(B, options.features,
+                                nested_progress(options.progress, "features B"));
+      });
+}
+
 }  // namespace
 
 FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& B,
@@ -114,8 +136,7 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
   FeatureMapResult out;
   auto t0 = detail::Clock::now();
   if (options.automatic) {
-    out.a = detect_features(A, options.features, nested_progress(options.progress, "features A"));
-    out.b = detect_features(B, options.features, nested_progress(options.progress, "features B"));
+    detect_both(A, B, options, out);
     out.seconds_features = detail::seconds_since(t0);
     t0 = detail::Clock::now();
     report_progress(options.progress, "match", -1);

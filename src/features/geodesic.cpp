@@ -2,13 +2,17 @@
 #include "spheremorph/features/geodesic.h"
 
 #include <Eigen/Geometry>
-#include <Eigen/SparseCholesky>
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
 
 #include "core/laplacian.h"
+#include "core/parallel.h"
+#include "core/side_by_side.h"
+#include "core/sparse_ldlt.h"
 #include "spheremorph/core/errors.h"
 
 namespace spheremorph {
@@ -20,7 +24,7 @@ constexpr double kDecayShare = 200;  ///< √t ≥ the bounding box's diagonal /
 
 struct HeatGeodesic::Factors {
   Mesh mesh;
-  Eigen::SimplicialLDLT<detail::SparseMatrix> heat, poisson;
+  detail::SparseLDLT heat, poisson;  ///< one pattern, so one ordering
   /// Per face and corner: the cotangent of the corner's angle; per face: its area and normal.
   Eigen::MatrixX3d cot;
   Eigen::VectorXd area;
@@ -71,10 +75,16 @@ HeatGeodesic::HeatGeodesic(const Mesh& mesh, double time_factor)
   diag.reserve(static_cast<std::size_t>(nv));
   for (Eigen::Index v = 0; v < nv; ++v) diag.emplace_back(v, v, mass[v]);
   M.setFromTriplets(diag.begin(), diag.end());
-  f.heat.compute(M + (root_t * root_t) * L);
   const double eps = 1e-10 * L.diagonal().sum() / mass.sum();
-  f.poisson.compute(L + eps * M);
-  if (f.heat.info() != Eigen::Success || f.poisson.info() != Eigen::Success) {
+  const detail::SparseMatrix heat = M + (root_t * root_t) * L, poisson = L + eps * M;
+  f.heat.analyze(heat);
+  f.poisson.analyze(poisson, f.heat);
+  // The two factorisations side by side on large meshes (the same factors either way).
+  bool ok[2] = {false, false};
+  detail::side_by_side(
+      nv >= detail::kParallelHeatVertices && omp_get_max_threads() > 1,
+      [&] { ok[0] = f.heat.factorize(heat); }, [&] { ok[1] = f.poisson.factorize(poisson); });
+  if (!ok[0] || !ok[1]) {
     throw Error(ErrorCode::Internal, "the heat method's factorisation failed on a mesh of " +
                                          std::to_string(nv) + " vertices");
   }

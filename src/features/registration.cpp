@@ -4,7 +4,6 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
-#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -15,6 +14,7 @@
 
 #include "core/laplacian.h"
 #include "core/nearest.h"
+#include "core/sparse_ldlt.h"
 #include "features/geometry.h"
 
 namespace spheremorph {
@@ -126,7 +126,7 @@ Eigen::MatrixX3d bend_onto(const Mesh& A, const Mesh& B, Eigen::MatrixX3d X, int
   const detail::SparseMatrix L = detail::uniform_laplacian(B.F, B.V.rows());
   const detail::NearestRows near_a(A.V);
   const double per_sample = static_cast<double>(B.V.rows()) / static_cast<double>(rows.size());
-  Eigen::SimplicialLDLT<detail::SparseMatrix> solver;
+  detail::SparseLDLT solver;
   constexpr double kStiffness[] = {30.0, 10.0, 3.0, 1.0};
   constexpr int kRounds = 5;
   int step = 0;  // rounds done, for the progress
@@ -138,9 +138,8 @@ Eigen::MatrixX3d bend_onto(const Mesh& A, const Mesh& B, Eigen::MatrixX3d X, int
     for (const Eigen::Index b : rows) M.coeffRef(b, b) += 1;
     report_progress(progress, "bend", step / (4.0 * kRounds),
                     "factorising at stiffness " + std::to_string(static_cast<int>(stiffness)));
-    if (stiffness == kStiffness[0]) solver.analyzePattern(M);
-    solver.factorize(M);
-    if (solver.info() != Eigen::Success) return X;
+    if (stiffness == kStiffness[0]) solver.analyze(M);
+    if (!solver.factorize(M)) return X;
     for (int round = 0; round < kRounds; ++round, ++step) {
       report_progress(progress, "bend", step / (4.0 * kRounds), "");
       const Eigen::MatrixX3d normal_x = detail::area_weighted_normals(Mesh{X, B.F});

@@ -3,7 +3,6 @@
 #include "spheremorph/features/sphere_pose.h"
 
 #include <Eigen/Geometry>
-#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -14,6 +13,7 @@
 #include "core/laplacian.h"
 #include "core/nearest.h"
 #include "core/rotation_fit.h"
+#include "core/sparse_ldlt.h"
 #include "features/geometry.h"
 #include "spheremorph/core/errors.h"
 
@@ -170,7 +170,7 @@ class Poser {
   std::vector<std::vector<Eigen::Index>> patches_;
   std::vector<std::size_t> nearest_patch_;
   detail::NearestRows sphere_a_, near_a_;
-  Eigen::SimplicialLDLT<detail::SparseMatrix> solver_;
+  detail::SparseLDLT solver_;
 };
 
 /// `n` rotations spread evenly over SO(3): the super-Fibonacci spiral (Alexa, CVPR 2022).

@@ -3,7 +3,8 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
-#include <Eigen/SparseCholesky>
+#include <omp.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -17,6 +18,8 @@
 
 #include "core/laplacian.h"
 #include "core/parallel.h"
+#include "core/side_by_side.h"
+#include "core/sparse_ldlt.h"
 #include "core/stopwatch.h"
 #include "core/vertex_normals.h"
 #include "spheremorph/core/errors.h"
@@ -86,7 +89,7 @@ struct Solve {
   Vec3 global;                                                ///< log R
   std::vector<Vec3> local;                                    ///< ω_i, branch chosen
   std::vector<Mat3> stretch;                                  ///< S_i / s
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;  ///< the Laplacian without vertex 0
+  detail::SparseLDLT solver;  ///< the Laplacian without vertex 0
   Eigen::MatrixX3d correction_a, correction_b;
 
   /// The least-squares positions of the edge targets at t, centroid on the line (no correction).
@@ -401,8 +404,18 @@ ArapInterpolator::ArapInterpolator(const MergedMesh& merged) : state_(std::make_
   State& st = *state_;
   check_positions(merged.F, merged.PA, merged.PB, "the merged mesh");
   const InputSide a = input_side(merged, 0), b = input_side(merged, 1);
-  st.on_a = build_solve(a.F, a.PA, a.PB, "mesh A", stats_);
-  st.on_b = build_solve(b.F, b.PA, b.PB, "mesh B", stats_);
+  // The two sides side by side when both are large, each with its own figures (merged below).
+  ArapStats side[2];
+  detail::side_by_side(
+      std::min(a.PA.rows(), b.PA.rows()) >= detail::kParallelArapSide && omp_get_max_threads() > 1,
+      [&] { st.on_a = build_solve(a.F, a.PA, a.PB, "mesh A", side[0]); },
+      [&] { st.on_b = build_solve(b.F, b.PA, b.PB, "mesh B", side[1]); });
+  stats_.seconds_factor += side[0].seconds_factor + side[1].seconds_factor;
+  for (const ArapStats& s : side) {
+    stats_.max_local_degrees = std::max(stats_.max_local_degrees, s.max_local_degrees);
+    stats_.fit_a = std::max(stats_.fit_a, s.fit_a);
+    stats_.fit_b = std::max(stats_.fit_b, s.fit_b);
+  }
   stats_.carried = true;
   stats_.solved_vertices = a.PA.rows() + b.PA.rows();
   stats_.scale = st.on_a->scale;

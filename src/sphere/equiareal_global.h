@@ -33,16 +33,16 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <Eigen/SparseCholesky>
 #include <vector>
 
+#include "core/sparse_ldlt.h"
 #include "sphere/equiareal_energy.h"
 #include "spheremorph/core/mesh.h"
 
 namespace spheremorph::detail {
 
 struct GlobalStep {
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> preconditioner;  ///< factored
+  detail::SparseLDLT preconditioner;  ///< factored
   bool ok = false;   ///< the factorisation succeeded
   double alpha = 1;  ///< the step length to try first
   int skip = 0;      ///< iterations left without a try (after a failed search)

@@ -16,7 +16,6 @@
 // orientation of (θ, φ) ↦ S: θ̂ × φ̂ = the outward normal. So a convex mesh maps without folds
 // (tested).
 #include <Eigen/Core>
-#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -24,6 +23,7 @@
 #include <vector>
 
 #include "core/laplacian.h"
+#include "core/sparse_ldlt.h"
 #include "sphere/diameter.h"
 #include "sphere/sphere_rings.h"
 #include "spheremorph/core/errors.h"
@@ -41,7 +41,7 @@ void report(const ThermalInitOptions& options, double fraction, const std::strin
 // Solves A x = b by sparse LDLT; throws MapFailed naming the stage when the factorisation fails or
 // the result is not finite or does not solve the system.
 Eigen::VectorXd solve(const SparseMatrix& A, const Eigen::VectorXd& b, const char* stage) {
-  Eigen::SimplicialLDLT<SparseMatrix> ldlt(A);
+  const detail::SparseLDLT ldlt(A);
   if (ldlt.info() != Eigen::Success) {
     throw Error(ErrorCode::MapFailed, std::string("thermal: ") + stage + ": factorisation of the " +
                                           std::to_string(A.rows()) + "-unknown system failed");

@@ -17,11 +17,11 @@
 // shrunk exponentially by any harmonic map); they are counted in the detail line and left to the
 // optimisation, which unfolds them while it spreads the crowded regions out.
 #include <Eigen/Geometry>
-#include <Eigen/SparseCholesky>
 #include <cmath>
 #include <numbers>
 #include <vector>
 
+#include "core/sparse_ldlt.h"
 #include "sphere/radial.h"
 #include "sphere/sphere_rings.h"
 #include "spheremorph/core/errors.h"
@@ -128,7 +128,7 @@ InitResult tutte_init(const Mesh& centred, const TutteInitOptions& options) {
   }
   Eigen::SparseMatrix<double> A(m, m);
   A.setFromTriplets(triplets.begin(), triplets.end());
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
+  const detail::SparseLDLT solver(A);
   if (solver.info() != Eigen::Success) {
     throw Error(ErrorCode::MapFailed, "tutte: the Laplace system could not be factorised (" +
                                           std::to_string(m) + " unknowns)");

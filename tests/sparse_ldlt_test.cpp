@@ -1,0 +1,127 @@
+// The one sparse LDLᵀ of the library (core/sparse_ldlt): Eigen's AMD below its threshold, to the
+// last bit; METIS's nested dissection from there on, solving the same systems.
+#include "core/sparse_ldlt.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <thread>
+
+#include "core/laplacian.h"
+#include "helpers.h"
+
+namespace spheremorph {
+namespace {
+
+using detail::SparseLDLT;
+using detail::SparseMatrix;
+using test::icosphere;
+
+/// The cotangent Laplacian of an icosphere of 10,242 vertices, shifted to be definite, with
+/// its diagonal made uneven so that the solutions are not constant.
+SparseMatrix system_matrix(double shift) {
+  const Mesh m = icosphere(5);
+  SparseMatrix L = detail::cotangent_laplacian(m.V, m.F);
+  for (Eigen::Index i = 0; i < L.rows(); ++i) L.coeffRef(i, i) += shift * (1 + (i % 7));
+  return L;
+}
+
+Eigen::MatrixX3d right_side(Eigen::Index rows) {
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Eigen::MatrixX3d B(rows, 3);
+  for (Eigen::Index i = 0; i < B.size(); ++i) B.data()[i] = u(random);
+  return B;
+}
+
+double relative_residual(const SparseMatrix& A, const Eigen::MatrixX3d& X,
+                         const Eigen::MatrixX3d& B) {
+  return (A * X - B).norm() / B.norm();
+}
+
+TEST(SparseLDLT, BelowItsThresholdItIsEigensAmdToTheLastBit) {
+  const SparseMatrix A = system_matrix(1e-3);
+  const Eigen::MatrixX3d B = right_side(A.rows());
+  const SparseLDLT ours(A);
+  ASSERT_EQ(ours.info(), Eigen::Success);
+  EXPECT_FALSE(ours.nested_dissection());
+  const Eigen::SimplicialLDLT<SparseMatrix> eigen(A);
+  const Eigen::MatrixX3d X = ours.solve(B), Y = eigen.solve(B);
+  EXPECT_EQ((X - Y).cwiseAbs().maxCoeff(), 0.0);
+}
+
+TEST(SparseLDLT, NestedDissectionSolvesTheSameSystems) {
+  const SparseMatrix A = system_matrix(1e-3);
+  const Eigen::MatrixX3d B = right_side(A.rows());
+  SparseLDLT nested(0);
+  ASSERT_TRUE(nested.compute(A));
+  EXPECT_TRUE(nested.nested_dissection());
+  const Eigen::MatrixX3d X = nested.solve(B);
+  const Eigen::MatrixX3d Y = SparseLDLT(A).solve(B);
+  const double residual = relative_residual(A, X, B);
+  std::printf("relative residual %.2e (AMD %.2e); solutions differ by %.2e of their size\n",
+              residual, relative_residual(A, Y, B), (X - Y).norm() / Y.norm());
+  EXPECT_LT(residual, 1e-12);
+  EXPECT_LT((X - Y).norm() / Y.norm(), 1e-10);
+  // A vector right side too.
+  const Eigen::VectorXd x = nested.solve(B.col(1));
+  EXPECT_EQ((x - X.col(1)).cwiseAbs().maxCoeff(), 0.0);
+}
+
+TEST(SparseLDLT, ReadsOnlyTheLowerTriangle) {
+  const SparseMatrix A = system_matrix(1e-3);
+  const SparseMatrix lower = A.triangularView<Eigen::Lower>();
+  const Eigen::MatrixX3d B = right_side(A.rows());
+  for (const Eigen::Index from : {Eigen::Index{0}, detail::kNestedDissectionRows}) {
+    SparseLDLT solver(from);
+    ASSERT_TRUE(solver.compute(lower));
+    EXPECT_LT(relative_residual(A, solver.solve(B), B), 1e-12) << "nested from " << from;
+  }
+}
+
+TEST(SparseLDLT, ASecondMatrixOfThePatternReusesTheOrdering) {
+  const SparseMatrix A = system_matrix(1e-3), C = system_matrix(0.5);
+  const Eigen::MatrixX3d B = right_side(A.rows());
+  SparseLDLT first(0), second(0), alone(0);
+  first.analyze(A);
+  second.analyze(C, first);
+  ASSERT_TRUE(first.factorize(A));
+  ASSERT_TRUE(second.factorize(C));
+  ASSERT_TRUE(alone.compute(C));
+  EXPECT_TRUE(second.nested_dissection());
+  EXPECT_LT(relative_residual(C, second.solve(B), B), 1e-12);
+  // The same ordering as C's own: the same factor, the same solution to the bit.
+  EXPECT_EQ((second.solve(B) - alone.solve(B)).cwiseAbs().maxCoeff(), 0.0);
+
+  // A matrix of another pattern is ordered afresh, not with an ordering that does not fit it.
+  const Mesh other = icosphere(4);
+  SparseMatrix D = detail::cotangent_laplacian(other.V, other.F);
+  for (Eigen::Index i = 0; i < D.rows(); ++i) D.coeffRef(i, i) += 1e-3;
+  SparseLDLT third(0);
+  third.analyze(D, first);
+  ASSERT_TRUE(third.factorize(D));
+  const Eigen::MatrixX3d BD = right_side(D.rows());
+  EXPECT_LT(relative_residual(D, third.solve(BD), BD), 1e-12);
+}
+
+TEST(SparseLDLT, OrderingsAreTheSameWhicheverThreadsRunBeside) {
+  const SparseMatrix A = system_matrix(1e-3);
+  const Eigen::MatrixX3d B = right_side(A.rows());
+  SparseLDLT alone(0);
+  ASSERT_TRUE(alone.compute(A));
+  const Eigen::MatrixX3d expected = alone.solve(B);
+  Eigen::MatrixX3d X[4];
+  std::vector<std::thread> threads;
+  for (int k = 0; k < 4; ++k) {
+    threads.emplace_back([&, k] {
+      SparseLDLT solver(0);
+      solver.compute(A);
+      X[k] = solver.solve(B);
+    });
+  }
+  for (std::thread& t : threads) t.join();
+  for (int k = 0; k < 4; ++k) EXPECT_EQ((X[k] - expected).cwiseAbs().maxCoeff(), 0.0) << k;
+}
+
+}  // namespace
+}  // namespace spheremorph

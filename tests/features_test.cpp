@@ -186,7 +186,7 @@ TEST(HeatGeodesic, StaysRightThousandsOfEdgesFromTheSource) {
 // distances are the same bits on one thread.
 TEST(HeatGeodesic, AreTheSameOnOneThreadAndOnTwo) {
   const Mesh horse = usable_mesh("horse.ply");
-  ASSERT_GE(horse.V.rows(), detail::kParallelHeatVertices);
+  ASSERT_GE(horse.V.rows(), detail::kParallelFactorVertices);
   const int threads = omp_get_max_threads();
   omp_set_num_threads(1);
   const Eigen::VectorXd one = HeatGeodesic(horse).distances(1234);

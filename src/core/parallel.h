@@ -60,9 +60,10 @@ inline constexpr std::int64_t kParallelArapFrame = 50'000;
 /// the 48k horse, 20 s on the 933k armadillo × 3.
 inline constexpr std::int64_t kParallelFeatureVertices = 5'000;
 
-/// The heat method factorises its two matrices side by side from this many vertices on
-/// (features/geodesic.cpp): about 0.05 s each on the 48k horse, 8 s on the 933k armadillo × 3.
-inline constexpr std::int64_t kParallelHeatVertices = 40'000;
+/// Two sparse factorisations of one mesh's size are made side by side from this many vertices on:
+/// the heat method's two (features/geodesic.cpp) and the bend's stiffnesses in pairs
+/// (features/registration.cpp); about 0.05 s each on the 48k horse, 8 s on the 933k armadillo × 3.
+inline constexpr std::int64_t kParallelFactorVertices = 40'000;
 
 /// The arap interpolation carried from the inputs (morph/interpolate_arap.cpp) sets up A's and
 /// B's sides (local frames, a factorisation each) side by side when the smaller input has this

@@ -82,7 +82,7 @@ HeatGeodesic::HeatGeodesic(const Mesh& mesh, double time_factor)
   // The two factorisations side by side on large meshes (the same factors either way).
   bool ok[2] = {false, false};
   detail::side_by_side(
-      nv >= detail::kParallelHeatVertices && omp_get_max_threads() > 1,
+      nv >= detail::kParallelFactorVertices && omp_get_max_threads() > 1,
       [&] { ok[0] = f.heat.factorize(heat); }, [&] { ok[1] = f.poisson.factorize(poisson); });
   if (!ok[0] || !ok[1]) {
     throw Error(ErrorCode::Internal, "the heat method's factorisation failed on a mesh of " +

@@ -4,16 +4,21 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <omp.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <string>
 #include <tuple>
 #include <vector>
 
 #include "core/laplacian.h"
 #include "core/nearest.h"
+#include "core/parallel.h"
+#include "core/side_by_side.h"
 #include "core/sparse_ldlt.h"
 #include "features/geometry.h"
 
@@ -126,20 +131,44 @@ Eigen::MatrixX3d bend_onto(const Mesh& A, const Mesh& B, Eigen::MatrixX3d X, int
   const detail::SparseMatrix L = detail::uniform_laplacian(B.F, B.V.rows());
   const detail::NearestRows near_a(A.V);
   const double per_sample = static_cast<double>(B.V.rows()) / static_cast<double>(rows.size());
-  detail::SparseLDLT solver;
   constexpr double kStiffness[] = {30.0, 10.0, 3.0, 1.0};
+  constexpr int kStiffnesses = 4;
   constexpr int kRounds = 5;
-  int step = 0;  // rounds done, for the progress
-  for (const double stiffness : kStiffness) {
-    // Every sampled vertex is in the data term of every round at this stiffness (the pulled ones
-    // towards A, the others held where they are), so the matrix is factorised once per
-    // stiffness and its ordering once in all: 4 factorisations where one per round cost 20.
-    detail::SparseMatrix M = (stiffness * per_sample) * L;
+  static_assert(kStiffnesses % 2 == 0, "the stiffnesses are factorised in pairs");
+  // Every sampled vertex is in the data term of every round at a stiffness (the pulled ones
+  // towards A, the others held where they are), so the matrix of a stiffness does not depend on
+  // the rounds: it is factorised once per stiffness (4 factorisations where one per round cost
+  // 20), all with one ordering, and two stiffnesses' side by side on a large B.
+  auto matrix = [&](int k) {
+    detail::SparseMatrix M = (kStiffness[k] * per_sample) * L;
     for (const Eigen::Index b : rows) M.coeffRef(b, b) += 1;
-    report_progress(progress, "bend", step / (4.0 * kRounds),
-                    "factorising at stiffness " + std::to_string(static_cast<int>(stiffness)));
-    if (stiffness == kStiffness[0]) solver.analyze(M);
-    if (!solver.factorize(M)) return X;
+    return M;
+  };
+  const bool together = B.V.rows() >= detail::kParallelFactorVertices && omp_get_max_threads() > 1;
+  std::unique_ptr<detail::SparseLDLT> solver[kStiffnesses];
+  for (auto& s : solver) s = std::make_unique<detail::SparseLDLT>();
+  bool factored[kStiffnesses] = {};
+  int step = 0;  // rounds done, for the progress
+  for (int k = 0; k < kStiffnesses; ++k) {
+    if (k % 2 == 0) {
+      report_progress(progress, "bend", step / (4.0 * kRounds),
+                      "factorising at stiffness " +
+                          std::to_string(static_cast<int>(kStiffness[k])) + " and " +
+                          std::to_string(static_cast<int>(kStiffness[k + 1])));
+      const detail::SparseMatrix M0 = matrix(k), M1 = matrix(k + 1);
+      if (k == 0) {
+        solver[0]->analyze(M0);
+      } else {
+        solver[k]->analyze(M0, *solver[0]);
+        solver[k - 2].reset();  // the ordering is handed on: the factors done with are freed
+        solver[k - 1].reset();
+      }
+      solver[k + 1]->analyze(M1, *solver[k]);
+      detail::side_by_side(
+          together, [&] { factored[k] = solver[k]->factorize(M0); },
+          [&] { factored[k + 1] = solver[k + 1]->factorize(M1); });
+    }
+    if (!factored[k]) return X;
     for (int round = 0; round < kRounds; ++round, ++step) {
       report_progress(progress, "bend", step / (4.0 * kRounds), "");
       const Eigen::MatrixX3d normal_x = detail::area_weighted_normals(Mesh{X, B.F});
@@ -154,7 +183,7 @@ Eigen::MatrixX3d bend_onto(const Mesh& A, const Mesh& B, Eigen::MatrixX3d X, int
       pulls.resize(pulls.size() - pulls.size() / 4);
       Eigen::MatrixX3d rhs = Eigen::MatrixX3d::Zero(B.V.rows(), 3);
       for (const auto& [d2, a, b] : pulls) rhs.row(b) = A.V.row(a) - X.row(b);
-      const Eigen::MatrixX3d D = solver.solve(rhs);
+      const Eigen::MatrixX3d D = solver[k]->solve(rhs);
       if (!D.allFinite()) return X;
       X += D;
     }

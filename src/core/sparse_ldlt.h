@@ -3,8 +3,9 @@
 // SimplicialLDLT with its AMD ordering; from there on the rows are ordered by METIS's nested
 // dissection (Apache-2.0, Debian libmetis-dev) and factorised in that order. On a million-vertex
 // cotangent Laplacian nested dissection leaves 47M nonzeros in the factor against AMD's 72M and
-// the factorisation takes 7.4 s against 19.8 s (the ordering itself 4.5 s against 1.6 s); at 194k
-// vertices the two are even, below it AMD is faster (docs/limits.md, "Sparse factorisations").
+// the factorisation takes 7.4 s against 19.8 s (the ordering 5.1 s against 1.6 s); at 194k rows
+// AMD is still the faster (1.2 s in all against 1.5 s), and more so below (docs/limits.md,
+// "Sparse factorisations").
 #pragma once
 
 #include <Eigen/Core>

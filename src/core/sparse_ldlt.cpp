@@ -21,7 +21,7 @@ std::mutex& metis_mutex() {
 /// edge both ways), as Eigen's permutation: row i of A goes to row P.indices()[i]. False when
 /// METIS fails (then the caller orders by AMD).
 bool nested_dissection_order(const SparseMatrix& A,
-                       Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int>& P) {
+                             Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int>& P) {
   const idx_t n = static_cast<idx_t>(A.rows());
   std::vector<idx_t> xadj(static_cast<std::size_t>(n) + 1, 0);
   for (Eigen::Index j = 0; j < A.outerSize(); ++j) {

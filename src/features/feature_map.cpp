@@ -1,9 +1,9 @@
 // feature_map.cpp: the feature stage of the morph (feature_map.h): detect, match, remap, refine.
 #include "spheremorph/features/feature_map.h"
 
-#include <Eigen/Geometry>
 #include <omp.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -110,12 +110,12 @@ void detect_both(const Mesh& A, const Mesh& B, const FeatureMapOptions& options,
       std::min(A.V.rows(), B.V.rows()) >= detail::kParallelFeatureVertices &&
           omp_get_max_threads() > 1,
       [&] {
-        out.a = detect_features(A, options.features,
-                                nested_progress(options.progress, "features A"));
+        out.a =
+            detect_features(A, options.features, nested_progress(options.progress, "features A"));
       },
       [&] {
-        out.b = detect_features(B, options.features,
-                                nested_progress(options.progress, "features B"));
+        out.b =
+            detect_features(B, options.features, nested_progress(options.progress, "features B"));
       });
 }
 

@@ -1,9 +1,9 @@
 // geodesic.cpp: the heat method with both factorisations reused (geodesic.h).
 #include "spheremorph/features/geodesic.h"
 
-#include <Eigen/Geometry>
 #include <omp.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <string>

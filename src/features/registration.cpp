@@ -2,10 +2,10 @@
 // onto A (registration.h).
 #include "spheremorph/features/registration.h"
 
-#include <Eigen/Eigenvalues>
-#include <Eigen/Geometry>
 #include <omp.h>
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>

@@ -1,10 +1,10 @@
 // interpolate_arap.cpp: ArapInterpolator (interpolate_arap.h).
 #include "spheremorph/morph/interpolate_arap.h"
 
-#include <Eigen/Geometry>
-#include <Eigen/SVD>
 #include <omp.h>
 
+#include <Eigen/Geometry>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -86,9 +86,9 @@ struct Solve {
   Eigen::VectorXd weight;                 ///< per vertex, for the centroid
   Vec3 centre_a, centre_b;
   double scale = 1;
-  Vec3 global;                                                ///< log R
-  std::vector<Vec3> local;                                    ///< ω_i, branch chosen
-  std::vector<Mat3> stretch;                                  ///< S_i / s
+  Vec3 global;                ///< log R
+  std::vector<Vec3> local;    ///< ω_i, branch chosen
+  std::vector<Mat3> stretch;  ///< S_i / s
   detail::SparseLDLT solver;  ///< the Laplacian without vertex 0
   Eigen::MatrixX3d correction_a, correction_b;
 

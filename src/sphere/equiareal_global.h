@@ -43,10 +43,10 @@ namespace spheremorph::detail {
 
 struct GlobalStep {
   detail::SparseLDLT preconditioner;  ///< factored
-  bool ok = false;   ///< the factorisation succeeded
-  double alpha = 1;  ///< the step length to try first
-  int skip = 0;      ///< iterations left without a try (after a failed search)
-  int wait = 1;      ///< the skip after the next failure
+  bool ok = false;                    ///< the factorisation succeeded
+  double alpha = 1;                   ///< the step length to try first
+  int skip = 0;                       ///< iterations left without a try (after a failed search)
+  int wait = 1;                       ///< the skip after the next failure
   // Buffers, kept from one iteration to the next (allocating them each time page-faulted).
   Eigen::MatrixX3d pressure, direction, candidate;
   Eigen::MatrixX3d solved;

@@ -7,16 +7,36 @@
 namespace spheremorph::detail {
 
 std::vector<std::array<int, 2>> unique_edges(const Eigen::MatrixX3i& F) {
-  std::vector<std::array<int, 2>> edges;
-  edges.reserve(static_cast<std::size_t>(F.rows()) * 3);
+  // Bucketed by the smaller end (a counting sort), then each bucket's few larger ends sorted:
+  // the same sorted list as one sort of all 3 #F pairs, which took 10 s for a merged mesh of
+  // 28.6M faces.
+  if (F.rows() == 0) return {};
+  const int n = F.maxCoeff() + 1;
+  std::vector<std::size_t> start(static_cast<std::size_t>(n) + 1, 0);
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      ++start[static_cast<std::size_t>(std::min(F(f, k), F(f, (k + 1) % 3))) + 1];
+    }
+  }
+  for (std::size_t v = 0; v < static_cast<std::size_t>(n); ++v) start[v + 1] += start[v];
+  std::vector<int> larger(start.back());
+  std::vector<std::size_t> fill(start.begin(), start.end() - 1);
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     for (int k = 0; k < 3; ++k) {
       const int a = F(f, k), b = F(f, (k + 1) % 3);
-      edges.push_back({std::min(a, b), std::max(a, b)});
+      larger[fill[static_cast<std::size_t>(std::min(a, b))]++] = std::max(a, b);
     }
   }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  std::vector<std::array<int, 2>> edges;
+  edges.reserve(larger.size() / 2 + 1);
+  for (std::size_t v = 0; v < static_cast<std::size_t>(n); ++v) {
+    const auto first = larger.begin() + static_cast<std::ptrdiff_t>(start[v]),
+               last = larger.begin() + static_cast<std::ptrdiff_t>(start[v + 1]);
+    std::sort(first, last);
+    for (auto it = first; it != last; ++it) {
+      if (it == first || *it != *(it - 1)) edges.push_back({static_cast<int>(v), *it});
+    }
+  }
   return edges;
 }
 

@@ -110,6 +110,7 @@ TEST(SparseLDLT, OrderingsAreTheSameWhicheverThreadsRunBeside) {
   SparseLDLT alone(0);
   ASSERT_TRUE(alone.compute(A));
   const Eigen::MatrixX3d expected = alone.solve(B);
+  detail::clear_ordering_cache();  // so that the threads order A again, side by side
   Eigen::MatrixX3d X[4];
   std::vector<std::thread> threads;
   for (int k = 0; k < 4; ++k) {
@@ -121,6 +122,62 @@ TEST(SparseLDLT, OrderingsAreTheSameWhicheverThreadsRunBeside) {
   }
   for (std::thread& t : threads) t.join();
   for (int k = 0; k < 4; ++k) EXPECT_EQ((X[k] - expected).cwiseAbs().maxCoeff(), 0.0) << k;
+}
+
+TEST(SparseLDLT, ManyColumnsAndSparseColumnsAreEigensToTheLastBit) {
+  // One pass over the factor for all columns, each column with Eigen's own operations: the same
+  // bits as Eigen's column-by-column solve, for any number of columns (here 5, and a column of
+  // zeros but one, which Eigen's forward substitution skips through), on both orderings.
+  const SparseMatrix A = system_matrix(1e-3);
+  Eigen::MatrixXd B(A.rows(), 5);
+  B.leftCols(3) = right_side(A.rows());
+  B.col(3).setZero();
+  B(17, 3) = 1;
+  B.col(4) = -B.col(0);
+  const Eigen::SimplicialLDLT<SparseMatrix> eigen(A);
+  EXPECT_EQ((SparseLDLT(A).solve(B) - Eigen::MatrixXd(eigen.solve(B))).cwiseAbs().maxCoeff(), 0.0);
+  SparseLDLT nested(0);
+  ASSERT_TRUE(nested.compute(A));
+  const Eigen::MatrixXd X = nested.solve(B);
+  EXPECT_LT((A * X - B).norm() / B.norm(), 1e-12);
+  for (Eigen::Index c = 0; c < B.cols(); ++c) {
+    const Eigen::VectorXd x = nested.solve(B.col(c));
+    EXPECT_EQ((x - X.col(c)).cwiseAbs().maxCoeff(), 0.0) << "column " << c;
+  }
+}
+
+TEST(SparseLDLT, OneGraphIsOrderedOnceWhateverItsValues) {
+  // The cotangent and the uniform Laplacian of one mesh have one graph (its edges): the second
+  // finds the first's ordering in the cache, and factorises as it would with a fresh one.
+  const Mesh m = icosphere(5);
+  SparseMatrix cot = detail::cotangent_laplacian(m.V, m.F);
+  SparseMatrix uniform = detail::uniform_laplacian(m.F, m.V.rows());
+  for (Eigen::Index i = 0; i < cot.rows(); ++i) {
+    cot.coeffRef(i, i) += 1e-3;
+    uniform.coeffRef(i, i) += 1e-3;
+  }
+  const Eigen::MatrixX3d B = right_side(cot.rows());
+  detail::clear_ordering_cache();
+  const std::size_t before = detail::nested_dissection_runs();
+  SparseLDLT first(0), second(0);
+  ASSERT_TRUE(first.compute(cot));
+  EXPECT_EQ(detail::nested_dissection_runs(), before + 1);
+  ASSERT_TRUE(second.compute(uniform));
+  EXPECT_EQ(detail::nested_dissection_runs(), before + 1)
+      << "the uniform Laplacian was ordered again";
+  const Eigen::MatrixX3d cached = second.solve(B);
+  detail::clear_ordering_cache();
+  SparseLDLT fresh(0);
+  ASSERT_TRUE(fresh.compute(uniform));
+  EXPECT_EQ(detail::nested_dissection_runs(), before + 2);
+  EXPECT_EQ((fresh.solve(B) - cached).cwiseAbs().maxCoeff(), 0.0);
+  // Another graph is ordered afresh.
+  const Mesh other = icosphere(4);
+  SparseMatrix D = detail::cotangent_laplacian(other.V, other.F);
+  for (Eigen::Index i = 0; i < D.rows(); ++i) D.coeffRef(i, i) += 1e-3;
+  SparseLDLT third(0);
+  ASSERT_TRUE(third.compute(D));
+  EXPECT_EQ(detail::nested_dissection_runs(), before + 3);
 }
 
 }  // namespace

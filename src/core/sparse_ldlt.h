@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/SparseCholesky>
+#include <limits>
 
 #include "core/laplacian.h"
 
@@ -17,6 +18,11 @@ namespace spheremorph::detail {
 
 /// From this many rows on, the ordering is nested dissection.
 inline constexpr Eigen::Index kNestedDissectionRows = 300000;
+
+/// How many nested-dissection orderings have been computed in this process (not found in the cache
+/// of the last few graphs ordered; sparse_ldlt.cpp), and the cache emptied: for the tests.
+std::size_t nested_dissection_runs();
+void clear_ordering_cache();
 
 /// LDLᵀ of a symmetric positive definite matrix, of which only the lower triangle is read (as
 /// Eigen's SimplicialLDLT). Deterministic: the same matrix gives the same factor, whatever the
@@ -45,18 +51,37 @@ class SparseLDLT {
   /// Whether the ordering is nested dissection (A had that many rows or more).
   bool nested_dissection() const { return nested_; }
 
-  /// The solution X of A X = B, column by column.
+  /// The solution X of A X = B. Every column gets exactly the arithmetic of Eigen's
+  /// SimplicialLDLT::solve, to the last bit, but all columns are carried through one pass over
+  /// the factor: the solves are bound by reading the factor (at a million rows 47M nonzeros,
+  /// about 560 MB a triangle), and Eigen reads it once per column.
   template <class Rhs>
   Eigen::Matrix<double, Eigen::Dynamic, Rhs::ColsAtCompileTime> solve(
       const Eigen::MatrixBase<Rhs>& B) const {
-    using Result = Eigen::Matrix<double, Eigen::Dynamic, Rhs::ColsAtCompileTime>;
-    if (!nested_) return Result(amd_.solve(B));
-    const Result PB = order_ * B;
-    return order_.transpose() * Result(natural_.solve(PB));
+    constexpr int kCols = Rhs::ColsAtCompileTime;
+    using Result = Eigen::Matrix<double, Eigen::Dynamic, kCols>;
+    using Rows = Eigen::Matrix<double, Eigen::Dynamic, kCols,
+                               kCols == 1 ? Eigen::ColMajor : Eigen::RowMajor>;
+    const auto& P = nested_ ? order_ : amd_.permutationP();
+    Rows Y;
+    if (P.size() > 0) {
+      Y = P * B;
+    } else {
+      Y = B;
+    }
+    if (info() != Eigen::Success) {
+      Y.setConstant(std::numeric_limits<double>::quiet_NaN());
+    } else {
+      solve_in_order(Y.data(), Y.cols());
+    }
+    if (P.size() > 0) return Result(P.transpose() * Y);
+    return Result(Y);
   }
 
  private:
   void analyze_ordered(const SparseMatrix& A);
+  /// L D Lᵀ Y = (the ordered right side), in place: `Y` holds `cols` values per row, row after row.
+  void solve_in_order(double* Y, Eigen::Index cols) const;
 
   Eigen::Index nested_from_rows_ = kNestedDissectionRows;
   bool nested_ = false;

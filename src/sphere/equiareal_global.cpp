@@ -123,10 +123,8 @@ bool take_global_step(const EquiarealProblem& pr, const Eigen::MatrixX3i& F, Eig
     if (!g.allFinite()) g.setZero();
     G.row(v) = g.transpose();
   }
-  step.solved.resize(n, 3);
-  // The three coordinates' solves are independent: one per thread (the same bits either way).
-#pragma omp parallel for schedule(static) if (n >= 4096)
-  for (int k = 0; k < 3; ++k) step.solved.col(k) = step.preconditioner.solve(G.col(k));
+  // The three coordinates in one pass over the factor (the same bits as one solve each).
+  step.solved = step.preconditioner.solve(G);
   Eigen::MatrixX3d& D = step.direction;
   D.resize(n, 3);
 #pragma omp parallel for schedule(static) if (n >= 8192)

@@ -1,13 +1,16 @@
 // The one sparse LDLᵀ of the library (core/sparse_ldlt): Eigen's AMD below its threshold, to the
-// last bit; METIS's nested dissection from there on, solving the same systems.
+// last bit; METIS's nested dissection and the supernodal factor (core/supernodal_llt) from there
+// on, solving the same systems.
 #include "core/sparse_ldlt.h"
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <random>
 #include <thread>
 
 #include "core/laplacian.h"
+#include "core/supernodal_llt.h"
 #include "helpers.h"
 
 namespace spheremorph {
@@ -63,9 +66,10 @@ TEST(SparseLDLT, NestedDissectionSolvesTheSameSystems) {
               residual, relative_residual(A, Y, B), (X - Y).norm() / Y.norm());
   EXPECT_LT(residual, 1e-12);
   EXPECT_LT((X - Y).norm() / Y.norm(), 1e-10);
-  // A vector right side too.
+  // A vector right side too (the dense kernels of the supernodes block one column and three
+  // differently: the same solution to rounding).
   const Eigen::VectorXd x = nested.solve(B.col(1));
-  EXPECT_EQ((x - X.col(1)).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_LT((x - X.col(1)).norm() / X.col(1).norm(), 1e-13);
 }
 
 TEST(SparseLDLT, ReadsOnlyTheLowerTriangle) {
@@ -142,8 +146,51 @@ TEST(SparseLDLT, ManyColumnsAndSparseColumnsAreEigensToTheLastBit) {
   EXPECT_LT((A * X - B).norm() / B.norm(), 1e-12);
   for (Eigen::Index c = 0; c < B.cols(); ++c) {
     const Eigen::VectorXd x = nested.solve(B.col(c));
-    EXPECT_EQ((x - X.col(c)).cwiseAbs().maxCoeff(), 0.0) << "column " << c;
+    EXPECT_LT((x - X.col(c)).norm(), 1e-13 * X.col(c).norm()) << "column " << c;
   }
+}
+
+TEST(SparseLDLT, TheSupernodalFactorIsTheSameOnOneThreadAndOnTwo) {
+  // Above the threshold the factor is supernodal (Eigen's dense kernels on its blocks), and the
+  // command's results must not depend on the threads it is given.
+  const SparseMatrix A = system_matrix(1e-3);
+  const Eigen::MatrixX3d B = right_side(A.rows());
+  const int threads = omp_get_max_threads();
+  Eigen::MatrixX3d X[2];
+  for (int k = 0; k < 2; ++k) {
+    omp_set_num_threads(k + 1);
+    SparseLDLT solver(0);
+    ASSERT_TRUE(solver.compute(A));
+    X[k] = solver.solve(B);
+  }
+  omp_set_num_threads(threads);
+  EXPECT_EQ((X[0] - X[1]).cwiseAbs().maxCoeff(), 0.0);
+}
+
+TEST(SparseLDLT, TheSupernodalFactorRefusesAMatrixThatIsNotPositiveDefinite) {
+  SparseMatrix A = system_matrix(1e-3);
+  A.coeffRef(A.rows() / 2, A.rows() / 2) = -1;
+  SparseLDLT solver(0);
+  EXPECT_FALSE(solver.compute(A));
+  EXPECT_NE(solver.info(), Eigen::Success);
+}
+
+TEST(SparseLDLT, TheSupernodalFactorHasTheFillOfTheEliminationTree) {
+  // Its nonzeros are those of the simplicial factor in the same order (the diagonal counted):
+  // the supernodes and their structures lose no entry and add none.
+  const SparseMatrix A = system_matrix(1e-3);
+  detail::SupernodalLLT supernodal;
+  supernodal.analyze(A);
+  Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::NaturalOrdering<int>> simplicial(A);
+  EXPECT_EQ(supernodal.factor_nonzeros(),
+            simplicial.matrixL().nestedExpression().nonZeros() + A.rows());
+  EXPECT_LT(supernodal.supernodes(), A.rows());
+  ASSERT_TRUE(supernodal.factorize(A));
+  Eigen::MatrixX3d X = right_side(A.rows());
+  const Eigen::MatrixX3d B = X;
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> Y = X;
+  supernodal.solve_in_place(Y.data(), 3);
+  EXPECT_LT(relative_residual(A, Y, B), 1e-12);
 }
 
 TEST(SparseLDLT, OneGraphIsOrderedOnceWhateverItsValues) {

@@ -171,9 +171,7 @@ void clear_ordering_cache() {
   cache.entries.clear();
 }
 
-void SparseLDLT::analyze_ordered(const SparseMatrix& A) {
-  natural_.analyzePattern(ordered(A, order_));
-}
+void SparseLDLT::analyze_ordered(const SparseMatrix& A) { supernodal_.analyze(ordered(A, order_)); }
 
 void SparseLDLT::analyze(const SparseMatrix& A) {
   nonzeros_ = A.nonZeros();
@@ -241,9 +239,12 @@ void solve_rows(const SparseMatrix& L, const Eigen::VectorXd& D, double* Y, Eige
 }  // namespace
 
 void SparseLDLT::solve_in_order(double* Y, Eigen::Index cols) const {
-  const SparseMatrix& L =
-      nested_ ? natural_.matrixL().nestedExpression() : amd_.matrixL().nestedExpression();
-  const Eigen::VectorXd& D = nested_ ? natural_.vectorD() : amd_.vectorD();
+  if (nested_) {
+    supernodal_.solve_in_place(Y, cols);
+    return;
+  }
+  const SparseMatrix& L = amd_.matrixL().nestedExpression();
+  const Eigen::VectorXd& D = amd_.vectorD();
   if (L.nonZeros() == 0 && D.size() == 0) return;
   switch (cols) {
     case 1:
@@ -265,8 +266,7 @@ bool SparseLDLT::factorize(const SparseMatrix& A) {
     amd_.factorize(A);
     return amd_.info() == Eigen::Success;
   }
-  natural_.factorize(ordered(A, order_));
-  return natural_.info() == Eigen::Success;
+  return supernodal_.factorize(ordered(A, order_));
 }
 
 }  // namespace spheremorph::detail

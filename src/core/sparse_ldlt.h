@@ -1,11 +1,12 @@
-// sparse_ldlt.h: the sparse LDLᵀ factorisation every stage solves its Laplace systems with, with
-// the fill-reducing ordering chosen by size. Below kNestedDissectionRows rows it is exactly Eigen's
-// SimplicialLDLT with its AMD ordering; from there on the rows are ordered by METIS's nested
-// dissection (Apache-2.0, Debian libmetis-dev) and factorised in that order. On a million-vertex
-// cotangent Laplacian nested dissection leaves 47M nonzeros in the factor against AMD's 72M and
-// the factorisation takes 7.4 s against 19.8 s (the ordering 5.1 s against 1.6 s); at 194k rows
-// AMD is still the faster (1.2 s in all against 1.5 s), and more so below (docs/limits.md,
-// "Sparse factorisations").
+// sparse_ldlt.h: the sparse factorisation every stage solves its Laplace systems with, with the
+// fill-reducing ordering and the factor chosen by size. Below kNestedDissectionRows rows it is
+// exactly Eigen's SimplicialLDLT with its AMD ordering; from there on the rows are ordered by
+// METIS's nested dissection (Apache-2.0, Debian libmetis-dev) and factorised in that order by our
+// supernodal Cholesky (core/supernodal_llt.h). On a million-vertex cotangent Laplacian nested
+// dissection leaves 47M nonzeros in the factor against AMD's 72M, and the supernodal factor takes
+// 2.2 s against the simplicial AMD factor's 20.9 s (the ordering 5.3 s against 1.6 s, and found
+// once per graph: the orderings of the last few graphs are kept). Docs/limits.md, "Sparse
+// factorisations", has the table.
 #pragma once
 
 #include <Eigen/Core>
@@ -13,6 +14,7 @@
 #include <limits>
 
 #include "core/laplacian.h"
+#include "core/supernodal_llt.h"
 
 namespace spheremorph::detail {
 
@@ -24,9 +26,9 @@ inline constexpr Eigen::Index kNestedDissectionRows = 300000;
 std::size_t nested_dissection_runs();
 void clear_ordering_cache();
 
-/// LDLᵀ of a symmetric positive definite matrix, of which only the lower triangle is read (as
-/// Eigen's SimplicialLDLT). Deterministic: the same matrix gives the same factor, whatever the
-/// threads.
+/// LDLᵀ (below the threshold) or LLᵀ (from it on) of a symmetric positive definite matrix, of
+/// which only the lower triangle is read (as Eigen's SimplicialLDLT). Deterministic: the same
+/// matrix gives the same factor, whatever the threads.
 class SparseLDLT {
  public:
   /// Ordered by nested dissection from `nested_from_rows` rows on (the tests lower it).
@@ -47,14 +49,17 @@ class SparseLDLT {
     analyze(A);
     return factorize(A);
   }
-  Eigen::ComputationInfo info() const { return nested_ ? natural_.info() : amd_.info(); }
+  Eigen::ComputationInfo info() const {
+    if (!nested_) return amd_.info();
+    return supernodal_.ok() ? Eigen::Success : Eigen::NumericalIssue;
+  }
   /// Whether the ordering is nested dissection (A had that many rows or more).
   bool nested_dissection() const { return nested_; }
 
-  /// The solution X of A X = B. Every column gets exactly the arithmetic of Eigen's
-  /// SimplicialLDLT::solve, to the last bit, but all columns are carried through one pass over
-  /// the factor: the solves are bound by reading the factor (at a million rows 47M nonzeros,
-  /// about 560 MB a triangle), and Eigen reads it once per column.
+  /// The solution X of A X = B, all columns in one pass over the factor (the solves are bound by
+  /// reading it; Eigen reads it once per column). Below the threshold every column gets exactly
+  /// the arithmetic of Eigen's SimplicialLDLT::solve, to the last bit; from it on the supernodes'
+  /// dense kernels carry the columns together (one column and three agree to rounding).
   template <class Rhs>
   Eigen::Matrix<double, Eigen::Dynamic, Rhs::ColsAtCompileTime> solve(
       const Eigen::MatrixBase<Rhs>& B) const {
@@ -89,7 +94,7 @@ class SparseLDLT {
   Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>> amd_;
   /// Row i of A is row order_.indices()[i] of the matrix factorised.
   Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> order_;
-  Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::NaturalOrdering<int>> natural_;
+  SupernodalLLT supernodal_;
 };
 
 }  // namespace spheremorph::detail

@@ -8,20 +8,19 @@
 //     libraries, about 6 MB, count too, which weighs on the smallest pair);
 //   - on the 1M + 1M pair (armadillo subdivided 3 times, 933k vertices, and fish 5 times, 967k):
 //     each sphere map <= 120 s (issue 10), the overlay <= 30 s (as bench_overlay's 1M + 1M row),
-//     and the concavity intensity (hull + distances, `spheremorph features`) <= 0.5 s at 1M
-//     vertices (issue 11), measured on the armadillo's side.
+//     the feature stage (`--features auto`, the default) <= 1 s per 10k vertices of the larger
+//     mesh (issue 11's 1 s for a 10k-vertex mesh, scaled: 96.6 s here), and the concavity
+//     intensity (hull + distances, `spheremorph features`) <= 0.5 s at 1M vertices (issue 11),
+//     measured on the armadillo's side.
 // The large meshes are written once as binary PLY under the system temp folder.
-// Measured 2026-12-23 on the project's 2-core machine: with --features auto the 1M + 1M row had
-// not finished after 25 minutes, in the feature stage's refinement (bend_onto factorised the
-// Laplacian of the million-vertex mesh for every round). On 2026-12-24, with one factorisation
-// per stiffness and k-d trees, it reached the remap after 524 s and was stopped in it (3.7 s per
-// sweep; docs/limits.md): issue 11's speed work. `--features off` gives the row's map, overlay
-// and memory figures.
+// The history of the 1M + 1M row is in docs/limits.md: with --features auto it did not finish in
+// 25 minutes on 2026-12-23, and took 1148 s on 2026-12-24, 244 s on 2026-12-25.
 //
 // usage: bench_morph [--quick] [--features auto|paper|off]
 //   --quick      without the 1M + 1M pair (minutes less)
 //   --features   the feature stage of every row (default: off for the memory rows, auto for the
 //                1M + 1M pair, the command's default)
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -181,17 +180,27 @@ int main(int argc, char** argv) {
     const double map_a = seconds_of(million_report, "map_a");
     const double map_b = seconds_of(million_report, "map_b");
     const double overlay = seconds_of(million_report, "overlay");
+    const double stage = seconds_of(million_report, "features");
+    const double larger = std::max(million_report.at("vertices_a").get<double>(),
+                                   million_report.at("vertices_b").get<double>());
+    const double stage_target = larger / 1e4;  // issue 11: 1 s for a 10k-vertex mesh
+    const std::string stage_mode = million_report.at("features").get<std::string>();
     const bool maps_ok = map_a >= 0 && map_a <= 120 && map_b >= 0 && map_b <= 120;
     const bool overlay_ok = overlay >= 0 && overlay <= 30;
+    const bool stage_ok = stage >= 0 && stage <= stage_target && stage_mode == "auto";
     const bool concavity_ok = concavity >= 0 && concavity <= 0.5;
-    failures += (maps_ok ? 0 : 1) + (overlay_ok ? 0 : 1) + (concavity_ok ? 0 : 1);
+    failures +=
+        (maps_ok ? 0 : 1) + (overlay_ok ? 0 : 1) + (stage_ok ? 0 : 1) + (concavity_ok ? 0 : 1);
     std::printf(
         "\n1M + 1M (%s + %s):\n\n| target | measured | verdict |\n|---|---|---|\n"
         "| each sphere map <= 120 s (issue 10) | %s s, %s s | %s |\n"
         "| overlay <= 30 s | %s s | %s |\n"
+        "| feature stage (--features auto) <= 1 s per 10k vertices of the larger mesh (issue 11): "
+        "%.1f s | %s s (--features %s) | %s |\n"
         "| concavity intensity at 1M <= 0.5 s (issue 11; hull + distances, %s) | %s s | %s |\n",
         label(p.a).c_str(), label(p.b).c_str(), cell(map_a).c_str(), cell(map_b).c_str(),
-        verdict(maps_ok), cell(overlay).c_str(), verdict(overlay_ok), label(p.a).c_str(),
+        verdict(maps_ok), cell(overlay).c_str(), verdict(overlay_ok), stage_target,
+        cell(stage).c_str(), stage_mode.c_str(), verdict(stage_ok), label(p.a).c_str(),
         cell(concavity).c_str(), verdict(concavity_ok));
   }
   std::printf("\n%s\n", failures == 0 ? "all targets met" : "some targets missed (FAIL above)");

@@ -463,14 +463,14 @@ int run_morph(const MorphArgs& args, const ReadOptions& read, const Log& log) {
         glb.inbetweens.empty() ? 0.0 : seconds_since(t_frames) / glb.inbetweens.size();
     report.interpolation =
         interpolation_json(args, *interpolator, merged, seconds_setup, seconds_frame);
-    const std::string glb_bytes = encode_morph_glb(merged_written, glb);
+    const GlbBytes glb_bytes = encode_morph_glb(merged_written, glb);
     commit_outputs();  // writing begins: a --timeout no longer ends the run
     if (args.frames > 0) {
       report.frames =
           stage_frames_obj(out, args.frames_dir, std::filesystem::path(args.output).stem().string(),
                            merged_written, written, args.frames);
     }
-    out.stage(args.output, glb_bytes);
+    out.stage(args.output, glb_bytes.pieces());
     report.written = true;
     report.sec.export_ = seconds_since(t0);
     report.sec.total = seconds_since(t_start);

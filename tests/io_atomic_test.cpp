@@ -11,6 +11,7 @@
 #include <cstring>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "helpers.h"
@@ -58,6 +59,21 @@ TEST(WriteFileAtomically, CreatesTheFileWithTheBytes) {
   write_file_atomically((dir / "x.bin").string(), bytes);
   EXPECT_EQ(read_file((dir / "x.bin").string()), bytes);
   EXPECT_EQ(names_in(dir), std::vector<std::string>{"x.bin"});
+}
+
+TEST(WriteFileAtomically, WritesPiecesOneAfterAnother) {
+  const fs::path dir = fresh_dir("pieces");
+  const std::string first("glTF\0", 5), big(100000, 'x');
+  write_file_atomically((dir / "x.glb").string(),
+                        std::vector<std::string_view>{first, "", big, "!"});
+  EXPECT_EQ(read_file((dir / "x.glb").string()), first + big + "!");
+  EXPECT_EQ(names_in(dir), std::vector<std::string>{"x.glb"});
+  // A failure leaves nothing, as for one piece.
+  expect_error(ErrorCode::Io, [&] {
+    write_file_atomically((dir / "missing" / "x.glb").string(),
+                          std::vector<std::string_view>{first, big});
+  });
+  EXPECT_EQ(names_in(dir), std::vector<std::string>{"x.glb"});
 }
 
 TEST(WriteFileAtomically, ReplacesAnExistingFile) {

@@ -6,6 +6,7 @@
 #include <tiny_gltf.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <functional>
@@ -107,7 +108,7 @@ TEST(MorphGlb, RoundTripGivesBackFacesAndBothSurfaces) {
 
 TEST(MorphGlb, ViewerSumOfBaseAndDeltaIsFloatOfB) {
   const MergedMesh m = sphere_morph(3);
-  const tinygltf::Model model = load_model(encode_morph_glb(m));
+  const tinygltf::Model model = load_model(encode_morph_glb(m).joined());
   ASSERT_EQ(model.meshes.size(), 1u);
   const tinygltf::Primitive& prim = model.meshes[0].primitives.at(0);
   const std::vector<float> base = floats_of(model, prim.attributes.at("POSITION"));
@@ -143,7 +144,7 @@ TEST(MorphGlb, ViewerSumOfBaseAndDeltaIsFloatOfB) {
 
 TEST(MorphGlb, NormalsAreUnitAndFollowTheSurface) {
   const MergedMesh m = sphere_morph(3);
-  const tinygltf::Model model = load_model(encode_morph_glb(m));
+  const tinygltf::Model model = load_model(encode_morph_glb(m).joined());
   const tinygltf::Primitive& prim = model.meshes.at(0).primitives.at(0);
   const std::vector<float> n = floats_of(model, prim.attributes.at("NORMAL"));
   const std::vector<float> dn = floats_of(model, prim.targets.at(0).at("NORMAL"));
@@ -174,7 +175,7 @@ TEST(MorphGlb, NormalsAreUnitAndFollowTheSurface) {
 TEST(MorphGlb, ZeroAreaVertexGetsTheCentroidDirection) {
   int v0 = -1;
   const MergedMesh m = collapsed_morph(&v0);
-  const tinygltf::Model model = load_model(encode_morph_glb(m));
+  const tinygltf::Model model = load_model(encode_morph_glb(m).joined());
   const std::vector<float> n =
       floats_of(model, model.meshes.at(0).primitives.at(0).attributes.at("NORMAL"));
   const Eigen::Vector3d got(n[3 * v0], n[3 * v0 + 1], n[3 * v0 + 2]);
@@ -191,7 +192,7 @@ TEST(MorphGlb, AnimationPlaysZeroOneZeroOnTheNode) {
   MorphGlbOptions options;
   options.seconds = 3.0;
   options.mesh_name = "spheres";
-  const tinygltf::Model model = load_model(encode_morph_glb(m, options));
+  const tinygltf::Model model = load_model(encode_morph_glb(m, options).joined());
   ASSERT_EQ(model.meshes.size(), 1u);
   const tinygltf::Mesh& mesh = model.meshes[0];
   EXPECT_EQ(mesh.name, "spheres");
@@ -230,8 +231,8 @@ TEST(MorphGlb, AnimationPlaysZeroOneZeroOnTheNode) {
 
 TEST(MorphGlb, BytesAreDeterministicAndTheFileHoldsThem) {
   const MergedMesh m = sphere_morph(3);
-  const std::string first = encode_morph_glb(m);
-  const std::string second = encode_morph_glb(sphere_morph(3));
+  const std::string first = encode_morph_glb(m).joined();
+  const std::string second = encode_morph_glb(sphere_morph(3)).joined();
   EXPECT_EQ(first, second);
   const std::string path = (temp_dir() / "deterministic.glb").string();
   write_morph_glb(path, m);
@@ -327,7 +328,7 @@ TEST(MorphGlb, ViewerAttributesRoundTripAndStayOptional) {
   EXPECT_EQ(c.region_b, o.region_b);
   // The base and the target are those of the plain file.
   const MorphGlbContents plain =
-      read_morph_glb(write_temp("viewer_plain.glb", encode_morph_glb(m)));
+      read_morph_glb(write_temp("viewer_plain.glb", encode_morph_glb(m).joined()));
   EXPECT_EQ(plain.sphere.rows(), 0);
   EXPECT_TRUE(plain.region_a.empty() && plain.region_b.empty());
   EXPECT_EQ(plain.base, c.base);
@@ -371,7 +372,7 @@ TEST(MorphGlb, InbetweenShapesBecomeTargetsPlayedInOrderAndBack) {
   const MergedMesh m = sphere_morph(1);
   MorphGlbOptions options = inbetween_options(m, 4);
   options.seconds = 4.0;
-  const std::string bytes = encode_morph_glb(m, options);
+  const std::string bytes = encode_morph_glb(m, options).joined();
   const tinygltf::Model model = load_model(bytes);
   const tinygltf::Mesh& mesh = model.meshes.at(0);
   ASSERT_EQ(mesh.primitives.at(0).targets.size(), 4u);  // three in-betweens and B
@@ -440,13 +441,35 @@ TEST(MorphGlb, InbetweenShapesBecomeTargetsPlayedInOrderAndBack) {
             ErrorCode::InvalidArgument);
 }
 
+TEST(MorphGlb, ThePiecesAreTheFileAndItsDataIsNotCopied) {
+  const MergedMesh m = sphere_morph(2);
+  const GlbBytes bytes = encode_morph_glb(m);
+  // The head ends with the BIN chunk's header: its length field is the data's padded length, and
+  // the file's length field is the length of the three pieces.
+  ASSERT_GE(bytes.head.size(), 28u);
+  EXPECT_EQ(bytes.head.size() % 4, 0u);
+  const auto u32_at = [&](std::size_t at) {
+    std::uint32_t x = 0;
+    for (int k = 3; k >= 0; --k) x = x << 8 | static_cast<unsigned char>(bytes.head[at + k]);
+    return x;
+  };
+  EXPECT_EQ(u32_at(8), bytes.size());
+  EXPECT_EQ(u32_at(bytes.head.size() - 8), bytes.bin.size() + bytes.tail.size());
+  EXPECT_EQ(u32_at(bytes.head.size() - 4), 0x004E4942u);
+  EXPECT_EQ((bytes.bin.size() + bytes.tail.size()) % 4, 0u);
+  const std::string path = (temp_dir() / "pieces.glb").string();
+  write_morph_glb(path, m);
+  EXPECT_EQ(read_file(path), bytes.joined());
+  EXPECT_EQ(read_morph_glb(path).F, m.F);
+}
+
 TEST(MorphGlb, ReadingRefusesWhatIsNotAMorph) {
   EXPECT_EQ(test::thrown_error([] { read_morph_glb((temp_dir() / "absent.glb").string()); }).code(),
             ErrorCode::Io);
   const std::string plain = (temp_dir() / "plain.glb").string();
   write_mesh(plain, icosphere(1));  // a GLB without a morph target
   EXPECT_EQ(test::thrown_error([&] { read_morph_glb(plain); }).code(), ErrorCode::BadHeader);
-  const std::string bytes = encode_morph_glb(sphere_morph(1));
+  const std::string bytes = encode_morph_glb(sphere_morph(1)).joined();
   const std::string cut = write_temp("cut.glb", bytes.substr(0, bytes.size() / 2));
   EXPECT_EQ(test::thrown_error([&] { read_morph_glb(cut); }).code(), ErrorCode::Truncated);
 }

@@ -109,7 +109,7 @@ TEST(MorphPairs, EveryOrderedPairMergesChecksAndValidates) {
 
       std::string bytes;
       try {
-        bytes = encode_morph_glb(m);
+        bytes = encode_morph_glb(m).joined();
       } catch (const Error& e) {
         ADD_FAILURE() << e.what();
         continue;

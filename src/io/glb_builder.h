@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "spheremorph/core/mesh.h"
+#include "spheremorph/io/glb_bytes.h"
 
 namespace spheremorph::detail {
 
@@ -40,9 +41,9 @@ std::vector<float> vertex_normals(const Mesh& mesh);
 int add_mesh_node(tinygltf::Model& model, int position, int normal, int indices);
 
 /// Serialises a model as GLB (buffer 0 becomes the BIN chunk; its bytes are moved out of the
-/// model, not copied, and only once into the file).
+/// model, never copied).
 /// \throw Error(InvalidArgument) when the result would exceed the 4 GiB a GLB can hold.
 /// \throw Error(Internal) when a buffer other than 0 has data or tinygltf cannot serialise it.
-std::string serialize_glb(tinygltf::Model&& model);
+GlbBytes serialize_glb(tinygltf::Model&& model);
 
 }  // namespace spheremorph::detail

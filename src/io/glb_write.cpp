@@ -149,17 +149,19 @@ std::uint32_t get_u32(const std::string& in, std::size_t at) {
 
 /// Serialises a model as GLB (buffer 0 becomes the BIN chunk).
 /// tinygltf writes the JSON of the model with buffer 0 emptied, and the container (a 12-byte
-/// header, the JSON chunk, the BIN chunk) is put together here around the buffer's own bytes:
-/// tinygltf would copy them into a chunk of its own and then into its stream, three copies of
-/// the file at once, which set the peak memory of a whole morph.
+/// header, the JSON chunk, the BIN chunk) is put together here around the buffer's own bytes,
+/// which are moved, never copied: tinygltf would copy them into a chunk of its own and then into
+/// its stream, and joining them into one string would copy them once more, each a whole file
+/// at once, which set the peak memory of a whole morph.
 /// \throw Error(InvalidArgument) when the result would exceed the 4 GiB a GLB can hold.
-std::string serialize_glb(tinygltf::Model&& model) {
-  std::vector<unsigned char> bin;
-  if (!model.buffers.empty()) bin = std::move(model.buffers[0].data);
+GlbBytes serialize_glb(tinygltf::Model&& model) {
+  GlbBytes out;
+  if (!model.buffers.empty()) out.bin = std::move(model.buffers[0].data);
   for (std::size_t b = 1; b < model.buffers.size(); ++b) {
     if (!model.buffers[b].data.empty())
       throw Error(ErrorCode::Internal, "GLB: only buffer 0 can be stored in a GLB");
   }
+  const std::vector<unsigned char>& bin = out.bin;
   if (bin.size() > (std::uint64_t{1} << 32) - (std::uint64_t{1} << 20)) {
     throw Error(ErrorCode::InvalidArgument,
                 "cannot write GLB: " + std::to_string(bin.size()) + " bytes of data, over 4 GiB");
@@ -182,20 +184,19 @@ std::string serialize_glb(tinygltf::Model&& model) {
   text.append((4 - text.size() % 4) % 4, ' ');
   const std::size_t bin_padded = (bin.size() + 3) / 4 * 4;
 
-  std::string out;
-  out.reserve(12 + 8 + text.size() + 8 + bin_padded);
-  out.append("glTF");
-  put_u32(out, 2);
-  put_u32(out,
+  std::string& head = out.head;
+  head.reserve(12 + 8 + text.size() + 8);
+  head.append("glTF");
+  put_u32(head, 2);
+  put_u32(head,
           static_cast<std::uint32_t>(12 + 8 + text.size() + (bin.empty() ? 0 : 8 + bin_padded)));
-  put_u32(out, static_cast<std::uint32_t>(text.size()));
-  put_u32(out, 0x4E4F534Au);  // "JSON"
-  out.append(text);
+  put_u32(head, static_cast<std::uint32_t>(text.size()));
+  put_u32(head, 0x4E4F534Au);  // "JSON"
+  head.append(text);
   if (!bin.empty()) {
-    put_u32(out, static_cast<std::uint32_t>(bin_padded));
-    put_u32(out, 0x004E4942u);  // "BIN\0"
-    out.append(reinterpret_cast<const char*>(bin.data()), bin.size());
-    out.append(bin_padded - bin.size(), '\0');
+    put_u32(head, static_cast<std::uint32_t>(bin_padded));
+    put_u32(head, 0x004E4942u);  // "BIN\0"
+    out.tail.assign(bin_padded - bin.size(), '\0');
   }
   return out;
 }
@@ -214,7 +215,7 @@ std::string encode_glb(const Mesh& mesh) {
   // NORMAL needs no min/max; they are harmless and keep the block reusable as it is.
   const int indices = add_index_accessor(model, mesh.F);
   add_mesh_node(model, position, normal, indices);
-  return serialize_glb(std::move(model));
+  return serialize_glb(std::move(model)).joined();
 }
 
 }  // namespace spheremorph::detail

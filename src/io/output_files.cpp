@@ -142,6 +142,10 @@ void StagedOutputs::create_folder(const std::string& dir) {
 }
 
 void StagedOutputs::stage(const std::string& path, std::string_view bytes) {
+  stage(path, std::vector<std::string_view>{bytes});
+}
+
+void StagedOutputs::stage(const std::string& path, const std::vector<std::string_view>& pieces) {
   File file{path, write_target(path), ""};
   const int fd = create_temp_beside(fs::path(file.target), file.tmp);
   if (fd < 0) {
@@ -151,16 +155,18 @@ void StagedOutputs::stage(const std::string& path, std::string_view bytes) {
     ::unlink(file.tmp.c_str());
     fail_io(path, std::string(what) + ": " + std::strerror(err));
   };
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t w = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (w < 0) {
-      if (errno == EINTR) continue;
-      const int err = errno;
-      ::close(fd);
-      fail("write failed", err);
+  for (const std::string_view bytes : pieces) {
+    std::size_t done = 0;
+    while (done < bytes.size()) {
+      const ssize_t w = ::write(fd, bytes.data() + done, bytes.size() - done);
+      if (w < 0) {
+        if (errno == EINTR) continue;
+        const int err = errno;
+        ::close(fd);
+        fail("write failed", err);
+      }
+      done += static_cast<std::size_t>(w);
     }
-    done += static_cast<std::size_t>(w);
   }
   if (::close(fd) != 0) fail("close failed", errno);
   files_.push_back(std::move(file));
@@ -227,8 +233,12 @@ std::vector<std::string> StagedOutputs::paths() const {
 }
 
 void write_file_atomically(const std::string& path, std::string_view bytes) {
+  write_file_atomically(path, std::vector<std::string_view>{bytes});
+}
+
+void write_file_atomically(const std::string& path, const std::vector<std::string_view>& pieces) {
   StagedOutputs out;
-  out.stage(path, bytes);
+  out.stage(path, pieces);
   out.commit();
 }
 

@@ -384,7 +384,7 @@ Eigen::MatrixX3i read_triangles(const tinygltf::Model& model, int index, Eigen::
 
 }  // namespace
 
-std::string encode_morph_glb(const MergedMesh& merged, const MorphGlbOptions& options) {
+GlbBytes encode_morph_glb(const MergedMesh& merged, const MorphGlbOptions& options) {
   check_merged(merged);
   check_extras(merged, options);
   std::vector<double> shape_times = {0.0};
@@ -480,7 +480,7 @@ std::string encode_morph_glb(const MergedMesh& merged, const MorphGlbOptions& op
 
 void write_morph_glb(const std::string& path, const MergedMesh& merged,
                      const MorphGlbOptions& options) {
-  write_file_atomically(path, encode_morph_glb(merged, options));
+  write_file_atomically(path, encode_morph_glb(merged, options).pieces());
 }
 
 MorphGlbContents read_morph_glb(const std::string& path) {

@@ -127,6 +127,8 @@ std::uint64_t obj_bytes_bound(std::int64_t vertices, std::int64_t faces);
 /// (output_files.h).
 /// \throw Error(Io) naming the path; the temporary file is removed on failure.
 void write_file_atomically(const std::string& path, std::string_view bytes);
+/// The same for a file given in consecutive pieces (GlbBytes::pieces), written one after another.
+void write_file_atomically(const std::string& path, const std::vector<std::string_view>& pieces);
 
 /// Reads a whole file. What is not a regular file (a folder, a FIFO, a device, a socket) is
 /// refused without opening it for a blocking read.

@@ -55,6 +55,9 @@ class StagedOutputs {
   /// \throw Error(Io) naming `path` when the file cannot be created or written (the temporary
   ///        is removed).
   void stage(const std::string& path, std::string_view bytes);
+  /// The same for a file given in consecutive pieces, written one after another (a large file
+  /// need not be joined in memory first).
+  void stage(const std::string& path, const std::vector<std::string_view>& pieces);
 
   /// Renames every staged file into place, in the order staged. Before the renames every file
   /// it replaces is kept under a temporary hard link, so that when a rename fails the files

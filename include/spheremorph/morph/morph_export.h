@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "spheremorph/io/glb_bytes.h"
 #include "spheremorph/morph/interpolate.h"
 #include "spheremorph/overlay/merged_mesh.h"
 
@@ -63,9 +64,9 @@ std::vector<std::int32_t> merged_vertex_regions(const std::vector<std::int32_t>&
 ///        with options.sphere, S of other rows or not finite; a region list neither empty nor
 ///        of #V ids in 0 .. 2^24.
 /// \throw Error(Internal) when tinygltf cannot serialise the model.
-/// The bytes of the file (a string, as encode_mesh gives: no copy of the file is made on the way
-/// out).
-std::string encode_morph_glb(const MergedMesh& merged, const MorphGlbOptions& options = {});
+/// The bytes of the file in its pieces (the data is never copied on the way out: write them with
+/// StagedOutputs::stage(path, bytes.pieces()); GlbBytes::joined gives one string).
+GlbBytes encode_morph_glb(const MergedMesh& merged, const MorphGlbOptions& options = {});
 /// Writes encode_morph_glb to `path` atomically.
 /// \throw Error(InvalidArgument) or Error(Internal) as encode_morph_glb.
 /// \throw Error(Io) when writing fails.

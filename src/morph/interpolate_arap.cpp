@@ -89,7 +89,7 @@ struct Solve {
   Vec3 global;                ///< log R
   std::vector<Vec3> local;    ///< ω_i, branch chosen
   std::vector<Mat3> stretch;  ///< S_i / s
-  detail::SparseLDLT solver;  ///< the Laplacian without vertex 0
+  detail::SparseLDLT solver;  ///< the Laplacian with vertex 0 held
   Eigen::MatrixX3d correction_a, correction_b;
 
   /// The least-squares positions of the edge targets at t, centroid on the line (no correction).
@@ -119,8 +119,7 @@ Eigen::MatrixX3d Solve::fit(double t) const {
     b.row(j) += target.transpose();
     b.row(i) -= target.transpose();
   }
-  Eigen::MatrixX3d P = Eigen::MatrixX3d::Zero(n, 3);
-  P.bottomRows(n - 1) = solver.solve(b.bottomRows(n - 1));  // vertex 0 stays at the origin
+  Eigen::MatrixX3d P = solver.solve(b);  // vertex 0 stays at the origin (step 3 below)
   const Vec3 shift = (1 - t) * centre_a + t * centre_b - weighted_centroid(P, weight);
   P.rowwise() += shift.transpose();
   return P;
@@ -257,11 +256,15 @@ std::unique_ptr<Solve> build_solve(const Eigen::MatrixX3i& F, const Eigen::Matri
   for (const Vec3& w : st.local)
     stats.max_local_degrees = std::max(stats.max_local_degrees, w.norm() * 180 / std::numbers::pi);
 
-  // 3. The graph Laplacian without vertex 0 (which is held at the origin; the centroid is set
-  // after the solve), factored once.
+  // 3. The graph Laplacian with vertex 0 held at the origin (the centroid is set after the
+  // solve), factored once. It is held by 1 added to L(0, 0), not by dropping its row and column:
+  // (L + e0 e0^T) P = b gives P(0) = 1^T b, which is 0 for b a divergence, and then L P = b, the
+  // same solution; and the matrix keeps the mesh's own graph, whose ordering the maps and the
+  // feature stage have made already (core/sparse_ldlt.h's cache; at a million vertices a fresh
+  // one costs seconds).
   const detail::Clock::time_point factor_start = detail::Clock::now();
-  const Eigen::SparseMatrix<double> L =
-      detail::uniform_laplacian(F, n).bottomRightCorner(n - 1, n - 1);
+  Eigen::SparseMatrix<double> L = detail::uniform_laplacian(F, n);
+  L.coeffRef(0, 0) += 1;
   st.solver.compute(L);
   if (st.solver.info() != Eigen::Success)
     throw Error(ErrorCode::Internal,

@@ -64,15 +64,25 @@ void SupernodalLLT::analyze(const SparseMatrix& A) {
   }
   const int supers = static_cast<int>(first_.size());
   first_.push_back(n);
-  parent_.assign(static_cast<std::size_t>(supers), -1);
-  std::vector<std::vector<int>> kids(static_cast<std::size_t>(supers));
+  // Each supernode's children, ascending: a supernode's parent is the one holding the parent of
+  // its last column.
+  std::vector<int> super_parent(static_cast<std::size_t>(supers), -1);
+  child_start_.assign(static_cast<std::size_t>(supers) + 1, 0);
   for (int s = 0; s < supers; ++s) {
-    const int last = first_[static_cast<std::size_t>(s) + 1] - 1;
-    const int p = parent[static_cast<std::size_t>(last)];
-    if (p >= 0) {
-      parent_[static_cast<std::size_t>(s)] = super_of[static_cast<std::size_t>(p)];
-      kids[static_cast<std::size_t>(parent_[static_cast<std::size_t>(s)])].push_back(s);
-    }
+    const int p = parent[static_cast<std::size_t>(first_[static_cast<std::size_t>(s) + 1] - 1)];
+    if (p < 0) continue;
+    const int sp = super_of[static_cast<std::size_t>(p)];
+    super_parent[static_cast<std::size_t>(s)] = sp;
+    ++child_start_[static_cast<std::size_t>(sp) + 1];
+  }
+  for (std::size_t s = 0; s < static_cast<std::size_t>(supers); ++s)
+    child_start_[s + 1] += child_start_[s];
+  children_.resize(static_cast<std::size_t>(child_start_.back()));
+  std::vector<std::int64_t> next_child(child_start_.begin(), child_start_.end() - 1);
+  for (int s = 0; s < supers; ++s) {
+    const int sp = super_parent[static_cast<std::size_t>(s)];
+    if (sp >= 0)
+      children_[static_cast<std::size_t>(next_child[static_cast<std::size_t>(sp)]++)] = s;
   }
   // Each supernode's rows: its columns, then the rows below them of A's columns and of its
   // children's structures (children come first: a parent's columns follow its children's).
@@ -94,7 +104,7 @@ void SupernodalLLT::analyze(const SparseMatrix& A) {
         }
       }
     }
-    for (const int t : kids[static_cast<std::size_t>(s)]) {
+    for (const int t : children_of(s)) {
       for (std::int64_t k = row_start_[static_cast<std::size_t>(t)];
            k < row_start_[static_cast<std::size_t>(t) + 1]; ++k) {
         const int i = rows_[static_cast<std::size_t>(k)];
@@ -132,11 +142,6 @@ bool SupernodalLLT::factorize(const SparseMatrix& A) {
   values_.assign(static_cast<std::size_t>(value_start_.back()), 0.0);
   std::vector<int> pos(static_cast<std::size_t>(n_), -1);
   std::vector<Eigen::MatrixXd> update(static_cast<std::size_t>(supers));
-  std::vector<std::vector<int>> kids(static_cast<std::size_t>(supers));
-  for (int s = 0; s < supers; ++s) {
-    if (parent_[static_cast<std::size_t>(s)] >= 0)
-      kids[static_cast<std::size_t>(parent_[static_cast<std::size_t>(s)])].push_back(s);
-  }
   Eigen::MatrixXd front;
   for (int s = 0; s < supers; ++s) {
     const int f = first_[static_cast<std::size_t>(s)];
@@ -156,7 +161,7 @@ bool SupernodalLLT::factorize(const SparseMatrix& A) {
       }
     }
     // The children's update matrices (lower triangles), added where their rows are.
-    for (const int t : kids[static_cast<std::size_t>(s)]) {
+    for (const int t : children_of(s)) {
       Eigen::MatrixXd& U = update[static_cast<std::size_t>(t)];
       const int wt = first_[static_cast<std::size_t>(t) + 1] - first_[static_cast<std::size_t>(t)];
       const int* rt = rows_.data() + row_start_[static_cast<std::size_t>(t)] + wt;

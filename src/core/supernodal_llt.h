@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "core/laplacian.h"
@@ -38,10 +39,17 @@ class SupernodalLLT {
   void solve_in_place(double* Y, Eigen::Index cols) const;
 
  private:
+  /// The children of supernode s in the supernodal elimination tree, ascending.
+  std::span<const int> children_of(int s) const {
+    return {children_.data() + child_start_[static_cast<std::size_t>(s)],
+            children_.data() + child_start_[static_cast<std::size_t>(s) + 1]};
+  }
+
   Eigen::Index n_ = 0;
   bool ok_ = false;
   std::vector<int> first_;                 ///< first column of each supernode, then n
-  std::vector<int> parent_;                ///< each supernode's parent supernode (-1: a root)
+  std::vector<std::int64_t> child_start_;  ///< into children_, per supernode, then the end
+  std::vector<int> children_;              ///< each supernode's children, ascending
   std::vector<std::int64_t> row_start_;    ///< into rows_, per supernode, then the end
   std::vector<int> rows_;                  ///< each supernode's rows, ascending, its columns first
   std::vector<std::int64_t> value_start_;  ///< into values_, per supernode, then the end

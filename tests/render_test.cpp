@@ -111,6 +111,27 @@ TEST(Render, SegmentsOfSeveralKeyShapesPlayInOrder) {
   EXPECT_LT(wq, wh);
 }
 
+TEST(Render, ShapesUploadedTwoAtATimeGiveTheSamePictures) {
+  // Four shapes; with no room for them all on the GPU, each frame uploads the two it blends.
+  // In any order of t the pictures are those of the renderer that keeps them all (the two
+  // renderers take turns in one thread: each draws in its own context).
+  RenderScene scene = sphere_to_bar();
+  scene.shapes.push_back(scene.shapes.front());
+  scene.shapes.push_back(scene.shapes[1] * 0.5);
+  const RenderOptions all = small(96, 96);
+  RenderOptions two = all;
+  two.resident_shape_bytes = 0;
+  Renderer r_all(scene, all), r_two(scene, two);
+  for (const double t : {1.0, 0.0, 0.5, 0.2, 0.9, 0.5, 0.4, 0.0}) {
+    const Image a = r_all.render(t), b = r_two.render(t);
+    EXPECT_EQ(a.rgb, b.rgb) << "t = " << t;
+    EXPECT_GT(count_foreground(b, kWhite), 100) << "t = " << t;
+  }
+  // A still scene (one shape) draws with one buffer either way.
+  Renderer still_two(still(test::icosphere(2)), two);
+  EXPECT_GT(count_foreground(still_two.render(0.5), kWhite), 100);
+}
+
 TEST(Render, ViewsLookFromWhereTheySay) {
   // The bar is long in x: wide from the front and the top, round from the side.
   RenderScene scene = sphere_to_bar();

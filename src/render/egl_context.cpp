@@ -159,6 +159,13 @@ EglContext::EglContext() {
   platform_ = d.platform;
 }
 
+void EglContext::make_current() const {
+  if (eglGetCurrentContext() == context_) return;
+  if (eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_) != EGL_TRUE)
+    throw Error(ErrorCode::RenderFailed,
+                platform_ + " display: eglMakeCurrent: " + egl_error_name(eglGetError()));
+}
+
 EglContext::~EglContext() {
   eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
   eglDestroyContext(display_, context_);

@@ -22,6 +22,11 @@ class EglContext {
   EglContext(const EglContext&) = delete;
   EglContext& operator=(const EglContext&) = delete;
 
+  /// Makes the context current on this thread again (several contexts may live in one thread:
+  /// each is current from its construction until another is made current).
+  /// \throw Error(RenderFailed) when eglMakeCurrent fails.
+  void make_current() const;
+
   /// The platform that served: "surfaceless", "device" or "default".
   const std::string& platform() const { return platform_; }
 

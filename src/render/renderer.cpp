@@ -1,11 +1,14 @@
 // renderer.cpp: the Renderer of render.h.
 //
-// Each key shape goes to the GPU once, unindexed (three corners per triangle: the wireframe needs
-// a barycentric coordinate per corner), as position and unit vertex normal. A frame at t picks the
+// Each key shape goes to the GPU unindexed (three corners per triangle: the wireframe needs a
+// barycentric coordinate per corner), as position and unit vertex normal. A frame at t picks the
 // segment k of the K = #shapes − 1 segments and its blend s, binds shapes k and k + 1 to the
 // vertex shader's two inputs and draws into a multisampled framebuffer; the multisampled picture
 // is resolved into a texture, and the outline pass composites it over the background into the
-// picture that is read back.
+// picture that is read back. Shapes go to the GPU when a frame first needs them: all of them stay
+// there when they fit in RenderOptions::resident_shape_bytes (1 GiB), otherwise only the two a
+// frame draws (an unindexed shape takes 72 bytes a face: 2 GB for each of the 9 shapes of a
+// 28M-face morph, which no longer fit in the memory of the machine that made the morph).
 #include <GLES3/gl3.h>
 
 #include <Eigen/Core>
@@ -25,6 +28,7 @@ namespace spheremorph {
 namespace {
 
 constexpr int kMaxSize = 8192;
+constexpr std::size_t kNoShape = static_cast<std::size_t>(-1);
 
 void check_scene(const RenderScene& scene, const RenderOptions& options) {
   if (scene.shapes.empty())
@@ -149,13 +153,42 @@ struct Renderer::State {
   detail::Camera camera;
   GLsizei corners = 0;
   std::size_t segments = 0;
+  std::vector<Eigen::MatrixX3d> shapes;  ///< the key shapes (unit_shapes), uploaded on demand
+  Eigen::MatrixX3i F;
+  bool radial = false;
+  /// The GPU buffers: each holds one shape (slot_shape, or kNoShape), last used at slot_used.
   std::vector<GLuint> shape_buffers;
+  std::vector<std::size_t> slot_shape;
+  std::vector<std::uint64_t> slot_used;
+  std::uint64_t uses = 0;
   GLuint colour_buffer = 0, vao = 0, empty_vao = 0;
   GLuint surface = 0, outline = 0;
   GLuint msaa_fbo = 0, msaa_colour = 0, msaa_depth = 0;
   GLuint resolve_fbo = 0, resolve_texture = 0;
   GLuint final_fbo = 0, final_colour = 0;
   bool vertex_colours = false;
+
+  /// A GPU buffer holding shape k, uploaded into the least recently used slot when no slot holds
+  /// it (never into the slot holding shape `keep`).
+  GLuint shape_buffer(std::size_t k, std::size_t keep) {
+    ++uses;
+    std::size_t pick = 0;
+    for (std::size_t i = 0; i < slot_shape.size(); ++i) {
+      if (slot_shape[i] == k) {
+        slot_used[i] = uses;
+        return shape_buffers[i];
+      }
+      if (slot_shape[i] != keep && (slot_shape[pick] == keep || slot_used[i] < slot_used[pick]))
+        pick = i;
+    }
+    const std::vector<float> data = corners_of(shapes[k], F, radial);
+    glBindBuffer(GL_ARRAY_BUFFER, shape_buffers[pick]);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(),
+                 GL_STATIC_DRAW);
+    slot_shape[pick] = k;
+    slot_used[pick] = uses;
+    return shape_buffers[pick];
+  }
 };
 
 Renderer::Renderer(const RenderScene& scene, const RenderOptions& options) {
@@ -163,8 +196,10 @@ Renderer::Renderer(const RenderScene& scene, const RenderOptions& options) {
   state_ = std::make_unique<State>();
   State& st = *state_;
   st.options = options;
-  const std::vector<Eigen::MatrixX3d> shapes = unit_shapes(scene.shapes, scene.radial_normals);
-  st.camera = detail::frame_camera(shapes, options.view,
+  st.shapes = unit_shapes(scene.shapes, scene.radial_normals);
+  st.F = scene.F;
+  st.radial = scene.radial_normals;
+  st.camera = detail::frame_camera(st.shapes, options.view,
                                    static_cast<double>(options.width) / options.height);
   st.corners = static_cast<GLsizei>(scene.F.rows() * 3);
   st.segments = scene.shapes.size() - 1;
@@ -179,15 +214,13 @@ Renderer::Renderer(const RenderScene& scene, const RenderOptions& options) {
   st.surface = link(detail::kSurfaceVertexShader, detail::kSurfaceFragmentShader);
   st.outline = link(detail::kOutlineVertexShader, detail::kOutlineFragmentShader);
 
-  for (const Eigen::MatrixX3d& S : shapes) {
-    const std::vector<float> data = corners_of(S, scene.F, scene.radial_normals);
-    GLuint buffer = 0;
-    glGenBuffers(1, &buffer);
-    glBindBuffer(GL_ARRAY_BUFFER, buffer);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(),
-                 GL_STATIC_DRAW);
-    st.shape_buffers.push_back(buffer);
-  }
+  const std::size_t shape_bytes = static_cast<std::size_t>(scene.F.rows()) * 18 * sizeof(float);
+  const std::size_t slots =
+      shape_bytes * st.shapes.size() <= options.resident_shape_bytes ? st.shapes.size() : 2;
+  st.shape_buffers.assign(slots, 0);
+  glGenBuffers(static_cast<GLsizei>(slots), st.shape_buffers.data());
+  st.slot_shape.assign(slots, kNoShape);
+  st.slot_used.assign(slots, 0);
   if (st.vertex_colours) {
     std::vector<float> colours(static_cast<std::size_t>(scene.F.rows()) * 9);
     for (Eigen::Index f = 0; f < scene.F.rows(); ++f)
@@ -249,6 +282,11 @@ Renderer::Renderer(const RenderScene& scene, const RenderOptions& options) {
 Renderer::~Renderer() {
   if (!state_) return;
   State& st = *state_;
+  try {
+    st.context.make_current();  // its objects are deleted in its own context
+  } catch (const Error&) {
+    return;  // the context goes with the state, and its objects with it
+  }
   glDeleteFramebuffers(1, &st.final_fbo);
   glDeleteRenderbuffers(1, &st.final_colour);
   glDeleteFramebuffers(1, &st.resolve_fbo);
@@ -275,6 +313,7 @@ Image Renderer::render(double t) {
     throw Error(ErrorCode::InvalidArgument,
                 "render: t = " + std::to_string(t) + " is not in [0, 1]");
   State& st = *state_;
+  st.context.make_current();  // another renderer of this thread may have drawn since
   const RenderOptions& o = st.options;
   // Segment k of K blends shape k into shape k + 1; a still scene has one shape and no segment.
   std::size_t k = 0;
@@ -284,8 +323,8 @@ Image Renderer::render(double t) {
     k = std::min(static_cast<std::size_t>(x), st.segments - 1);
     s = static_cast<float>(x - static_cast<double>(k));
   }
-  const GLuint first = st.shape_buffers[k];
-  const GLuint second = st.shape_buffers[std::min(k + 1, st.shape_buffers.size() - 1)];
+  const GLuint first = st.shape_buffer(k, kNoShape);
+  const GLuint second = st.shape_buffer(std::min(k + 1, st.shapes.size() - 1), k);
 
   glBindFramebuffer(GL_FRAMEBUFFER, st.msaa_fbo);
   glViewport(0, 0, o.width, o.height);

@@ -51,6 +51,10 @@ struct RenderOptions {
   Eigen::Vector3f colour_b{0.30f, 0.55f, 0.85f};  ///< B's side: a cool blue
   Eigen::Vector3f outline{0.12f, 0.12f, 0.14f};   ///< the silhouette's outline
   float outline_pixels = 1.5f;                    ///< its width (0: none)
+  /// The key shapes stay on the GPU together while they take at most this many bytes (72 a face
+  /// each); beyond it only the two a frame blends are kept, uploaded when a frame needs them
+  /// (the same pictures, with uploads between frames of different segments).
+  std::size_t resident_shape_bytes = std::size_t{1} << 30;
 };
 
 struct Image {
@@ -59,8 +63,9 @@ struct Image {
 };
 
 /// An off-screen renderer of one scene: the EGL context, the shaders and the buffers are made
-/// once, so that many frames of the same scene cost only their drawing. Not copyable; one per
-/// thread.
+/// once, so that many frames of the same scene cost only their drawing. Not copyable; several
+/// may live in one thread (each makes its own context current when it draws), and one is used
+/// by one thread at a time.
 class Renderer {
  public:
   /// \throw Error(InvalidArgument) for a scene without shapes, shapes of different rows, a face
@@ -74,7 +79,8 @@ class Renderer {
   Renderer& operator=(const Renderer&) = delete;
 
   /// The picture at t in [0, 1] (the camera frames every key shape, so frames line up).
-  /// \throw Error(InvalidArgument) for t outside [0, 1] or NaN.
+  /// \throw Error(InvalidArgument) for t outside [0, 1] or NaN; Error(RenderFailed) when its
+  ///        context cannot be made current again.
   Image render(double t);
   /// What draws: the GL_RENDERER string (e.g. "llvmpipe (LLVM 15.0.6, 256 bits)").
   std::string device() const;

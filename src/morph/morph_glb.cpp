@@ -484,7 +484,7 @@ void write_morph_glb(const std::string& path, const MergedMesh& merged,
 }
 
 MorphGlbContents read_morph_glb(const std::string& path) {
-  const std::string bytes = read_file(path);
+  std::string bytes = read_file(path);
   // The library's glTF reader checks the container, the JSON and every accessor of the base
   // mesh before tinygltf is trusted with the file (tinygltf checks little on its own).
   parse_soup(bytes, Format::Glb, path);
@@ -500,6 +500,7 @@ MorphGlbContents read_morph_glb(const std::string& path) {
                                    static_cast<unsigned int>(bytes.size()), "")) {
     bad(path, "tinygltf cannot load it: " + err.substr(0, 500));
   }
+  std::string().swap(bytes);  // the model holds its own copy of the buffer (gigabytes at 1M + 1M)
   if (model.meshes.empty()) bad(path, "the file has no mesh");
   const tinygltf::Mesh& mesh = model.meshes[0];
   if (mesh.primitives.size() != 1)

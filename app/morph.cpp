@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <memory>
 #include <new>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -438,13 +439,18 @@ int run_morph(const MorphArgs& args, const ReadOptions& read, const Log& log) {
     const MergedMesh& merged = morph.overlay.merged;
     const InterpolationMode mode = *kInterpolationNames.parse(args.interpolation);
     const Clock::time_point t_setup = Clock::now();
-    const std::unique_ptr<Interpolator> interpolator = make_interpolator(mode, merged);
+    std::unique_ptr<Interpolator> interpolator = make_interpolator(mode, merged);
     const double seconds_setup = seconds_since(t_setup);
     // What is written is in the inputs' units.
-    const RescaledInterpolator written(*interpolator, frame);
-    MergedMesh merged_back;  // a copy only for a frame other than the identity
+    std::optional<RescaledInterpolator> written(std::in_place, *interpolator, frame);
+    // For a frame other than the identity, a copy of what the writers read (the faces and the
+    // positions), scaled back.
+    MergedMesh merged_back;
     if (!frame.identity()) {
-      merged_back = merged;
+      merged_back.F = merged.F;
+      merged_back.PA = merged.PA;
+      merged_back.PB = merged.PB;
+      merged_back.S = merged.S;
       scale_back(merged_back.PA, frame);
       scale_back(merged_back.PB, frame);
     }
@@ -456,19 +462,25 @@ int run_morph(const MorphArgs& args, const ReadOptions& read, const Log& log) {
       for (int k = 1; k < args.keyframes; ++k) {
         const double t = static_cast<double>(k) / args.keyframes;
         glb.inbetween_times.push_back(t);
-        glb.inbetweens.push_back(written.positions(t));
+        glb.inbetweens.push_back(written->positions(t));
       }
     }
     const double seconds_frame =
         glb.inbetweens.empty() ? 0.0 : seconds_since(t_frames) / glb.inbetweens.size();
     report.interpolation =
         interpolation_json(args, *interpolator, merged, seconds_setup, seconds_frame);
+    if (args.frames == 0) {
+      // The interpolator has served: its factorisations and per-vertex frames (gigabytes at
+      // 1M + 1M) go before the .glb is built.
+      written.reset();
+      interpolator.reset();
+    }
     const GlbBytes glb_bytes = encode_morph_glb(merged_written, glb);
     commit_outputs();  // writing begins: a --timeout no longer ends the run
     if (args.frames > 0) {
       report.frames =
           stage_frames_obj(out, args.frames_dir, std::filesystem::path(args.output).stem().string(),
-                           merged_written, written, args.frames);
+                           merged_written, *written, args.frames);
     }
     out.stage(args.output, glb_bytes.pieces());
     report.written = true;

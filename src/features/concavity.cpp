@@ -1,6 +1,6 @@
 // concavity.cpp: Definition 1 of the paper, the distance of each vertex to the convex hull.
 //
-// The hull comes from Qhull (reentrant C API). Every vertex of the mesh lies in the closed hull,
+// The hull comes from Qhull (core/convex_hull.h). Every vertex of the mesh lies in the closed hull,
 // and for a point p inside a convex polytope {x : n_k·x + o_k ≤ 0} the distance to its surface is
 // exactly min_k −(n_k·p + o_k): the ball of that radius lies in every half-space, and the foot of
 // the perpendicular on the nearest plane is a boundary point. Evaluating every facet for every
@@ -11,87 +11,18 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 #include <numeric>
 #include <string>
 #include <vector>
 
-extern "C" {
-#include <libqhull_r/qhull_ra.h>
-}
-
+#include "core/convex_hull.h"
 #include "core/stopwatch.h"
 #include "spheremorph/core/errors.h"
 #include "spheremorph/features/features.h"
 
 namespace spheremorph {
 namespace {
-
-/// The hull as planes: n·x + offset ≤ 0 inside, |n| = 1; and which input points are its vertices.
-struct HullPlanes {
-  std::vector<std::array<double, 4>> planes;
-  std::vector<std::int32_t> vertices;
-};
-
-/// Qhull's error text, captured through a memory stream so that the library never prints.
-class ErrorStream {
- public:
-  ErrorStream() : file_(open_memstream(&text_, &size_)) {}
-  ~ErrorStream() {
-    if (file_) std::fclose(file_);
-    std::free(text_);
-  }
-  ErrorStream(const ErrorStream&) = delete;
-  ErrorStream& operator=(const ErrorStream&) = delete;
-  FILE* file() const { return file_; }
-  std::string text() {
-    if (!file_) return {};
-    std::fflush(file_);
-    std::string s(text_ ? text_ : "", size_);
-    while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
-    return s;
-  }
-
- private:
-  char* text_ = nullptr;
-  std::size_t size_ = 0;
-  FILE* file_;
-};
-
-HullPlanes convex_hull(const Eigen::MatrixX3d& V) {
-  std::vector<coordT> points(static_cast<std::size_t>(V.rows()) * 3);
-  for (Eigen::Index v = 0; v < V.rows(); ++v) {
-    for (int k = 0; k < 3; ++k) points[3 * static_cast<std::size_t>(v) + k] = V(v, k);
-  }
-  ErrorStream err;
-  qhT qh_storage;
-  qhT* qh = &qh_storage;
-  qh_zero(qh, err.file());
-  char command[] = "qhull";
-  const int exit_code = qh_new_qhull(qh, 3, static_cast<int>(V.rows()), points.data(), False,
-                                     command, nullptr, err.file());
-  HullPlanes hull;
-  if (exit_code == 0) {
-    facetT* facet;
-    FORALLfacets {
-      hull.planes.push_back({facet->normal[0], facet->normal[1], facet->normal[2], facet->offset});
-    }
-    vertexT* vertex;
-    FORALLvertices { hull.vertices.push_back(qh_pointid(qh, vertex->point)); }
-  }
-  qh_freeqhull(qh, !qh_ALL);
-  int long_left = 0, total_left = 0;
-  qh_memfreeshort(qh, &long_left, &total_left);
-  if (exit_code != 0 || hull.planes.empty()) {
-    throw Error(ErrorCode::Internal, "the convex hull of " + std::to_string(V.rows()) +
-                                         " vertices failed (Qhull exit " +
-                                         std::to_string(exit_code) + "): " + err.text());
-  }
-  std::sort(hull.vertices.begin(), hull.vertices.end());
-  return hull;
-}
 
 /// Interleaves the low 21 bits of x, y, z.
 std::uint64_t morton(std::uint32_t x, std::uint32_t y, std::uint32_t z) {
@@ -136,7 +67,7 @@ Concavity concavity_intensity(const Mesh& mesh) {
   }
   Concavity out;
   const auto t0 = detail::Clock::now();
-  const HullPlanes hull = convex_hull(V);
+  const detail::ConvexHull hull = detail::convex_hull(V);
   out.seconds_hull = detail::seconds_since(t0);
   out.hull_facets = static_cast<std::int64_t>(hull.planes.size());
   out.hull_vertices = static_cast<std::int64_t>(hull.vertices.size());

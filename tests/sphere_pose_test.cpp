@@ -54,15 +54,24 @@ const Case& bent_spot() {
   return c;
 }
 
+/// How far the pose's turn is from the true one (B's map is A's turned by Q), in degrees.
+double miss_degrees(const Case& c, const SpherePose& p) {
+  return degrees(Eigen::AngleAxisd(p.rotation * c.Q).angle());
+}
+
+/// The mean distance of each posed vertex from its own on A, over √area(A).
+double own_vertex_error(const Case& c, const SpherePose& p) {
+  double error = 0;
+  for (Eigen::Index v = 0; v < c.A.V.rows(); ++v) error += (p.X.row(v) - c.A.V.row(v)).norm();
+  return error / (static_cast<double>(c.A.V.rows()) * std::sqrt(area(c.A)));
+}
+
 }  // namespace
 
 TEST(SpherePose, FindsTheTurnOfBsSphereAndPosesABentCopyBackOntoTheMesh) {
   const Case& c = bent_spot();
   const SpherePose p = search_sphere_pose(c.A, c.S_a, c.B, c.S_b);
-  const double miss = degrees(Eigen::AngleAxisd(p.rotation * c.Q).angle());
-  double error = 0;
-  for (Eigen::Index v = 0; v < c.A.V.rows(); ++v) error += (p.X.row(v) - c.A.V.row(v)).norm();
-  error /= static_cast<double>(c.A.V.rows()) * std::sqrt(area(c.A));
+  const double miss = miss_degrees(c, p), error = own_vertex_error(c, p);
   std::printf(
       "rotation %.2f deg from the true one; fit %.4f; posed vertex to its own %.4f of "
       "sqrt(area); %d rotations evaluated\n",
@@ -78,6 +87,30 @@ TEST(SpherePose, FindsTheTurnOfBsSphereAndPosesABentCopyBackOntoTheMesh) {
   EXPECT_LT(p.ambiguity, 0.85);
   EXPECT_GT(p.runner_up_score, p.score);
   EXPECT_DOUBLE_EQ(p.score, p.fit + SpherePoseOptions{}.stretch_weight * p.stretch);
+}
+
+// A large B is searched on a proxy (its vertices sampled, triangulated through its map) and posed
+// whole at the chosen turn: made to happen here by a proxy of 1000 of spot's 2930 vertices.
+TEST(SpherePose, ALargeBIsSearchedOnAProxyAndPosedWhole) {
+  const Case& c = bent_spot();
+  SpherePoseOptions o;
+  o.proxy_vertices = 1000;
+  const SpherePose p = search_sphere_pose(c.A, c.S_a, c.B, c.S_b, o);
+  const SpherePose whole = search_sphere_pose(c.A, c.S_a, c.B, c.S_b);
+  const double miss = miss_degrees(c, p), error = own_vertex_error(c, p);
+  std::printf(
+      "proxy: rotation %.2f deg from the true one (whole: %.2f); fit %.4f (%.4f); posed "
+      "vertex to its own %.4f of sqrt(area); ambiguity %.3f (%.3f)\n",
+      miss, miss_degrees(c, whole), p.fit, whole.fit, error, p.ambiguity, whole.ambiguity);
+  EXPECT_LT(miss, 3.0);
+  EXPECT_LT(error, 0.02);
+  EXPECT_LT(p.ambiguity, 0.85);
+  ASSERT_EQ(p.X.rows(), c.B.V.rows());
+  // The fit and score are the whole B's at that turn.
+  const SpherePose at = pose_on_spheres(c.A, c.S_a, c.B, c.S_b, p.rotation);
+  EXPECT_EQ(p.fit, at.fit);
+  EXPECT_EQ(p.score, at.score);
+  EXPECT_EQ(p.X, at.X);
 }
 
 // A different shape fits several turns about as well: spot_small posed onto bunny_small fits
@@ -107,7 +140,7 @@ TEST(SpherePose, AWrongTurnPosesWorseThanTheFoundOne) {
 
 TEST(SpherePose, RefusesBadOptions) {
   const Case& c = bent_spot();
-  for (int k = 0; k < 6; ++k) {
+  for (int k = 0; k < 7; ++k) {
     SpherePoseOptions o;
     if (k == 0) o.samples = 2;
     if (k == 1) o.radius = 0;
@@ -115,6 +148,7 @@ TEST(SpherePose, RefusesBadOptions) {
     if (k == 3) o.candidates = 0;
     if (k == 4) o.stretch_weight = -0.1;
     if (k == 5) o.stretch_weight = std::numeric_limits<double>::infinity();
+    if (k == 6) o.proxy_vertices = 50;
     try {
       search_sphere_pose(c.A, c.S_a, c.B, c.S_b, o);
       ADD_FAILURE() << "option set " << k << " accepted";

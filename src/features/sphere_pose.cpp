@@ -10,6 +10,7 @@
 #include <numbers>
 #include <vector>
 
+#include "core/convex_hull.h"
 #include "core/laplacian.h"
 #include "core/nearest.h"
 #include "core/rotation_fit.h"
@@ -201,6 +202,43 @@ std::vector<double> scores(const Poser& poser, const std::vector<Eigen::Matrix3d
   return out;
 }
 
+/// B's proxy for the search (SpherePoseOptions::proxy_vertices): `count` of its vertices, evenly
+/// by index, with the triangles of their points' convex hull on B's sphere, and those points.
+struct Proxy {
+  Mesh mesh;
+  Eigen::MatrixX3d S;
+};
+
+Proxy proxy_of(const Mesh& B, const Eigen::MatrixX3d& S_b, int count) {
+  const std::vector<Eigen::Index> rows = detail::sample_rows(B.V.rows(), count);
+  Eigen::MatrixX3d points(static_cast<Eigen::Index>(rows.size()), 3);
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    points.row(static_cast<Eigen::Index>(k)) = S_b.row(rows[k]);
+  const detail::ConvexHull hull = detail::convex_hull(points, true);
+  // Every point on the sphere is a vertex of the hull but for rounding; one that is not is left
+  // out, so that every vertex of the proxy has faces.
+  std::vector<int> index(rows.size(), -1);
+  for (std::size_t k = 0; k < hull.vertices.size(); ++k)
+    index[static_cast<std::size_t>(hull.vertices[k])] = static_cast<int>(k);
+  Proxy p;
+  const auto n = static_cast<Eigen::Index>(hull.vertices.size());
+  p.mesh.V.resize(n, 3);
+  p.S.resize(n, 3);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const Eigen::Index row =
+        rows[static_cast<std::size_t>(hull.vertices[static_cast<std::size_t>(k)])];
+    p.mesh.V.row(k) = B.V.row(row);
+    p.S.row(k) = S_b.row(row);
+  }
+  p.mesh.F.resize(static_cast<Eigen::Index>(hull.triangles.size()), 3);
+  for (std::size_t f = 0; f < hull.triangles.size(); ++f) {
+    for (int c = 0; c < 3; ++c)
+      p.mesh.F(static_cast<Eigen::Index>(f), c) =
+          index[static_cast<std::size_t>(hull.triangles[f][static_cast<std::size_t>(c)])];
+  }
+  return p;
+}
+
 /// `out`'s fit, stretch and score from one evaluation.
 void set_fit(SpherePose& out, const PoseFit& f) {
   out.fit = f.fit;
@@ -225,12 +263,16 @@ SpherePose search_sphere_pose(const Mesh& A, const Eigen::MatrixX3d& S_a, const 
                               const Eigen::MatrixX3d& S_b, const SpherePoseOptions& options) {
   if (options.samples < 8 || options.patches < 1 || !(options.radius > 0) || !(options.hold > 0) ||
       options.candidates < 1 || options.refined < 1 || !(options.stretch_weight >= 0) ||
-      !std::isfinite(options.stretch_weight)) {
+      !std::isfinite(options.stretch_weight) || options.proxy_vertices < 100) {
     throw Error(ErrorCode::InvalidArgument,
                 "sphere pose options: samples >= 8, patches >= 1, radius > 0, hold > 0, "
-                "candidates >= 1, refined >= 1 and a finite stretch_weight >= 0");
+                "candidates >= 1, refined >= 1, a finite stretch_weight >= 0 and "
+                "proxy_vertices >= 100");
   }
-  const Poser poser(A, S_a, B, S_b, options);
+  // A large B is searched on its proxy, and posed whole at the chosen turn only.
+  const bool by_proxy = B.V.rows() > options.proxy_vertices;
+  const Proxy proxy = by_proxy ? proxy_of(B, S_b, options.proxy_vertices) : Proxy{};
+  const Poser poser(A, S_a, by_proxy ? proxy.mesh : B, by_proxy ? proxy.S : S_b, options);
   SpherePose out;
   const std::vector<Eigen::Matrix3d> turns = spread_rotations(options.candidates);
   const std::vector<double> f = scores(poser, turns);
@@ -269,7 +311,7 @@ SpherePose search_sphere_pose(const Mesh& A, const Eigen::MatrixX3d& S_a, const 
       out.rotation = R;
     }
   }
-  set_fit(out, poser.fit(out.rotation, &out.X));
+  set_fit(out, poser.fit(out.rotation, by_proxy ? nullptr : &out.X));
   ++out.evaluations;
   // The runner-up: the best candidate that is another turn altogether.
   out.runner_up_score = std::numeric_limits<double>::infinity();
@@ -282,6 +324,13 @@ SpherePose search_sphere_pose(const Mesh& A, const Eigen::MatrixX3d& S_a, const 
                       ? std::min(1.0, out.score / out.runner_up_score)
                       : 1.0;
   if (!std::isfinite(out.runner_up_score)) out.runner_up_score = 0;
+  if (by_proxy) {
+    // The ambiguity stays the proxy's (both of its scores are); the pose, its fit, stretch and
+    // score are the whole B's at the chosen turn.
+    const Poser whole(A, S_a, B, S_b, options);
+    set_fit(out, whole.fit(out.rotation, &out.X));
+    ++out.evaluations;
+  }
   return out;
 }
 

@@ -65,8 +65,10 @@ struct FeatureMapOptions {
   bool pose = true;
   double pose_fit_max = 0.015;       ///< the posed and bent B's fit, at most (× √area(A))
   double pose_ambiguity_max = 0.85;  ///< bent copies 0.40–0.80, different shapes 0.90–0.98
-  /// B is not posed when it has more vertices than this: every pose of the search solves over
-  /// all of B's vertices, and on a 966k-vertex B the search and its bend took 300 s (2 cores).
+  /// B is not posed when it has more vertices than this. On a 966k-vertex B the search and its
+  /// bend took 300 s (2 cores) when every pose of the search solved over all of B; since the
+  /// search runs on a proxy beyond SpherePoseOptions::proxy_vertices, only the chosen pose and
+  /// its bend do (armadillo × 2 → fish × 4, 241k vertices: 17.6 s, 34.4 s before).
   std::int64_t pose_max_vertices = 250000;
   /// The paper's sparse remap (RemapOptions::coarse_to_fine) maps B afresh, coarse to fine, with
   /// the pairs when B has more vertices than this; below, it re-optimises B's map for

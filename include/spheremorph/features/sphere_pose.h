@@ -37,6 +37,13 @@ struct SpherePoseOptions {
   /// 2.4 / 2.4 / 2.4%, bunny_small 10.5 / 10.6 / 10.6 / 10.6%; the eight different-shape pairs of
   /// docs/features.md stay ambiguous (0.91-0.96 at 0.02). 0: the fit alone, as before.
   double stretch_weight = 0.02;
+  /// A B of more vertices than this is searched on a proxy of this many: that many of its
+  /// vertices (evenly by index) with the triangles of their points on B's sphere (the convex hull
+  /// of points on a sphere is their Delaunay triangulation there, so the proxy is a coarse
+  /// remeshing of B through its map). The candidates and the refinement are scored on it, and
+  /// only the chosen turn poses the whole of B: every pose solves over all its vertices, and on a
+  /// B of 241k vertices the search took 34-38 s (2026-12-25), against 1-2 s for 7k-31k.
+  int proxy_vertices = 50000;
 };
 
 struct SpherePose {
@@ -79,10 +86,13 @@ SpherePose pose_on_spheres(const Mesh& A, const Eigen::MatrixX3d& S_a, const Mes
 /// `candidates` rotations spread evenly over
 /// SO(3) (a super-Fibonacci spiral), then the `refined` best of them refined by a pattern search
 /// (turns of 12°, 6°, 3°, 1.5° about the three axes), all with one factorisation. Deterministic,
-/// the same for any number of threads.
+/// the same for any number of threads. A B of more than `proxy_vertices` is searched on its proxy
+/// (SpherePoseOptions::proxy_vertices): the ambiguity and the runner-up score are then the
+/// proxy's, the rotation, the pose, its fit, stretch and score the whole B's.
 /// \pre A and B as for pose_on_spheres.
 /// \throw Error(InvalidArgument) for options out of range (samples >= 8, patches >= 1,
-///        radius > 0, hold > 0, candidates >= 1, refined >= 1, a finite stretch_weight >= 0);
+///        radius > 0, hold > 0, candidates >= 1, refined >= 1, a finite stretch_weight >= 0,
+///        proxy_vertices >= 100);
 ///        Error(Internal) as
 ///        pose_on_spheres.
 SpherePose search_sphere_pose(const Mesh& A, const Eigen::MatrixX3d& S_a, const Mesh& B,

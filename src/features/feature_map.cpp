@@ -187,15 +187,18 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
     report_progress(options.progress, "pose", -1);
     const auto t_pose = detail::Clock::now();
     const SpherePose pose = search_sphere_pose(A, map_a.S, B, map_b.S, options.sphere_pose);
-    Eigen::MatrixX3d bent = bend_onto(A, B, pose.X, options.refine_samples, options.progress);
-    out.pose_fit = fit_of(bent);
+    // A different shape fits several turns about as well, and its bent pose can fit A closely
+    // all the same: only an unambiguous turn is a pose, and an ambiguous one is not bent (its
+    // fit is the pose's own).
+    const bool unambiguous = pose.ambiguity <= options.pose_ambiguity_max;
+    Eigen::MatrixX3d bent;
+    if (unambiguous) bent = bend_onto(A, B, pose.X, options.refine_samples, options.progress);
+    out.pose_fit = fit_of(unambiguous ? bent : pose.X);
+    out.pose_bent = unambiguous;
     out.pose_ambiguity = pose.ambiguity;
     out.pose_evaluations = pose.evaluations;
     out.seconds_pose = detail::seconds_since(t_pose);
-    // A different shape fits several turns about as well, and its bent pose can fit A closely
-    // all the same: only an unambiguous turn is a pose.
-    if (out.pose_fit < out.fit && out.pose_fit <= options.pose_fit_max &&
-        pose.ambiguity <= options.pose_ambiguity_max) {
+    if (unambiguous && out.pose_fit < out.fit && out.pose_fit <= options.pose_fit_max) {
       moved_b = std::move(bent);
       out.posed = true;
       // The feature points were paired on the similarity that does not fit: leave them out

@@ -123,6 +123,7 @@ Json feature_map_json(const FeatureMapResult& r) {
   j["refine_pairs"] = r.refine_pairs;
   j["posed"] = r.posed;
   j["pose_fit"] = number(r.pose_fit);
+  j["pose_bent"] = r.pose_bent;
   j["pose_ambiguity"] = number(r.pose_ambiguity);
   j["pose_evaluations"] = r.pose_evaluations;
   Json mismatch = Json::array();

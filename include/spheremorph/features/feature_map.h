@@ -68,7 +68,8 @@ struct FeatureMapOptions {
   /// B is not posed when it has more vertices than this. On a 966k-vertex B the search and its
   /// bend took 300 s (2 cores) when every pose of the search solved over all of B; since the
   /// search runs on a proxy beyond SpherePoseOptions::proxy_vertices, only the chosen pose and
-  /// its bend do (armadillo × 2 → fish × 4, 241k vertices: 17.6 s, 34.4 s before).
+  /// its bend do, and the bend only for an unambiguous turn (armadillo × 2 → fish × 4, 241k
+  /// vertices, ambiguous: 8.8 s, 34.4 s before).
   std::int64_t pose_max_vertices = 250000;
   /// The paper's sparse remap (RemapOptions::coarse_to_fine) maps B afresh, coarse to fine, with
   /// the pairs when B has more vertices than this; below, it re-optimises B's map for
@@ -106,8 +107,11 @@ struct FeatureMapResult {
   double fit = 0;
   bool refined = false;
   /// Whether B was posed through the sphere maps (FeatureMapOptions::pose), and the fit of that
-  /// pose bent onto A (0 when it was not tried) and the rotations the search evaluated.
+  /// pose bent onto A (0 when it was not tried; the unbent pose's when its turn was ambiguous,
+  /// pose_bent false: such a pose is not kept whatever its fit, so it is not bent) and the
+  /// rotations the search evaluated.
   bool posed = false;
+  bool pose_bent = false;
   double pose_fit = 0;
   double pose_ambiguity = 0;  ///< SpherePose::ambiguity of the search (0 when not tried)
   int pose_evaluations = 0;

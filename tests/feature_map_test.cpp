@@ -226,6 +226,21 @@ TEST(FeatureMap, RefineRoundsBoundTheRefiningRemapsAndTheirWeightMustBePositive)
   }
 }
 
+// A different shape: no similarity lays bunny_small on spot_small, so B is posed, but several
+// turns fit about as well; such a pose is not bent (it would not be kept whatever its fit).
+TEST(FeatureMap, AnAmbiguousPoseIsNeitherBentNorKept) {
+  const Mesh a = usable_mesh("spot_small.obj"), b = usable_mesh("bunny_small.obj");
+  const SphereMap map_a = map_to_sphere(a, equiareal()), map_b = map_to_sphere(b, equiareal());
+  const FeatureMapResult r = feature_map(a, map_a, b, map_b, FeatureMapOptions{});
+  std::printf("fit %.4f, pose fit %.4f, ambiguity %.3f, %d poses\n", r.fit, r.pose_fit,
+              r.pose_ambiguity, r.pose_evaluations);
+  EXPECT_GT(r.pose_evaluations, 0);  // tried
+  EXPECT_GT(r.pose_ambiguity, FeatureMapOptions{}.pose_ambiguity_max);
+  EXPECT_FALSE(r.pose_bent);
+  EXPECT_FALSE(r.posed);
+  EXPECT_GT(r.pose_fit, 0);  // the unbent pose's
+}
+
 /// The ground-truth error of a morph of meshes whose first n vertices correspond: for each of
 /// them, where it lands at t = 1 against B's vertex, over √area(B): mean, median and p90.
 struct GroundTruthError {
@@ -316,6 +331,7 @@ TEST(FeatureMorphGroundTruth, ABentPartnerIsPosedThroughTheSphereMapsAndLandsNea
   EXPECT_TRUE(posed.refined);
   EXPECT_LE(posed.pose_fit, 0.01);
   EXPECT_LE(posed.pose_ambiguity, 0.85);  // one clearly best turn
+  EXPECT_TRUE(posed.pose_bent);
   EXPECT_FALSE(unposed.posed);
   EXPECT_FALSE(unposed.refined);
   EXPECT_EQ(unposed.pose_evaluations, 0);  // not tried

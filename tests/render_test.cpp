@@ -127,6 +127,10 @@ TEST(Render, ShapesUploadedTwoAtATimeGiveTheSamePictures) {
     EXPECT_EQ(a.rgb, b.rgb) << "t = " << t;
     EXPECT_GT(count_foreground(b, kWhite), 100) << "t = " << t;
   }
+  EXPECT_EQ(r_all.uploads(), 4u);  // each shape once
+  // Two at a time: t = 1 (shapes 2, 3), 0 (0, 1), 0.5 (2 beside 1), 0.2 (0 beside 1), 0.9 (2, 3),
+  // 0.5 (1 beside 2), 0.4 (1, 2: both there), 0 (0 beside 1).
+  EXPECT_EQ(r_two.uploads(), 10u);
   // A still scene (one shape) draws with one buffer either way.
   Renderer still_two(still(test::icosphere(2)), two);
   EXPECT_GT(count_foreground(still_two.render(0.5), kWhite), 100);

@@ -161,6 +161,7 @@ struct Renderer::State {
   std::vector<std::size_t> slot_shape;
   std::vector<std::uint64_t> slot_used;
   std::uint64_t uses = 0;
+  std::size_t uploads = 0;
   GLuint colour_buffer = 0, vao = 0, empty_vao = 0;
   GLuint surface = 0, outline = 0;
   GLuint msaa_fbo = 0, msaa_colour = 0, msaa_depth = 0;
@@ -169,17 +170,18 @@ struct Renderer::State {
   bool vertex_colours = false;
 
   /// A GPU buffer holding shape k, uploaded into the least recently used slot when no slot holds
-  /// it (never into the slot holding shape `keep`).
+  /// it, never into the slot holding shape `keep` (the other shape the frame draws).
   GLuint shape_buffer(std::size_t k, std::size_t keep) {
     ++uses;
+    const auto kept = [&](std::size_t i) { return slot_shape[i] == keep; };
     std::size_t pick = 0;
     for (std::size_t i = 0; i < slot_shape.size(); ++i) {
       if (slot_shape[i] == k) {
         slot_used[i] = uses;
         return shape_buffers[i];
       }
-      if (slot_shape[i] != keep && (slot_shape[pick] == keep || slot_used[i] < slot_used[pick]))
-        pick = i;
+      // An empty slot was never used (0), so it is taken before any other.
+      if (!kept(i) && (kept(pick) || slot_used[i] < slot_used[pick])) pick = i;
     }
     const std::vector<float> data = corners_of(shapes[k], F, radial);
     glBindBuffer(GL_ARRAY_BUFFER, shape_buffers[pick]);
@@ -187,6 +189,7 @@ struct Renderer::State {
                  GL_STATIC_DRAW);
     slot_shape[pick] = k;
     slot_used[pick] = uses;
+    ++uploads;
     return shape_buffers[pick];
   }
 };
@@ -302,6 +305,8 @@ Renderer::~Renderer() {
   glDeleteProgram(st.surface);
 }
 
+std::size_t Renderer::uploads() const { return state_->uploads; }
+
 std::string Renderer::device() const {
   const auto* name = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
   return (name != nullptr ? std::string(name) : std::string("unknown")) + " (EGL " +
@@ -323,8 +328,8 @@ Image Renderer::render(double t) {
     k = std::min(static_cast<std::size_t>(x), st.segments - 1);
     s = static_cast<float>(x - static_cast<double>(k));
   }
-  const GLuint first = st.shape_buffer(k, kNoShape);
-  const GLuint second = st.shape_buffer(std::min(k + 1, st.shapes.size() - 1), k);
+  const std::size_t next = std::min(k + 1, st.shapes.size() - 1);
+  const GLuint first = st.shape_buffer(k, next), second = st.shape_buffer(next, k);
 
   glBindFramebuffer(GL_FRAMEBUFFER, st.msaa_fbo);
   glViewport(0, 0, o.width, o.height);

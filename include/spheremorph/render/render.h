@@ -82,6 +82,10 @@ class Renderer {
   /// \throw Error(InvalidArgument) for t outside [0, 1] or NaN; Error(RenderFailed) when its
   ///        context cannot be made current again.
   Image render(double t);
+  /// The key shapes uploaded to the GPU so far: each once when they all fit in
+  /// RenderOptions::resident_shape_bytes, else as frames of other segments need them. Never
+  /// throws.
+  std::size_t uploads() const;
   /// What draws: the GL_RENDERER string (e.g. "llvmpipe (LLVM 15.0.6, 256 bits)").
   std::string device() const;
 

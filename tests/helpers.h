@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -202,6 +203,17 @@ inline double noise(std::uint64_t i) {
 }
 
 /// An icosahedron subdivided `levels` times (each face into four), on the unit sphere, outward.
+/// The surface area of a triangle mesh.
+inline double surface_area(const Mesh& m) {
+  double s = 0;
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
+    s += 0.5 * (m.V.row(m.F(f, 1)) - m.V.row(m.F(f, 0)))
+                   .cross(m.V.row(m.F(f, 2)) - m.V.row(m.F(f, 0)))
+                   .norm();
+  }
+  return s;
+}
+
 inline Mesh icosphere(int levels) {
   const double t = (1 + std::sqrt(5.0)) / 2;
   std::vector<Eigen::RowVector3d> P = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},

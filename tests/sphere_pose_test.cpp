@@ -21,16 +21,6 @@ namespace {
 
 double degrees(double radians) { return radians * 180 / std::numbers::pi; }
 
-double area(const Mesh& m) {
-  double s = 0;
-  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
-    s += 0.5 * (m.V.row(m.F(f, 1)) - m.V.row(m.F(f, 0)))
-                   .cross(m.V.row(m.F(f, 2)) - m.V.row(m.F(f, 0)))
-                   .norm();
-  }
-  return s;
-}
-
 struct Case {
   Mesh A, B;
   Eigen::MatrixX3d S_a, S_b;
@@ -63,7 +53,7 @@ double miss_degrees(const Case& c, const SpherePose& p) {
 double own_vertex_error(const Case& c, const SpherePose& p) {
   double error = 0;
   for (Eigen::Index v = 0; v < c.A.V.rows(); ++v) error += (p.X.row(v) - c.A.V.row(v)).norm();
-  return error / (static_cast<double>(c.A.V.rows()) * std::sqrt(area(c.A)));
+  return error / (static_cast<double>(c.A.V.rows()) * std::sqrt(surface_area(c.A)));
 }
 
 }  // namespace

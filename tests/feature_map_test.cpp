@@ -249,11 +249,12 @@ struct GroundTruthError {
 
 GroundTruthError ground_truth_error(const Mesh& a, const Mesh& b, FeatureMode mode,
                                     FeatureMapResult* features = nullptr,
-                                    std::int64_t pose_max_vertices = 250000) {
+                                    std::int64_t pose_max_vertices = 250000, bool spectral = true) {
   MorphOptions o;
   o.features = mode;
   o.map = equiareal();
   o.feature_map.pose_max_vertices = pose_max_vertices;
+  o.feature_map.spectral = spectral;
   const MorphResult m = morph_meshes(a, b, o);
   if (features != nullptr) *features = m.features;
   EXPECT_TRUE(m.invariants.ok);
@@ -317,15 +318,24 @@ TEST(FeatureMorphGroundTruth, ABentPartnerIsPosedThroughTheSphereMapsAndLandsNea
   // spot bent by 40 degrees at its ends, stretched, bulged and moved (ground truth 2 without the
   // subdivision): no similarity lays it on spot, so auto poses it through the sphere maps.
   const Mesh a = usable_mesh("spot.obj"), b = bent_partner(a, 12, 40, false);
-  FeatureMapResult posed, unposed;
+  FeatureMapResult posed, unposed, proximity;
   const GroundTruthError on = ground_truth_error(a, b, FeatureMode::Auto, &posed);
   // Without the pose: B over the size up to which it is posed.
   const GroundTruthError without =
       ground_truth_error(a, b, FeatureMode::Auto, &unposed, b.V.rows() - 1);
+  // Without the spectral correction: the proximity pairs of the posed and bent B alone.
+  const GroundTruthError alone =
+      ground_truth_error(a, b, FeatureMode::Auto, &proximity, 250000, false);
   std::printf(
       "bent spot, auto: mean %.4f, median %.4f, p90 %.4f (fit %.4f, posed %.4f); "
-      "without the pose %.4f\n",
-      on.mean, on.median, on.p90, posed.fit, posed.pose_fit, without.mean);
+      "without the pose %.4f, without the spectral correction %.4f\n",
+      on.mean, on.median, on.p90, posed.fit, posed.pose_fit, without.mean, alone.mean);
+  EXPECT_TRUE(posed.spectral);
+  EXPECT_EQ(posed.spectral_shift.size(), 3u);  // FeatureMapOptions::spectral_passes
+  EXPECT_GT(posed.spectral_pairs, 1000);
+  EXPECT_FALSE(proximity.spectral);
+  EXPECT_FALSE(unposed.spectral);
+  EXPECT_LT(on.mean, alone.mean);
   EXPECT_GT(posed.fit, 0.01);  // the similarity and its bend leave an end off
   EXPECT_TRUE(posed.posed);
   EXPECT_TRUE(posed.refined);
@@ -335,6 +345,7 @@ TEST(FeatureMorphGroundTruth, ABentPartnerIsPosedThroughTheSphereMapsAndLandsNea
   EXPECT_FALSE(unposed.posed);
   EXPECT_FALSE(unposed.refined);
   EXPECT_EQ(unposed.pose_evaluations, 0);  // not tried
-  EXPECT_LT(on.mean, 0.07);
+  // Measured 2026-12-25: 1.56% (3.03% without the spectral correction, 21.7% without the pose).
+  EXPECT_LT(on.mean, 0.025);
   EXPECT_GT(without.mean, 2 * on.mean);
 }

@@ -17,6 +17,7 @@
 #include "features/geometry.h"
 #include "spheremorph/core/errors.h"
 #include "spheremorph/features/registration.h"
+#include "spheremorph/features/spectral.h"
 #include "spheremorph/features/sphere_pose.h"
 
 namespace spheremorph {
@@ -101,6 +102,54 @@ std::vector<VertexPair> proximity_pairs(const Mesh& A, const detail::NearestRows
   return pairs;
 }
 
+double mean_angle(const std::vector<double>& angles) {
+  double sum = 0;
+  for (const double a : angles) sum += a;
+  return angles.empty() ? 0 : sum / static_cast<double>(angles.size());
+}
+
+/// The spectral correction of feature_map.h (FeatureMapOptions::spectral): pairs of B's sampled
+/// vertices (`rows`, those without a sparse pair) with their vertices of A under ZoomOut from the
+/// correspondence of `S_b`, B's map after the refining remaps.
+std::vector<VertexPair> spectral_pairs(const Mesh& A, const LaplaceBasis& basis_a,
+                                       const Eigen::MatrixX3d& S_a, const Mesh& B,
+                                       const LaplaceBasis& basis_b, const Eigen::MatrixX3d& S_b,
+                                       const std::vector<Eigen::Index>& rows,
+                                       const std::vector<bool>& used_b,
+                                       const FeatureMapOptions& options, double& shift) {
+  const detail::NearestRows sphere_b(S_b), sphere_a(S_a);
+  std::vector<std::int32_t> b_of_a(static_cast<std::size_t>(A.V.rows()));
+#pragma omp parallel for schedule(static)
+  for (Eigen::Index a = 0; a < A.V.rows(); ++a) {
+    b_of_a[static_cast<std::size_t>(a)] = static_cast<std::int32_t>(sphere_b.nearest(S_a.row(a)));
+  }
+  ZoomOutOptions zoom = options.zoomout;
+  zoom.k_end = options.spectral_basis;
+  const ZoomOutResult z = zoomout(A, basis_a, B, basis_b, std::move(b_of_a), zoom);
+  std::vector<Eigen::Index> free_rows;
+  std::vector<std::int32_t> seeds;  // each row's partner under the refining remaps
+  for (const Eigen::Index b : rows) {
+    if (used_b[static_cast<std::size_t>(b)]) continue;
+    free_rows.push_back(b);
+    seeds.push_back(static_cast<std::int32_t>(sphere_a.nearest(S_b.row(b))));
+  }
+  const std::vector<std::int32_t> partner = a_of_b(A, basis_a, basis_b, z.C, free_rows, seeds);
+  const double agree = options.refine_agree * std::sqrt(detail::moments(B).area);
+  const double root_a = std::sqrt(detail::moments(A).area);
+  std::vector<VertexPair> pairs;
+  shift = 0;
+  for (std::size_t i = 0; i < free_rows.size(); ++i) {
+    const Eigen::Index b = free_rows[i];
+    const std::int32_t a = partner[i];
+    const Eigen::Index back = z.b_of_a[static_cast<std::size_t>(a)];
+    if ((B.V.row(back) - B.V.row(b)).norm() > agree) continue;
+    pairs.push_back({a, static_cast<std::int32_t>(b), 1.0});
+    shift += (A.V.row(a) - A.V.row(seeds[i])).norm() / root_a;
+  }
+  if (!pairs.empty()) shift /= static_cast<double>(pairs.size());
+  return pairs;
+}
+
 /// The features of A and B into out.a, out.b: side by side when both meshes are large (each
 /// detection gives the same result on any number of threads, so only the time changes). A failure
 /// of A's detection is reported before one of B's.
@@ -127,11 +176,15 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
   if (!(options.landmark_weight > 0) || options.refine_rounds < 0 || options.refine_samples < 1 ||
       !(options.refine_agree >= 0) || !(options.refine_fit >= 0) ||
       !(std::isfinite(options.refine_weight) && options.refine_weight > 0) ||
-      !(options.pose_fit_max >= 0) || !(options.pose_ambiguity_max >= 0)) {
+      !(options.pose_fit_max >= 0) || !(options.pose_ambiguity_max >= 0) ||
+      options.spectral_basis < 1 || options.spectral_rounds < 0 || options.spectral_passes < 1 ||
+      !(std::isfinite(options.spectral_weight) && options.spectral_weight > 0)) {
     throw Error(ErrorCode::InvalidArgument,
                 "feature map options: landmark_weight > 0, refine_rounds >= 0, "
                 "refine_samples >= 1, refine_agree >= 0, refine_fit >= 0, refine_weight "
-                "finite and > 0, pose_fit_max >= 0 and pose_ambiguity_max >= 0");
+                "finite and > 0, pose_fit_max >= 0, pose_ambiguity_max >= 0, spectral_basis >= 1, "
+                "spectral_rounds >= 0, spectral_passes >= 1 and spectral_weight "
+                "finite and > 0");
   }
   FeatureMapResult out;
   auto t0 = detail::Clock::now();
@@ -273,6 +326,60 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
     } else if (small_gain) {
       break;
     }
+  }
+  // A posed B: the pose and its bend slide along A where the bend or the stretch is large, and the
+  // proximity pairs with them; the spectral correction follows the shapes' intrinsic geometry.
+  if (out.posed && options.spectral &&
+      std::max(A.V.rows(), B.V.rows()) <= options.spectral_max_vertices &&
+      options.spectral_basis < std::min(A.V.rows(), B.V.rows())) {
+    const auto t_spectral = detail::Clock::now();
+    report_progress(options.progress, "spectral", -1);
+    LaplaceBasis basis_a, basis_b;
+    detail::side_by_side(
+        omp_get_max_threads() > 1, [&] { basis_a = laplace_basis(A, options.spectral_basis); },
+        [&] { basis_b = laplace_basis(B, options.spectral_basis); });
+    RemapOptions spectral = refining;
+    spectral.weight = options.spectral_weight;
+    // Remaps from B's last map while the pairs come closer: a thin part pulled far (a finger)
+    // moves about a ring per sweep (the hand's bent partner: 5.2 deg left on its outer fifths
+    // after the fresh map, 0.6 after three remaps more).
+    const auto remap_while_closer = [&] {
+      spectral.coarse_to_fine = false;
+      double left = mean_angle(out.remap.angle_final);
+      for (int round = 0; round < options.spectral_rounds; ++round) {
+        RemapResult next = remap_to_pairs(B, out.remap.map, map_a.S, all, spectral);
+        const double now = mean_angle(next.angle_final);
+        if (!(now < left)) break;
+        out.remap = std::move(next);
+        const bool small_gain = now > 0.9 * left;
+        left = now;
+        if (small_gain) break;
+      }
+    };
+    for (int pass = 0; pass < options.spectral_passes; ++pass) {
+      double shift = 0;
+      const std::vector<VertexPair> dense = spectral_pairs(
+          A, basis_a, map_a.S, B, basis_b, out.remap.map.S, rows, used_b, options, shift);
+      out.spectral_shift.push_back(shift);
+      out.spectral_pairs = static_cast<int>(dense.size());
+      all = out.pairs;
+      all.insert(all.end(), dense.begin(), dense.end());
+      if (pass == 0) {  // the first afresh, coarse to fine
+        spectral.coarse_to_fine = true;
+        out.remap = remap_to_pairs(B, map_b, map_a.S, all, spectral);
+      }
+      remap_while_closer();
+      // B posed again from the corrected correspondence, bent onto A, and paired by proximity
+      // there: the spectral pairs place B's parts, the proximity pairs sharpen them.
+      const SpherePose again = pose_on_spheres(A, map_a.S, B, out.remap.map.S,
+                                               Eigen::Matrix3d::Identity(), options.sphere_pose);
+      moved_b = bend_onto(A, B, again.X, options.refine_samples, options.progress);
+      pair_up();
+      remap_while_closer();
+    }
+    out.mismatch.push_back(mismatch(A, sphere_a, moved_b, out.remap.map.S, rows, root_a));
+    out.spectral = true;
+    out.seconds_spectral = detail::seconds_since(t_spectral);
   }
   out.seconds_refine += detail::seconds_since(t0);
   return out;

@@ -126,6 +126,11 @@ Json feature_map_json(const FeatureMapResult& r) {
   j["pose_bent"] = r.pose_bent;
   j["pose_ambiguity"] = number(r.pose_ambiguity);
   j["pose_evaluations"] = r.pose_evaluations;
+  j["spectral"] = r.spectral;
+  j["spectral_pairs"] = r.spectral_pairs;
+  Json shift = Json::array();
+  for (const double x : r.spectral_shift) shift.push_back(number(x));
+  j["spectral_shift"] = std::move(shift);
   Json mismatch = Json::array();
   for (const double m : r.mismatch) mismatch.push_back(number(m));
   j["mismatch"] = std::move(mismatch);
@@ -133,11 +138,10 @@ Json feature_map_json(const FeatureMapResult& r) {
                     {"iterations", r.remap.map.stats.iterations},
                     {"angle_max_deg", number(degrees(worst))},
                     {"coarse_to_fine", r.remap.coarse_to_fine}};
-  j["seconds"] = Json{{"features", number(r.seconds_features)},
-                      {"match", number(r.seconds_match)},
-                      {"remap", number(r.seconds_remap)},
-                      {"refine", number(r.seconds_refine)},
-                      {"pose", number(r.seconds_pose)}};
+  j["seconds"] =
+      Json{{"features", number(r.seconds_features)}, {"match", number(r.seconds_match)},
+           {"remap", number(r.seconds_remap)},       {"refine", number(r.seconds_refine)},
+           {"pose", number(r.seconds_pose)},         {"spectral", number(r.seconds_spectral)}};
   return j;
 }
 

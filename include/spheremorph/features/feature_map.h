@@ -12,6 +12,7 @@
 #include "spheremorph/features/correspondence.h"
 #include "spheremorph/features/features.h"
 #include "spheremorph/features/remap.h"
+#include "spheremorph/features/spectral.h"
 #include "spheremorph/features/sphere_pose.h"
 #include "spheremorph/sphere/sphere_map.h"
 
@@ -80,8 +81,32 @@ struct FeatureMapOptions {
   /// 0.65° against 9.4° (2026-12-24, docs/features.md).
   std::int64_t fresh_remap_vertices = 250000;
   SpherePoseOptions sphere_pose;
-  ProgressFn progress;  ///< stages "features A", "features B", "match", "bend", "pose", "remap",
-                        ///< "refine"
+  /// For a posed B, after the refining remaps, correct the correspondence spectrally
+  /// (spectral.h): the map they made (each vertex of A to the vertex of B nearest it on the
+  /// sphere) refined by ZoomOut on both meshes' Laplace-Beltrami bases, then B's sampled
+  /// vertices paired with their vertices of A under its functional map, kept when ZoomOut's own
+  /// map takes that vertex of A back within refine_agree × √area(B) of them, and B mapped afresh,
+  /// coarse to fine, to those pairs and the landmarks at spectral_weight, then remapped from
+  /// that map (up to spectral_rounds times, each remap.max_iterations sweeps) while the pairs'
+  /// mean angle falls by more than 10%; then posed, bent and paired by proximity again
+  /// (spectral_passes). The proximity pairs follow the posed and bent B, which slides along A
+  /// where a bend or a stretch is large; the spectral map follows the shapes' intrinsic
+  /// geometry: ground truth 2's hand 6.4% -> 1.9%, penguin 7.8% -> 3.1% (docs/features.md). Only
+  /// when both meshes have at most spectral_max_vertices vertices (a basis of k functions takes 3k
+  /// + 50 Lanczos vectors of #V).
+  bool spectral = true;
+  std::int64_t spectral_max_vertices = 100000;
+  int spectral_basis = 100;    ///< eigenpairs of each mesh (ZoomOut's last size)
+  double spectral_weight = 8;  ///< the pull of each spectral pair (RemapOptions::weight)
+  int spectral_rounds = 3;     ///< remaps after the fresh one, at most
+  /// Passes of the correction: each ZoomOut from the last pass's map, its pairs and their
+  /// remaps, then B posed again from the corrected map, bent onto A, paired by proximity there
+  /// and remapped (the spectral pairs place B's parts, the proximity pairs sharpen them).
+  /// Ground truth 2's penguin: 1 pass 4.5%, 2 passes 3.5%, 3 passes 3.1% (7.8% without).
+  int spectral_passes = 3;
+  ZoomOutOptions zoomout;  ///< k_end is spectral_basis
+  ProgressFn progress;     ///< stages "features A", "features B", "match", "bend", "pose", "remap",
+                           ///< "refine"
 };
 
 struct FeatureMapResult {
@@ -100,7 +125,13 @@ struct FeatureMapResult {
   /// auto: registered and bent) and the vertex of A nearest to S_B(b) on the sphere, over
   /// √area(A) (needs the alignment; empty with landmarks alone).
   std::vector<double> mismatch;
-  int refine_pairs = 0;   ///< proximity pairs of the refinement that served
+  int refine_pairs = 0;  ///< proximity pairs of the refinement that served
+  /// Whether the spectral correction ran (FeatureMapOptions::spectral), with how many pairs, and
+  /// per pass the mean distance on A (over √area(A)) between the partner of each paired vertex
+  /// of B before the pass (the vertex of A nearest it on the sphere) and its spectral partner.
+  bool spectral = false;
+  int spectral_pairs = 0;              ///< of the last pass
+  std::vector<double> spectral_shift;  ///< per pass
   int refine_rounds = 0;  ///< the limit on the refining remaps that applied (0: no refinement)
   /// How well B registered and bent fits A (see refine_fit), over √area(A); and whether the
   /// refinement ran (auto, and this fit within refine_fit or the pose kept).
@@ -115,9 +146,10 @@ struct FeatureMapResult {
   double pose_fit = 0;
   double pose_ambiguity = 0;  ///< SpherePose::ambiguity of the search (0 when not tried)
   int pose_evaluations = 0;
-  /// seconds_pose (the search and its bend; 0 when not tried) is part of seconds_refine.
+  /// seconds_pose (the search and its bend; 0 when not tried) and seconds_spectral (the bases,
+  /// ZoomOut and its remap) are parts of seconds_refine.
   double seconds_features = 0, seconds_match = 0, seconds_remap = 0, seconds_refine = 0,
-         seconds_pose = 0;
+         seconds_pose = 0, seconds_spectral = 0;
 };
 
 /// Runs the feature stage: B's map remapped so that the paired points of B meet their partners

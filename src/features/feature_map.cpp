@@ -340,9 +340,15 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
         [&] { basis_b = laplace_basis(B, options.spectral_basis); });
     RemapOptions spectral = refining;
     spectral.weight = options.spectral_weight;
-    // Remaps from B's last map while the pairs come closer: a thin part pulled far (a finger)
-    // moves about a ring per sweep (the hand's bent partner: 5.2 deg left on its outer fifths
-    // after the fresh map, 0.6 after three remaps more).
+    // Remaps from B's last map while the pairs end closer than the last kept remap's pairs did:
+    // a thin part pulled far (a finger) moves about a ring per sweep (the hand's bent partner:
+    // 5.2 deg left on its outer fifths after the fresh map, 0.6 after three remaps more). After
+    // new pairs the yardstick stays the last remap's, of the pairs before: a remap to the
+    // proximity pairs is kept only where it meets them more closely than the spectral pairs were
+    // met, so proximity pairs that the corrected map cannot meet do not pull it off. Measured
+    // against each remap's own pairs instead (ground truth 2, 2026-12-25): penguin 3.94% against
+    // 3.07%, spot 1.92% against 1.82%, max_planck 3.11% against 2.94%, the bunny 10.03% against
+    // 10.37%, the hand 1.87% against 1.89%.
     const auto remap_while_closer = [&] {
       spectral.coarse_to_fine = false;
       double left = mean_angle(out.remap.angle_final);

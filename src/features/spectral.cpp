@@ -3,7 +3,6 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <functional>
 #include <memory>
@@ -16,6 +15,7 @@
 
 #include "core/laplacian.h"
 #include "core/sparse_ldlt.h"
+#include "features/steps.h"
 #include "spheremorph/core/errors.h"
 
 namespace spheremorph {
@@ -42,30 +42,6 @@ class NearestColumns {
   Index index_;
 };
 
-/// The vertex graph of a mesh in compressed rows: the neighbours of v are
-/// neighbour[offset[v]] .. neighbour[offset[v + 1] − 1].
-struct Graph {
-  std::vector<std::int32_t> offset, neighbour;
-};
-
-Graph graph_of(const Mesh& mesh) {
-  const std::vector<std::array<int, 2>> edges = detail::unique_edges(mesh.F);
-  Graph g;
-  g.offset.assign(static_cast<std::size_t>(mesh.V.rows()) + 1, 0);
-  for (const auto& e : edges) {
-    ++g.offset[static_cast<std::size_t>(e[0]) + 1];
-    ++g.offset[static_cast<std::size_t>(e[1]) + 1];
-  }
-  for (std::size_t v = 1; v < g.offset.size(); ++v) g.offset[v] += g.offset[v - 1];
-  g.neighbour.resize(static_cast<std::size_t>(g.offset.back()));
-  std::vector<std::int32_t> fill(g.offset.begin(), g.offset.end() - 1);
-  for (const auto& e : edges) {
-    g.neighbour[static_cast<std::size_t>(fill[static_cast<std::size_t>(e[0])]++)] = e[1];
-    g.neighbour[static_cast<std::size_t>(fill[static_cast<std::size_t>(e[1])]++)] = e[0];
-  }
-  return g;
-}
-
 /// The nearest point to `query` among the columns of `points` (the embedding of the target mesh's
 /// vertices): exactly, by a k-d tree, in few dimensions; from `seed` on, by steepest descent over
 /// the target's vertex graph (to the best of each vertex's 1-ring, then of its 2-ring, until
@@ -73,7 +49,7 @@ Graph graph_of(const Mesh& mesh) {
 /// it visits most of them).
 class EmbeddingSearch {
  public:
-  EmbeddingSearch(Eigen::MatrixXd points, const Graph& graph, int tree_dimensions)
+  EmbeddingSearch(Eigen::MatrixXd points, const detail::Surface& graph, int tree_dimensions)
       : points_(std::move(points)), graph_(graph) {
     if (points_.rows() <= tree_dimensions) tree_ = std::make_unique<NearestColumns>(points_);
   }
@@ -111,26 +87,11 @@ class EmbeddingSearch {
 
  private:
   Eigen::MatrixXd points_;
-  const Graph& graph_;
+  const detail::Surface& graph_;  ///< its vertex graph (offset, neighbour)
   std::unique_ptr<NearestColumns> tree_;
 };
 
 constexpr int kTreeDimensions = 16;  ///< a k-d tree up to this many dimensions, a walk beyond
-
-/// The lumped mass of the mesh scaled to unit area: a third of each face's share of the area.
-Eigen::VectorXd unit_mass(const Mesh& mesh, double& area) {
-  Eigen::VectorXd m = Eigen::VectorXd::Zero(mesh.V.rows());
-  area = 0;
-  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
-    const Eigen::RowVector3d e1 = mesh.V.row(mesh.F(f, 1)) - mesh.V.row(mesh.F(f, 0));
-    const Eigen::RowVector3d e2 = mesh.V.row(mesh.F(f, 2)) - mesh.V.row(mesh.F(f, 0));
-    const double a = 0.5 * e1.cross(e2).norm();
-    area += a;
-    for (int c = 0; c < 3; ++c) m(mesh.F(f, c)) += a / 3;
-  }
-  m /= area;
-  return m;
-}
 
 /// The Ritz pairs of one Lanczos run on (L + σM)⁻¹M in the M inner product, its vectors kept
 /// M-orthogonal to `locked` (pairs found before), from a start vector drawn with `seed`: the
@@ -218,9 +179,10 @@ LaplaceBasis laplace_basis(const Mesh& mesh, int k, int krylov) {
   }
   const int steps = static_cast<int>(
       std::min<Eigen::Index>(n, krylov > 0 ? krylov : 3 * static_cast<Eigen::Index>(k) + 50));
-  double area = 0;
+  const detail::Surface surface = detail::surface_of(mesh);
+  const double area = surface.area;
   LaplaceBasis out;
-  out.mass = unit_mass(mesh, area);
+  out.mass = surface.vertex_area / area;
   const Eigen::VectorXd& m = out.mass;
   const detail::SparseMatrix L = detail::cotangent_laplacian(mesh.V / std::sqrt(area), mesh.F);
   const double sigma = 4 * std::numbers::pi * k;
@@ -302,7 +264,7 @@ ZoomOutResult zoomout(const Mesh& A, const LaplaceBasis& basis_a, const Mesh& B,
                 "each vertex of A");
   }
   ZoomOutResult out;
-  const Graph graph_b = graph_of(B);
+  const detail::Surface graph_b = detail::surface_of(B);
   const Eigen::MatrixXd weighted_a = basis_a.vectors.array().colwise() * basis_a.mass.array();
   std::vector<int> sizes;
   for (int k = options.k_start; k < options.k_end; k += options.k_step) sizes.push_back(k);
@@ -337,7 +299,7 @@ std::vector<std::int32_t> a_of_b(const Mesh& A, const LaplaceBasis& basis_a,
     throw Error(ErrorCode::InvalidArgument,
                 "a_of_b: one seed per row, and a square map no larger than the bases");
   }
-  const Graph graph_a = graph_of(A);
+  const detail::Surface graph_a = detail::surface_of(A);
   const EmbeddingSearch near_a(basis_a.vectors.leftCols(k).transpose(), graph_a, kTreeDimensions);
   Eigen::MatrixXd query(k, static_cast<Eigen::Index>(rows_b.size()));
   for (std::size_t i = 0; i < rows_b.size(); ++i) {

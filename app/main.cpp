@@ -364,7 +364,8 @@ OUT.ply (binary) has the prepared mesh's vertices and faces with the vertex prop
   morph_cmd
       ->add_option("--landmarks", morph.landmarks,
                    "Pairs 'iA iB' of 0-based vertex ids, one per line ('#' comments) that must "
-                   "meet, with or without --features")
+                   "meet, with or without --features; with auto, three or more also turn the "
+                   "pose of a B bent far")
       ->type_name("FILE");
   morph_cmd
       ->add_option("--refine-rounds", morph.refine_rounds,

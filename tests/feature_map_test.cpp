@@ -249,12 +249,14 @@ struct GroundTruthError {
 
 GroundTruthError ground_truth_error(const Mesh& a, const Mesh& b, FeatureMode mode,
                                     FeatureMapResult* features = nullptr,
-                                    std::int64_t pose_max_vertices = 250000, bool spectral = true) {
+                                    std::int64_t pose_max_vertices = 250000, bool spectral = true,
+                                    const std::vector<VertexPair>& landmarks = {}) {
   MorphOptions o;
   o.features = mode;
   o.map = equiareal();
   o.feature_map.pose_max_vertices = pose_max_vertices;
   o.feature_map.spectral = spectral;
+  o.feature_map.landmarks = landmarks;
   const MorphResult m = morph_meshes(a, b, o);
   if (features != nullptr) *features = m.features;
   EXPECT_TRUE(m.invariants.ok);
@@ -348,4 +350,40 @@ TEST(FeatureMorphGroundTruth, ABentPartnerIsPosedThroughTheSphereMapsAndLandsNea
   // Measured 2026-12-25: 1.56% (3.03% without the spectral correction, 21.7% without the pose).
   EXPECT_LT(on.mean, 0.025);
   EXPECT_GT(without.mean, 2 * on.mean);
+}
+
+/// `count` vertices of `m` spread over it (farthest points, from vertex 0, which is left out), each
+/// paired with the same vertex of its ground-truth partner.
+static std::vector<VertexPair> spread_landmarks(const Mesh& m, int count) {
+  std::vector<VertexPair> out;
+  Eigen::VectorXd gap = (m.V.rowwise() - m.V.row(0)).rowwise().norm();
+  for (int k = 0; k < count; ++k) {
+    Eigen::Index far = 0;
+    gap.maxCoeff(&far);
+    out.push_back({static_cast<std::int32_t>(far), static_cast<std::int32_t>(far), 1.0});
+    gap = gap.cwiseMin((m.V.rowwise() - m.V.row(far)).rowwise().norm());
+  }
+  return out;
+}
+
+TEST(FeatureMorphGroundTruth, LandmarksTurnABentPartnersPose) {
+  // bunny_small bent by 50 degrees (ground truth 2's partner): the search turns its sphere 32
+  // degrees from the true pairs' rotation, following the maps; twelve true landmarks turn it
+  // instead.
+  const Mesh a = usable_mesh("bunny_small.obj"), b = bent_partner(a, 11, 50, true);
+  FeatureMapResult searched, turned;
+  const GroundTruthError without = ground_truth_error(a, b, FeatureMode::Auto, &searched);
+  const GroundTruthError with =
+      ground_truth_error(a, b, FeatureMode::Auto, &turned, 250000, true, spread_landmarks(a, 12));
+  std::printf("bent bunny, auto: mean %.4f (ambiguity %.3f); with 12 landmarks %.4f\n",
+              without.mean, searched.pose_ambiguity, with.mean);
+  EXPECT_TRUE(searched.posed);
+  EXPECT_FALSE(searched.pose_from_landmarks);
+  EXPECT_GT(searched.pose_ambiguity, 0);
+  EXPECT_TRUE(turned.posed);
+  EXPECT_TRUE(turned.pose_from_landmarks);
+  EXPECT_EQ(turned.pose_ambiguity, 0);
+  EXPECT_EQ(turned.pairs.size(), 12u);  // the landmarks alone: the posed stage drops the rest
+  // Measured 2026-12-25: 10.37% searched, 5.75% turned by the landmarks.
+  EXPECT_LT(with.mean, 0.6 * without.mean);
 }

@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <Eigen/Geometry>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -12,6 +13,7 @@
 
 #include "core/nearest.h"
 #include "core/parallel.h"
+#include "core/rotation_fit.h"
 #include "core/side_by_side.h"
 #include "core/stopwatch.h"
 #include "features/geometry.h"
@@ -100,6 +102,20 @@ std::vector<VertexPair> proximity_pairs(const Mesh& A, const detail::NearestRows
     pairs.push_back({static_cast<std::int32_t>(a), static_cast<std::int32_t>(b), 1.0});
   }
   return pairs;
+}
+
+/// The turn of B's sphere that carries its landmarks' points nearest their partners' on A's
+/// sphere (Kabsch, each landmark weighted alike), into R: when there are at least three and they
+/// pin a turn (their correlation of rank 2 or more). Otherwise false.
+bool landmark_turn(const Eigen::MatrixX3d& S_a, const Eigen::MatrixX3d& S_b,
+                   const std::vector<VertexPair>& landmarks, Eigen::Matrix3d& R) {
+  if (landmarks.size() < 3) return false;
+  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+  for (const VertexPair& p : landmarks) H += S_a.row(p.a).transpose() * S_b.row(p.b);
+  const Eigen::Vector3d sigma = Eigen::JacobiSVD<Eigen::Matrix3d>(H).singularValues();
+  if (!(sigma(1) > 1e-3 * sigma(0))) return false;
+  R = detail::rotation_from_correlation(H);
+  return true;
 }
 
 double mean_angle(const std::vector<double>& angles) {
@@ -239,17 +255,25 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
     // bend that pose onto A; kept when it fits A well enough for proximity pairs.
     report_progress(options.progress, "pose", -1);
     const auto t_pose = detail::Clock::now();
-    const SpherePose pose = search_sphere_pose(A, map_a.S, B, map_b.S, options.sphere_pose);
+    // Three landmarks or more turn B's sphere themselves: the search follows the maps, and on
+    // ground truth 2's bunny it turns 32 degrees from the true pairs' rotation, so every later
+    // step keeps a slide of the body (docs/features.md, section Landmarks).
+    Eigen::Matrix3d turn;
+    out.pose_from_landmarks = landmark_turn(map_a.S, map_b.S, options.landmarks, turn);
+    const SpherePose pose = out.pose_from_landmarks
+                                ? pose_on_spheres(A, map_a.S, B, map_b.S, turn, options.sphere_pose)
+                                : search_sphere_pose(A, map_a.S, B, map_b.S, options.sphere_pose);
     // A different shape fits several turns about as well, and its bent pose can fit A closely
     // all the same: only an unambiguous turn is a pose, and an ambiguous one is not bent (its
-    // fit is the pose's own).
-    const bool unambiguous = pose.ambiguity <= options.pose_ambiguity_max;
+    // fit is the pose's own). The landmarks' turn is the user's.
+    const bool unambiguous =
+        out.pose_from_landmarks || pose.ambiguity <= options.pose_ambiguity_max;
     Eigen::MatrixX3d bent;
     if (unambiguous) bent = bend_onto(A, B, pose.X, options.refine_samples, options.progress);
     out.pose_fit = fit_of(unambiguous ? bent : pose.X);
     out.pose_bent = unambiguous;
-    out.pose_ambiguity = pose.ambiguity;
-    out.pose_evaluations = pose.evaluations;
+    out.pose_ambiguity = out.pose_from_landmarks ? 0 : pose.ambiguity;
+    out.pose_evaluations = out.pose_from_landmarks ? 1 : pose.evaluations;
     out.seconds_pose = detail::seconds_since(t_pose);
     if (unambiguous && out.pose_fit < out.fit && out.pose_fit <= options.pose_fit_max) {
       moved_b = std::move(bent);

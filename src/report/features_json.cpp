@@ -125,6 +125,7 @@ Json feature_map_json(const FeatureMapResult& r) {
   j["pose_fit"] = number(r.pose_fit);
   j["pose_bent"] = r.pose_bent;
   j["pose_ambiguity"] = number(r.pose_ambiguity);
+  j["pose_from_landmarks"] = r.pose_from_landmarks;
   j["pose_evaluations"] = r.pose_evaluations;
   j["spectral"] = r.spectral;
   j["spectral_pairs"] = r.spectral_pairs;

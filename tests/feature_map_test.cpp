@@ -231,9 +231,13 @@ TEST(FeatureMap, RefineRoundsBoundTheRefiningRemapsAndTheirWeightMustBePositive)
 TEST(FeatureMap, AnAmbiguousPoseIsNeitherBentNorKept) {
   const Mesh a = usable_mesh("spot_small.obj"), b = usable_mesh("bunny_small.obj");
   const SphereMap map_a = map_to_sphere(a, equiareal()), map_b = map_to_sphere(b, equiareal());
-  const FeatureMapResult r = feature_map(a, map_a, b, map_b, FeatureMapOptions{});
+  // With landmarks too: they turn a pose only where the search found one turn clearly best.
+  FeatureMapOptions o;
+  o.landmarks = {{0, 0, 1.0}, {100, 200, 1.0}, {300, 50, 1.0}, {500, 400, 1.0}};
+  const FeatureMapResult r = feature_map(a, map_a, b, map_b, o);
   std::printf("fit %.4f, pose fit %.4f, ambiguity %.3f, %d poses\n", r.fit, r.pose_fit,
               r.pose_ambiguity, r.pose_evaluations);
+  EXPECT_FALSE(r.pose_from_landmarks);
   EXPECT_GT(r.pose_evaluations, 0);  // tried
   EXPECT_GT(r.pose_ambiguity, FeatureMapOptions{}.pose_ambiguity_max);
   EXPECT_FALSE(r.pose_bent);
@@ -382,7 +386,7 @@ TEST(FeatureMorphGroundTruth, LandmarksTurnABentPartnersPose) {
   EXPECT_GT(searched.pose_ambiguity, 0);
   EXPECT_TRUE(turned.posed);
   EXPECT_TRUE(turned.pose_from_landmarks);
-  EXPECT_EQ(turned.pose_ambiguity, 0);
+  EXPECT_EQ(turned.pose_ambiguity, searched.pose_ambiguity);  // the search decides whether
   EXPECT_EQ(turned.pairs.size(), 12u);  // the landmarks alone: the posed stage drops the rest
   // Measured 2026-12-25: 10.37% searched, 5.75% turned by the landmarks.
   EXPECT_LT(with.mean, 0.6 * without.mean);

@@ -255,25 +255,28 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
     // bend that pose onto A; kept when it fits A well enough for proximity pairs.
     report_progress(options.progress, "pose", -1);
     const auto t_pose = detail::Clock::now();
-    // Three landmarks or more turn B's sphere themselves: the search follows the maps, and on
-    // ground truth 2's bunny it turns 32 degrees from the true pairs' rotation, so every later
-    // step keeps a slide of the body (docs/features.md, section Landmarks).
-    Eigen::Matrix3d turn;
-    out.pose_from_landmarks = landmark_turn(map_a.S, map_b.S, options.landmarks, turn);
-    const SpherePose pose = out.pose_from_landmarks
-                                ? pose_on_spheres(A, map_a.S, B, map_b.S, turn, options.sphere_pose)
-                                : search_sphere_pose(A, map_a.S, B, map_b.S, options.sphere_pose);
+    SpherePose pose = search_sphere_pose(A, map_a.S, B, map_b.S, options.sphere_pose);
     // A different shape fits several turns about as well, and its bent pose can fit A closely
     // all the same: only an unambiguous turn is a pose, and an ambiguous one is not bent (its
-    // fit is the pose's own). The landmarks' turn is the user's.
-    const bool unambiguous =
-        out.pose_from_landmarks || pose.ambiguity <= options.pose_ambiguity_max;
+    // fit is the pose's own).
+    const bool unambiguous = pose.ambiguity <= options.pose_ambiguity_max;
+    out.pose_ambiguity = pose.ambiguity;
+    // A bent copy's turn is the landmarks' when three or more pin one: the search follows the
+    // maps, and on ground truth 2's bunny it turns 32 degrees from the true pairs' rotation, so
+    // every later step keeps a slide of the body (docs/features.md, section Landmarks).
+    Eigen::Matrix3d turn;
+    out.pose_from_landmarks =
+        unambiguous && landmark_turn(map_a.S, map_b.S, options.landmarks, turn);
+    if (out.pose_from_landmarks) {
+      const int evaluations = pose.evaluations;
+      pose = pose_on_spheres(A, map_a.S, B, map_b.S, turn, options.sphere_pose);
+      pose.evaluations = evaluations + 1;
+    }
     Eigen::MatrixX3d bent;
     if (unambiguous) bent = bend_onto(A, B, pose.X, options.refine_samples, options.progress);
     out.pose_fit = fit_of(unambiguous ? bent : pose.X);
     out.pose_bent = unambiguous;
-    out.pose_ambiguity = out.pose_from_landmarks ? 0 : pose.ambiguity;
-    out.pose_evaluations = out.pose_from_landmarks ? 1 : pose.evaluations;
+    out.pose_evaluations = pose.evaluations;
     out.seconds_pose = detail::seconds_since(t_pose);
     if (unambiguous && out.pose_fit < out.fit && out.pose_fit <= options.pose_fit_max) {
       moved_b = std::move(bent);

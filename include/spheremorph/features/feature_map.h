@@ -58,8 +58,8 @@ struct FeatureMapOptions {
   double refine_fit = 0.01;
   /// When B registered and bent does not fit A (over refine_fit), pose B through the sphere maps
   /// (sphere_pose.h) and bend that pose onto A; when that fits better, within pose_fit_max, and
-  /// the turn is unambiguous (SpherePose::ambiguity at most pose_ambiguity_max; with three
-  /// landmarks or more that pin a turn, the landmarks' turn, ungated: pose_from_landmarks), the
+  /// the search's turn is unambiguous (SpherePose::ambiguity at most pose_ambiguity_max; the
+  /// pose then takes the landmarks' turn when three or more pin one: pose_from_landmarks), the
   /// refinement pairs on it, leaves out the feature points' pairs (paired on the similarity
   /// that did not fit; landmarks stay) and poses B again after every refining remap. A fit alone
   /// does not tell a bent copy from a different shape (max_planck → goathead, posed upside down,
@@ -147,8 +147,8 @@ struct FeatureMapResult {
   double pose_fit = 0;
   double pose_ambiguity = 0;  ///< SpherePose::ambiguity of the search (0 when not tried)
   /// The pose's turn was the landmarks' (three or more that pin a turn: the rotation of B's
-  /// sphere carrying their points nearest their partners'), not the search's; pose_ambiguity is
-  /// then 0 and the turn is not gated by it.
+  /// sphere carrying their points nearest their partners'), not the search's. Only a search
+  /// whose turn is unambiguous hands over to them (pose_ambiguity stays the search's).
   bool pose_from_landmarks = false;
   int pose_evaluations = 0;
   /// seconds_pose (the search and its bend; 0 when not tried) and seconds_spectral (the bases,

@@ -215,8 +215,10 @@ PolygonSoup read_soup(const std::string& path, const ReadOptions& options) {
   const Format by_ext = format_from_extension(path);
   if (format == Format::Unknown) format = by_ext;
   // External glTF buffers resolve beside the file; a bare file name lies in the working folder.
-  std::string base_dir = std::filesystem::path(path).parent_path().string();
-  if (base_dir.empty()) base_dir = ".";
+  // (Built whole rather than assigned "." afterwards: GCC 12 warns falsely of an overlapping
+  // memcpy in that assignment, -Wrestrict, its bug 105329.)
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  const std::string base_dir = parent.empty() ? std::string(".") : parent.string();
   PolygonSoup soup = parse_soup(data, format, path, options, base_dir);
   if (by_ext != Format::Unknown && by_ext != format &&
       !(by_ext == Format::Gltf && format == Format::Glb)) {

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -249,17 +250,47 @@ TEST(FeatureMap, AnAmbiguousPoseIsNeitherBentNorKept) {
 /// them, where it lands at t = 1 against B's vertex, over √area(B): mean, median and p90.
 struct GroundTruthError {
   double mean = 0, median = 0, p90 = 0, max = 0;
+  /// The map A -> B at t = 1 over A's faces: the area-weighted mean of (log s1)^2 + (log s2)^2,
+  /// s1 and s2 the singular values of each face's map onto its image, B scaled to A's area.
+  double distortion = 0;
 };
+
+/// GroundTruthError::distortion, from the image on B of each vertex of A.
+double map_distortion(const Mesh& a, const Eigen::MatrixX3d& image, double area_a, double area_b) {
+  const double scale = std::sqrt(area_a / area_b);
+  double sum = 0, weight = 0;
+  for (Eigen::Index f = 0; f < a.F.rows(); ++f) {
+    const Eigen::Vector3d p0 = a.V.row(a.F(f, 0)), e1 = a.V.row(a.F(f, 1)).transpose() - p0,
+                          e2 = a.V.row(a.F(f, 2)).transpose() - p0;
+    const Eigen::Vector3d n = e1.cross(e2);
+    const double area = 0.5 * n.norm();
+    if (!(area > 0)) continue;
+    const Eigen::Vector3d u = e1.normalized(), w = n.normalized().cross(u);
+    Eigen::Matrix2d P;  // the face's edges in its own plane
+    P << e1.dot(u), e2.dot(u), e1.dot(w), e2.dot(w);
+    Eigen::Matrix<double, 3, 2> Q;  // their images
+    Q.col(0) = scale * (image.row(a.F(f, 1)) - image.row(a.F(f, 0))).transpose();
+    Q.col(1) = scale * (image.row(a.F(f, 2)) - image.row(a.F(f, 0))).transpose();
+    const Eigen::Vector2d s =
+        Eigen::JacobiSVD<Eigen::Matrix<double, 3, 2>>(Q * P.inverse()).singularValues();
+    const double l1 = std::log(std::max(s(0), 1e-9)), l2 = std::log(std::max(s(1), 1e-9));
+    sum += area * (l1 * l1 + l2 * l2);
+    weight += area;
+  }
+  return sum / weight;
+}
 
 GroundTruthError ground_truth_error(const Mesh& a, const Mesh& b, FeatureMode mode,
                                     FeatureMapResult* features = nullptr,
                                     std::int64_t pose_max_vertices = 250000, bool spectral = true,
-                                    const std::vector<VertexPair>& landmarks = {}) {
+                                    const std::vector<VertexPair>& landmarks = {},
+                                    bool polish = true) {
   MorphOptions o;
   o.features = mode;
   o.map = equiareal();
   o.feature_map.pose_max_vertices = pose_max_vertices;
   o.feature_map.spectral = spectral;
+  o.feature_map.spectral_polish = polish;
   o.feature_map.landmarks = landmarks;
   const MorphResult m = morph_meshes(a, b, o);
   if (features != nullptr) *features = m.features;
@@ -274,10 +305,12 @@ GroundTruthError ground_truth_error(const Mesh& a, const Mesh& b, FeatureMode mo
   const MergedMesh& g = m.overlay.merged;
   std::vector<double> e;
   e.reserve(static_cast<std::size_t>(a.V.rows()));
+  Eigen::MatrixX3d image = Eigen::MatrixX3d::Zero(a.V.rows(), 3);
   for (Eigen::Index v = 0; v < g.vertex_count(); ++v) {
     const MergedOrigin k = g.origin[static_cast<std::size_t>(v)];
     if (k != MergedOrigin::VertexA && k != MergedOrigin::VertexAB) continue;
     e.push_back((g.PB.row(v) - b.V.row(g.source(v, 0))).norm() / std::sqrt(area));
+    image.row(g.source(v, 0)) = g.PB.row(v);
   }
   EXPECT_EQ(static_cast<Eigen::Index>(e.size()), a.V.rows());  // every vertex of A is merged
   std::sort(e.begin(), e.end());
@@ -286,6 +319,13 @@ GroundTruthError ground_truth_error(const Mesh& a, const Mesh& b, FeatureMode mo
   r.median = e[e.size() / 2];
   r.p90 = e[e.size() * 9 / 10];
   r.max = e.back();
+  double area_a = 0;
+  for (Eigen::Index f = 0; f < a.F.rows(); ++f) {
+    area_a += 0.5 * (a.V.row(a.F(f, 1)) - a.V.row(a.F(f, 0)))
+                        .cross(a.V.row(a.F(f, 2)) - a.V.row(a.F(f, 0)))
+                        .norm();
+  }
+  r.distortion = map_distortion(a, image, area_a, area);
   return r;
 }
 
@@ -390,4 +430,22 @@ TEST(FeatureMorphGroundTruth, LandmarksTurnABentPartnersPose) {
   EXPECT_EQ(turned.pairs.size(), 12u);  // the landmarks alone: the posed stage drops the rest
   // Measured 2026-12-25: 10.37% searched, 5.75% turned by the landmarks.
   EXPECT_LT(with.mean, 0.6 * without.mean);
+}
+
+TEST(FeatureMorphGroundTruth, ThePolishTakesTheJitterOutOfABentPartnersMap) {
+  // bunny_small's bent partner is subdivided (four times its vertices): pairs with A's nearest
+  // vertices pull several of B's vertices to one point, and the polish pulls them to points of
+  // A's surface instead.
+  const Mesh a = usable_mesh("bunny_small.obj"), b = bent_partner(a, 11, 50, true);
+  FeatureMapResult polished, rough;
+  const GroundTruthError with = ground_truth_error(a, b, FeatureMode::Auto, &polished);
+  const GroundTruthError without =
+      ground_truth_error(a, b, FeatureMode::Auto, &rough, 250000, true, {}, false);
+  std::printf("bent bunny: polished distortion %.4f, mean %.4f; unpolished %.4f, %.4f\n",
+              with.distortion, with.mean, without.distortion, without.mean);
+  EXPECT_TRUE(polished.polished);
+  EXPECT_FALSE(rough.polished);
+  // Measured 2026-12-25: distortion 0.221 against 0.345, mean 10.36% against 10.37%.
+  EXPECT_LT(with.distortion, 0.8 * without.distortion);
+  EXPECT_LE(with.mean, without.mean + 0.002);
 }

@@ -11,6 +11,7 @@
 #include <string>
 #include <tuple>
 
+#include "core/closest_point.h"
 #include "core/nearest.h"
 #include "core/parallel.h"
 #include "core/rotation_fit.h"
@@ -100,6 +101,47 @@ std::vector<VertexPair> proximity_pairs(const Mesh& A, const detail::NearestRows
     if ((moved_b.row(back) - moved_b.row(b)).norm() > agree) continue;
     if (normal_a.row(a).dot(normal_b.row(b)) < 0.5) continue;
     pairs.push_back({static_cast<std::int32_t>(a), static_cast<std::int32_t>(b), 1.0});
+  }
+  return pairs;
+}
+
+/// `pairs` from index `from` on pulled to points of A's surface instead of A's vertices: each
+/// one's target the point of A nearest B's vertex at `moved_b` on the faces around its vertex of
+/// A, carried onto A's sphere by its barycentric coordinates (normalised). The targets are
+/// appended to S_a into `targets`, which the returned pairs index. Several of B's vertices can
+/// share a nearest vertex of A (B finer than A, or parts that do not lie on A exactly); pulled to
+/// the same point, they leave B's map with a jitter at the scale of A's triangles.
+std::vector<VertexPair> at_surface_points(const Mesh& A, const Eigen::MatrixX3d& S_a,
+                                          const Eigen::MatrixX3d& moved_b,
+                                          std::vector<VertexPair> pairs, std::size_t from,
+                                          Eigen::MatrixX3d& targets) {
+  std::vector<std::vector<Eigen::Index>> faces_of(static_cast<std::size_t>(A.V.rows()));
+  for (Eigen::Index f = 0; f < A.F.rows(); ++f) {
+    for (int k = 0; k < 3; ++k) faces_of[static_cast<std::size_t>(A.F(f, k))].push_back(f);
+  }
+  from = std::min(from, pairs.size());
+  targets.resize(S_a.rows() + static_cast<Eigen::Index>(pairs.size() - from), 3);
+  targets.topRows(S_a.rows()) = S_a;
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = from; k < pairs.size(); ++k) {
+    const Eigen::Vector3d p = moved_b.row(pairs[k].b).transpose();
+    double best = std::numeric_limits<double>::infinity();
+    Eigen::Vector3d target = S_a.row(pairs[k].a).transpose();
+    for (const Eigen::Index f : faces_of[static_cast<std::size_t>(pairs[k].a)]) {
+      const detail::TrianglePoint q = detail::closest_point_on_triangle(
+          p, A.V.row(A.F(f, 0)).transpose(), A.V.row(A.F(f, 1)).transpose(),
+          A.V.row(A.F(f, 2)).transpose());
+      const double d = (q.point - p).squaredNorm();
+      if (!(d < best)) continue;
+      best = d;
+      const Eigen::Vector3d s = q.barycentric(0) * S_a.row(A.F(f, 0)).transpose() +
+                                q.barycentric(1) * S_a.row(A.F(f, 1)).transpose() +
+                                q.barycentric(2) * S_a.row(A.F(f, 2)).transpose();
+      if (s.norm() > 0) target = s.normalized();
+    }
+    const Eigen::Index row = S_a.rows() + static_cast<Eigen::Index>(k - from);
+    targets.row(row) = target.transpose();
+    pairs[k].a = static_cast<std::int32_t>(row);
   }
   return pairs;
 }
@@ -376,7 +418,12 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
     // against each remap's own pairs instead (ground truth 2, 2026-12-25): penguin 3.94% against
     // 3.07%, spot 1.92% against 1.82%, max_planck 3.11% against 2.94%, the bunny 10.03% against
     // 10.37%, the hand 1.87% against 1.89%.
-    const auto remap_while_closer = [&] {
+    // What the last kept remap was given (for the polish): its pairs, the placed B they were
+    // paired on, and whether they were proximity pairs.
+    std::vector<VertexPair> kept_pairs;
+    Eigen::MatrixX3d kept_b;
+    bool kept_proximity = false;
+    const auto remap_while_closer = [&](bool proximity) {
       spectral.coarse_to_fine = false;
       double left = mean_angle(out.remap.angle_final);
       for (int round = 0; round < options.spectral_rounds; ++round) {
@@ -384,6 +431,9 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
         const double now = mean_angle(next.angle_final);
         if (!(now < left)) break;
         out.remap = std::move(next);
+        kept_pairs = all;
+        kept_b = moved_b;
+        kept_proximity = proximity;
         const bool small_gain = now > 0.9 * left;
         left = now;
         if (small_gain) break;
@@ -401,14 +451,30 @@ FeatureMapResult feature_map(const Mesh& A, const SphereMap& map_a, const Mesh& 
         spectral.coarse_to_fine = true;
         out.remap = remap_to_pairs(B, map_b, map_a.S, all, spectral);
       }
-      remap_while_closer();
+      remap_while_closer(false);
       // B posed again from the corrected correspondence, bent onto A, and paired by proximity
       // there: the spectral pairs place B's parts, the proximity pairs sharpen them.
       const SpherePose again = pose_on_spheres(A, map_a.S, B, out.remap.map.S,
                                                Eigen::Matrix3d::Identity(), options.sphere_pose);
       moved_b = bend_onto(A, B, again.X, options.refine_samples, options.progress);
       pair_up();
-      remap_while_closer();
+      remap_while_closer(true);
+    }
+    // The polish: the proximity pairs of the last kept remap pulled to points of A's surface, and
+    // B remapped once more to them from its last map. Pairs with A's vertices leave a jitter at
+    // the scale of A's triangles, which the in-between frames show as crumpling (penguin), and
+    // pulled to points the final map's distortion falls (max_planck 0.33 -> 0.06, the true
+    // map's) and its error too (docs/features.md). Only here: with point targets from the start,
+    // a remap meets its proximity pairs so much more closely that the yardstick above keeps
+    // every one and refuses the later spectral remaps (the hand: 1.89% -> 2.08%).
+    if (options.spectral_polish && kept_proximity) {
+      Eigen::MatrixX3d targets;
+      const std::vector<VertexPair> at_points =
+          at_surface_points(A, map_a.S, kept_b, kept_pairs, out.pairs.size(), targets);
+      // Its angles are to the points (the sparse pairs first, to their vertices, as before).
+      spectral.coarse_to_fine = false;
+      out.remap = remap_to_pairs(B, out.remap.map, targets, at_points, spectral);
+      out.polished = true;
     }
     out.mismatch.push_back(mismatch(A, sphere_a, moved_b, out.remap.map.S, rows, root_a));
     out.spectral = true;

@@ -132,6 +132,7 @@ Json feature_map_json(const FeatureMapResult& r) {
   Json shift = Json::array();
   for (const double x : r.spectral_shift) shift.push_back(number(x));
   j["spectral_shift"] = std::move(shift);
+  j["polished"] = r.polished;
   Json mismatch = Json::array();
   for (const double m : r.mismatch) mismatch.push_back(number(m));
   j["mismatch"] = std::move(mismatch);

@@ -105,6 +105,13 @@ struct FeatureMapOptions {
   /// and remapped (the spectral pairs place B's parts, the proximity pairs sharpen them).
   /// Ground truth 2's penguin: 1 pass 4.5%, 2 passes 3.5%, 3 passes 3.1% (7.8% without).
   int spectral_passes = 3;
+  /// After the passes, when the last kept remap was one to proximity pairs: those pairs pulled
+  /// to the points of A's surface nearest B's placed vertices (not to A's nearest vertices) and
+  /// B remapped once more to them. Several of B's vertices can share a nearest vertex of A, and
+  /// pulled to one point they leave a jitter at the scale of A's triangles (crumpled in-between
+  /// frames); ground truth 2's max_planck: the final map's distortion 0.33 -> 0.06, the error
+  /// 2.94% -> 2.90%, for one remap more (docs/features.md).
+  bool spectral_polish = true;
   ZoomOutOptions zoomout;  ///< k_end is spectral_basis
   ProgressFn progress;     ///< stages "features A", "features B", "match", "bend", "pose", "remap",
                            ///< "refine"
@@ -133,6 +140,9 @@ struct FeatureMapResult {
   bool spectral = false;
   int spectral_pairs = 0;              ///< of the last pass
   std::vector<double> spectral_shift;  ///< per pass
+  /// Whether the polish ran (FeatureMapOptions::spectral_polish); `remap` is then its remap, whose
+  /// angles after the sparse pairs are to the proximity pairs' points of A's surface.
+  bool polished = false;
   int refine_rounds = 0;  ///< the limit on the refining remaps that applied (0: no refinement)
   /// How well B registered and bent fits A (see refine_fit), over √area(A); and whether the
   /// refinement ran (auto, and this fit within refine_fit or the pose kept).

@@ -296,12 +296,7 @@ GroundTruthError ground_truth_error(const Mesh& a, const Mesh& b, FeatureMode mo
   if (features != nullptr) *features = m.features;
   EXPECT_TRUE(m.invariants.ok);
   EXPECT_TRUE(m.map_b.certificate.certified);
-  double area = 0;
-  for (Eigen::Index f = 0; f < b.F.rows(); ++f) {
-    area += 0.5 * (b.V.row(b.F(f, 1)) - b.V.row(b.F(f, 0)))
-                      .cross(b.V.row(b.F(f, 2)) - b.V.row(b.F(f, 0)))
-                      .norm();
-  }
+  const double area = surface_area(b);
   const MergedMesh& g = m.overlay.merged;
   std::vector<double> e;
   e.reserve(static_cast<std::size_t>(a.V.rows()));
@@ -319,13 +314,7 @@ GroundTruthError ground_truth_error(const Mesh& a, const Mesh& b, FeatureMode mo
   r.median = e[e.size() / 2];
   r.p90 = e[e.size() * 9 / 10];
   r.max = e.back();
-  double area_a = 0;
-  for (Eigen::Index f = 0; f < a.F.rows(); ++f) {
-    area_a += 0.5 * (a.V.row(a.F(f, 1)) - a.V.row(a.F(f, 0)))
-                        .cross(a.V.row(a.F(f, 2)) - a.V.row(a.F(f, 0)))
-                        .norm();
-  }
-  r.distortion = map_distortion(a, image, area_a, area);
+  r.distortion = map_distortion(a, image, surface_area(a), area);
   return r;
 }
 

@@ -202,7 +202,6 @@ inline double noise(std::uint64_t i) {
   return static_cast<double>(z >> 11) / static_cast<double>(1ULL << 52) - 1.0;
 }
 
-/// An icosahedron subdivided `levels` times (each face into four), on the unit sphere, outward.
 /// The surface area of a triangle mesh.
 inline double surface_area(const Mesh& m) {
   double s = 0;
@@ -214,6 +213,7 @@ inline double surface_area(const Mesh& m) {
   return s;
 }
 
+/// An icosahedron subdivided `levels` times (each face into four), on the unit sphere, outward.
 inline Mesh icosphere(int levels) {
   const double t = (1 + std::sqrt(5.0)) / 2;
   std::vector<Eigen::RowVector3d> P = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},

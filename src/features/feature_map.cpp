@@ -18,6 +18,7 @@
 #include "core/side_by_side.h"
 #include "core/stopwatch.h"
 #include "features/geometry.h"
+#include "sphere/sphere_rings.h"
 #include "spheremorph/core/errors.h"
 #include "spheremorph/features/registration.h"
 #include "spheremorph/features/spectral.h"
@@ -115,10 +116,7 @@ std::vector<VertexPair> at_surface_points(const Mesh& A, const Eigen::MatrixX3d&
                                           const Eigen::MatrixX3d& moved_b,
                                           std::vector<VertexPair> pairs, std::size_t from,
                                           Eigen::MatrixX3d& targets) {
-  std::vector<std::vector<Eigen::Index>> faces_of(static_cast<std::size_t>(A.V.rows()));
-  for (Eigen::Index f = 0; f < A.F.rows(); ++f) {
-    for (int k = 0; k < 3; ++k) faces_of[static_cast<std::size_t>(A.F(f, k))].push_back(f);
-  }
+  const detail::VertexRings rings = detail::vertex_rings(A.F, A.V.rows());  // faces around each
   from = std::min(from, pairs.size());
   targets.resize(S_a.rows() + static_cast<Eigen::Index>(pairs.size() - from), 3);
   targets.topRows(S_a.rows()) = S_a;
@@ -127,7 +125,9 @@ std::vector<VertexPair> at_surface_points(const Mesh& A, const Eigen::MatrixX3d&
     const Eigen::Vector3d p = moved_b.row(pairs[k].b).transpose();
     double best = std::numeric_limits<double>::infinity();
     Eigen::Vector3d target = S_a.row(pairs[k].a).transpose();
-    for (const Eigen::Index f : faces_of[static_cast<std::size_t>(pairs[k].a)]) {
+    const auto a = static_cast<std::size_t>(pairs[k].a);
+    for (std::int64_t slot = rings.offset[a]; slot < rings.offset[a + 1]; ++slot) {
+      const int f = rings.faces[static_cast<std::size_t>(slot)];
       const detail::TrianglePoint q = detail::closest_point_on_triangle(
           p, A.V.row(A.F(f, 0)).transpose(), A.V.row(A.F(f, 1)).transpose(),
           A.V.row(A.F(f, 2)).transpose());
